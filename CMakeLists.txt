@@ -1,0 +1,63 @@
+cmake_minimum_required(VERSION 3.25)
+project(dvrdiff VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Direct volume rendering variants, compared at the image and the data level")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DVRDIFF_BUILD_TESTS "Build the test suite" ON)
+option(DVRDIFF_BUILD_BENCH "Build the Google Benchmark suite" OFF)
+option(DVRDIFF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# Dependencies: Debian packages, found with find_package only.
+find_package(glm REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(OpenEXR 3 REQUIRED)
+find_package(Imath 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(dvrdiff_warnings INTERFACE)
+target_compile_options(dvrdiff_warnings INTERFACE
+  $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-Wall -Wextra -Wpedantic>)
+if(DVRDIFF_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/DvrdiffModule.cmake)
+
+# Every include resolves from the repository root: #include "core/volume.hpp".
+set(DVRDIFF_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
+
+# Module dependency order (a module never includes one above it):
+#   core -> data, io, footprints -> raycast, splat -> metrics -> cli
+add_subdirectory(core)
+add_subdirectory(data)
+add_subdirectory(io)
+add_subdirectory(footprints)
+add_subdirectory(raycast)
+add_subdirectory(splat)
+add_subdirectory(metrics)
+
+add_library(dvrdiff_all INTERFACE)
+target_link_libraries(dvrdiff_all INTERFACE
+  dvrdiff::core dvrdiff::data dvrdiff::io dvrdiff::footprints
+  dvrdiff::raycast dvrdiff::splat dvrdiff::metrics)
+add_library(dvrdiff::dvrdiff ALIAS dvrdiff_all)
+
+add_subdirectory(cli)
+
+if(DVRDIFF_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,15 @@
+# dvrdiff_module(NAME SOURCES ... DEPS ...): one library target per top-level folder,
+# with the alias dvrdiff::NAME and includes resolved from the repository root.
+function(dvrdiff_module name)
+  cmake_parse_arguments(M "" "" "SOURCES;DEPS" ${ARGN})
+  if(M_SOURCES)
+    add_library(dvrdiff_${name} ${M_SOURCES})
+    target_include_directories(dvrdiff_${name} PUBLIC $<BUILD_INTERFACE:${DVRDIFF_INCLUDE_ROOT}>)
+    target_link_libraries(dvrdiff_${name} PUBLIC ${M_DEPS} PRIVATE dvrdiff_warnings)
+  else()
+    add_library(dvrdiff_${name} INTERFACE)
+    target_include_directories(dvrdiff_${name} INTERFACE $<BUILD_INTERFACE:${DVRDIFF_INCLUDE_ROOT}>)
+    target_link_libraries(dvrdiff_${name} INTERFACE ${M_DEPS})
+  endif()
+  add_library(dvrdiff::${name} ALIAS dvrdiff_${name})
+endfunction()

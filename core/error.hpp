@@ -1,0 +1,60 @@
+// dvrdiff::Error: the one exception type. Problems found at a boundary (files, specs,
+// command lines) throw it with a kind that maps to a documented exit code; context is
+// prepended on the way out ("head.nrrd: line 4: ...").
+#pragma once
+
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace dvrdiff {
+
+// The kind of a failure. main() maps each to an exit code (see exit_code()).
+enum class ErrorKind {
+  Usage,     // bad command line
+  Spec,      // a spec is invalid (unknown key, wrong type, out of range, contradictory)
+  Input,     // an input file or its data is bad (truncated, malformed, NaN, ...)
+  Output,    // an output could not be written
+  Internal,  // a bug or a library failure that should not happen
+};
+
+// Documented process exit codes. Changing a value is a breaking change.
+enum class ExitCode : int {
+  Ok = 0,
+  BoundExceeded = 1,  // dvrdiff compare: a --fail-above bound was exceeded
+  UsageOrSpec = 2,    // bad command line or invalid spec
+  InputOrData = 3,    // unreadable or invalid input file, or unwritable output
+  Internal = 4,       // internal error
+  Interrupted = 130,  // SIGINT; no partial output is left behind
+};
+
+class Error : public std::runtime_error {
+ public:
+  Error(ErrorKind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
+  ErrorKind kind() const noexcept { return kind_; }
+  // A copy of this error with "context: " put in front of the message.
+  Error with_context(std::string_view context) const;
+
+ private:
+  ErrorKind kind_;
+};
+
+int exit_code(ErrorKind kind) noexcept;
+
+[[noreturn]] void throw_spec_error(const std::string& message);
+[[noreturn]] void throw_input_error(const std::string& message);
+
+}  // namespace dvrdiff
+
+// Debug-only invariant check, compiled out in Release (like pbrt's DCHECK).
+#ifdef NDEBUG
+#define DVRDIFF_DCHECK(cond) ((void)0)
+#else
+#include <cstdio>
+#include <cstdlib>
+#define DVRDIFF_DCHECK(cond)                                                     \
+  ((cond) ? (void)0                                                              \
+          : (std::fprintf(stderr, "%s:%d: DCHECK failed: %s\n", __FILE__, __LINE__, \
+                          #cond),                                                \
+             std::abort()))
+#endif

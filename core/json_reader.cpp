@@ -1,0 +1,128 @@
+#include "core/json_reader.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace dvrdiff {
+
+std::string json_brief(const Json& value) {
+  std::string text = value.dump();
+  if (text.size() > 60) text = text.substr(0, 57) + "...";
+  return text;
+}
+
+void fail_value(const std::string& path, const Json& value, std::string_view expected) {
+  throw Error(ErrorKind::Spec,
+              path + ": " + json_brief(value) + " (expected " + std::string(expected) + ")");
+}
+
+double json_number(const Json& value, const std::string& path) {
+  if (!value.is_number()) fail_value(path, value, "a number");
+  const double d = value.get<double>();
+  if (!std::isfinite(d)) fail_value(path, value, "a finite number");
+  return d;
+}
+
+int json_integer(const Json& value, const std::string& path) {
+  if (value.is_number_integer()) {
+    const auto i = value.get<std::int64_t>();
+    if (i >= std::numeric_limits<int>::min() && i <= std::numeric_limits<int>::max())
+      return static_cast<int>(i);
+  } else if (value.is_number_float()) {
+    const double d = value.get<double>();
+    if (std::isfinite(d) && d == std::floor(d) && std::fabs(d) < 2e9) return static_cast<int>(d);
+  }
+  fail_value(path, value, "an integer");
+}
+
+std::string json_string(const Json& value, const std::string& path) {
+  if (!value.is_string()) fail_value(path, value, "a string");
+  return value.get<std::string>();
+}
+
+std::vector<double> json_numbers(const Json& value, const std::string& path,
+                                 std::size_t min_count, std::size_t max_count) {
+  auto expected = [&] {
+    if (min_count == max_count) return "an array of " + std::to_string(min_count) + " numbers";
+    return "an array of " + std::to_string(min_count) + " to " + std::to_string(max_count) +
+           " numbers";
+  };
+  if (!value.is_array() || value.size() < min_count || value.size() > max_count)
+    fail_value(path, value, expected());
+  std::vector<double> out;
+  for (std::size_t i = 0; i < value.size(); ++i)
+    out.push_back(json_number(value[i], path + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
+ObjectReader::ObjectReader(const Json& object, std::string path)
+    : object_(object), path_(std::move(path)) {
+  if (!object_.is_object()) fail_value(path_.empty() ? "spec" : path_, object_, "an object");
+}
+
+std::string ObjectReader::key_path(std::string_view key) const {
+  return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+}
+
+bool ObjectReader::has(std::string_view key) const {
+  looked_up_.insert(std::string(key));
+  return object_.find(std::string(key)) != object_.end();
+}
+
+const Json* ObjectReader::get(std::string_view key) {
+  looked_up_.insert(std::string(key));
+  const auto it = object_.find(std::string(key));
+  if (it == object_.end()) return nullptr;
+  read_.insert(std::string(key));
+  return &*it;
+}
+
+const Json& ObjectReader::require(std::string_view key) {
+  const Json* v = get(key);
+  if (!v) throw Error(ErrorKind::Spec, key_path(key) + ": missing (this key is required here)");
+  return *v;
+}
+
+double ObjectReader::number(std::string_view key, double fallback) {
+  const Json* v = get(key);
+  return v ? json_number(*v, key_path(key)) : fallback;
+}
+
+int ObjectReader::integer(std::string_view key, int fallback) {
+  const Json* v = get(key);
+  return v ? json_integer(*v, key_path(key)) : fallback;
+}
+
+bool ObjectReader::boolean(std::string_view key, bool fallback) {
+  const Json* v = get(key);
+  if (!v) return fallback;
+  if (!v->is_boolean()) fail(key, *v, "true or false");
+  return v->get<bool>();
+}
+
+std::string ObjectReader::string(std::string_view key, const std::string& fallback) {
+  const Json* v = get(key);
+  return v ? json_string(*v, key_path(key)) : fallback;
+}
+
+void ObjectReader::fail(std::string_view key, const Json& value, std::string_view expected) const {
+  fail_value(key_path(key), value, expected);
+}
+
+void ObjectReader::finish() const {
+  std::vector<std::string> known(looked_up_.begin(), looked_up_.end());
+  for (auto it = object_.begin(); it != object_.end(); ++it) {
+    if (read_.count(it.key())) continue;
+    std::string message = (path_.empty() ? std::string("spec") : path_) + ": unknown key \"" +
+                          it.key() + "\"";
+    // Suggest among the keys this object may hold (those that were looked up).
+    const std::string suggestion = closest_match(it.key(), known);
+    if (!suggestion.empty()) message += "; did you mean \"" + suggestion + "\"?";
+    std::string allowed;
+    for (const auto& k : known) allowed += (allowed.empty() ? "" : ", ") + k;
+    message += " expected one of " + allowed;
+    throw Error(ErrorKind::Spec, message);
+  }
+}
+
+}  // namespace dvrdiff

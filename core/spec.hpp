@@ -1,0 +1,392 @@
+// The Spec: every rendering parameter of the paper's Table 1 and every algorithm
+// specification item of its Table 2, grouped as the paper groups them (Kim, Wittenbrink &
+// Pang, "Extended specifications and test data sets for data level comparisons of direct
+// volume rendering algorithms"). A Spec fully describes one rendering; a preset is a Spec.
+// The names, aliases and descriptions of every enum live in the tables below.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/enum_table.hpp"
+#include "core/volume_spec.hpp"
+
+namespace dvrdiff {
+
+using Vec3 = std::array<double, 3>;
+
+// ---- Table 1: rendering parameters ------------------------------------------------------
+
+struct Light {
+  std::optional<Vec3> direction;  // unit vector toward the light (world); empty = headlight
+  Vec3 color{1, 1, 1};
+  friend bool operator==(const Light&, const Light&) = default;
+};
+
+struct SceneSpec {
+  VolumeSpec volume;
+  Vec3 background{0, 0, 0};
+  std::vector<Light> lights{Light{}};
+  friend bool operator==(const SceneSpec&, const SceneSpec&) = default;
+};
+
+enum class Projection { Parallel, Perspective };
+inline constexpr EnumEntry<Projection> kProjections[] = {
+    {Projection::Parallel, "parallel", "orthographic: parallel rays, one per pixel centre",
+     "orthographic"},
+    {Projection::Perspective, "perspective", "pinhole camera at the eye"},
+};
+
+// Units of the view's points and lengths.
+enum class ViewUnits { Bbox, World };
+inline constexpr EnumEntry<ViewUnits> kViewUnits[] = {
+    {ViewUnits::Bbox, "bbox",
+     "relative to the grid's bounding box: world = centre + (p - 0.5) * longest edge"},
+    {ViewUnits::World, "world", "world coordinates of the grid"},
+};
+
+struct ViewSpec {
+  Projection projection = Projection::Parallel;
+  ViewUnits units = ViewUnits::Bbox;
+  Vec3 eye{0.5, 0.5, 2.5};
+  Vec3 look_at{0.5, 0.5, 0.5};
+  Vec3 up{0, 1, 0};
+  double parallel_extent = 1.0;  // parallel: height of the view window (in `units`)
+  double fov = 30.0;             // perspective: vertical field of view, degrees
+  friend bool operator==(const ViewSpec&, const ViewSpec&) = default;
+};
+
+enum class OpticalModel { EmissionAbsorption, Emission, Absorption, Mip };
+inline constexpr EnumEntry<OpticalModel> kOpticalModels[] = {
+    {OpticalModel::EmissionAbsorption, "emission_absorption",
+     "Max's absorption plus emission (the usual over compositing)"},
+    {OpticalModel::Emission, "emission", "emission only: colours add, nothing occludes"},
+    {OpticalModel::Absorption, "absorption", "absorption only: the background is attenuated"},
+    {OpticalModel::Mip, "mip", "maximum intensity projection", "MIP"},
+};
+
+struct ImageSpec {
+  int width = 256;
+  int height = 256;
+  int supersampling = 1;  // N x N rays per pixel on a fixed regular pattern
+  friend bool operator==(const ImageSpec&, const ImageSpec&) = default;
+};
+
+// ---- Table 2: algorithm specifications -----------------------------------------------------
+
+enum class DataLocation { Cell, Voxel };
+inline constexpr EnumEntry<DataLocation> kDataLocations[] = {
+    {DataLocation::Cell, "CELL", "cell model: 8 samples blend inside each cell"},
+    {DataLocation::Voxel, "VOXEL", "voxel model: material centred on each sample"},
+};
+
+// A reconstruction filter. The named ones are members of Moller et al.'s family, written
+// as Teem's tmf:D,C,A (D = n approximating or 0 interpolating, C continuity, A EF order).
+enum class FilterKind { Nearest, Trilinear, CatmullRom, BSpline, Tmf };
+inline constexpr EnumEntry<FilterKind> kFilterKinds[] = {
+    {FilterKind::Nearest, "nearest", "nearest sample (box)"},
+    {FilterKind::Trilinear, "trilinear", "tent, C0, 2EF (tmf:0,0,2)", "TL"},
+    {FilterKind::CatmullRom, "catmull-rom", "Catmull-Rom cubic, C1, 3EF (tmf:0,1,3)"},
+    {FilterKind::BSpline, "bspline", "uniform cubic B-spline, C2, 2EF (tmf:n,2,2)", "cubic"},
+    {FilterKind::Tmf, "tmf", "Moller filter by continuity and EF order"},
+};
+
+struct FilterSpec {
+  FilterKind kind = FilterKind::Trilinear;
+  // Tmf only: C^continuity (-1 = discontinuous, up to 3), EF order 1..4, whether the filter
+  // interpolates (D = 0) or approximates (D = n), and Teem's free parameter a.
+  int continuity = 0;
+  int ef = 2;
+  bool interpolating = true;
+  double parameter = 0.0;
+  friend bool operator==(const FilterSpec&, const FilterSpec&) = default;
+};
+
+enum class SamplingPattern { Regular, CellFace, VolumeSlicing, None };
+inline constexpr EnumEntry<SamplingPattern> kSamplingPatterns[] = {
+    {SamplingPattern::Regular, "REG", "regular sampling at a fixed step along each ray", "R"},
+    {SamplingPattern::CellFace, "CF", "a sample at every cell-face crossing (3D DDA)"},
+    {SamplingPattern::VolumeSlicing, "VS", "samples on parallel slices of equal spacing"},
+    {SamplingPattern::None, "NONE", "no sampling pattern (object-order engines)"},
+};
+
+enum class RegularOrigin { Entry, Global };
+inline constexpr EnumEntry<RegularOrigin> kRegularOrigins[] = {
+    {RegularOrigin::Entry, "entry", "first sample at each ray's volume entry"},
+    {RegularOrigin::Global, "global",
+     "samples on planes at fixed global depths, shared by neighbouring rays"},
+};
+
+enum class CellFaces { All, Principal };
+inline constexpr EnumEntry<CellFaces> kCellFaces[] = {
+    {CellFaces::All, "all", "crossings of every cell face"},
+    {CellFaces::Principal, "principal",
+     "only crossings of faces perpendicular to the principal view axis (shear-warp)"},
+};
+
+enum class SliceOrientation { Object, View };
+inline constexpr EnumEntry<SliceOrientation> kSliceOrientations[] = {
+    {SliceOrientation::Object, "object",
+     "slices perpendicular to the principal axis (shear-warp, 2D textures)"},
+    {SliceOrientation::View, "view", "slices parallel to the image plane (3D textures)"},
+};
+
+enum class FirstSlice { NearestCorner, Lattice };
+inline constexpr EnumEntry<FirstSlice> kFirstSlices[] = {
+    {FirstSlice::NearestCorner, "nearest_corner",
+     "the first slice touches the bounding-box corner nearest the viewer"},
+    {FirstSlice::Lattice, "lattice", "slices at integer multiples of the spacing in eye depth"},
+};
+
+struct SamplingSpec {
+  SamplingPattern pattern = SamplingPattern::Regular;
+  double step = 1.0;  // REG: voxel units (multiples of the smallest spacing)
+  RegularOrigin origin = RegularOrigin::Entry;
+  CellFaces faces = CellFaces::All;                        // CF
+  double spacing = 1.0;                                    // VS: voxel units
+  SliceOrientation orientation = SliceOrientation::View;   // VS
+  FirstSlice first_slice = FirstSlice::NearestCorner;      // VS view-aligned
+  friend bool operator==(const SamplingSpec&, const SamplingSpec&) = default;
+};
+
+enum class FootprintProfile { None, Gaussian, CellProjection };
+inline constexpr EnumEntry<FootprintProfile> kFootprintProfiles[] = {
+    {FootprintProfile::None, "NONE", "no footprint (image-order engine)"},
+    {FootprintProfile::Gaussian, "GAUSSIAN", "Gaussian voxel footprints (splatting)"},
+    {FootprintProfile::CellProjection, "CELL_PROJECTION",
+     "projected-cell polygons (coherent projection)", "CELL"},
+};
+
+struct FootprintSpec {
+  FootprintProfile profile = FootprintProfile::None;
+  double radius = 2.0;    // GAUSSIAN: kernel radius, voxel units
+  double sigma = 0.7;     // GAUSSIAN: standard deviation, voxel units
+  int table_size = 256;   // GAUSSIAN: footprint table entries (radial, indexed by r^2)
+  bool sheet_buffer = false;  // GAUSSIAN: axis-aligned sheet buffers instead of every splat
+  bool low_pass = true;       // GAUSSIAN: EWA screen-space low-pass filter
+  friend bool operator==(const FootprintSpec&, const FootprintSpec&) = default;
+};
+
+struct ReconstructionSpec {
+  GridKind geometry = GridKind::Regular;  // must match the volume's grid
+  DataLocation data_location = DataLocation::Cell;
+  Boundary boundary = Boundary::Clamp;  // reads outside the grid
+  FilterSpec interpolation;
+  SamplingSpec sampling;
+  double termination = 1.0;  // accumulated-opacity threshold; 1 = none
+  FootprintSpec footprint;
+  friend bool operator==(const ReconstructionSpec&, const ReconstructionSpec&) = default;
+};
+
+// AS: colour intensities depend on opacity (colour and opacity share one scalar domain);
+// NAS: colour is a material property independent of opacity.
+enum class ColorDomain { Associative, NonAssociative };
+inline constexpr EnumEntry<ColorDomain> kColorDomains[] = {
+    {ColorDomain::Associative, "AS", "associative transfer function"},
+    {ColorDomain::NonAssociative, "NAS", "non-associative transfer function"},
+};
+
+enum class SurfaceType { None, Binary, IsoValue, RegionBoundary };
+inline constexpr EnumEntry<SurfaceType> kSurfaceTypes[] = {
+    {SurfaceType::None, "none", "transfer function only"},
+    {SurfaceType::Binary, "BIN", "binary: a material where the value lies in a range"},
+    {SurfaceType::IsoValue, "ISO", "Levoy's iso-value contour surface"},
+    {SurfaceType::RegionBoundary, "RB", "Levoy's region boundary surface"},
+};
+
+struct IsoContour {
+  double value = 127.5;     // f_v
+  double thickness = 1.0;   // r, in the gradient's length unit
+  double opacity = 1.0;     // alpha_v
+  friend bool operator==(const IsoContour&, const IsoContour&) = default;
+};
+
+struct RegionBoundary {
+  double value = 0;      // f_vn (strictly increasing along the list)
+  double opacity = 0;    // alpha_vn
+  Vec3 color{0, 0, 0};   // colour intensity of the region
+  friend bool operator==(const RegionBoundary&, const RegionBoundary&) = default;
+};
+
+// How a surface classification relates to the transfer function.
+enum class SurfaceCombine { Replace, Multiply };
+inline constexpr EnumEntry<SurfaceCombine> kSurfaceCombines[] = {
+    {SurfaceCombine::Replace, "replace", "the surface classification alone gives colour and opacity"},
+    {SurfaceCombine::Multiply, "multiply",
+     "colour and opacity are the transfer function's times the surface's"},
+};
+
+enum class ScalingTarget { Opacity, OpacityAndColor };
+inline constexpr EnumEntry<ScalingTarget> kScalingTargets[] = {
+    {ScalingTarget::Opacity, "opacity", "the gradient-magnitude table scales opacity"},
+    {ScalingTarget::OpacityAndColor, "opacity_and_color", "it scales opacity and colour"},
+};
+
+struct SurfaceSpec {
+  SurfaceType type = SurfaceType::None;
+  std::array<double, 2> range{127, 255};  // BIN: closed data range
+  Vec3 color{1, 1, 1};                    // BIN and ISO: material colour
+  double opacity = 0.45;                  // BIN
+  std::vector<IsoContour> contours{IsoContour{}};  // ISO
+  std::vector<RegionBoundary> boundaries;          // RB
+  friend bool operator==(const SurfaceSpec&, const SurfaceSpec&) = default;
+};
+
+struct ClassificationSpec {
+  ColorDomain color_domain = ColorDomain::NonAssociative;
+  std::vector<std::array<double, 2>> opacity;  // [value, alpha], values nondecreasing
+  std::vector<std::array<double, 4>> color;    // [value, r, g, b], values nondecreasing
+  SurfaceSpec surface;
+  SurfaceCombine combine = SurfaceCombine::Replace;
+  // Levoy's gradient-magnitude multiplier G(|grad f|) as piecewise-linear [m, scale]
+  // points; empty = no scaling (G = 1) for ISO and BIN, raw |grad f| for RB.
+  std::vector<std::array<double, 2>> gradient_scaling;
+  ScalingTarget gradient_scaling_target = ScalingTarget::Opacity;
+  friend bool operator==(const ClassificationSpec&, const ClassificationSpec&) = default;
+};
+
+enum class GradientMethod { CentralDifference, IntermediateDifference, Filter };
+inline constexpr EnumEntry<GradientMethod> kGradientMethods[] = {
+    {GradientMethod::CentralDifference, "CENTDIFF",
+     "central differences at grid points, interpolated to the sample"},
+    {GradientMethod::IntermediateDifference, "INTERDIFF",
+     "differences between neighbours, placed half-way between them"},
+    {GradientMethod::Filter, "FILTER", "Moller first-derivative filter by continuity and EF"},
+};
+
+enum class GradientUnits { Index, World };
+inline constexpr EnumEntry<GradientUnits> kGradientUnits[] = {
+    {GradientUnits::Index, "index", "per sample spacing"},
+    {GradientUnits::World, "world", "per world unit (divided by the spacing)"},
+};
+
+struct GradientSpec {
+  GradientMethod method = GradientMethod::CentralDifference;
+  double centdiff_scale = 0.5;  // CENTDIFF: (f[i+1] - f[i-1]) * scale; Eq. 1 literally is 1
+  int continuity = 1;           // FILTER: tmf:1,C,A
+  int ef = 4;
+  double parameter = 0.0;
+  Boundary boundary = Boundary::Clamp;
+  GradientUnits units = GradientUnits::Index;
+  friend bool operator==(const GradientSpec&, const GradientSpec&) = default;
+};
+
+enum class PipelineOrder { Data, Color, ColorOpacityWeighted };
+inline constexpr EnumEntry<PipelineOrder> kPipelineOrders[] = {
+    {PipelineOrder::Data, "DATA", "interpolate data, then classify"},
+    {PipelineOrder::Color, "COLOR", "classify at grid points, interpolate colours"},
+    {PipelineOrder::ColorOpacityWeighted, "COLOR_OW", "opacity-weighted colour interpolation",
+     "COLOR-OW"},
+};
+
+enum class ColorIntegration { Discrete, Integrated, Constant };
+inline constexpr EnumEntry<ColorIntegration> kColorIntegrations[] = {
+    {ColorIntegration::Discrete, "DISC", "sample colour used as is, no interval length",
+     "DISCRETE"},
+    {ColorIntegration::Integrated, "INTEG", "colour integrated over the interval length"},
+    {ColorIntegration::Constant, "CONST", "colour multiplied by a constant"},
+};
+
+enum class CompositingDirection { FrontToBack, BackToFront };
+inline constexpr EnumEntry<CompositingDirection> kCompositingDirections[] = {
+    {CompositingDirection::FrontToBack, "FB", "front to back"},
+    {CompositingDirection::BackToFront, "BF", "back to front"},
+};
+
+enum class CompositeColor { Single, Averaging };
+inline constexpr EnumEntry<CompositeColor> kCompositeColors[] = {
+    {CompositeColor::Single, "SINGLE", "the colour of one sample represents the interval"},
+    {CompositeColor::Averaging, "AVERAGING", "the average of the interval's two end colours"},
+};
+
+enum class CompositingEquation { Associated, NonAssociated };
+inline constexpr EnumEntry<CompositingEquation> kCompositingEquations[] = {
+    {CompositingEquation::Associated, "AS", "Eq. 3: C~new = (1 - a_front) C~back + C~front"},
+    {CompositingEquation::NonAssociated, "NAS",
+     "Eq. 4: C~new = (1 - a_front) C_back a_back + C~front"},
+};
+
+enum class LightingModel { None, Phong };
+inline constexpr EnumEntry<LightingModel> kLightingModels[] = {
+    {LightingModel::None, "none", "no lighting: classified colour as is"},
+    {LightingModel::Phong, "phong", "Phong with optional depth cueing (Levoy 1988)"},
+};
+
+struct LightingSpec {
+  LightingModel model = LightingModel::None;
+  double ambient = 0.3;
+  double diffuse = 0.6;
+  double specular = 0.3;
+  double shininess = 20.0;
+  bool two_sided = false;          // |N.L| instead of max(0, N.L)
+  std::array<double, 2> depth_cue{1.0, 0.0};  // k1, k2 of 1/(k1 + k2 d)
+  friend bool operator==(const LightingSpec&, const LightingSpec&) = default;
+};
+
+enum class OpacityPrecision { Float32, Float64, Uint8 };
+inline constexpr EnumEntry<OpacityPrecision> kOpacityPrecisions[] = {
+    {OpacityPrecision::Float32, "float32", "accumulate opacity in single precision"},
+    {OpacityPrecision::Float64, "float64", "accumulate opacity in double precision"},
+    {OpacityPrecision::Uint8, "uint8", "quantize accumulated opacity to 8 bits"},
+};
+
+// Opacity correction for an interval of length delta against the unit distance u.
+enum class OpacityCorrection { None, Power, Exponential };
+inline constexpr EnumEntry<OpacityCorrection> kOpacityCorrections[] = {
+    {OpacityCorrection::None, "none", "alpha as classified, whatever the interval length"},
+    {OpacityCorrection::Power, "power", "1 - (1 - alpha)^(delta/u)"},
+    {OpacityCorrection::Exponential, "exponential", "1 - exp(-alpha delta/u)"},
+};
+
+struct ColorLightingSpec {
+  ColorIntegration integration = ColorIntegration::Integrated;
+  double constant = 1.0;  // CONST
+  CompositingDirection direction = CompositingDirection::FrontToBack;
+  CompositeColor composite_color = CompositeColor::Single;
+  CompositingEquation equation = CompositingEquation::Associated;
+  LightingSpec lighting;
+  OpacityPrecision opacity_precision = OpacityPrecision::Float32;
+  OpacityCorrection opacity_correction = OpacityCorrection::Power;
+  double correction_unit = 1.0;  // u, voxel units
+  friend bool operator==(const ColorLightingSpec&, const ColorLightingSpec&) = default;
+};
+
+enum class Engine { Raycast, Splat };
+inline constexpr EnumEntry<Engine> kEngines[] = {
+    {Engine::Raycast, "raycast", "image-order ray caster"},
+    {Engine::Splat, "splat", "object-order splatting / cell projection"},
+};
+
+struct AlgorithmSpec {
+  Engine engine = Engine::Raycast;
+  std::string preset;  // the preset this spec started from, or empty
+  friend bool operator==(const AlgorithmSpec&, const AlgorithmSpec&) = default;
+};
+
+struct Spec {
+  // Table 1
+  SceneSpec scene;
+  ViewSpec view;
+  OpticalModel optical_model = OpticalModel::EmissionAbsorption;
+  ImageSpec image;
+  // Table 2
+  ReconstructionSpec reconstruction;
+  ClassificationSpec classification;
+  GradientSpec gradient;
+  PipelineOrder pipeline_order = PipelineOrder::Data;
+  ColorLightingSpec color_lighting;
+  // which engine renders it
+  AlgorithmSpec algorithm;
+  friend bool operator==(const Spec&, const Spec&) = default;
+};
+
+// The default spec: the paper's 3^3 3DCheckerBoard (0..255), 256x256, parallel view
+// orthogonal to the front face, the red/white transfer function, trilinear ray casting.
+Spec default_spec();
+
+// Checks value ranges and combinations (throws Spec errors naming the key path).
+void validate(const Spec& spec);
+
+}  // namespace dvrdiff

@@ -1,0 +1,2 @@
+# raycast: its issue has not landed yet; the target exists so the dependency order holds.
+dvrdiff_module(raycast DEPS dvrdiff::core)

@@ -1,0 +1,2 @@
+# splat: its issue has not landed yet; the target exists so the dependency order holds.
+dvrdiff_module(splat DEPS dvrdiff::core)

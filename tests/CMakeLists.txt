@@ -1,0 +1,27 @@
+# One gtest binary per module, tests discovered by gtest_discover_tests and labelled
+# (unit, stability, e2e) so that `ctest -L unit` runs one kind.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Where tests find their inputs and tools.
+set(DVRDIFF_TEST_DEFINES
+  DVRDIFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  DVRDIFF_CLI_PATH="$<TARGET_FILE:dvrdiff>")
+
+function(dvrdiff_test module)
+  cmake_parse_arguments(T "" "LABEL" "SOURCES;DEPS" ${ARGN})
+  if(NOT T_LABEL)
+    set(T_LABEL unit)
+  endif()
+  set(target ${module}_test)
+  add_executable(${target} ${T_SOURCES})
+  target_link_libraries(${target} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main dvrdiff_warnings)
+  target_compile_definitions(${target} PRIVATE ${DVRDIFF_TEST_DEFINES})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  gtest_discover_tests(${target} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(data)
+add_subdirectory(io)
+add_subdirectory(cli)

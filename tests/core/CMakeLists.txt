@@ -1,0 +1,2 @@
+dvrdiff_test(core SOURCES volume_test.cpp enum_table_test.cpp sample_records_test.cpp spec_test.cpp
+  DEPS dvrdiff::core)

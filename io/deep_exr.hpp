@@ -1,0 +1,31 @@
+// Sample records as an OpenEXR deep scanline image: one deep sample per SampleRecord, with
+// the standard channels Z (t0), ZBack (t1), R, G, B, A (alpha) and dvrdiff's own per-sample
+// channels scalar, alpha_raw, accumulated_alpha and source. Layout: docs/file-formats.md.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "core/sample_records.hpp"
+#include "io/exr.hpp"
+
+namespace dvrdiff::io {
+
+// Writes `records` atomically, ZIPS-compressed, a band of scanlines at a time (so the
+// per-pixel pointer tables stay small). `spec_json` goes into "dvrdiff/spec" unless empty.
+// Throws an Output error naming `path`.
+void write_deep_exr(const SampleRecords& records, const std::filesystem::path& path,
+                    const std::string& spec_json, const char* version = writer_version());
+
+struct DeepExr {
+  SampleRecords records;
+  std::string spec_json;  // empty when the file has no "dvrdiff/spec" attribute
+};
+
+// Reads a deep scanline EXR; files we wrote read back bit for bit. Channels a foreign file
+// lacks are filled per sample: Z = 0, ZBack = Z, R = G = B = 0, A = 1, scalar = NaN,
+// alpha_raw = A, accumulated_alpha = running "over" of A in file order, source = kNoSource.
+// A data window not at the origin is moved there. Throws an Input error naming `path`.
+DeepExr read_deep_exr(const std::filesystem::path& path);
+
+}  // namespace dvrdiff::io

@@ -1,0 +1,55 @@
+// Helpers shared by the flat and deep EXR readers and writers (and inspect): error
+// conversion, output streams checked on close, header attributes. Internal to io/.
+#pragma once
+
+#include <ImfCompression.h>
+#include <ImfHeader.h>
+#include <ImfPixelType.h>
+
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <string_view>
+#include <utility>
+
+#include "core/error.hpp"
+
+namespace dvrdiff::io::detail {
+
+// "path: what", with any mention of the temporary file replaced by the target's name.
+Error file_error(ErrorKind kind, const std::filesystem::path& path, const std::string& what,
+                 const std::filesystem::path& temporary = {});
+
+// Runs f(); turns OpenEXR and other exceptions into an Error of `kind` naming `path`.
+template <class F>
+decltype(auto) guarded(ErrorKind kind, const std::filesystem::path& path, F&& f,
+                       const std::filesystem::path& temporary = {}) {
+  try {
+    return std::forward<F>(f)();
+  } catch (const Error& e) {
+    const std::string name = path.string();
+    if (std::string_view(e.what()).starts_with(name)) throw;
+    throw e.with_context(name);
+  } catch (const std::exception& e) {
+    throw file_error(kind, path, e.what(), temporary);
+  }
+}
+
+// Throws an Input error unless `path` names a readable regular file.
+void check_input_file(const std::filesystem::path& path);
+
+// Opens the temporary of an atomic write; throws an Output error naming `target`.
+void open_output(std::ofstream& out, const std::filesystem::path& temporary,
+                 const std::filesystem::path& target);
+// Flushes and closes; throws an Output error naming `target` if any write failed.
+void close_output(std::ofstream& out, const std::filesystem::path& target);
+
+// Adds "dvrdiff/spec" (unless empty) and "dvrdiff/version" (unless null or empty).
+void add_dvrdiff_attributes(Imf::Header& header, const std::string& spec_json, const char* version);
+std::string spec_attribute(const Imf::Header& header);  // empty if absent
+
+std::string compression_name(Imf::Compression c);  // "ZIP", "ZIPS", "PIZ", ...
+std::string pixel_type_name(Imf::PixelType t);     // "UINT", "HALF", "FLOAT"
+
+}  // namespace dvrdiff::io::detail

@@ -1,0 +1,4 @@
+# data: test-volume generators and volume file readers/writers.
+dvrdiff_module(data
+  SOURCES generators.cpp samples.cpp raw.cpp den.cpp nrrd_header.cpp nrrd.cpp volume_file.cpp
+  DEPS dvrdiff::core ZLIB::ZLIB)

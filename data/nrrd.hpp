@@ -1,0 +1,62 @@
+// NRRD volume files (Teem's format, http://teem.sourceforge.net/nrrd/format.html): NRRD0001
+// to NRRD0005, attached (.nrrd) or detached (.nhdr) headers, raw or gzip encoding, 3-D scalar
+// uint8/uint16/int16/float data on axis-aligned grids. Written files are read by teem-unu.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "core/enum_table.hpp"
+#include "core/volume.hpp"
+#include "core/volume_spec.hpp"
+
+namespace dvrdiff::data {
+
+enum class NrrdEncoding { Raw, Gzip };
+inline constexpr EnumEntry<NrrdEncoding> kNrrdEncodings[] = {
+    {NrrdEncoding::Raw, "raw", "the samples' bytes as they are in memory"},
+    {NrrdEncoding::Gzip, "gzip", "gzip-compressed raw samples", "gz"},
+};
+
+// What a NRRD header says, checked: every field we read, with per-axis fields resolved.
+struct NrrdHeader {
+  std::filesystem::path header_path;
+  int version = 0;  // the digit of NRRD000X
+  ScalarType type = ScalarType::U8;
+  Endian endian = Endian::Little;  // Little when the header has none (8-bit data)
+  NrrdEncoding encoding = NrrdEncoding::Raw;
+  Dims dims{0, 0, 0};
+  std::array<double, 3> spacing{1, 1, 1};         // from spacings or space directions
+  std::array<double, 3> origin{0, 0, 0};          // from space origin or axis mins
+  bool detached = false;                          // the samples are in data file(s)
+  std::vector<std::filesystem::path> data_files;  // resolved; the header file if attached
+  std::int64_t data_start = 0;                    // attached: bytes of header (the data follows)
+  std::int64_t line_skip = 0;
+  std::int64_t byte_skip = 0;  // -1: the data is at the end of the file (raw only)
+};
+
+// Reads and checks the header of a NRRD file. Errors look like
+// `head.nrrd: line 4: unknown encoding "gz2" (expected raw, gzip)`.
+NrrdHeader read_nrrd_header(const std::filesystem::path& path);
+
+// Reads a NRRD file (header and samples) into a float32 Volume whose source_type is the
+// file's type. params.spacing/origin override the header's.
+Volume read_nrrd(const FileParams& params);
+
+// Writes `volume` as an attached-header NRRD0004 file (little endian), atomically. `type`
+// defaults to the volume's source_type; integer types need integral, in-range values (an
+// Output error names the first sample that is not). Rectilinear grids are written with
+// their mean spacing and a comment saying so.
+void write_nrrd(const Volume& volume, const std::filesystem::path& path,
+                NrrdEncoding encoding = NrrdEncoding::Raw,
+                std::optional<ScalarType> type = std::nullopt);
+
+// The bytes write_nrrd() would write (header and data).
+std::string nrrd_file_bytes(const Volume& volume, NrrdEncoding encoding,
+                            std::optional<ScalarType> type = std::nullopt,
+                            const std::string& what = "nrrd");
+
+}  // namespace dvrdiff::data

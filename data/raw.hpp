@@ -1,0 +1,16 @@
+// Headerless ("raw") volume files: the caller gives the sample type, dims, endianness and
+// how many header bytes to skip; the rest of the file must be exactly the samples, x fastest.
+#pragma once
+
+#include "core/volume.hpp"
+#include "core/volume_spec.hpp"
+
+namespace dvrdiff::data {
+
+// Reads params.path as raw samples of params.type, params.dims (x fastest),
+// params.endian, after params.header_bytes. Spacing and origin come from params (default
+// 1 and 0). Throws an Input error starting with the path when the file is not exactly
+// header_bytes + samples long, holds NaN/Inf (unless allow_nonfinite) or the dims are bad.
+Volume read_raw(const FileParams& params);
+
+}  // namespace dvrdiff::data

@@ -1,0 +1,43 @@
+// One entry point for volume files: read_volume() picks the reader by FileParams.format
+// (Auto: by extension) and inspect_volume_file() says what kind of file it is without
+// reading the samples, for `dvrdiff info`.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/volume.hpp"
+#include "core/volume_spec.hpp"
+
+namespace dvrdiff::data {
+
+
+// Reads the volume file params describe: NRRD, VolPack .den or raw. Raw needs params.type
+// and params.dims (a Spec error says so when dims are all 0).
+Volume read_volume(const FileParams& params);
+
+struct VolumeFileInfo {
+  std::filesystem::path path;
+  VolumeFormat format = VolumeFormat::Raw;  // resolved, never Auto
+  ScalarType type = ScalarType::U8;
+  Endian endian = Endian::Little;
+  std::string encoding = "raw";  // "raw" or "gzip"
+  Dims dims{0, 0, 0};
+  std::array<double, 3> spacing{1, 1, 1};  // the file's, or params' override
+  std::array<double, 3> origin{0, 0, 0};
+  std::int64_t header_bytes = 0;  // bytes before the samples (raw encoding)
+  bool detached = false;          // NRRD: samples in separate data file(s)
+  std::vector<std::filesystem::path> data_files;
+};
+
+// Reads only the header (NRRD, .den) or takes params as they are (raw).
+VolumeFileInfo inspect_volume_file(const FileParams& params);
+
+// One line, e.g. "NRRD, detached header (data in brain.raw), uint16, big
+// endian, gzip, 256x256x109, spacing 1 1 1.5, origin 0 0 0".
+std::string describe_format(const VolumeFileInfo& info);
+
+}  // namespace dvrdiff::data

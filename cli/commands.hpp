@@ -1,0 +1,25 @@
+// The dvrdiff subcommands. Each registers itself on the CLI11 app and sets `run`, which
+// main() calls after parsing; results go to stdout, diagnostics to stderr.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace dvrdiff::cli {
+
+struct Command {
+  std::string name;          // for the "dvrdiff NAME: " prefix of messages
+  std::function<int()> run;  // returns the exit code
+};
+
+void add_data_command(CLI::App& app, Command& chosen);
+void add_info_command(CLI::App& app, Command& chosen);
+void add_presets_command(CLI::App& app, Command& chosen);
+void add_spec_command(CLI::App& app, Command& chosen);
+
+// Text of the exit-code table, shown in --help.
+std::string exit_code_help();
+
+}  // namespace dvrdiff::cli

@@ -1,0 +1,49 @@
+// dvrdiff: render volumes with many direct volume rendering variants and compare them at
+// the image level and at the data level. One subcommand table; only main() catches errors,
+// maps them to the documented exit codes and prints one line.
+#include <iostream>
+
+#include "cli/commands.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace dvrdiff;
+  install_interrupt_cleanup();
+  CLI::App app{"dvrdiff " + std::string(kVersion) +
+               ": direct volume rendering variants, compared at the image and the data level"};
+  app.set_version_flag("--version", "dvrdiff " + std::string(kVersion));
+  app.require_subcommand(1);
+  app.footer(cli::exit_code_help());
+  cli::Command chosen;
+  cli::add_data_command(app, chosen);
+  cli::add_info_command(app, chosen);
+  cli::add_presets_command(app, chosen);
+  cli::add_spec_command(app, chosen);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "dvrdiff: " << e.what() << " (see dvrdiff --help)\n";
+    return static_cast<int>(ExitCode::UsageOrSpec);
+  }
+  const std::string prefix = "dvrdiff " + chosen.name + ": ";
+  try {
+    return chosen.run ? chosen.run() : static_cast<int>(ExitCode::UsageOrSpec);
+  } catch (const Error& e) {
+    std::cerr << prefix << e.what() << "\n";
+    return exit_code(e.kind());
+  } catch (const std::bad_alloc&) {
+    std::cerr << prefix << "out of memory\n";
+    return static_cast<int>(ExitCode::InputOrData);
+  } catch (const std::exception& e) {
+    std::cerr << prefix << "internal error: " << e.what() << "\n";
+    return static_cast<int>(ExitCode::Internal);
+  }
+}

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The main job on the built-in default: generate the paper's test volumes, describe them,
+# and list the presets. Output goes to out/ (or the folder given as $1).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-out}
+mkdir -p "$out"
+dvrdiff=build/cli/dvrdiff
+"$dvrdiff" --version
+"$dvrdiff" data checkerboard --n 3 --d 1 --low 0 --high 255 -o "$out/checkerboard.nrrd"
+"$dvrdiff" data ramp --n 4 --axis x --low 0 --high 255 -o "$out/ramp.nrrd"
+"$dvrdiff" data marschner-lobb --n 41 -o "$out/marschner-lobb.nrrd"
+"$dvrdiff" data vfcheckerboard -o "$out/vfcheckerboard.nrrd"
+for f in checkerboard ramp marschner-lobb vfcheckerboard; do
+  echo
+  "$dvrdiff" info "$out/$f.nrrd"
+done
+brain=/usr/share/doc/libvolpack1-dev/examples/brainsmall.den
+if [ -f "$brain" ]; then
+  echo
+  "$dvrdiff" info "$brain"
+fi
+echo
+"$dvrdiff" presets

@@ -1,0 +1,2 @@
+dvrdiff_test(cli SOURCES cli_test.cpp LABEL e2e DEPS dvrdiff::dvrdiff)
+add_dependencies(cli_test dvrdiff)

@@ -1,0 +1,150 @@
+// End-to-end tests of the dvrdiff command: exit codes, messages, files written.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "core/presets.hpp"
+#include "core/spec_json.hpp"
+#include "data/nrrd.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code = -1;
+  std::string out;  // stdout and stderr together
+};
+
+Result run(const std::string& args) {
+  const std::string command = std::string(DVRDIFF_CLI_PATH) + " " + args + " 2>&1";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buffer{};
+  std::size_t n;
+  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+dvrdiff::FileParams file_params(const std::string& path) {
+  dvrdiff::FileParams p;
+  p.path = path;
+  return p;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("dvrdiff_cli_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+TEST_F(Cli, VersionAndHelp) {
+  const Result v = run("--version");
+  EXPECT_EQ(v.code, 0);
+  EXPECT_EQ(v.out, "dvrdiff 0.1.0\n");
+  const Result h = run("--help");
+  EXPECT_EQ(h.code, 0);
+  EXPECT_NE(h.out.find("Exit codes:"), std::string::npos);
+  EXPECT_NE(h.out.find("info"), std::string::npos);
+  EXPECT_EQ(run("").code, 2);
+  EXPECT_EQ(run("frobnicate").code, 2);
+}
+
+TEST_F(Cli, DataWritesAVolumeThatReadsBack) {
+  const std::string f = path("cb.nrrd");
+  const Result r = run("data checkerboard --n 4 --d 2 --low 10 --high 200 -o " + f);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const dvrdiff::Volume v = dvrdiff::data::read_nrrd(file_params(f));
+  ASSERT_EQ(v.dims()[0], 4);
+  // (1,2,3): floor(1/2)+floor(2/2)+floor(3/2) = 0+1+1 = 2, even -> H.
+  EXPECT_EQ(v.at(1, 2, 3), 200.0f);
+  // (2,0,0): 1 -> odd -> L.
+  EXPECT_EQ(v.at(2, 0, 0), 10.0f);
+  const Result info = run("info " + f);
+  ASSERT_EQ(info.code, 0) << info.out;
+  EXPECT_NE(info.out.find("dims 4x4x4"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("range: 10 .. 200"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("distinct values: 2 (10 x32, 200 x32)"), std::string::npos) << info.out;
+}
+
+TEST_F(Cli, EachGeneratorRuns) {
+  EXPECT_EQ(run("data ramp --n 5 --axis xyz -o " + path("r.nrrd")).code, 0);
+  EXPECT_EQ(run("data marschner-lobb --n 9 -o " + path("ml.nrrd")).code, 0);
+  EXPECT_EQ(run("data vfcheckerboard --encoding gzip -o " + path("vf.nrrd")).code, 0);
+  const dvrdiff::Volume vf = dvrdiff::data::read_nrrd(file_params(path("vf.nrrd")));
+  EXPECT_EQ(vf.dims()[0], 27);
+  EXPECT_EQ(vf.dims()[2], 9);
+}
+
+TEST_F(Cli, BadGeneratorParameterIsASpecError) {
+  const Result r = run("data ramp --n 1 -o " + path("r.nrrd"));
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("dvrdiff data ramp: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("scene.volume.n: 1"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("r.nrrd")));
+}
+
+TEST_F(Cli, UnwritableOutputLeavesNothing) {
+  const Result r = run("data checkerboard -o " + path("missing/dir/cb.nrrd"));
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find(path("missing/dir/cb.nrrd")), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+TEST_F(Cli, MissingInputIsAnInputError) {
+  const Result r = run("info " + path("nothing.nrrd"));
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find(path("nothing.nrrd")), std::string::npos) << r.out;
+}
+
+TEST_F(Cli, SpecShowPrintsTheResolvedSpecThatParsesBack) {
+  const Result r = run("spec show voltx --set image.width=64");
+  ASSERT_EQ(r.code, 0) << r.out;
+  dvrdiff::Spec expected = dvrdiff::preset_spec("voltx");
+  expected.image.width = 64;
+  EXPECT_EQ(dvrdiff::spec_from_json(dvrdiff::Json::parse(r.out)), expected);
+}
+
+TEST_F(Cli, SpecCheckReportsErrorsWithKeyPaths) {
+  const std::string good = path("good.json");
+  const std::string bad = path("bad.json");
+  std::ofstream(good) << R"({"algorithm": {"preset": "splatting"}})";
+  std::ofstream(bad) << R"({"algorithm": {"preset": "splatting"}, "color_lighting": {"equaton": "AS"}})";
+  const Result ok = run("spec check " + good);
+  EXPECT_EQ(ok.code, 0) << ok.out;
+  EXPECT_EQ(ok.out, good + ": valid (preset splatting, engine splat)\n");
+  const Result ko = run("spec check " + bad);
+  EXPECT_EQ(ko.code, 2);
+  EXPECT_EQ(ko.out, "dvrdiff spec check: " + bad +
+                        ": color_lighting: unknown key \"equaton\"; did you mean \"equation\"? "
+                        "expected one of composite_color, direction, equation, integration, "
+                        "lighting, opacity_correction, opacity_precision\n");
+}
+
+TEST_F(Cli, PresetsListsEveryPresetInBothTables) {
+  const Result r = run("presets");
+  ASSERT_EQ(r.code, 0);
+  for (const auto& info : dvrdiff::preset_infos()) EXPECT_NE(r.out.find(info.name), std::string::npos);
+  EXPECT_NE(r.out.find("Table 3"), std::string::npos);
+  EXPECT_NE(r.out.find("Table 4"), std::string::npos);
+  const Result j = run("presets --format json");
+  ASSERT_EQ(j.code, 0);
+  const auto json = dvrdiff::Json::parse(j.out);
+  EXPECT_EQ(json.size(), dvrdiff::preset_infos().size());
+}
+
+}  // namespace

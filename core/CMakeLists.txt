@@ -2,6 +2,7 @@
 dvrdiff_module(core
   SOURCES error.cpp enum_table.cpp volume.cpp volume_spec.cpp image.cpp sample_records.cpp
     atomic_file.cpp json_reader.cpp spec.cpp spec_parse.cpp spec_emit.cpp presets.cpp
+    filters.cpp tmf_kernels.cpp reconstruct.cpp
   DEPS nlohmann_json::nlohmann_json glm::glm)
 
 # core/version.hpp is generated from the project version.

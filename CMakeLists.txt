@@ -61,3 +61,7 @@ if(DVRDIFF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+if(DVRDIFF_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,2 +1,4 @@
-# raycast: its issue has not landed yet; the target exists so the dependency order holds.
-dvrdiff_module(raycast DEPS dvrdiff::core)
+# raycast: the image-order engine. So far the macrocells and the Embree empty-space bounds.
+dvrdiff_module(raycast
+  SOURCES macrocells.cpp empty_space.cpp
+  DEPS dvrdiff::core embree TBB::tbb)

@@ -1,0 +1,6 @@
+# Google Benchmark suite (DVRDIFF_BUILD_BENCH=ON). Run Release builds; each benchmark
+# reports items per second and names its thread count.
+find_package(benchmark REQUIRED)
+
+add_executable(empty_space_bench empty_space_bench.cpp)
+target_link_libraries(empty_space_bench PRIVATE dvrdiff::raycast benchmark::benchmark dvrdiff_warnings)

@@ -1,0 +1,2 @@
+dvrdiff_test(raycast SOURCES macrocells_test.cpp empty_space_test.cpp
+  DEPS dvrdiff::raycast)

@@ -4,3 +4,6 @@ find_package(benchmark REQUIRED)
 
 add_executable(empty_space_bench empty_space_bench.cpp)
 target_link_libraries(empty_space_bench PRIVATE dvrdiff::raycast benchmark::benchmark dvrdiff_warnings)
+
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE dvrdiff::raycast dvrdiff::data benchmark::benchmark dvrdiff_warnings)

@@ -18,6 +18,7 @@ void add_data_command(CLI::App& app, Command& chosen);
 void add_info_command(CLI::App& app, Command& chosen);
 void add_presets_command(CLI::App& app, Command& chosen);
 void add_spec_command(CLI::App& app, Command& chosen);
+void add_render_command(CLI::App& app, Command& chosen);
 
 // Text of the exit-code table, shown in --help.
 std::string exit_code_help();

@@ -238,6 +238,7 @@ void validate(const Spec& s) {
     positive("reconstruction.footprint.sigma", r.footprint.sigma);
     int_range("reconstruction.footprint.table_size", r.footprint.table_size, 2, 1 << 20);
   }
+  int_range("reconstruction.macrocell_size", r.macrocell_size, 1, 256);
   validate_classification(s.classification);
   if (s.gradient.method == GradientMethod::CentralDifference)
     positive("gradient.centdiff_scale", s.gradient.centdiff_scale);

@@ -177,6 +177,7 @@ struct ReconstructionSpec {
   SamplingSpec sampling;
   double termination = 1.0;  // accumulated-opacity threshold; 1 = none
   FootprintSpec footprint;
+  int macrocell_size = 8;  // empty-space bounds: macrocell edge, in cells
   friend bool operator==(const ReconstructionSpec&, const ReconstructionSpec&) = default;
 };
 
@@ -362,6 +363,7 @@ inline constexpr EnumEntry<Engine> kEngines[] = {
 struct AlgorithmSpec {
   Engine engine = Engine::Raycast;
   std::string preset;  // the preset this spec started from, or empty
+  bool empty_space_bounds = true;  // skip empty macrocells (never changes the image)
   friend bool operator==(const AlgorithmSpec&, const AlgorithmSpec&) = default;
 };
 

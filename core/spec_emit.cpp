@@ -265,7 +265,8 @@ Json to_json(const Spec& s) {
                          {"interpolation", filter_json(r.interpolation)},
                          {"sampling", sampling_json(r.sampling)},
                          {"termination", r.termination},
-                         {"footprint", footprint_json(r.footprint)}};
+                         {"footprint", footprint_json(r.footprint)},
+                         {"macrocell_size", r.macrocell_size}};
   j["classification"] = {
       {"color_domain", name_of<ColorDomain>(kColorDomains, c.color_domain)},
       {"opacity", points<2>(c.opacity)},
@@ -278,7 +279,8 @@ Json to_json(const Spec& s) {
   j["pipeline_order"] = name_of<PipelineOrder>(kPipelineOrders, s.pipeline_order);
   j["color_lighting"] = color_lighting;
   j["algorithm"] = {{"engine", name_of<Engine>(kEngines, s.algorithm.engine)},
-                    {"preset", s.algorithm.preset.empty() ? Json(nullptr) : Json(s.algorithm.preset)}};
+                    {"preset", s.algorithm.preset.empty() ? Json(nullptr) : Json(s.algorithm.preset)},
+                    {"empty_space_bounds", s.algorithm.empty_space_bounds}};
   return j;
 }
 

@@ -232,6 +232,7 @@ ReconstructionSpec read_reconstruction(const Json& j, const ReconstructionSpec& 
   if (const Json* v = o.get("sampling")) r.sampling = read_sampling(*v, r.sampling);
   r.termination = o.number("termination", r.termination);
   if (const Json* v = o.get("footprint")) r.footprint = read_footprint(*v, r.footprint);
+  r.macrocell_size = o.integer("macrocell_size", r.macrocell_size);
   o.finish();
   return r;
 }
@@ -382,6 +383,7 @@ AlgorithmSpec read_algorithm(const Json& j, const AlgorithmSpec& base) {
   AlgorithmSpec a = base;
   a.engine = o.enumeration<Engine>(kEngines, "engine", a.engine);
   if (const Json* p = o.get("preset")) a.preset = p->is_null() ? "" : json_string(*p, "algorithm.preset");
+  a.empty_space_bounds = o.boolean("empty_space_bounds", a.empty_space_bounds);
   o.finish();
   return a;
 }

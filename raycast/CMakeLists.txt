@@ -1,4 +1,4 @@
-# raycast: the image-order engine. So far the macrocells and the Embree empty-space bounds.
+# raycast: the image-order engine (sampling, ray caster) and the Embree empty-space bounds.
 dvrdiff_module(raycast
-  SOURCES macrocells.cpp empty_space.cpp
+  SOURCES macrocells.cpp empty_space.cpp sampling.cpp raycaster.cpp
   DEPS dvrdiff::core embree TBB::tbb)

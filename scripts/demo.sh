@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job on the built-in default: generate the paper's test volumes, describe them,
-# and list the presets. Output goes to out/ (or the folder given as $1).
+# list the presets, and render the paper's 3^3 checkerboard with the levoy preset (EXR and
+# PNG). Output goes to out/ (or the folder given as $1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out}
@@ -22,3 +23,7 @@ if [ -f "$brain" ]; then
 fi
 echo
 "$dvrdiff" presets
+echo
+"$dvrdiff" plan levoy --records
+"$dvrdiff" render levoy -o "$out/levoy.exr" --png "$out/levoy.png" --records "$out/levoy-records.exr" --stats
+"$dvrdiff" info "$out/levoy-records.exr" | head -8

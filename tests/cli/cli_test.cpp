@@ -148,3 +148,45 @@ TEST_F(Cli, PresetsListsEveryPresetInBothTables) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(Cli, RenderWritesImagePngAndRecords) {
+  const std::string exr = path("l.exr"), png = path("l.png"), rec = path("r.exr");
+  const Result r = run("render levoy --set image.width=32 --set image.height=16 -o " + exr +
+                       " --png " + png + " --records " + rec + " --stats --threads 2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto stats = dvrdiff::Json::parse(r.out);
+  EXPECT_EQ(stats["rays"], 32 * 16);
+  EXPECT_GT(stats["render_ms"].get<double>(), 0.0);
+  EXPECT_EQ(stats["gradient_evaluations"], 0);  // levoy's gradients are at grid points
+  EXPECT_TRUE(fs::exists(exr) && fs::exists(png) && fs::exists(rec));
+  const Result info = run("info " + rec);
+  EXPECT_NE(info.out.find("size: 32 x 16"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("\"preset\": \"levoy\""), std::string::npos) << info.out;
+}
+
+TEST_F(Cli, PlanSaysWhatIsComputed) {
+  const Result plain = run("plan levoy --set classification.surface.type=none");
+  ASSERT_EQ(plain.code, 0) << plain.out;
+  EXPECT_NE(plain.out.find("gradients: none"), std::string::npos) << plain.out;
+  EXPECT_NE(plain.out.find("sample records: not kept"), std::string::npos) << plain.out;
+  const Result lit = run("plan levoy --set color_lighting.lighting.model=phong --records");
+  EXPECT_NE(lit.out.find("gradients: at grid points"), std::string::npos) << lit.out;
+  EXPECT_NE(lit.out.find("sample records: kept"), std::string::npos) << lit.out;
+}
+
+TEST_F(Cli, RenderErrorsLeaveNoFiles) {
+  const Result splat = run("render splatting -o " + path("s.exr"));
+  EXPECT_EQ(splat.code, 2) << splat.out;
+  EXPECT_NE(splat.out.find("algorithm.engine: splat"), std::string::npos) << splat.out;
+  const Result bad = run("render levoy --set image.width=-3 -o " + path("b.exr"));
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("image.width: -3"), std::string::npos) << bad.out;
+  const Result unwritable = run("render levoy --set image.width=8 --set image.height=8 -o " +
+                                path("no/such/dir/x.exr"));
+  EXPECT_EQ(unwritable.code, 3) << unwritable.out;
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+}  // namespace

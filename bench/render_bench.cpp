@@ -1,0 +1,116 @@
+// Per-sample kernels and whole ray-cast frames. Items are samples (kernels) or rays
+// (frames); run one binary, read the ratios from one run (the machine is shared).
+//   build-bench/bench/render_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <random>
+#include <thread>
+
+#include "core/presets.hpp"
+#include "core/reconstruct.hpp"
+#include "data/generators.hpp"
+#include "data/volume_file.hpp"
+#include "raycast/raycaster.hpp"
+
+namespace dvrdiff {
+namespace {
+
+const Volume& ml64() {
+  static const Volume v = data::marschner_lobb(64);
+  return v;
+}
+
+std::vector<Vec3> positions(int count) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(2.0, 61.0);
+  std::vector<Vec3> p(static_cast<std::size_t>(count));
+  for (auto& x : p) x = {u(rng), u(rng), u(rng)};
+  return p;
+}
+
+void value_sample(benchmark::State& state, Kernel kernel) {
+  const auto p = positions(4096);
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(reconstruct_value(ml64(), kernel, p[i++ & 4095], Boundary::Clamp));
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(kernel.name + " value, samples/s");
+}
+BENCHMARK_CAPTURE(value_sample, trilinear, tent_kernel());
+BENCHMARK_CAPTURE(value_sample, catmull_rom, catmull_rom_kernel());
+BENCHMARK_CAPTURE(value_sample, bspline, bspline_kernel());
+BENCHMARK_CAPTURE(value_sample, tmf_0_3_4, tmf_kernel(0, 3, 4));
+
+void gradient_sample(benchmark::State& state, int method) {
+  const auto p = positions(4096);
+  const Kernel tent = tent_kernel(), d114 = tmf_kernel(1, 1, 4), cr = catmull_rom_kernel();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const Vec3& x = p[i++ & 4095];
+    switch (method) {
+      case 0: benchmark::DoNotOptimize(centdiff_gradient_trilinear(ml64(), x, 0.5, Boundary::Clamp)); break;
+      case 1: benchmark::DoNotOptimize(interdiff_gradient(ml64(), x, Boundary::Clamp)); break;
+      default: benchmark::DoNotOptimize(reconstruct_gradient(ml64(), d114, cr, x, Boundary::Clamp)); break;
+    }
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.SetLabel(method == 0 ? "CENTDIFF+trilinear" : method == 1 ? "INTERDIFF" : "tmf:1,1,4 x catmull-rom");
+}
+BENCHMARK_CAPTURE(gradient_sample, centdiff, 0);
+BENCHMARK_CAPTURE(gradient_sample, interdiff, 1);
+BENCHMARK_CAPTURE(gradient_sample, tmf_1_1_4, 2);
+
+// The target spec of the ray caster: levoy-style, unlit, VolPack's opacity function.
+Spec brain_spec(int size, bool oblique, bool empty_space) {
+  Spec s = preset_spec("levoy");
+  s.classification.surface.type = SurfaceType::None;
+  s.classification.opacity = {{0, 0}, {40, 0}, {100, 0.05}, {255, 0.2}};
+  s.classification.color = {{0, 1, 1, 1}, {255, 1, 1, 1}};
+  s.reconstruction.termination = 0.95;
+  s.image.width = s.image.height = size;
+  s.algorithm.empty_space_bounds = empty_space;
+  if (oblique) s.view.eye = {0.5 + 2.0 * 0.3, 0.5 + 2.0 * 0.34, 0.5 + 2.0 * 0.89};
+  return s;
+}
+
+void brain_frame(benchmark::State& state) {
+  static const char* path = "/usr/share/doc/libvolpack1-dev/examples/brainsmall.den";
+  if (!std::filesystem::exists(path)) {
+    state.SkipWithError("brainsmall.den is not installed (libvolpack1-dev)");
+    return;
+  }
+  FileParams file;
+  file.path = path;
+  static const Volume volume = data::read_volume(file);
+  const Spec spec = brain_spec(int(state.range(0)), state.range(1) != 0, state.range(2) != 0);
+  RenderOptions options;
+  options.threads = int(state.range(3));
+  double rays = 0;
+  for (auto _ : state) {
+    const Frame f = raycast::render(spec, volume, options);
+    rays += double(f.stats.rays);
+    state.counters["samples"] = double(f.stats.samples);
+  }
+  state.SetItemsProcessed(int64_t(rays));
+  state.SetLabel(std::string(state.range(1) ? "oblique" : "axis") +
+                 (state.range(2) ? ", empty-space bounds" : ", no bounds") + ", " +
+                 std::to_string(state.range(3)) + " threads, rays/s");
+}
+BENCHMARK(brain_frame)
+    ->ArgNames({"size", "oblique", "bounds", "threads"})
+    ->ArgsProduct({{256, 512}, {0, 1}, {0, 1}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace dvrdiff
+
+int main(int argc, char** argv) {
+  benchmark::AddCustomContext("hardware_threads", std::to_string(std::thread::hardware_concurrency()));
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

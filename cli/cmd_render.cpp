@@ -1,0 +1,116 @@
+// dvrdiff render and dvrdiff plan: render a spec (image, optional PNG and sample records,
+// optional frame stats as JSON), or print what rendering it would compute.
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <mutex>
+
+#include "cli/commands.hpp"
+#include "core/plan.hpp"
+#include "core/presets.hpp"
+#include "data/generators.hpp"
+#include "io/deep_exr.hpp"
+#include "io/exr.hpp"
+#include "io/png.hpp"
+#include "raycast/raycaster.hpp"
+
+namespace dvrdiff::cli {
+namespace {
+
+struct RenderArgs {
+  std::string source;
+  std::vector<std::string> sets;
+  std::string output;
+  std::string png;
+  std::string records;
+  double records_alpha = 1.0;
+  int threads = 0;
+  bool stats = false;
+  bool plan_records = false;  // dvrdiff plan --records
+};
+
+Frame render_spec(const Spec& spec, const Volume& volume, const RenderOptions& options) {
+  if (spec.algorithm.engine == Engine::Raycast) return raycast::render(spec, volume, options);
+  throw Error(ErrorKind::Spec,
+              "algorithm.engine: splat (the object-order engine is not part of this version; "
+              "expected raycast)");
+}
+
+// A progress line on stderr, only when it is a terminal and the render takes over a second.
+std::function<void(std::size_t, std::size_t)> progress_bar() {
+  if (!::isatty(STDERR_FILENO)) return {};
+  const auto start = std::chrono::steady_clock::now();
+  auto mutex = std::make_shared<std::mutex>();
+  return [start, mutex](std::size_t done, std::size_t all) {
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (s < 1.0) return;
+    std::lock_guard lock(*mutex);
+    std::fprintf(stderr, "\rdvrdiff render: %3zu%%", done * 100 / all);
+    if (done == all) std::fprintf(stderr, "\n");
+  };
+}
+
+int run_render(const RenderArgs& a) {
+  const Spec spec = load_spec(a.source, a.sets);
+  if (a.records_alpha <= 0 || a.records_alpha > 1)
+    throw Error(ErrorKind::Usage, "--records-alpha " + std::to_string(a.records_alpha) +
+                                      " (expected an opacity in (0, 1])");
+  const Volume volume = data::make_volume(spec.scene.volume);
+  RenderOptions options;
+  options.threads = a.threads;
+  options.records = !a.records.empty();
+  options.records_alpha = a.records_alpha;
+  options.progress = progress_bar();
+  const Frame frame = render_spec(spec, volume, options);
+  const std::string json = dump_spec(spec);
+  io::write_exr(frame.image, a.output, json);
+  if (!a.png.empty()) {
+    const auto& bg = spec.scene.background;
+    io::write_png(frame.image, {float(bg[0]), float(bg[1]), float(bg[2])}, a.png, json);
+  }
+  if (frame.records) io::write_deep_exr(*frame.records, a.records, json);
+  if (a.stats) std::cout << frame.stats.to_json().dump() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app, Command& chosen) {
+  auto a = std::make_shared<RenderArgs>();
+  CLI::App* r = app.add_subcommand("render", "render a spec or preset to an OpenEXR image");
+  r->add_option("spec", a->source, "a preset name or a spec file")->required();
+  r->add_option("--set", a->sets, "override an item: path.to.key=value (repeatable)");
+  r->add_option("-o,--output", a->output, "output image (OpenEXR, float RGBA)")->required();
+  r->add_option("--png", a->png, "also write an 8-bit PNG over the background");
+  r->add_option("--records", a->records, "write the sample records as a deep OpenEXR file");
+  r->add_option("--records-alpha", a->records_alpha,
+                "stop recording a pixel once its accumulated opacity reaches this")
+      ->default_val(1.0);
+  r->add_option("--threads", a->threads, "worker threads (0: all)")->default_val(0);
+  r->add_flag("--stats", a->stats, "print the frame stats as one JSON object on stdout");
+  r->callback([a, &chosen] {
+    chosen.name = "render";
+    chosen.run = [a] { return run_render(*a); };
+  });
+
+  auto p = std::make_shared<RenderArgs>();
+  CLI::App* plan = app.add_subcommand("plan", "print what rendering a spec will compute, and why");
+  plan->add_option("spec", p->source, "a preset name or a spec file")->required();
+  plan->add_option("--set", p->sets, "override an item: path.to.key=value (repeatable)");
+  plan->add_flag("--records", p->plan_records, "plan as if sample records were asked for");
+  plan->callback([p, &chosen] {
+    chosen.name = "plan";
+    chosen.run = [p] {
+      const Spec spec = load_spec(p->source, p->sets);
+      RenderOptions options;
+      options.records = p->plan_records;
+      for (const auto& line : make_plan(spec, options).describe()) std::cout << line << "\n";
+      return 0;
+    };
+  });
+}
+
+}  // namespace dvrdiff::cli

@@ -1,0 +1,198 @@
+#include "core/classify.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace dvrdiff {
+
+PiecewiseLinear::PiecewiseLinear(std::vector<double> x, std::vector<double> y)
+    : x_(std::move(x)), y_(std::move(y)) {}
+
+double PiecewiseLinear::operator()(double v) const noexcept {
+  const std::size_t n = x_.size();
+  if (n == 0) return 0.0;
+  if (v < x_[0]) return y_[0];
+  if (v >= x_[n - 1]) return y_[n - 1];
+  // The first point right of v: v lies in [x[i-1], x[i]) and x[i-1] < x[i].
+  std::size_t i = 1;
+  if (n <= 8) {
+    while (x_[i] <= v) ++i;
+  } else {
+    i = static_cast<std::size_t>(std::upper_bound(x_.begin(), x_.end(), v) - x_.begin());
+  }
+  const double x0 = x_[i - 1], x1 = x_[i];
+  const double u = (v - x0) / (x1 - x0);
+  return y_[i - 1] + u * (y_[i] - y_[i - 1]);
+}
+
+bool PiecewiseLinear::zero_on(double lo, double hi) const noexcept {
+  if (x_.empty()) return true;
+  if ((*this)(lo) != 0.0 || (*this)(hi) != 0.0) return false;
+  for (std::size_t i = 0; i < x_.size(); ++i)
+    if (x_[i] >= lo && x_[i] <= hi && y_[i] != 0.0) return false;
+  return true;
+}
+
+namespace {
+
+PiecewiseLinear column(const std::vector<std::array<double, 2>>& pts) {
+  std::vector<double> x, y;
+  for (const auto& p : pts) {
+    x.push_back(p[0]);
+    y.push_back(p[1]);
+  }
+  return {x, y};
+}
+
+PiecewiseLinear column(const std::vector<std::array<double, 4>>& pts, int c) {
+  std::vector<double> x, y;
+  for (const auto& p : pts) {
+    x.push_back(p[0]);
+    y.push_back(p[static_cast<std::size_t>(c)]);
+  }
+  return {x, y};
+}
+
+struct Rgb {
+  double r, g, b;
+};
+
+}  // namespace
+
+Classifier::Classifier(const Spec& spec)
+    : opacity_(column(spec.classification.opacity)),
+      red_(column(spec.classification.color, 1)),
+      green_(column(spec.classification.color, 2)),
+      blue_(column(spec.classification.color, 3)),
+      scaling_(column(spec.classification.gradient_scaling)),
+      surface_spec_(spec.classification.surface),
+      combine_(spec.classification.combine),
+      scaling_target_(spec.classification.gradient_scaling_target),
+      tf_associated_(spec.classification.color_domain == ColorDomain::Associative) {
+  const SurfaceType type = surface_spec_.type;
+  if (type == SurfaceType::RegionBoundary) {
+    std::vector<double> x, a, r, g, b;
+    for (const auto& rb : surface_spec_.boundaries) {
+      x.push_back(rb.value);
+      a.push_back(rb.opacity);
+      r.push_back(rb.color[0]);
+      g.push_back(rb.color[1]);
+      b.push_back(rb.color[2]);
+    }
+    // Outside [f_v1, f_vN] a region boundary surface is transparent: pad with zeros one
+    // ulp outside, so f_v1 and f_vN themselves keep their opacities.
+    if (!x.empty()) {
+      x.insert(x.begin(), std::nextafter(x.front(), -INFINITY));
+      x.push_back(std::nextafter(x.back(), INFINITY));
+      for (auto* v : {&a, &r, &g, &b}) {
+        v->insert(v->begin(), 0.0);
+        v->push_back(0.0);
+      }
+    }
+    rb_alpha_ = {x, a};
+    rb_red_ = {x, r};
+    rb_green_ = {x, g};
+    rb_blue_ = {x, b};
+  }
+  output_associated_ = tf_associated_ && type == SurfaceType::None;
+  needs_gradient_ = type == SurfaceType::IsoValue || type == SurfaceType::RegionBoundary ||
+                    (type != SurfaceType::None && !scaling_.empty());
+}
+
+Material Classifier::transfer(double f) const noexcept {
+  return {static_cast<float>(red_(f)), static_cast<float>(green_(f)), static_cast<float>(blue_(f)),
+          static_cast<float>(opacity_(f))};
+}
+
+// Unassociated surface colour and opacity (before the scaling table).
+Material Classifier::surface(double f, double g) const noexcept {
+  const SurfaceSpec& s = surface_spec_;
+  Material m;
+  switch (s.type) {
+    case SurfaceType::None: break;
+    case SurfaceType::Binary:
+      if (f >= s.range[0] && f <= s.range[1])
+        m = {float(s.color[0]), float(s.color[1]), float(s.color[2]), float(s.opacity)};
+      break;
+    case SurfaceType::IsoValue: {
+      // Levoy's iso-value contour; several contours combine as 1 - prod(1 - alpha_n).
+      double transparency = 1.0;
+      for (const IsoContour& c : s.contours) {
+        const double distance = std::fabs(c.value - f);
+        double a = 0.0;
+        if (g == 0.0) {
+          a = distance == 0.0 ? c.opacity : 0.0;
+        } else if (distance <= c.thickness * g) {
+          a = c.opacity * (1.0 - distance / (c.thickness * g));
+        }
+        transparency *= 1.0 - a;
+      }
+      m = {float(s.color[0]), float(s.color[1]), float(s.color[2]), float(1.0 - transparency)};
+      break;
+    }
+    case SurfaceType::RegionBoundary:
+      // Without a scaling table Levoy's raw |grad f| multiplies the ramp (clamped below).
+      m = {float(rb_red_(f)), float(rb_green_(f)), float(rb_blue_(f)),
+           float(rb_alpha_(f) * (scaling_.empty() ? g : 1.0))};
+      break;
+  }
+  return m;
+}
+
+Material Classifier::classify(double f, double g) const noexcept {
+  Material tf = transfer(f);
+  Rgb color{tf.r, tf.g, tf.b};
+  double alpha = tf.a;
+  bool associated = tf_associated_;
+  if (surface_spec_.type != SurfaceType::None) {
+    Material s = surface(f, g);
+    double sa = s.a;
+    Rgb sc{s.r, s.g, s.b};
+    if (!scaling_.empty()) {
+      const double k = scaling_(g);
+      sa *= k;
+      if (scaling_target_ == ScalingTarget::OpacityAndColor) sc = {sc.r * k, sc.g * k, sc.b * k};
+    }
+    sa = std::clamp(sa, 0.0, 1.0);
+    if (combine_ == SurfaceCombine::Replace) {
+      color = sc;
+      alpha = sa;
+      associated = false;
+    } else {
+      if (associated) {  // the transfer function's unassociated colour
+        const double inv = alpha > 0 ? 1.0 / alpha : 0.0;
+        color = {color.r * inv, color.g * inv, color.b * inv};
+        associated = false;
+      }
+      color = {color.r * sc.r, color.g * sc.g, color.b * sc.b};
+      alpha *= sa;
+    }
+  }
+  DVRDIFF_DCHECK(associated == output_associated_);
+  (void)associated;
+  return {float(color.r), float(color.g), float(color.b), float(alpha)};
+}
+
+bool Classifier::colorless_on(double lo, double hi) const noexcept {
+  return surface_spec_.type == SurfaceType::None && red_.zero_on(lo, hi) &&
+         green_.zero_on(lo, hi) && blue_.zero_on(lo, hi);
+}
+
+bool Classifier::transparent_on(double lo, double hi) const noexcept {
+  const bool tf_clear = opacity_.zero_on(lo, hi);
+  const SurfaceSpec& s = surface_spec_;
+  bool surface_clear = false;
+  switch (s.type) {
+    case SurfaceType::None: return tf_clear;
+    case SurfaceType::Binary: surface_clear = s.opacity == 0 || hi < s.range[0] || lo > s.range[1]; break;
+    case SurfaceType::IsoValue:
+      surface_clear = std::all_of(s.contours.begin(), s.contours.end(),
+                                  [](const IsoContour& c) { return c.opacity == 0; });
+      break;
+    case SurfaceType::RegionBoundary: surface_clear = rb_alpha_.zero_on(lo, hi); break;
+  }
+  if (!scaling_.empty() && scaling_.zero_on(0.0, INFINITY)) surface_clear = true;
+  return combine_ == SurfaceCombine::Replace ? surface_clear : (surface_clear || tf_clear);
+}
+
+}  // namespace dvrdiff

@@ -1,0 +1,65 @@
+// Classification: data value (and gradient magnitude) -> colour and opacity, as the spec's
+// transfer function and surface classification say. Levoy 1988's iso-value contour and
+// region boundary surfaces with [KWP]'s gradient-magnitude scaling table; binary surfaces.
+// The colour returned is in the transfer function's domain: associated (premultiplied) for
+// an AS transfer function alone, unassociated otherwise (surface colours are materials).
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "core/spec.hpp"
+
+namespace dvrdiff {
+
+// A piecewise-linear function of one variable through sorted points; constant beyond the
+// ends. Equal consecutive abscissae make a step (the right point wins at the step).
+class PiecewiseLinear {
+ public:
+  PiecewiseLinear() = default;
+  PiecewiseLinear(std::vector<double> x, std::vector<double> y);
+  double operator()(double v) const noexcept;
+  bool empty() const noexcept { return x_.empty(); }
+  // Whether the function is zero everywhere on [lo, hi] (exactly, from its points).
+  bool zero_on(double lo, double hi) const noexcept;
+
+ private:
+  std::vector<double> x_, y_;
+};
+
+struct Material {
+  float r = 0, g = 0, b = 0;  // colour, associated or not as Classifier::output_associated()
+  float a = 0;                // opacity
+};
+
+class Classifier {
+ public:
+  explicit Classifier(const Spec& spec);
+
+  // Whether classify() reads the gradient magnitude (ISO, RB, or a scaling table).
+  bool needs_gradient_magnitude() const noexcept { return needs_gradient_; }
+  // Whether classify()'s colours are associated (an AS transfer function, no surface).
+  bool output_associated() const noexcept { return output_associated_; }
+  // Colour and opacity for value f with gradient magnitude g.
+  Material classify(double f, double g) const noexcept;
+  // Whether every value in [lo, hi] is transparent for every gradient magnitude.
+  bool transparent_on(double lo, double hi) const noexcept;
+  // Whether every value in [lo, hi] has zero colour (surface colours count as non-zero).
+  bool colorless_on(double lo, double hi) const noexcept;
+
+ private:
+  Material transfer(double f) const noexcept;
+  Material surface(double f, double g) const noexcept;
+
+  PiecewiseLinear opacity_, red_, green_, blue_;
+  PiecewiseLinear scaling_;   // G(|grad f|); empty = none
+  PiecewiseLinear rb_alpha_, rb_red_, rb_green_, rb_blue_;
+  SurfaceSpec surface_spec_;
+  SurfaceCombine combine_;
+  ScalingTarget scaling_target_;
+  bool tf_associated_ = false;     // the transfer function gives associated colours (AS)
+  bool output_associated_ = false;
+  bool needs_gradient_ = false;
+};
+
+}  // namespace dvrdiff

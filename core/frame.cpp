@@ -1,0 +1,24 @@
+#include "core/frame.hpp"
+
+namespace dvrdiff {
+
+Json FrameStats::to_json() const {
+  return {{"render_ms", render_ms},
+          {"setup_ms", setup_ms},
+          {"embree_ms", embree_ms},
+          {"threads", threads},
+          {"rays", rays},
+          {"rays_hit", rays_hit},
+          {"samples", samples},
+          {"samples_skipped", samples_skipped},
+          {"intervals_composited", intervals_composited},
+          {"gradient_evaluations", gradient_evaluations},
+          {"voxels_classified", voxels_classified},
+          {"early_terminations", early_terminations},
+          {"records", records},
+          {"macrocells", macrocells},
+          {"macrocells_empty", macrocells_empty},
+          {"empty_space_queries", empty_space_queries}};
+}
+
+}  // namespace dvrdiff

@@ -1,0 +1,243 @@
+#include "core/volume_sampler.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/reconstruct.hpp"
+
+namespace dvrdiff {
+namespace {
+
+double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// Fractional index of world coordinate w on a rectilinear axis (linear between lines,
+// extrapolated with the end spacings beyond them).
+double rectilinear_index(const std::vector<double>& c, double w) noexcept {
+  const std::size_t n = c.size();
+  if (n == 1) return 0.0;
+  auto it = std::upper_bound(c.begin(), c.end(), w);
+  std::size_t i = it == c.begin() ? 0 : std::size_t(it - c.begin()) - 1;
+  i = std::min(i, n - 2);
+  return double(i) + (w - c[i]) / (c[i + 1] - c[i]);
+}
+
+bool visible(const Material& m, bool with_color) noexcept {
+  return m.a != 0 || (with_color && (m.r != 0 || m.g != 0 || m.b != 0));
+}
+
+}  // namespace
+
+VolumeSampler::VolumeSampler(const Spec& spec, const Volume& volume, const Camera& camera,
+                             const Plan& plan)
+    : spec_(spec), volume_(volume), plan_(plan), classifier_(spec),
+      shader_(spec, camera.forward()), kernel_(reconstruction_kernel(spec.reconstruction.interpolation)),
+      gradient_method_(spec.gradient.method), boundary_(spec.reconstruction.boundary),
+      gradient_boundary_(spec.gradient.boundary),
+      world_gradient_units_(spec.gradient.units == GradientUnits::World),
+      eye_(camera.eye()), forward_(camera.forward()) {
+  if (gradient_method_ == GradientMethod::Filter) derivative_ = derivative_kernel(spec.gradient, kernel_);
+  tent_ = kernel_.pieces == 2 && kernel_.start == -1.0 && kernel_.degree == 1 &&
+          kernel_.eval(0.0) == 1.0 && kernel_.eval(0.5) == 0.5;
+  for (double x = kernel_.start; x < kernel_.start + kernel_.pieces; x += 1.0 / 64)
+    if (kernel_.eval(x) < 0) negative_lobes_ = true;
+  for (int a = 0; a < 3; ++a) inverse_spacing_[a] = 1.0 / volume.spacing()[a];
+  voxel_pipeline_ = spec.pipeline_order != PipelineOrder::Data;
+  colors_associated_ = spec.pipeline_order == PipelineOrder::ColorOpacityWeighted ||
+                       classifier_.output_associated();
+  if (voxel_pipeline_) classify_voxels();
+}
+
+Vec3 VolumeSampler::index_position(const Ray& ray, double t) const noexcept {
+  Vec3 p;
+  for (int a = 0; a < 3; ++a) {
+    const double w = ray.origin[a] + t * ray.direction[a];
+    p[a] = volume_.grid() == GridKind::Rectilinear
+               ? rectilinear_index(volume_.coordinates()[a], w)
+               : (w - volume_.origin()[a]) * inverse_spacing_[a];
+  }
+  return p;
+}
+
+Vec3 VolumeSampler::index_direction(const Ray& ray) const noexcept {
+  return {ray.direction[0] * inverse_spacing_[0], ray.direction[1] * inverse_spacing_[1],
+          ray.direction[2] * inverse_spacing_[2]};
+}
+
+Vec3 VolumeSampler::gradient(const Vec3& p) const noexcept {
+  std::array<float, 3> g{};
+  switch (gradient_method_) {
+    case GradientMethod::CentralDifference:
+      g = centdiff_gradient_trilinear(volume_, p, spec_.gradient.centdiff_scale, gradient_boundary_);
+      break;
+    case GradientMethod::IntermediateDifference:
+      g = interdiff_gradient(volume_, p, gradient_boundary_);
+      break;
+    case GradientMethod::Filter:
+      g = reconstruct_gradient(volume_, derivative_, kernel_, p, gradient_boundary_);
+      break;
+  }
+  return {g[0], g[1], g[2]};
+}
+
+Material VolumeSampler::classify_and_shade(float f, const Vec3& g, double depth) const noexcept {
+  const Vec3 gw{g[0] * inverse_spacing_[0], g[1] * inverse_spacing_[1], g[2] * inverse_spacing_[2]};
+  const Vec3& gm = world_gradient_units_ ? gw : g;
+  const double magnitude = std::sqrt(gm[0] * gm[0] + gm[1] * gm[1] + gm[2] * gm[2]);
+  Material m = classifier_.classify(f, magnitude);
+  if (plan_.shading)
+    m = shader_.shade(m, classifier_.output_associated(), {float(gw[0]), float(gw[1]), float(gw[2])}, depth);
+  return m;
+}
+
+void VolumeSampler::classify_voxels() {
+  const Dims& n = volume_.dims();
+  const bool weighted = spec_.pipeline_order == PipelineOrder::ColorOpacityWeighted;
+  const bool associated = classifier_.output_associated();
+  const double scale = spec_.gradient.centdiff_scale;
+  // Integer data without gradients or shading: every grid point of one value classifies
+  // the same, so classify each value once (the same function, the same result).
+  const ValueRange range = volume_.range();
+  if (!plan_.gradients && volume_.source_type() != ScalarType::F32 && range.max - range.min <= 65535.0f) {
+    // Grid points are then looked up through the table instead of being stored.
+    table_lo_ = static_cast<std::int64_t>(range.min);
+    table_.resize(static_cast<std::size_t>(range.max - range.min) + 1);
+    for (std::size_t i = 0; i < table_.size(); ++i) {
+      Material m = classify_and_shade(float(table_lo_ + std::int64_t(i)), {0, 0, 0}, 0.0);
+      if (weighted && !associated) m = {m.r * m.a, m.g * m.a, m.b * m.a, m.a};
+      table_[i] = {m.r, m.g, m.b, m.a};
+    }
+    return;
+  }
+  voxels_.resize(static_cast<std::size_t>(volume_.sample_count()));
+  tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n[2]), [&](const auto& range) {
+    for (std::int64_t k = range.begin(); k != range.end(); ++k)
+      for (std::int64_t j = 0; j < n[1]; ++j)
+        for (std::int64_t i = 0; i < n[0]; ++i) {
+          Vec3 g{0, 0, 0};
+          if (plan_.gradients) {
+            const Boundary b = gradient_boundary_;
+            if (gradient_method_ == GradientMethod::Filter) {
+              const auto r = reconstruct_gradient(volume_, derivative_, kernel_,
+                                                  {double(i), double(j), double(k)}, b);
+              g = {r[0], r[1], r[2]};
+            } else {
+              // At a grid point InterDiff reduces to CENTDIFF with the 1/2.
+              const double s = gradient_method_ == GradientMethod::CentralDifference ? scale : 0.5;
+              g = {s * (volume_.at(i + 1, j, k, b) - volume_.at(i - 1, j, k, b)),
+                   s * (volume_.at(i, j + 1, k, b) - volume_.at(i, j - 1, k, b)),
+                   s * (volume_.at(i, j, k + 1, b) - volume_.at(i, j, k - 1, b))};
+            }
+          }
+          const Vec3d w{volume_.coordinate(0, i), volume_.coordinate(1, j), volume_.coordinate(2, k)};
+          const double depth = dot({w[0] - eye_[0], w[1] - eye_[1], w[2] - eye_[2]}, forward_);
+          Material m = classify_and_shade(volume_.at(i, j, k), g, depth);
+          if (weighted && !associated) m = {m.r * m.a, m.g * m.a, m.b * m.a, m.a};
+          voxels_[volume_.index(i, j, k)] = {m.r, m.g, m.b, m.a};
+        }
+  });
+}
+
+std::array<float, 4> VolumeSampler::interpolate_voxels(const Vec3& p) const noexcept {
+  const Dims& n = volume_.dims();
+  if (tent_) {
+    // Trilinear inside the grid: the 8 corners of the cell, no boundary reads.
+    const double fx = std::floor(p[0]), fy = std::floor(p[1]), fz = std::floor(p[2]);
+    const auto i = std::int64_t(fx), j = std::int64_t(fy), k = std::int64_t(fz);
+    if (i >= 0 && j >= 0 && k >= 0 && i + 1 < n[0] && j + 1 < n[1] && k + 1 < n[2]) {
+      const double u = p[0] - fx, v = p[1] - fy, w = p[2] - fz;
+      const std::size_t sx = 1, sy = std::size_t(n[0]), sz = std::size_t(n[0] * n[1]);
+      const std::size_t base = volume_.index(i, j, k);
+      const std::array<float, 4> c[8] = {voxel(base), voxel(base + sx), voxel(base + sy),
+                                         voxel(base + sy + sx), voxel(base + sz),
+                                         voxel(base + sz + sx), voxel(base + sz + sy),
+                                         voxel(base + sz + sy + sx)};
+      double out[4];
+      for (int q = 0; q < 4; ++q) {
+        const double c00 = c[0][q] + u * (c[1][q] - c[0][q]);
+        const double c10 = c[2][q] + u * (c[3][q] - c[2][q]);
+        const double c01 = c[4][q] + u * (c[5][q] - c[4][q]);
+        const double c11 = c[6][q] + u * (c[7][q] - c[6][q]);
+        const double c0 = c00 + v * (c10 - c00), c1 = c01 + v * (c11 - c01);
+        out[q] = c0 + w * (c1 - c0);
+      }
+      return {float(out[0]), float(out[1]), float(out[2]), float(out[3])};
+    }
+  }
+  // A read outside the grid: clamp repeats the edge; zero padding classifies the value 0.
+  auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) -> std::array<float, 4> {
+    if (i < 0 || j < 0 || k < 0 || i >= n[0] || j >= n[1] || k >= n[2]) {
+      if (boundary_ == Boundary::Zero) {
+        const Material m = classifier_.classify(0.0, 0.0);
+        const bool weight = spec_.pipeline_order == PipelineOrder::ColorOpacityWeighted &&
+                            !classifier_.output_associated();
+        return weight ? std::array<float, 4>{m.r * m.a, m.g * m.a, m.b * m.a, m.a}
+                      : std::array<float, 4>{m.r, m.g, m.b, m.a};
+      }
+      i = std::clamp<std::int64_t>(i, 0, n[0] - 1);
+      j = std::clamp<std::int64_t>(j, 0, n[1] - 1);
+      k = std::clamp<std::int64_t>(k, 0, n[2] - 1);
+    }
+    return voxel(volume_.index(i, j, k));
+  };
+  double wx[kMaxKernelPieces], wy[kMaxKernelPieces], wz[kMaxKernelPieces];
+  const int i0 = kernel_.weights(p[0], wx), j0 = kernel_.weights(p[1], wy), k0 = kernel_.weights(p[2], wz);
+  const int m = kernel_.pieces;
+  double acc[4] = {0, 0, 0, 0};
+  for (int c = 0; c < m; ++c)
+    for (int b = 0; b < m; ++b) {
+      const double wyz = wy[b] * wz[c];
+      if (wyz == 0) continue;
+      for (int a = 0; a < m; ++a) {
+        const double wgt = wx[a] * wyz;
+        if (wgt == 0) continue;
+        const auto v = at(i0 + a, j0 + b, k0 + c);
+        for (int q = 0; q < 4; ++q) acc[q] += wgt * v[q];
+      }
+    }
+  return {float(acc[0]), float(acc[1]), float(acc[2]), float(acc[3])};
+}
+
+PointSample VolumeSampler::evaluate(const Ray& ray, double t, FrameStats& stats) const noexcept {
+  const Vec3 p = index_position(ray, t);
+  PointSample s;
+  if (voxel_pipeline_) {
+    const auto v = interpolate_voxels(p);
+    s.m = {v[0], v[1], v[2], std::clamp(v[3], 0.0f, 1.0f)};
+    s.scalar = std::numeric_limits<float>::quiet_NaN();
+    return s;
+  }
+  s.scalar = reconstruct_value(volume_, kernel_, p, boundary_);
+  Vec3 g{0, 0, 0};
+  if (plan_.gradients_at_samples) {
+    g = gradient(p);
+    ++stats.gradient_evaluations;
+  }
+  double depth = 0;
+  if (plan_.shading) {
+    const Vec3d w{ray.origin[0] + t * ray.direction[0], ray.origin[1] + t * ray.direction[1],
+                  ray.origin[2] + t * ray.direction[2]};
+    depth = dot({w[0] - eye_[0], w[1] - eye_[1], w[2] - eye_[2]}, forward_);
+  }
+  s.m = classify_and_shade(s.scalar, g, depth);
+  return s;
+}
+
+std::vector<float> VolumeSampler::voxel_visibility(bool with_color) const {
+  std::vector<float> out(static_cast<std::size_t>(volume_.sample_count()));
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const auto v = voxel(i);
+    out[i] = visible({v[0], v[1], v[2], v[3]}, with_color) ? 1.0f : 0.0f;
+  }
+  return out;
+}
+
+float VolumeSampler::outside_visibility(bool with_color) const noexcept {
+  if (boundary_ != Boundary::Zero) return 0.0f;
+  return visible(classifier_.classify(0.0, 0.0), with_color) ? 1.0f : 0.0f;
+}
+
+}  // namespace dvrdiff

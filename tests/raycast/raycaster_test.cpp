@@ -1,0 +1,290 @@
+// The ray caster against analytic values (constant slab, linear ramp), geometric
+// properties (CF segments along faces and through corners), and recorded properties
+// (deterministic for any thread count, empty-space skipping changes nothing, the plan's
+// counters).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "core/composite.hpp"
+#include "core/presets.hpp"
+#include "data/generators.hpp"
+#include "raycast/raycaster.hpp"
+
+namespace dvrdiff::raycast {
+namespace {
+
+Spec base_spec(int size = 8) {
+  Spec s = default_spec();
+  s.image.width = size;
+  s.image.height = size;
+  return s;
+}
+
+Volume constant_volume(int n, float value) {
+  return Volume({n, n, n}, std::vector<float>(std::size_t(n) * n * n, value));
+}
+
+bool same_bits(const Image& a, const Image& b) {
+  return a.width() == b.width() && a.height() == b.height() &&
+         std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(Rgba)) == 0;
+}
+
+// A slab of constant opacity alpha0 per unit length, chord L = 4: 1 - (1 - alpha0)^L.
+TEST(RaycastStability, ConstantSlabMatchesTheExponentialLaw) {
+  // The classification works in float: the slab's opacity is float(0.3).
+  const double alpha0 = double(0.3f), length = 4.0;
+  const double expected = 1.0 - std::pow(1.0 - alpha0, length);  // = 1 - exp(-kappa L)
+  const Volume v = constant_volume(5, 100.0f);
+  for (double step : {1e-4, 1e-3, 0.01, 0.3, 1.0, 2.0}) {
+    for (OpacityPrecision precision : {OpacityPrecision::Float64, OpacityPrecision::Float32}) {
+      Spec s = base_spec(4);
+      s.classification.opacity = {{0, alpha0}, {255, alpha0}};
+      s.classification.color = {{0, 1, 1, 1}};
+      s.reconstruction.sampling.step = step;
+      s.color_lighting.opacity_precision = precision;
+      const Frame f = render(s, v);
+      // float64 accumulation keeps the error at the float image's rounding (6e-8) for any
+      // step; float32 adds one rounding per step, so its bound grows with 4 / step.
+      const double bound = precision == OpacityPrecision::Float64 ? 1.2e-7 : 1.2e-7 * (4.0 / step + 1);
+      for (const Rgba& p : f.image.pixels()) {
+        EXPECT_NEAR(p.a, expected, bound * expected) << "step " << step;
+        EXPECT_NEAR(p.r, expected, bound * expected + 1e-7) << "step " << step;
+      }
+    }
+  }
+  Spec cf = base_spec(4);
+  cf.classification.opacity = {{0, alpha0}, {255, alpha0}};
+  cf.reconstruction.sampling.pattern = SamplingPattern::CellFace;
+  cf.color_lighting.opacity_precision = OpacityPrecision::Float64;
+  const Frame cf_frame = render(cf, v);
+  for (const Rgba& p : cf_frame.image.pixels()) EXPECT_NEAR(p.a, expected, 1.2e-7 * expected);
+}
+
+// Extinction linear along the ray (a Ramp along z, opacity linear in the value, the
+// exponential convention, AVERAGING): averaging is exact, 1 - exp(-L (k_front + k_back)/2).
+TEST(RaycastStability, RampWithLinearExtinctionIsIntegratedExactly) {
+  const Volume v = data::ramp(5, RampAxis::Z, 0, 255);
+  const double k_per_value = 0.8 / 255.0;  // kappa(v) = 0.8 v / 255 per unit length
+  const double expected = 1.0 - std::exp(-4.0 * (0.0 + 0.8) / 2.0);
+  for (SamplingPattern pattern : {SamplingPattern::Regular, SamplingPattern::CellFace}) {
+    for (double step : {0.05, 0.5, 1.0, 3.0}) {
+      Spec s = base_spec(4);
+      s.classification.opacity = {{0, 0}, {255, k_per_value * 255}};
+      s.classification.color = {{0, 1, 1, 1}};
+      s.reconstruction.sampling.pattern = pattern;
+      s.reconstruction.sampling.step = step;
+      s.color_lighting.composite_color = CompositeColor::Averaging;
+      s.color_lighting.opacity_correction = OpacityCorrection::Exponential;
+      s.color_lighting.opacity_precision = OpacityPrecision::Float64;
+      const Frame f = render(s, v);
+      for (const Rgba& p : f.image.pixels()) EXPECT_NEAR(p.a, expected, 1e-6);
+    }
+  }
+}
+
+TEST(RaycastStability, OpacityCorrectionIsFiniteAndAccurate) {
+  for (double alpha : {0.0, 1e-300, 1e-12, 1e-6, 0.3, 0.999999, 1.0 - 1e-15, 1.0})
+    for (double ratio : {0.0, 1e-300, 1e-12, 1e-4, 0.5, 1.0, 7.0, 1e6}) {
+      const double a = corrected_opacity(alpha, ratio, OpacityCorrection::Power);
+      ASSERT_TRUE(std::isfinite(a));
+      ASSERT_GE(a, 0.0);
+      ASSERT_LE(a, 1.0);
+      const long double exact =
+          alpha >= 1.0 ? (ratio > 0 ? 1.0L : 0.0L)
+                       : -std::expm1l(static_cast<long double>(ratio) *
+                                      std::log1pl(-static_cast<long double>(alpha)));
+      EXPECT_NEAR(a, double(exact), 4e-16 * double(exact) + 1e-300) << alpha << " " << ratio;
+      const double phi = opacity_ratio(alpha, ratio, OpacityCorrection::Power);
+      ASSERT_TRUE(std::isfinite(phi));
+    }
+  // The reference's check values.
+  EXPECT_NEAR(corrected_opacity(0.5, 0.5, OpacityCorrection::Power), 0.292893, 1e-6);
+  EXPECT_NEAR(corrected_opacity(0.45, 1.0 / std::cos(M_PI / 6), OpacityCorrection::Power), 0.498586, 1e-6);
+  // 1 - (1 - a)^r = r a + r (1 - r) a^2 / 2 + ... = 5e-11 + 1.25e-21 (the reference's
+  // printed 5.0000000000125e-11 drops a digit); the naive 1 - (1 - a)^r loses 7 digits here.
+  EXPECT_NEAR(corrected_opacity(1e-10, 0.5, OpacityCorrection::Power), 5e-11 + 1.25e-21, 1e-26);
+  // A million tiny samples against 1 - exp(-sum kappa).
+  double t = 1.0;
+  for (int i = 0; i < 1000000; ++i) t *= 1.0 - corrected_opacity(0.3, 1e-6, OpacityCorrection::Power);
+  EXPECT_NEAR(1.0 - t, 1.0 - std::pow(0.7, 1.0), 1e-9);
+}
+
+// CF through grid corners and along cell faces: the segments cover the chord exactly once.
+TEST(RaycastStability, CellFaceSegmentsAlongFacesAndThroughCorners) {
+  const Volume v = constant_volume(5, 100.0f);
+  Spec s = base_spec(1);
+  s.classification.opacity = {{0, 0.2}, {255, 0.2}};
+  s.reconstruction.sampling.pattern = SamplingPattern::CellFace;
+  s.view.units = ViewUnits::World;
+  s.view.eye = {10, 10, 10};
+  s.view.look_at = {2, 2, 2};
+  s.view.up = {0, 0, 1};
+  RenderOptions options;
+  options.records = true;
+  const Frame diagonal = render(s, v, options);
+  const auto recs = diagonal.records->pixel(0, 0);
+  ASSERT_EQ(recs.size(), 4u);  // through the corners (4,4,4), (3,3,3), ..., (0,0,0)
+  double total = 0;
+  for (const SampleRecord& r : recs) {
+    EXPECT_NEAR(r.t1 - r.t0, std::sqrt(3.0), 1e-5);
+    total += r.t1 - r.t0;
+  }
+  EXPECT_NEAR(total, 4 * std::sqrt(3.0), 1e-5);
+
+  // Rays lying in the planes x = 0..4 and y = 0..4 (pixel centres on grid lines).
+  Spec faces = base_spec(5);
+  faces.classification.opacity = {{0, 0.2}, {255, 0.2}};
+  faces.reconstruction.sampling.pattern = SamplingPattern::CellFace;
+  faces.view.parallel_extent = 5.0 / 4.0;
+  const Frame f = render(faces, v, options);
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 5; ++x) {
+      const auto px = f.records->pixel(x, y);
+      ASSERT_EQ(px.size(), 4u) << x << "," << y;
+      double sum = 0;
+      for (const SampleRecord& r : px) {
+        EXPECT_GT(r.t1 - r.t0, 0.99f);
+        sum += r.t1 - r.t0;
+      }
+      EXPECT_NEAR(sum, 4.0, 1e-5);
+    }
+}
+
+std::vector<Spec> variant_specs(int size) {
+  std::vector<Spec> specs;
+  for (const char* preset : {"levoy", "shear-warp", "voltx", "opacity-weighting"}) {
+    Spec s = preset_spec(preset);
+    s.image.width = s.image.height = size;
+    specs.push_back(s);
+  }
+  Spec s = base_spec(size);
+  specs.push_back(s);  // DATA, REG from entry
+  s.reconstruction.sampling.origin = RegularOrigin::Global;
+  s.color_lighting.composite_color = CompositeColor::Averaging;
+  specs.push_back(s);
+  s.reconstruction.sampling = {};
+  s.reconstruction.sampling.pattern = SamplingPattern::CellFace;
+  specs.push_back(s);
+  s.reconstruction.sampling.pattern = SamplingPattern::VolumeSlicing;
+  s.reconstruction.sampling.orientation = SliceOrientation::Object;
+  specs.push_back(s);
+  s.reconstruction.sampling.orientation = SliceOrientation::View;
+  s.pipeline_order = PipelineOrder::ColorOpacityWeighted;
+  specs.push_back(s);
+  s = base_spec(size);
+  s.color_lighting.lighting.model = LightingModel::Phong;
+  s.reconstruction.interpolation.kind = FilterKind::CatmullRom;
+  s.view.projection = Projection::Perspective;
+  specs.push_back(s);
+  return specs;
+}
+
+// Marschner-Lobb with the low half of its range transparent: plenty of empty macrocells.
+Volume sparse_volume() { return data::marschner_lobb(41); }
+void sparse_transfer_function(Spec& s) {
+  s.classification.opacity = {{0, 0}, {0.55, 0}, {1, 0.6}};
+  s.classification.color = {{0, 0, 0, 0}, {0.55, 0, 0, 0}, {0.56, 1, 0.5, 0}, {1, 1, 1, 1}};
+  if (s.classification.surface.type == SurfaceType::IsoValue) s.classification.surface.contours = {{0.7, 1.0, 0.8}};
+  if (s.classification.surface.type == SurfaceType::Binary) s.classification.surface.range = {0.6, 1.0};
+  if (s.classification.surface.type == SurfaceType::RegionBoundary)
+    s.classification.surface.boundaries = {{0.55, 0, {1, 1, 1}}, {0.6, 0.5, {1, 1, 1}}, {1, 0.5, {1, 1, 1}}};
+  s.classification.gradient_scaling.clear();
+}
+
+TEST(Raycast, EmptySpaceSkippingChangesNoPixelAndNoRecord) {
+  const Volume v = sparse_volume();
+  RenderOptions options;
+  options.records = true;
+  for (Spec s : variant_specs(48)) {
+    sparse_transfer_function(s);
+    s.reconstruction.macrocell_size = 4;
+    s.algorithm.empty_space_bounds = true;
+    const Frame on = render(s, v, options);
+    s.algorithm.empty_space_bounds = false;
+    const Frame off = render(s, v, options);
+    const std::string name = s.algorithm.preset + " " + dump_spec(s).substr(0, 0);
+    EXPECT_TRUE(same_bits(on.image, off.image)) << s.algorithm.preset;
+    EXPECT_TRUE(bitwise_equal(*on.records, *off.records)) << s.algorithm.preset;
+    EXPECT_GT(on.stats.samples_skipped, 0u) << s.algorithm.preset;
+    EXPECT_EQ(off.stats.samples_skipped, 0u);
+    EXPECT_LT(on.stats.samples, off.stats.samples);
+  }
+}
+
+TEST(Raycast, BitIdenticalForAnyThreadCount) {
+  const Volume v = sparse_volume();
+  for (Spec s : variant_specs(40)) {
+    sparse_transfer_function(s);
+    RenderOptions options;
+    options.records = true;
+    options.threads = 1;
+    const Frame one = render(s, v, options);
+    for (int threads : {2, 8}) {
+      options.threads = threads;
+      const Frame many = render(s, v, options);
+      EXPECT_TRUE(same_bits(one.image, many.image)) << s.algorithm.preset << " " << threads;
+      EXPECT_TRUE(bitwise_equal(*one.records, *many.records));
+    }
+  }
+}
+
+TEST(Raycast, PlanComputesOnlyWhatTheSpecCallsFor) {
+  const Volume v = sparse_volume();
+  Spec s = base_spec(16);
+  const Frame plain = render(s, v);
+  EXPECT_EQ(plain.stats.gradient_evaluations, 0u);  // no lighting, no surface classification
+  EXPECT_EQ(plain.stats.records, 0u);
+  EXPECT_FALSE(plain.records);
+  s.color_lighting.lighting.model = LightingModel::Phong;
+  EXPECT_GT(render(s, v).stats.gradient_evaluations, 0u);
+  s = base_spec(16);
+  s.reconstruction.termination = 0.5;
+  s.classification.opacity = {{0, 0.9}, {1, 0.9}};
+  const Frame stopped = render(s, v);
+  EXPECT_GT(stopped.stats.early_terminations, 0u);
+  for (const Rgba& p : stopped.image.pixels()) EXPECT_GE(p.a, 0.5f);
+}
+
+TEST(Raycast, RecordsFlattenToTheImage) {
+  const Volume v = sparse_volume();
+  for (Spec s : variant_specs(24)) {
+    if (s.optical_model != OpticalModel::EmissionAbsorption) continue;
+    sparse_transfer_function(s);
+    RenderOptions options;
+    options.records = true;
+    const Frame f = render(s, v, options);
+    for (int y = 0; y < 24; ++y)
+      for (int x = 0; x < 24; ++x) {
+        double r = 0, a = 0;
+        float last = -INFINITY;
+        for (const SampleRecord& rec : f.records->pixel(x, y)) {
+          EXPECT_GE(rec.t0, last);  // front to back
+          EXPECT_LE(rec.t0, rec.t1);
+          last = rec.t0;
+          r += (1 - a) * rec.r;
+          a += (1 - a) * rec.alpha;
+          EXPECT_NEAR(rec.accumulated_alpha, a, 1e-5);
+        }
+        EXPECT_NEAR(f.image.at(x, y).r, r, 1e-5);
+        EXPECT_NEAR(f.image.at(x, y).a, a, 1e-5);
+      }
+  }
+}
+
+TEST(Raycast, BackToFrontAgreesWithFrontToBack) {
+  const Volume v = sparse_volume();
+  Spec s = base_spec(24);
+  sparse_transfer_function(s);
+  const Frame fb = render(s, v);
+  s.color_lighting.direction = CompositingDirection::BackToFront;
+  const Frame bf = render(s, v);
+  for (std::size_t i = 0; i < fb.image.pixels().size(); ++i) {
+    EXPECT_NEAR(fb.image.pixels()[i].r, bf.image.pixels()[i].r, 1e-5);
+    EXPECT_NEAR(fb.image.pixels()[i].a, bf.image.pixels()[i].a, 1e-5);
+  }
+}
+
+}  // namespace
+}  // namespace dvrdiff::raycast

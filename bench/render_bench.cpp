@@ -71,7 +71,13 @@ Spec brain_spec(int size, bool oblique, bool empty_space) {
   s.reconstruction.termination = 0.95;
   s.image.width = s.image.height = size;
   s.algorithm.empty_space_bounds = empty_space;
-  if (oblique) s.view.eye = {0.5 + 2.0 * 0.3, 0.5 + 2.0 * 0.34, 0.5 + 2.0 * 0.89};
+  // The peers' geometry: a window of the longest axis (128 voxels; our bbox edge is 127),
+  // "oblique" = rx 20, ry 30 (eye direction and up of Rx(20) Ry(30)).
+  s.view.parallel_extent = 128.0 / 127.0;
+  if (oblique) {
+    s.view.eye = {0.5 - 2.0 * 0.469846, 0.5 + 2.0 * 0.342020, 0.5 + 2.0 * 0.813798};
+    s.view.up = {0.171010, 0.939693, -0.296198};
+  }
   return s;
 }
 

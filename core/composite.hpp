@@ -6,6 +6,7 @@
 // Eq. 3 (AS) takes S as associated, Eq. 4 (NAS) multiplies it by alpha.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/classify.hpp"
@@ -64,7 +65,7 @@ struct IntervalRule {
     if (averaging)
       m = {0.5f * (front.r + back.r), 0.5f * (front.g + back.g), 0.5f * (front.b + back.b),
            0.5f * (front.a + back.a)};
-    const double a = std::fmin(std::fmax(double(m.a), 0.0), 1.0);
+    const double a = std::clamp(double(m.a), 0.0, 1.0);
     Contribution c;
     c.alpha_raw = a;
     if (integration == ColorIntegration::Integrated) {

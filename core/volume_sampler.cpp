@@ -235,6 +235,18 @@ std::vector<float> VolumeSampler::voxel_visibility(bool with_color) const {
   return out;
 }
 
+bool VolumeSampler::range_visible(float lo, float hi, bool with_color) const noexcept {
+  const std::int64_t first = std::max<std::int64_t>(table_lo_, std::int64_t(std::ceil(lo)));
+  const std::int64_t last = std::min<std::int64_t>(table_lo_ + std::int64_t(table_.size()) - 1,
+                                                   std::int64_t(std::floor(hi)));
+  for (std::int64_t v = first; v <= last; ++v) {
+    const auto& m = table_[std::size_t(v - table_lo_)];
+    if (visible({m[0], m[1], m[2], m[3]}, with_color)) return true;
+  }
+  // A padded read (zero boundary) outside the table's values.
+  return lo <= 0.0f && hi >= 0.0f && outside_visibility(with_color) != 0.0f;
+}
+
 float VolumeSampler::outside_visibility(bool with_color) const noexcept {
   if (boundary_ != Boundary::Zero) return 0.0f;
   return visible(classifier_.classify(0.0, 0.0), with_color) ? 1.0f : 0.0f;

@@ -45,6 +45,10 @@ class VolumeSampler {
   // point outside the grid under the boundary rule.
   std::vector<float> voxel_visibility(bool with_color) const;
   float outside_visibility(bool with_color) const noexcept;
+  // Whether grid points are classified by value through a table (integer data, no
+  // gradients); then range_visible() answers for the grid values in [lo, hi].
+  bool classified_by_value() const noexcept { return !table_.empty(); }
+  bool range_visible(float lo, float hi, bool with_color) const noexcept;
 
  private:
   Vec3 gradient(const Vec3& p) const noexcept;

@@ -80,7 +80,10 @@ class RayCaster {
                        : 0.0;
     const MacrocellGrid grid = build_macrocells(volume_, mo);
     std::vector<std::uint8_t> occupied;
-    if (plan_.voxel_classification) {
+    if (plan_.voxel_classification && points_.classified_by_value()) {
+      const bool with_color = plan_.empty_space_needs_zero_color;
+      occupied = occupancy(grid, [&](float lo, float hi) { return points_.range_visible(lo, hi, with_color); });
+    } else if (plan_.voxel_classification) {
       occupied = occupancy_from_opacity(grid, points_.voxel_visibility(plan_.empty_space_needs_zero_color),
                                         points_.outside_visibility(plan_.empty_space_needs_zero_color));
     } else {
@@ -144,10 +147,6 @@ RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Sc
   double t_in = 0, t_out = 0;
   if (!sampler_.clip(ray, t_in, t_out)) return {};
   ++stats.rays_hit;
-  sampler_.positions(ray, t_in, t_out, with_ends_, s.t);
-  const std::size_t n = s.t.size();
-  if (n == 0) return {};
-
   // Non-empty intervals of the ray; everything outside them is exactly transparent.
   bool skipping = false;
   if (bounds_) {
@@ -157,6 +156,14 @@ RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Sc
     bounds_->intervals({o, d}, t_in, t_out, s.intervals);
     skipping = true;
   }
+  // With a REG lattice from the entry only the positions near the intervals are made (the
+  // same values; runs separated by NaN); otherwise all of them.
+  if (skipping && !mip_ && sampler_.random_access())
+    stats.samples_skipped += sampler_.positions_near(t_in, t_out, with_ends_, s.intervals, s.t);
+  else
+    sampler_.positions(ray, t_in, t_out, with_ends_, s.t);
+  const std::size_t n = s.t.size();
+  if (n == 0) return {};
   s.points.resize(n);
   s.evaluated.assign(n, 0);
   auto point = [&](std::size_t k) -> const PointSample& {
@@ -203,6 +210,7 @@ RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Sc
   for (std::size_t k = 0; k < segments; ++k) {
     const double t0 = s.t[k];
     const double t1 = k + 1 < n ? s.t[k + 1] : t0;
+    if (std::isnan(t0) || std::isnan(t1)) continue;  // between two runs of positions
     if (skipping) {
       // Intervals are sorted and disjoint: advance past those ending before this segment.
       while (next_interval < s.intervals.size() && s.intervals[next_interval].t1 < t0) ++next_interval;

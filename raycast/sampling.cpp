@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace dvrdiff::raycast {
 namespace {
@@ -121,6 +122,32 @@ void Sampler::crossings(const dvrdiff::Ray& ray, int axis, const std::vector<dou
     for (auto it = first; it != last; ++it) emit(*it);
   else
     for (auto it = last; it != first;) emit(*--it);
+}
+
+std::size_t Sampler::positions_near(double t_in, double t_out, bool with_ends,
+                                   const std::vector<Interval>& intervals,
+                                   std::vector<double>& out) const {
+  out.clear();
+  const double step = nominal_step_;
+  // The last lattice index K with t_in + K step <= t_out, as positions() finds it.
+  double last = std::floor((t_out - t_in) / step);
+  while (last > 0 && t_in + last * step > t_out) last -= 1.0;
+  while (t_in + (last + 1.0) * step <= t_out) last += 1.0;
+  const double tolerance = 1e-9 * unit_;
+  const bool add_end = with_ends && t_out - (t_in + last * step) > tolerance;
+  double next = 0.0;  // the first lattice index not yet emitted
+  std::size_t emitted = 0;
+  for (const Interval& iv : intervals) {
+    const double k0 = std::max(next, std::floor((iv.t0 - t_in) / step) - 1.0);
+    const double k1 = std::min(last, std::ceil((iv.t1 - t_in) / step) + 2.0);
+    if (k0 > k1) continue;
+    if (k0 > next && !out.empty()) out.push_back(std::numeric_limits<double>::quiet_NaN());
+    for (double k = k0; k <= k1; k += 1.0) out.push_back(t_in + k * step);
+    emitted += std::size_t(k1 - k0 + 1.0);
+    next = k1 + 1.0;
+  }
+  if (add_end && next > last && !out.empty()) out.push_back(t_out);
+  return std::size_t(last + 1.0) - emitted;
 }
 
 void Sampler::positions(const dvrdiff::Ray& ray, double t_in, double t_out, bool with_ends,

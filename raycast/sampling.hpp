@@ -9,6 +9,7 @@
 #include "core/camera.hpp"
 #include "core/spec.hpp"
 #include "core/volume.hpp"
+#include "raycast/empty_space.hpp"
 
 namespace dvrdiff::raycast {
 
@@ -26,6 +27,16 @@ class Sampler {
   // first). `with_ends` adds t_in and t_out (interval integration needs the whole chord).
   void positions(const dvrdiff::Ray& ray, double t_in, double t_out, bool with_ends,
                  std::vector<double>& out) const;
+  // REG from the entry: positions are t_in + k step, so the ones near given intervals can be
+  // produced without the others. positions_near() emits, for each interval, the runs of
+  // lattice positions whose intervals can touch it (with a margin), separated by NaN; every
+  // emitted position equals the one positions() gives.
+  bool random_access() const noexcept {
+    return sampling_.pattern == SamplingPattern::Regular && sampling_.origin == RegularOrigin::Entry;
+  }
+  // Returns the number of lattice positions left out.
+  std::size_t positions_near(double t_in, double t_out, bool with_ends,
+                             const std::vector<Interval>& intervals, std::vector<double>& out) const;
   // The axis slices and principal-face sampling are perpendicular to.
   int principal_axis() const noexcept { return principal_; }
   // Smallest grid spacing: the voxel unit of step, spacing and opacity correction lengths.

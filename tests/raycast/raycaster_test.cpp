@@ -161,6 +161,14 @@ std::vector<Spec> variant_specs(int size) {
   }
   Spec s = base_spec(size);
   specs.push_back(s);  // DATA, REG from entry
+  s.reconstruction.sampling.step = 0.37;
+  s.color_lighting.composite_color = CompositeColor::Averaging;
+  specs.push_back(s);
+  s.color_lighting.integration = ColorIntegration::Discrete;
+  s.color_lighting.composite_color = CompositeColor::Single;
+  s.reconstruction.sampling.step = 2.3;
+  specs.push_back(s);
+  s = base_spec(size);
   s.reconstruction.sampling.origin = RegularOrigin::Global;
   s.color_lighting.composite_color = CompositeColor::Averaging;
   specs.push_back(s);

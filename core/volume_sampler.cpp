@@ -48,7 +48,15 @@ VolumeSampler::VolumeSampler(const Spec& spec, const Volume& volume, const Camer
   voxel_pipeline_ = spec.pipeline_order != PipelineOrder::Data;
   colors_associated_ = spec.pipeline_order == PipelineOrder::ColorOpacityWeighted ||
                        classifier_.output_associated();
-  if (voxel_pipeline_) classify_voxels();
+  if (voxel_pipeline_) {
+    classify_voxels();
+    // A padded grid point (zero boundary) holds the value 0, classified like any other.
+    const Material m = classify_and_shade(0.0f, {0, 0, 0}, 0.0);
+    const bool weight = spec.pipeline_order == PipelineOrder::ColorOpacityWeighted &&
+                        !classifier_.output_associated();
+    outside_voxel_ = weight ? std::array<float, 4>{m.r * m.a, m.g * m.a, m.b * m.a, m.a}
+                            : std::array<float, 4>{m.r, m.g, m.b, m.a};
+  }
 }
 
 Vec3 VolumeSampler::index_position(const Ray& ray, double t) const noexcept {
@@ -142,41 +150,62 @@ void VolumeSampler::classify_voxels() {
 }
 
 std::array<float, 4> VolumeSampler::interpolate_voxels(const Vec3& p) const noexcept {
-  const Dims& n = volume_.dims();
   if (tent_) {
-    // Trilinear inside the grid: the 8 corners of the cell, no boundary reads.
+    const Dims& n = volume_.dims();
     const double fx = std::floor(p[0]), fy = std::floor(p[1]), fz = std::floor(p[2]);
     const auto i = std::int64_t(fx), j = std::int64_t(fy), k = std::int64_t(fz);
     if (i >= 0 && j >= 0 && k >= 0 && i + 1 < n[0] && j + 1 < n[1] && k + 1 < n[2]) {
-      const double u = p[0] - fx, v = p[1] - fy, w = p[2] - fz;
-      const std::size_t sx = 1, sy = std::size_t(n[0]), sz = std::size_t(n[0] * n[1]);
       const std::size_t base = volume_.index(i, j, k);
-      const std::array<float, 4> c[8] = {voxel(base), voxel(base + sx), voxel(base + sy),
-                                         voxel(base + sy + sx), voxel(base + sz),
-                                         voxel(base + sz + sx), voxel(base + sz + sy),
-                                         voxel(base + sz + sy + sx)};
-      double out[4];
-      for (int q = 0; q < 4; ++q) {
-        const double c00 = c[0][q] + u * (c[1][q] - c[0][q]);
-        const double c10 = c[2][q] + u * (c[3][q] - c[2][q]);
-        const double c01 = c[4][q] + u * (c[5][q] - c[4][q]);
-        const double c11 = c[6][q] + u * (c[7][q] - c[6][q]);
-        const double c0 = c00 + v * (c10 - c00), c1 = c01 + v * (c11 - c01);
-        out[q] = c0 + w * (c1 - c0);
-      }
-      return {float(out[0]), float(out[1]), float(out[2]), float(out[3])};
+      const std::size_t sy = std::size_t(n[0]), sz = std::size_t(n[0] * n[1]);
+      const std::size_t at[8] = {base,      base + 1,      base + sy,      base + sy + 1,
+                                 base + sz, base + sz + 1, base + sz + sy, base + sz + sy + 1};
+      const float u = float(p[0] - fx), v = float(p[1] - fy), w = float(p[2] - fz);
+      return table_.empty() ? trilinear(voxels_.data(), at, u, v, w)
+                            : trilinear_by_value(at, u, v, w);
     }
   }
+  return interpolate_voxels_generic(p);
+}
+
+std::array<float, 4> VolumeSampler::trilinear(const std::array<float, 4>* voxels,
+                                              const std::size_t (&at)[8], float u, float v,
+                                              float w) noexcept {
+  std::array<float, 4> out;
+  for (int q = 0; q < 4; ++q) {
+    const float c00 = voxels[at[0]][q] + u * (voxels[at[1]][q] - voxels[at[0]][q]);
+    const float c10 = voxels[at[2]][q] + u * (voxels[at[3]][q] - voxels[at[2]][q]);
+    const float c01 = voxels[at[4]][q] + u * (voxels[at[5]][q] - voxels[at[4]][q]);
+    const float c11 = voxels[at[6]][q] + u * (voxels[at[7]][q] - voxels[at[6]][q]);
+    const float c0 = c00 + v * (c10 - c00), c1 = c01 + v * (c11 - c01);
+    out[q] = c0 + w * (c1 - c0);
+  }
+  return out;
+}
+
+std::array<float, 4> VolumeSampler::trilinear_by_value(const std::size_t (&at)[8], float u, float v,
+                                                       float w) const noexcept {
+  const float* values = volume_.values().data();
+  const std::array<float, 4>* c[8];
+  for (int m = 0; m < 8; ++m)
+    c[m] = &table_[static_cast<std::size_t>(std::int64_t(values[at[m]]) - table_lo_)];
+  std::array<float, 4> out;
+  for (int q = 0; q < 4; ++q) {
+    const float c00 = (*c[0])[q] + u * ((*c[1])[q] - (*c[0])[q]);
+    const float c10 = (*c[2])[q] + u * ((*c[3])[q] - (*c[2])[q]);
+    const float c01 = (*c[4])[q] + u * ((*c[5])[q] - (*c[4])[q]);
+    const float c11 = (*c[6])[q] + u * ((*c[7])[q] - (*c[6])[q]);
+    const float c0 = c00 + v * (c10 - c00), c1 = c01 + v * (c11 - c01);
+    out[q] = c0 + w * (c1 - c0);
+  }
+  return out;
+}
+
+std::array<float, 4> VolumeSampler::interpolate_voxels_generic(const Vec3& p) const noexcept {
+  const Dims& n = volume_.dims();
   // A read outside the grid: clamp repeats the edge; zero padding classifies the value 0.
   auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) -> std::array<float, 4> {
     if (i < 0 || j < 0 || k < 0 || i >= n[0] || j >= n[1] || k >= n[2]) {
-      if (boundary_ == Boundary::Zero) {
-        const Material m = classifier_.classify(0.0, 0.0);
-        const bool weight = spec_.pipeline_order == PipelineOrder::ColorOpacityWeighted &&
-                            !classifier_.output_associated();
-        return weight ? std::array<float, 4>{m.r * m.a, m.g * m.a, m.b * m.a, m.a}
-                      : std::array<float, 4>{m.r, m.g, m.b, m.a};
-      }
+      if (boundary_ == Boundary::Zero) return outside_voxel_;
       i = std::clamp<std::int64_t>(i, 0, n[0] - 1);
       j = std::clamp<std::int64_t>(j, 0, n[1] - 1);
       k = std::clamp<std::int64_t>(k, 0, n[2] - 1);

@@ -55,6 +55,11 @@ class VolumeSampler {
   Material classify_and_shade(float f, const Vec3& g_index, double depth) const noexcept;
   void classify_voxels();
   std::array<float, 4> interpolate_voxels(const Vec3& p) const noexcept;
+  std::array<float, 4> interpolate_voxels_generic(const Vec3& p) const noexcept;
+  static std::array<float, 4> trilinear(const std::array<float, 4>* voxels, const std::size_t (&at)[8],
+                                        float u, float v, float w) noexcept;
+  std::array<float, 4> trilinear_by_value(const std::size_t (&at)[8], float u, float v,
+                                          float w) const noexcept;
 
   const Spec& spec_;
   const Volume& volume_;
@@ -82,6 +87,7 @@ class VolumeSampler {
   std::vector<std::array<float, 4>> voxels_;
   std::vector<std::array<float, 4>> table_;
   std::int64_t table_lo_ = 0;
+  std::array<float, 4> outside_voxel_{};  // a padded grid point under the zero boundary
 };
 
 }  // namespace dvrdiff

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/camera.hpp"
 #include "core/composite.hpp"
 #include "core/presets.hpp"
 #include "data/generators.hpp"
@@ -291,6 +292,59 @@ TEST(Raycast, BackToFrontAgreesWithFrontToBack) {
   for (std::size_t i = 0; i < fb.image.pixels().size(); ++i) {
     EXPECT_NEAR(fb.image.pixels()[i].r, bf.image.pixels()[i].r, 1e-5);
     EXPECT_NEAR(fb.image.pixels()[i].a, bf.image.pixels()[i].a, 1e-5);
+  }
+}
+
+}  // namespace
+}  // namespace dvrdiff::raycast
+
+namespace dvrdiff::raycast {
+namespace {
+
+// A perspective eye at the centre of a constant slab sees only what is in front of it:
+// each ray's chord is the distance to the exit, so alpha = 1 - (1 - alpha0)^distance.
+TEST(RaycastStability, EyeInsideTheVolume) {
+  const Volume v = constant_volume(9, 50.0f);  // domain [0, 8]^3, eye at (4, 4, 4)
+  Spec s = base_spec(9);
+  s.view.projection = Projection::Perspective;
+  s.view.eye = {0.5, 0.5, 0.5};
+  s.view.look_at = {0.5, 0.5, 0.0};
+  s.view.fov = 60;
+  s.classification.opacity = {{0, 0.2}, {255, 0.2}};
+  s.reconstruction.sampling.pattern = SamplingPattern::CellFace;
+  s.color_lighting.opacity_precision = OpacityPrecision::Float64;
+  const Frame f = render(s, v);
+  const Camera camera(s.view, grid_box(v), 9, 9);
+  for (int y = 0; y < 9; ++y)
+    for (int x = 0; x < 9; ++x) {
+      const Ray r = camera.ray(x + 0.5, y + 0.5);
+      double exit = INFINITY;  // distance from the eye to the box [0, 8]^3
+      for (int a = 0; a < 3; ++a) {
+        if (r.direction[a] > 0) exit = std::min(exit, (8.0 - r.origin[a]) / r.direction[a]);
+        if (r.direction[a] < 0) exit = std::min(exit, (0.0 - r.origin[a]) / r.direction[a]);
+      }
+      const double expected = 1.0 - std::pow(1.0 - double(0.2f), exit);
+      EXPECT_NEAR(f.image.at(x, y).a, expected, 2e-7) << x << "," << y;
+    }
+}
+
+TEST(Raycast, RecordsStopAtTheRecordsAlpha) {
+  const Volume v = constant_volume(9, 50.0f);
+  Spec s = base_spec(4);
+  s.classification.opacity = {{0, 0.3}, {255, 0.3}};
+  RenderOptions options;
+  options.records = true;
+  const Frame all = render(s, v, options);
+  options.records_alpha = 0.5;
+  const Frame some = render(s, v, options);
+  EXPECT_TRUE(same_bits(all.image, some.image));  // the image does not depend on it
+  for (int p = 0; p < 16; ++p) {
+    ASSERT_EQ(all.records->count(std::size_t(p)), 8u);  // 8 unit intervals
+    const auto recs = some.records->pixel(std::size_t(p));
+    // 0.3, 0.51: the record that reaches 0.5 is the last one kept.
+    ASSERT_EQ(recs.size(), 2u);
+    EXPECT_GE(recs.back().accumulated_alpha, 0.5f);
+    EXPECT_LT(recs[0].accumulated_alpha, 0.5f);
   }
 }
 

@@ -10,27 +10,17 @@
 #include "core/presets.hpp"
 #include "core/spec_json.hpp"
 #include "data/nrrd.hpp"
+#include "tests/support/process.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout and stderr together
-};
+using Result = dvrdiff::test::CommandResult;
 
+// dvrdiff with `args`; stdout and stderr together.
 Result run(const std::string& args) {
-  const std::string command = std::string(DVRDIFF_CLI_PATH) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buffer{};
-  std::size_t n;
-  while ((n = fread(buffer.data(), 1, buffer.size(), pipe)) > 0) r.out.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return dvrdiff::test::run_command(std::string(DVRDIFF_CLI_PATH) + " " + args + " 2>&1");
 }
 
 dvrdiff::FileParams file_params(const std::string& path) {

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/support/process.hpp"
+
 #include <bit>
 #include <cmath>
 #include <cstdio>
@@ -240,17 +242,12 @@ TEST(ReconstructInterdiff, CheckerboardGradientIsMaximalAndAlternating) {
 // -b bleed is Boundary::Clamp and -b pad -v 0 is Boundary::Zero. Teem's kernels use truncated
 // decimals (errors up to 1.2e-8) and its resampler computes in float, hence the tolerance.
 
-bool have_unu() { return std::system("command -v teem-unu >/dev/null 2>&1") == 0; }
+bool have_unu() { return dvrdiff::test::have_command("teem-unu"); }
 
 std::string run(const std::string& command) {
-  std::string out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
-  EXPECT_EQ(pclose(pipe), 0) << command;
-  return out;
+  const auto result = dvrdiff::test::run_command(command);
+  EXPECT_EQ(result.code, 0) << command;
+  return result.out;
 }
 
 // A minimal ASCII NRRD writer (double values written exactly).
@@ -391,8 +388,10 @@ TEST(ReconstructTeem, GradientMatchesTwoPassUnuResample) {
     for (int axis = 0; axis < 3; ++axis) {
       std::string s1, s2;
       for (int a = 0; a < 3; ++a) {
-        s1 += " " + (a == axis ? std::to_string(out[a]) : std::string("="));
-        s2 += " " + (a != axis ? std::to_string(out[a]) : std::string("="));
+        s1 += ' ';  // appended piecewise: " " + string trips GCC 12's -Wrestrict
+        s1 += a == axis ? std::to_string(out[a]) : std::string("=");
+        s2 += ' ';
+        s2 += a != axis ? std::to_string(out[a]) : std::string("=");
       }
       const std::string cmd = "teem-unu resample -i " + in.path.string() + " -s" + s1 + range +
                               " -k " + g.deriv.teem + " -c node -nrn -t double -o - | " +

@@ -3,6 +3,8 @@
 // teem-unu (Debian package teem-apps) is not on PATH.
 #include <gtest/gtest.h>
 
+#include "tests/support/process.hpp"
+
 #include <bit>
 #include <cstdio>
 #include <cstdlib>
@@ -24,17 +26,12 @@ Volume read(const std::filesystem::path& path) {
   return read_volume(p);
 }
 
-bool have_unu() { return std::system("command -v teem-unu >/dev/null 2>&1") == 0; }
+bool have_unu() { return dvrdiff::test::have_command("teem-unu"); }
 
 std::string run(const std::string& command) {
-  std::string out;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return out;
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) out.append(buf, n);
-  EXPECT_EQ(pclose(pipe), 0) << command;
-  return out;
+  const auto result = dvrdiff::test::run_command(command);
+  EXPECT_EQ(result.code, 0) << command;
+  return result.out;
 }
 
 TEST(NrrdTeem, UnuReadsWhatWeWrite) {

@@ -18,6 +18,8 @@ namespace dvrdiff::io {
 namespace {
 
 using test::ScratchDir;
+using test::expect_error;
+using test::names;
 
 // Random counts (a quarter of the pixels empty) and one pixel with many samples.
 SampleRecords random_records(int w, int h, unsigned seed, std::size_t many = 300) {
@@ -41,22 +43,6 @@ SampleRecords random_records(int w, int h, unsigned seed, std::size_t many = 300
     s.source = rng() % 4 == 0 ? kNoSource : static_cast<std::uint32_t>(rng());
   }
   return SampleRecords::from_counts(w, h, counts, std::move(records));
-}
-
-template <class F>
-Error expect_error(ErrorKind kind, F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), kind) << e.what();
-    return e;
-  }
-  ADD_FAILURE() << "no dvrdiff::Error thrown";
-  return Error(ErrorKind::Internal, "");
-}
-
-bool names(const Error& e, const std::filesystem::path& path) {
-  return std::string(e.what()).find(path.string()) != std::string::npos;
 }
 
 TEST(DeepExr, RoundTripIsBitExact) {

@@ -19,6 +19,8 @@ namespace dvrdiff::io {
 namespace {
 
 using test::ScratchDir;
+using test::expect_error;
+using test::names;
 
 Image tricky_image(int w, int h, unsigned seed) {
   std::mt19937 rng(seed);
@@ -33,18 +35,6 @@ Image tricky_image(int w, int h, unsigned seed) {
     image.set_channel(name, std::move(values));
   }
   return image;
-}
-
-template <class F>
-Error expect_error(ErrorKind kind, F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), kind) << e.what();
-    return e;
-  }
-  ADD_FAILURE() << "no dvrdiff::Error thrown";
-  return Error(ErrorKind::Internal, "");
 }
 
 TEST(Exr, RoundTripIsBitExact) {

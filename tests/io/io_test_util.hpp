@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "core/image.hpp"
 
 namespace dvrdiff::io::test {
@@ -99,6 +100,24 @@ inline ::testing::AssertionResult images_bitwise_equal(const Image& a, const Ima
 // Truncates `path` to half its size.
 inline void truncate_to_half(const std::filesystem::path& path) {
   std::filesystem::resize_file(path, std::filesystem::file_size(path) / 2);
+}
+
+// Runs f, expects a dvrdiff::Error of `kind`, and returns it.
+template <class F>
+Error expect_error(ErrorKind kind, F&& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), kind) << e.what();
+    return e;
+  }
+  ADD_FAILURE() << "no dvrdiff::Error thrown";
+  return Error(ErrorKind::Internal, "");
+}
+
+// Whether the error's message names `path`.
+inline bool names(const Error& e, const std::filesystem::path& path) {
+  return std::string(e.what()).find(path.string()) != std::string::npos;
 }
 
 }  // namespace dvrdiff::io::test

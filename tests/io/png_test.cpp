@@ -13,22 +13,8 @@ namespace dvrdiff::io {
 namespace {
 
 using test::ScratchDir;
-
-template <class F>
-Error expect_error(ErrorKind kind, F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), kind) << e.what();
-    return e;
-  }
-  ADD_FAILURE() << "no dvrdiff::Error thrown";
-  return Error(ErrorKind::Internal, "");
-}
-
-bool names(const Error& e, const std::filesystem::path& path) {
-  return std::string(e.what()).find(path.string()) != std::string::npos;
-}
+using test::expect_error;
+using test::names;
 
 // Values in and out of [0, 1], negative, NaN and infinite, with alpha anywhere.
 Image test_image(int w, int h) {

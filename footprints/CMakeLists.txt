@@ -1,2 +1,5 @@
-# footprints: its issue has not landed yet; the target exists so the dependency order holds.
-dvrdiff_module(footprints DEPS dvrdiff::core)
+# footprints: the footprint math as a library of its own (kernel line integrals, footprint
+# tables and their error, EWA ellipses, cell-projection polygon decomposition).
+dvrdiff_module(footprints
+  SOURCES gaussian.cpp line_integral.cpp table.cpp ewa.cpp cell_projection.cpp
+  DEPS dvrdiff::core)

@@ -16,6 +16,7 @@
 #include "io/exr.hpp"
 #include "io/png.hpp"
 #include "raycast/raycaster.hpp"
+#include "splat/splat.hpp"
 
 namespace dvrdiff::cli {
 namespace {
@@ -34,9 +35,7 @@ struct RenderArgs {
 
 Frame render_spec(const Spec& spec, const Volume& volume, const RenderOptions& options) {
   if (spec.algorithm.engine == Engine::Raycast) return raycast::render(spec, volume, options);
-  throw Error(ErrorKind::Spec,
-              "algorithm.engine: splat (the object-order engine is not part of this version; "
-              "expected raycast)");
+  return splat::render(spec, volume, options);
 }
 
 // A progress line on stderr, only when it is a terminal and the render takes over a second.

@@ -27,3 +27,4 @@ echo
 "$dvrdiff" plan levoy --records
 "$dvrdiff" render levoy -o "$out/levoy.exr" --png "$out/levoy.png" --records "$out/levoy-records.exr" --stats
 "$dvrdiff" info "$out/levoy-records.exr" | head -8
+"$dvrdiff" render coherent-projection -o "$out/coherent-projection.exr" --png "$out/coherent-projection.png" --stats

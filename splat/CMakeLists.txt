@@ -1,2 +1,4 @@
-# splat: its issue has not landed yet; the target exists so the dependency order holds.
-dvrdiff_module(splat DEPS dvrdiff::core)
+# splat: the object-order engine (visibility orders, coherent projection).
+dvrdiff_module(splat
+  SOURCES visibility.cpp coherent_projection.cpp splat.cpp
+  DEPS dvrdiff::core dvrdiff::footprints TBB::tbb)

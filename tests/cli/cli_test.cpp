@@ -156,6 +156,15 @@ TEST_F(Cli, RenderWritesImagePngAndRecords) {
   EXPECT_NE(info.out.find("\"preset\": \"levoy\""), std::string::npos) << info.out;
 }
 
+TEST_F(Cli, RenderCoherentProjection) {
+  const Result r = run("render coherent-projection --set image.width=16 --set image.height=16 -o " +
+                       path("cp.exr") + " --records " + path("cp-rec.exr"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const Result info = run("info " + path("cp-rec.exr"));
+  // 2 cells deep in the 3^3 checkerboard: 2 records per pixel.
+  EXPECT_NE(info.out.find("min 2, max 2"), std::string::npos) << info.out;
+}
+
 TEST_F(Cli, PlanSaysWhatIsComputed) {
   const Result plain = run("plan levoy --set classification.surface.type=none");
   ASSERT_EQ(plain.code, 0) << plain.out;
@@ -169,7 +178,7 @@ TEST_F(Cli, PlanSaysWhatIsComputed) {
 TEST_F(Cli, RenderErrorsLeaveNoFiles) {
   const Result splat = run("render splatting -o " + path("s.exr"));
   EXPECT_EQ(splat.code, 2) << splat.out;
-  EXPECT_NE(splat.out.find("algorithm.engine: splat"), std::string::npos) << splat.out;
+  EXPECT_NE(splat.out.find("reconstruction.footprint.profile: GAUSSIAN"), std::string::npos) << splat.out;
   const Result bad = run("render levoy --set image.width=-3 -o " + path("b.exr"));
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("image.width: -3"), std::string::npos) << bad.out;

@@ -1,0 +1,16 @@
+// The object-order engine: renders specs whose algorithm.engine is splat, by footprint
+// profile. Cells and voxels are visited in visibility order and binned to 16 x 16 tiles;
+// each tile composites its own work in that order, so the output is bit-identical for any
+// thread count.
+#pragma once
+
+#include "core/frame.hpp"
+#include "core/spec.hpp"
+#include "core/volume.hpp"
+
+namespace dvrdiff::splat {
+
+// CELL_PROJECTION: coherent projection. GAUSSIAN: not in this version (a Spec error says so).
+Frame render(const Spec& spec, const Volume& volume, const RenderOptions& options = {});
+
+}  // namespace dvrdiff::splat

@@ -1,0 +1,2 @@
+dvrdiff_test(splat SOURCES coherent_projection_test.cpp
+  DEPS dvrdiff::splat dvrdiff::raycast dvrdiff::data)

@@ -1,5 +1,6 @@
 #include "core/sample_records.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <string>
 
@@ -49,6 +50,38 @@ SampleRecords SampleRecords::from_counts(int width, int height,
                                       " records are present");
   out.records_ = std::move(records);
   return out;
+}
+
+SampleRecords SampleRecords::from_tiles(int width, int height, int tile,
+                                        const std::vector<std::vector<SampleRecord>>& records,
+                                        const std::vector<std::vector<std::uint32_t>>& counts) {
+  const int tiles_x = (width + tile - 1) / tile;
+  // Where each tile's pixels start in its record list.
+  std::vector<std::vector<std::size_t>> starts(counts.size());
+  std::size_t total = 0;
+  for (std::size_t t = 0; t < counts.size(); ++t) {
+    starts[t].resize(counts[t].size());
+    std::size_t offset = 0;
+    for (std::size_t p = 0; p < counts[t].size(); ++p) {
+      starts[t][p] = offset;
+      offset += counts[t][p];
+    }
+    total += offset;
+  }
+  std::vector<std::uint32_t> pixel_counts(std::size_t(width) * std::size_t(height));
+  std::vector<SampleRecord> all;
+  all.reserve(total);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) {
+      const std::size_t t = std::size_t(y / tile) * std::size_t(tiles_x) + std::size_t(x / tile);
+      const int tile_width = std::min(tile, width - (x / tile) * tile);
+      const std::size_t p = std::size_t(y % tile) * std::size_t(tile_width) + std::size_t(x % tile);
+      const std::uint32_t c = counts[t][p];
+      pixel_counts[std::size_t(y) * std::size_t(width) + std::size_t(x)] = c;
+      const auto first = records[t].begin() + std::ptrdiff_t(starts[t][p]);
+      all.insert(all.end(), first, first + c);
+    }
+  return from_counts(width, height, pixel_counts, std::move(all));
 }
 
 bool bitwise_equal(const SampleRecords& a, const SampleRecords& b) noexcept {

@@ -56,6 +56,12 @@ class SampleRecords {
   // Builds from per-pixel lists (e.g. one per tile, gathered in pixel order).
   static SampleRecords from_lists(int width, int height,
                                   const std::vector<std::vector<SampleRecord>>& per_pixel);
+  // Builds from per-tile results: the image is cut into tile x tile squares numbered
+  // row-major; tile t holds its pixels' records in its own row-major pixel order, and
+  // counts[t] the number per pixel. The records come out in image pixel order.
+  static SampleRecords from_tiles(int width, int height, int tile,
+                                  const std::vector<std::vector<SampleRecord>>& records,
+                                  const std::vector<std::vector<std::uint32_t>>& counts);
   // Builds from counts per pixel and the flat array; throws when they disagree.
   static SampleRecords from_counts(int width, int height, std::span<const std::uint32_t> counts,
                                    std::vector<SampleRecord> records);

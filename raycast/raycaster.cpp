@@ -356,30 +356,13 @@ Frame render(const Spec& spec, const Volume& volume, const RenderOptions& option
   // Counters add up in tile order; records are gathered in pixel order.
   for (const TileOutput& o : outputs) frame.stats.add_counters(o.stats);
   if (options.records) {
-    std::vector<std::uint32_t> counts(std::size_t(w) * std::size_t(h), 0);
-    std::vector<std::size_t> tile_offset(std::size_t(w) * std::size_t(h), 0);
+    std::vector<std::vector<SampleRecord>> records(tiles);
+    std::vector<std::vector<std::uint32_t>> counts(tiles);
     for (std::size_t t = 0; t < tiles; ++t) {
-      const int x0 = int(t % std::size_t(tiles_x)) * kTile, y0 = int(t / std::size_t(tiles_x)) * kTile;
-      const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
-      std::size_t p = 0, offset = 0;
-      for (int y = y0; y < y1; ++y)
-        for (int x = x0; x < x1; ++x, ++p) {
-          const std::size_t pixel = std::size_t(y) * std::size_t(w) + std::size_t(x);
-          counts[pixel] = outputs[t].counts[p];
-          tile_offset[pixel] = offset;
-          offset += outputs[t].counts[p];
-        }
+      records[t] = std::move(outputs[t].records);
+      counts[t] = std::move(outputs[t].counts);
     }
-    std::vector<SampleRecord> records;
-    records.reserve(frame.stats.records);
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        const std::size_t pixel = std::size_t(y) * std::size_t(w) + std::size_t(x);
-        const std::size_t t = std::size_t(y / kTile) * std::size_t(tiles_x) + std::size_t(x / kTile);
-        const auto first = outputs[t].records.begin() + std::ptrdiff_t(tile_offset[pixel]);
-        records.insert(records.end(), first, first + counts[pixel]);
-      }
-    frame.records = SampleRecords::from_counts(w, h, counts, std::move(records));
+    frame.records = SampleRecords::from_tiles(w, h, kTile, records, counts);
   }
   frame.stats.render_ms = ms_since(start);
   return frame;

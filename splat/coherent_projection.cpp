@@ -89,7 +89,7 @@ class Projector {
     frame.stats.threads = threads;
     for (const FrameStats& s : stats) frame.stats.add_counters(s);
     frame.stats.rays = std::uint64_t(w) * std::uint64_t(h);
-    if (options_.records) frame.records = gather(tile_records, tile_counts, tiles_x, w, h);
+    if (options_.records) frame.records = SampleRecords::from_tiles(w, h, kTile, tile_records, tile_counts);
     frame.stats.render_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return frame;
@@ -239,31 +239,6 @@ class Projector {
       s.records.push_back({float(t0), float(t1), scalar, float(c.r), float(c.g), float(c.b),
                            float(c.alpha), float(c.alpha_raw), float(s.a), source});
     }
-  }
-
-  SampleRecords gather(const std::vector<std::vector<SampleRecord>>& tile_records,
-                       const std::vector<std::vector<std::uint32_t>>& tile_counts, int tiles_x, int w,
-                       int h) const {
-    std::vector<std::uint32_t> counts(std::size_t(w) * std::size_t(h));
-    std::vector<SampleRecord> all;
-    std::vector<std::size_t> offset(tile_records.size(), 0);
-    std::vector<std::vector<std::size_t>> starts(tile_records.size());
-    for (std::size_t t = 0; t < tile_records.size(); ++t) {
-      starts[t].resize(tile_counts[t].size());
-      std::size_t o = 0;
-      for (std::size_t p = 0; p < tile_counts[t].size(); ++p) starts[t][p] = o, o += tile_counts[t][p];
-    }
-    for (int y = 0; y < h; ++y)
-      for (int x = 0; x < w; ++x) {
-        const std::size_t t = std::size_t(y / kTile) * std::size_t(tiles_x) + std::size_t(x / kTile);
-        const int tw = std::min(kTile, w - (x / kTile) * kTile);
-        const std::size_t p = std::size_t(y % kTile) * std::size_t(tw) + std::size_t(x % kTile);
-        const std::uint32_t c = tile_counts[t][p];
-        counts[std::size_t(y) * std::size_t(w) + std::size_t(x)] = c;
-        const auto first = tile_records[t].begin() + std::ptrdiff_t(starts[t][p]);
-        all.insert(all.end(), first, first + c);
-      }
-    return SampleRecords::from_counts(w, h, counts, std::move(all));
   }
 
   const Spec& spec_;

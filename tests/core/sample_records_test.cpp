@@ -60,3 +60,30 @@ TEST(SampleRecords, BitwiseEqualTreatsNanAsEqualAndSignedZeroAsDifferent) {
 
 }  // namespace
 }  // namespace dvrdiff
+
+namespace dvrdiff {
+namespace {
+
+// A 3 x 2 image in tiles of 2: tile 0 holds pixels (0,0) (1,0) (0,1) (1,1), tile 1 the
+// 1-wide column (2,0) (2,1); records come out in image pixel order.
+TEST(SampleRecords, FromTilesGathersInPixelOrder) {
+  auto r = [](float t) {
+    SampleRecord s;
+    s.t0 = t;
+    return s;
+  };
+  const std::vector<std::vector<SampleRecord>> records = {{r(0), r(1), r(1.5f), r(3)}, {r(2), r(5)}};
+  const std::vector<std::vector<std::uint32_t>> counts = {{1, 2, 0, 1}, {1, 1}};
+  const auto s = SampleRecords::from_tiles(3, 2, 2, records, counts);
+  ASSERT_EQ(s.total(), 6u);
+  EXPECT_EQ(s.pixel(0, 0)[0].t0, 0.0f);
+  ASSERT_EQ(s.pixel(1, 0).size(), 2u);
+  EXPECT_EQ(s.pixel(1, 0)[1].t0, 1.5f);
+  EXPECT_EQ(s.pixel(2, 0)[0].t0, 2.0f);
+  EXPECT_EQ(s.pixel(0, 1).size(), 0u);
+  EXPECT_EQ(s.pixel(1, 1)[0].t0, 3.0f);
+  EXPECT_EQ(s.pixel(2, 1)[0].t0, 5.0f);
+}
+
+}  // namespace
+}  // namespace dvrdiff

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job on the built-in default: generate the paper's test volumes, describe them,
-# list the presets, and render the paper's 3^3 checkerboard with the levoy preset (EXR and
-# PNG). Output goes to out/ (or the folder given as $1).
+# list the presets, and render the paper's 3^3 checkerboard with the levoy, splatting and
+# coherent-projection presets (EXR and PNG). Output goes to out/ (or the folder given as $1).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 out=${1:-out}
@@ -27,4 +27,5 @@ echo
 "$dvrdiff" plan levoy --records
 "$dvrdiff" render levoy -o "$out/levoy.exr" --png "$out/levoy.png" --records "$out/levoy-records.exr" --stats
 "$dvrdiff" info "$out/levoy-records.exr" | head -8
+"$dvrdiff" render splatting -o "$out/splatting.exr" --png "$out/splatting.png" --stats
 "$dvrdiff" render coherent-projection -o "$out/coherent-projection.exr" --png "$out/coherent-projection.png" --stats

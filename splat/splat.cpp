@@ -1,6 +1,7 @@
 #include "splat/splat.hpp"
 
 #include "splat/coherent_projection.hpp"
+#include "splat/gaussian_splatting.hpp"
 
 namespace dvrdiff::splat {
 
@@ -15,13 +16,10 @@ Frame render(const Spec& spec, const Volume& volume, const RenderOptions& option
                                      " (expected 1: the object-order engine samples pixel centres)");
   switch (spec.reconstruction.footprint.profile) {
     case FootprintProfile::CellProjection: return render_coherent_projection(spec, volume, options);
-    case FootprintProfile::Gaussian:
-      throw Error(ErrorKind::Spec,
-                  "reconstruction.footprint.profile: GAUSSIAN (Gaussian splatting is not part of "
-                  "this version; expected CELL_PROJECTION)");
+    case FootprintProfile::Gaussian: return render_gaussian_splatting(spec, volume, options);
     case FootprintProfile::None: break;
   }
-  throw Error(ErrorKind::Spec, "reconstruction.footprint.profile: NONE (expected CELL_PROJECTION)");
+  throw Error(ErrorKind::Spec, "reconstruction.footprint.profile: NONE (expected GAUSSIAN or CELL_PROJECTION)");
 }
 
 }  // namespace dvrdiff::splat

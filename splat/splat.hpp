@@ -10,7 +10,7 @@
 
 namespace dvrdiff::splat {
 
-// CELL_PROJECTION: coherent projection. GAUSSIAN: not in this version (a Spec error says so).
+// CELL_PROJECTION: coherent projection. GAUSSIAN: Gaussian splatting.
 Frame render(const Spec& spec, const Volume& volume, const RenderOptions& options = {});
 
 }  // namespace dvrdiff::splat

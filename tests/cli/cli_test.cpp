@@ -156,6 +156,13 @@ TEST_F(Cli, RenderWritesImagePngAndRecords) {
   EXPECT_NE(info.out.find("\"preset\": \"levoy\""), std::string::npos) << info.out;
 }
 
+TEST_F(Cli, RenderSplatting) {
+  const Result r = run("render splatting --set image.width=16 --set image.height=16 -o " + path("sp.exr") +
+                       " --stats");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_GT(dvrdiff::Json::parse(r.out)["intervals_composited"].get<int>(), 0);
+}
+
 TEST_F(Cli, RenderCoherentProjection) {
   const Result r = run("render coherent-projection --set image.width=16 --set image.height=16 -o " +
                        path("cp.exr") + " --records " + path("cp-rec.exr"));
@@ -176,9 +183,9 @@ TEST_F(Cli, PlanSaysWhatIsComputed) {
 }
 
 TEST_F(Cli, RenderErrorsLeaveNoFiles) {
-  const Result splat = run("render splatting -o " + path("s.exr"));
+  const Result splat = run("render splatting --set view.projection=perspective -o " + path("s.exr"));
   EXPECT_EQ(splat.code, 2) << splat.out;
-  EXPECT_NE(splat.out.find("reconstruction.footprint.profile: GAUSSIAN"), std::string::npos) << splat.out;
+  EXPECT_NE(splat.out.find("view.projection: perspective"), std::string::npos) << splat.out;
   const Result bad = run("render levoy --set image.width=-3 -o " + path("b.exr"));
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("image.width: -3"), std::string::npos) << bad.out;

@@ -152,16 +152,5 @@ TEST(Visibility, OutwardOrders) {
   EXPECT_EQ(outward_order(5, 2.5), (std::vector<std::int64_t>{2, 1, 0, 3, 4}));
 }
 
-TEST(Splat, GaussianIsNotInThisVersion) {
-  const Spec s = preset_spec("splatting");
-  try {
-    render(s, data::make_volume(s.scene.volume));
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Spec);
-    EXPECT_NE(std::string(e.what()).find("GAUSSIAN"), std::string::npos);
-  }
-}
-
 }  // namespace
 }  // namespace dvrdiff::splat

@@ -212,18 +212,9 @@ void write_deep_exr(const SampleRecords& records, const std::filesystem::path& p
   for (std::size_t p = 0; p < records.pixel_count(); ++p)
     if (records.count(p) > std::numeric_limits<std::uint32_t>::max())
       throw Error(ErrorKind::Output, path.string() + ": too many records at one pixel");
-  write_atomically(path, [&](const std::filesystem::path& temporary) {
-    std::ofstream out;
-    detail::open_output(out, temporary, path);
-    detail::guarded(
-        ErrorKind::Output, path,
-        [&] {
-          Imf::StdOFStream stream(out, temporary.c_str());
-          Imf::DeepScanLineOutputFile file(stream, deep_header(records, spec_json, version));
-          write_records(records, file);
-        },
-        temporary);
-    detail::close_output(out, path);
+  detail::write_exr_file(path, [&](Imf::StdOFStream& stream) {
+    Imf::DeepScanLineOutputFile file(stream, deep_header(records, spec_json, version));
+    write_records(records, file);
   });
 }
 

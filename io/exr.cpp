@@ -131,17 +131,8 @@ void write_exr(const Image& image, const std::filesystem::path& path, const std:
                const char* version) {
   if (image.width() < 1 || image.height() < 1)
     throw Error(ErrorKind::Output, path.string() + ": cannot write an empty image");
-  write_atomically(path, [&](const std::filesystem::path& temporary) {
-    std::ofstream out;
-    detail::open_output(out, temporary, path);
-    detail::guarded(
-        ErrorKind::Output, path,
-        [&] {
-          Imf::StdOFStream stream(out, temporary.c_str());
-          write_pixels(image, flat_header(image, spec_json, version), stream);
-        },
-        temporary);
-    detail::close_output(out, path);
+  detail::write_exr_file(path, [&](Imf::StdOFStream& stream) {
+    write_pixels(image, flat_header(image, spec_json, version), stream);
   });
 }
 

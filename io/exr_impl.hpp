@@ -5,6 +5,7 @@
 #include <ImfCompression.h>
 #include <ImfHeader.h>
 #include <ImfPixelType.h>
+#include <ImfStdIO.h>
 
 #include <exception>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <string_view>
 #include <utility>
 
+#include "core/atomic_file.hpp"
 #include "core/error.hpp"
 
 namespace dvrdiff::io::detail {
@@ -44,6 +46,24 @@ void open_output(std::ofstream& out, const std::filesystem::path& temporary,
                  const std::filesystem::path& target);
 // Flushes and closes; throws an Output error naming `target` if any write failed.
 void close_output(std::ofstream& out, const std::filesystem::path& target);
+
+// Writes an OpenEXR file atomically: write(stream) fills an Imf::StdOFStream on the
+// temporary file; any failure is an Output error naming `target`, and nothing is left.
+template <class F>
+void write_exr_file(const std::filesystem::path& target, F&& write) {
+  write_atomically(target, [&](const std::filesystem::path& temporary) {
+    std::ofstream out;
+    open_output(out, temporary, target);
+    guarded(
+        ErrorKind::Output, target,
+        [&] {
+          Imf::StdOFStream stream(out, temporary.c_str());
+          write(stream);
+        },
+        temporary);
+    close_output(out, target);
+  });
+}
 
 // Adds "dvrdiff/spec" (unless empty) and "dvrdiff/version" (unless null or empty).
 void add_dvrdiff_attributes(Imf::Header& header, const std::string& spec_json, const char* version);

@@ -86,9 +86,11 @@ void add_render_command(CLI::App& app, Command& chosen) {
   r->add_option("--png", a->png, "also write an 8-bit PNG over the background");
   r->add_option("--records", a->records, "write the sample records as a deep OpenEXR file");
   r->add_option("--records-alpha", a->records_alpha,
-                "stop recording a pixel once its accumulated opacity reaches this")
+                "stop recording a pixel once its accumulated opacity reaches this, in (0, 1]")
       ->default_val(1.0);
-  r->add_option("--threads", a->threads, "worker threads (0: all)")->default_val(0);
+  r->add_option("--threads", a->threads, "worker threads (0: all)")
+      ->default_val(0)
+      ->check(CLI::Range(0, 1024));
   r->add_flag("--stats", a->stats, "print the frame stats as one JSON object on stdout");
   r->callback([a, &chosen] {
     chosen.name = "render";

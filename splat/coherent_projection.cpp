@@ -116,10 +116,8 @@ class Projector {
         for (std::int64_t i : order[0]) {
           const auto c = corners(i, j, k);
           const auto [lo, hi] = std::minmax_element(c.begin(), c.end());
-          if (classifier_.transparent_on(*lo, *hi) && (!need_zero_color_ || classifier_.colorless_on(*lo, *hi))) {
-            ++culled_;
-            continue;
-          }
+          if (classifier_.transparent_on(*lo, *hi) && (!need_zero_color_ || classifier_.colorless_on(*lo, *hi)))
+            continue;  // transparent over its whole corner range
           const Box box = cell_box(i, j, k);
           double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
           bool behind = false;
@@ -251,7 +249,6 @@ class Projector {
   double unit_ = 1.0;
   bool back_to_front_ = false, need_zero_color_ = false;
   std::vector<std::vector<std::int64_t>> bins_;
-  std::uint64_t culled_ = 0;
 };
 
 }  // namespace

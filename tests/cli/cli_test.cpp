@@ -182,6 +182,17 @@ TEST_F(Cli, PlanSaysWhatIsComputed) {
   EXPECT_NE(lit.out.find("sample records: kept"), std::string::npos) << lit.out;
 }
 
+TEST_F(Cli, RenderFlagsAreChecked) {
+  const Result alpha = run("render levoy --records-alpha 0 -o " + path("a.exr"));
+  EXPECT_EQ(alpha.code, 2) << alpha.out;
+  EXPECT_NE(alpha.out.find("--records-alpha 0"), std::string::npos) << alpha.out;
+  EXPECT_NE(alpha.out.find("expected an opacity in (0, 1]"), std::string::npos) << alpha.out;
+  const Result threads = run("render levoy --threads -2 -o " + path("t.exr"));
+  EXPECT_EQ(threads.code, 2) << threads.out;
+  EXPECT_NE(threads.out.find("--threads"), std::string::npos) << threads.out;
+  EXPECT_TRUE(fs::is_empty(dir_));
+}
+
 TEST_F(Cli, RenderErrorsLeaveNoFiles) {
   const Result splat = run("render splatting --set view.projection=perspective -o " + path("s.exr"));
   EXPECT_EQ(splat.code, 2) << splat.out;

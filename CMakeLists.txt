@@ -13,6 +13,7 @@ endif()
 option(DVRDIFF_BUILD_TESTS "Build the test suite" ON)
 option(DVRDIFF_BUILD_BENCH "Build the Google Benchmark suite" OFF)
 option(DVRDIFF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(DVRDIFF_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 
 # Dependencies: Debian packages, found with find_package only.
 find_package(glm REQUIRED)
@@ -40,19 +41,20 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/DvrdiffModule.cmake)
 set(DVRDIFF_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Module dependency order (a module never includes one above it):
-#   core -> data, io, footprints -> raycast, splat -> metrics -> cli
+#   core -> data, io, footprints -> raycast, splat -> render -> metrics -> cli
 add_subdirectory(core)
 add_subdirectory(data)
 add_subdirectory(io)
 add_subdirectory(footprints)
 add_subdirectory(raycast)
 add_subdirectory(splat)
+add_subdirectory(render)
 add_subdirectory(metrics)
 
 add_library(dvrdiff_all INTERFACE)
 target_link_libraries(dvrdiff_all INTERFACE
   dvrdiff::core dvrdiff::data dvrdiff::io dvrdiff::footprints
-  dvrdiff::raycast dvrdiff::splat dvrdiff::metrics)
+  dvrdiff::raycast dvrdiff::splat dvrdiff::render dvrdiff::metrics)
 add_library(dvrdiff::dvrdiff ALIAS dvrdiff_all)
 
 add_subdirectory(cli)
@@ -64,4 +66,8 @@ endif()
 
 if(DVRDIFF_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+
+if(DVRDIFF_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -15,8 +15,7 @@
 #include "io/deep_exr.hpp"
 #include "io/exr.hpp"
 #include "io/png.hpp"
-#include "raycast/raycaster.hpp"
-#include "splat/splat.hpp"
+#include "render/render.hpp"
 
 namespace dvrdiff::cli {
 namespace {
@@ -32,11 +31,6 @@ struct RenderArgs {
   bool stats = false;
   bool plan_records = false;  // dvrdiff plan --records
 };
-
-Frame render_spec(const Spec& spec, const Volume& volume, const RenderOptions& options) {
-  if (spec.algorithm.engine == Engine::Raycast) return raycast::render(spec, volume, options);
-  return splat::render(spec, volume, options);
-}
 
 // A progress line on stderr, only when it is a terminal and the render takes over a second.
 std::function<void(std::size_t, std::size_t)> progress_bar() {
@@ -63,7 +57,7 @@ int run_render(const RenderArgs& a) {
   options.records = !a.records.empty();
   options.records_alpha = a.records_alpha;
   options.progress = progress_bar();
-  const Frame frame = render_spec(spec, volume, options);
+  const Frame frame = render(spec, volume, options);
   const std::string json = dump_spec(spec);
   io::write_exr(frame.image, a.output, json);
   if (!a.png.empty()) {

@@ -1,0 +1,1 @@
+# fuzz: libFuzzer targets (DVRDIFF_BUILD_FUZZ, clang only).

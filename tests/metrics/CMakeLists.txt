@@ -1,0 +1,1 @@
+# tests/metrics: filled by its issue.

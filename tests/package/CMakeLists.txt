@@ -1,0 +1,1 @@
+# tests/package: filled by its issue.

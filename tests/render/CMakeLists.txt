@@ -1,0 +1,1 @@
+dvrdiff_test(render SOURCES render_test.cpp DEPS dvrdiff::render)

@@ -1,0 +1,1 @@
+# tests/robustness: filled by its issue.

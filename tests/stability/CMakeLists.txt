@@ -1,0 +1,1 @@
+# tests/stability: filled by its issue.

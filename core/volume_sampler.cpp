@@ -59,14 +59,10 @@ VolumeSampler::VolumeSampler(const Spec& spec, const Volume& volume, const Camer
   }
 }
 
-Vec3 VolumeSampler::index_position(const Ray& ray, double t) const noexcept {
+Vec3 VolumeSampler::rectilinear_position(const Ray& ray, double t) const noexcept {
   Vec3 p;
-  for (int a = 0; a < 3; ++a) {
-    const double w = ray.origin[a] + t * ray.direction[a];
-    p[a] = volume_.grid() == GridKind::Rectilinear
-               ? rectilinear_index(volume_.coordinates()[a], w)
-               : (w - volume_.origin()[a]) * inverse_spacing_[a];
-  }
+  for (int a = 0; a < 3; ++a)
+    p[a] = rectilinear_index(volume_.coordinates()[a], ray.origin[a] + t * ray.direction[a]);
   return p;
 }
 
@@ -149,57 +145,6 @@ void VolumeSampler::classify_voxels() {
   });
 }
 
-std::array<float, 4> VolumeSampler::interpolate_voxels(const Vec3& p) const noexcept {
-  if (tent_) {
-    const Dims& n = volume_.dims();
-    const double fx = std::floor(p[0]), fy = std::floor(p[1]), fz = std::floor(p[2]);
-    const auto i = std::int64_t(fx), j = std::int64_t(fy), k = std::int64_t(fz);
-    if (i >= 0 && j >= 0 && k >= 0 && i + 1 < n[0] && j + 1 < n[1] && k + 1 < n[2]) {
-      const std::size_t base = volume_.index(i, j, k);
-      const std::size_t sy = std::size_t(n[0]), sz = std::size_t(n[0] * n[1]);
-      const std::size_t at[8] = {base,      base + 1,      base + sy,      base + sy + 1,
-                                 base + sz, base + sz + 1, base + sz + sy, base + sz + sy + 1};
-      const float u = float(p[0] - fx), v = float(p[1] - fy), w = float(p[2] - fz);
-      return table_.empty() ? trilinear(voxels_.data(), at, u, v, w)
-                            : trilinear_by_value(at, u, v, w);
-    }
-  }
-  return interpolate_voxels_generic(p);
-}
-
-std::array<float, 4> VolumeSampler::trilinear(const std::array<float, 4>* voxels,
-                                              const std::size_t (&at)[8], float u, float v,
-                                              float w) noexcept {
-  std::array<float, 4> out;
-  for (int q = 0; q < 4; ++q) {
-    const float c00 = voxels[at[0]][q] + u * (voxels[at[1]][q] - voxels[at[0]][q]);
-    const float c10 = voxels[at[2]][q] + u * (voxels[at[3]][q] - voxels[at[2]][q]);
-    const float c01 = voxels[at[4]][q] + u * (voxels[at[5]][q] - voxels[at[4]][q]);
-    const float c11 = voxels[at[6]][q] + u * (voxels[at[7]][q] - voxels[at[6]][q]);
-    const float c0 = c00 + v * (c10 - c00), c1 = c01 + v * (c11 - c01);
-    out[q] = c0 + w * (c1 - c0);
-  }
-  return out;
-}
-
-std::array<float, 4> VolumeSampler::trilinear_by_value(const std::size_t (&at)[8], float u, float v,
-                                                       float w) const noexcept {
-  const float* values = volume_.values().data();
-  const std::array<float, 4>* c[8];
-  for (int m = 0; m < 8; ++m)
-    c[m] = &table_[static_cast<std::size_t>(std::int64_t(values[at[m]]) - table_lo_)];
-  std::array<float, 4> out;
-  for (int q = 0; q < 4; ++q) {
-    const float c00 = (*c[0])[q] + u * ((*c[1])[q] - (*c[0])[q]);
-    const float c10 = (*c[2])[q] + u * ((*c[3])[q] - (*c[2])[q]);
-    const float c01 = (*c[4])[q] + u * ((*c[5])[q] - (*c[4])[q]);
-    const float c11 = (*c[6])[q] + u * ((*c[7])[q] - (*c[6])[q]);
-    const float c0 = c00 + v * (c10 - c00), c1 = c01 + v * (c11 - c01);
-    out[q] = c0 + w * (c1 - c0);
-  }
-  return out;
-}
-
 std::array<float, 4> VolumeSampler::interpolate_voxels_generic(const Vec3& p) const noexcept {
   const Dims& n = volume_.dims();
   // A read outside the grid: clamp repeats the edge; zero padding classifies the value 0.
@@ -231,14 +176,13 @@ std::array<float, 4> VolumeSampler::interpolate_voxels_generic(const Vec3& p) co
 }
 
 PointSample VolumeSampler::evaluate(const Ray& ray, double t, FrameStats& stats) const noexcept {
-  const Vec3 p = index_position(ray, t);
   PointSample s;
   if (voxel_pipeline_) {
-    const auto v = interpolate_voxels(p);
-    s.m = {v[0], v[1], v[2], std::clamp(v[3], 0.0f, 1.0f)};
+    s.m = voxel_material(ray, t);
     s.scalar = std::numeric_limits<float>::quiet_NaN();
     return s;
   }
+  const Vec3 p = index_position(ray, t);
   s.scalar = reconstruct_value(volume_, kernel_, p, boundary_);
   Vec3 g{0, 0, 0};
   if (plan_.gradients_at_samples) {

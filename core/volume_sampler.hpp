@@ -4,7 +4,10 @@
 // interpolate those colours (COLOR_OW weighting each by its opacity). Shared by the engines.
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstring>
 #include <span>
 #include <vector>
 
@@ -31,8 +34,22 @@ class VolumeSampler {
   // The sample at ray parameter t (world distance along the unit-length ray).
   PointSample evaluate(const Ray& ray, double t, FrameStats& stats) const noexcept;
 
+  // COLOR and COLOR_OW pipelines: the interpolated classified colour and opacity at ray(t),
+  // exactly the `m` of evaluate() (which calls it), inlined for the ray loop.
+  bool voxel_pipeline() const noexcept { return voxel_pipeline_; }
+  Material voxel_material(const Ray& ray, double t) const noexcept {
+    const auto v = interpolate_voxels(index_position(ray, t));
+    return {v[0], v[1], v[2], std::clamp(v[3], 0.0f, 1.0f)};
+  }
+
   // Index-space position of ray(t) and direction per unit t (regular grids: affine).
-  Vec3 index_position(const Ray& ray, double t) const noexcept;
+  Vec3 index_position(const Ray& ray, double t) const noexcept {
+    if (volume_.grid() == GridKind::Rectilinear) return rectilinear_position(ray, t);
+    Vec3 p;
+    for (int a = 0; a < 3; ++a)
+      p[a] = (ray.origin[a] + t * ray.direction[a] - volume_.origin()[a]) * inverse_spacing_[a];
+    return p;
+  }
   Vec3 index_direction(const Ray& ray) const noexcept;
 
   const Kernel& kernel() const noexcept { return kernel_; }
@@ -51,15 +68,12 @@ class VolumeSampler {
   bool range_visible(float lo, float hi, bool with_color) const noexcept;
 
  private:
+  Vec3 rectilinear_position(const Ray& ray, double t) const noexcept;
   Vec3 gradient(const Vec3& p) const noexcept;
   Material classify_and_shade(float f, const Vec3& g_index, double depth) const noexcept;
   void classify_voxels();
   std::array<float, 4> interpolate_voxels(const Vec3& p) const noexcept;
   std::array<float, 4> interpolate_voxels_generic(const Vec3& p) const noexcept;
-  static std::array<float, 4> trilinear(const std::array<float, 4>* voxels, const std::size_t (&at)[8],
-                                        float u, float v, float w) noexcept;
-  std::array<float, 4> trilinear_by_value(const std::size_t (&at)[8], float u, float v,
-                                          float w) const noexcept;
 
   const Spec& spec_;
   const Volume& volume_;
@@ -89,5 +103,58 @@ class VolumeSampler {
   std::int64_t table_lo_ = 0;
   std::array<float, 4> outside_voxel_{};  // a padded grid point under the zero boundary
 };
+
+namespace detail {
+
+// Four floats in one SSE register (GCC and Clang vector extension); element-wise arithmetic
+// is the same IEEE arithmetic as four scalar operations, so results do not change.
+using Float4 = float __attribute__((vector_size(16)));
+
+inline Float4 load4(const std::array<float, 4>& a) noexcept {
+  Float4 v;
+  std::memcpy(&v, a.data(), sizeof v);
+  return v;
+}
+
+// Trilinear interpolation of eight RGBA corners (x fastest), lerp by lerp.
+inline std::array<float, 4> trilinear4(const std::array<float, 4>* const (&c)[8], float u, float v,
+                                       float w) noexcept {
+  const Float4 c0 = load4(*c[0]), c1 = load4(*c[1]), c2 = load4(*c[2]), c3 = load4(*c[3]);
+  const Float4 c4 = load4(*c[4]), c5 = load4(*c[5]), c6 = load4(*c[6]), c7 = load4(*c[7]);
+  const Float4 c00 = c0 + u * (c1 - c0), c10 = c2 + u * (c3 - c2);
+  const Float4 c01 = c4 + u * (c5 - c4), c11 = c6 + u * (c7 - c6);
+  const Float4 y0 = c00 + v * (c10 - c00), y1 = c01 + v * (c11 - c01);
+  const Float4 r = y0 + w * (y1 - y0);
+  std::array<float, 4> out;
+  std::memcpy(out.data(), &r, sizeof r);
+  return out;
+}
+
+}  // namespace detail
+
+inline std::array<float, 4> VolumeSampler::interpolate_voxels(const Vec3& p) const noexcept {
+  if (tent_) {
+    const Dims& n = volume_.dims();
+    const double fx = std::floor(p[0]), fy = std::floor(p[1]), fz = std::floor(p[2]);
+    const auto i = std::int64_t(fx), j = std::int64_t(fy), k = std::int64_t(fz);
+    if (i >= 0 && j >= 0 && k >= 0 && i + 1 < n[0] && j + 1 < n[1] && k + 1 < n[2]) {
+      const std::size_t base = volume_.index(i, j, k);
+      const std::size_t sy = std::size_t(n[0]), sz = std::size_t(n[0] * n[1]);
+      const std::size_t at[8] = {base,      base + 1,      base + sy,      base + sy + 1,
+                                 base + sz, base + sz + 1, base + sz + sy, base + sz + sy + 1};
+      const float u = float(p[0] - fx), v = float(p[1] - fy), w = float(p[2] - fz);
+      const std::array<float, 4>* c[8];
+      if (table_.empty()) {
+        for (int m = 0; m < 8; ++m) c[m] = &voxels_[at[m]];
+      } else {
+        const float* values = volume_.values().data();
+        for (int m = 0; m < 8; ++m)
+          c[m] = &table_[static_cast<std::size_t>(std::int64_t(values[at[m]]) - table_lo_)];
+      }
+      return detail::trilinear4(c, u, v, w);
+    }
+  }
+  return interpolate_voxels_generic(p);
+}
 
 }  // namespace dvrdiff

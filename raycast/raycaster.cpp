@@ -9,6 +9,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "core/composite.hpp"
@@ -48,7 +49,7 @@ struct Scratch {
 
 class RayCaster {
  public:
-  RayCaster(const Spec& spec, const Volume& volume, const RenderOptions& options)
+  RayCaster(const Spec& spec, const Volume& volume, const RenderOptions& options, bool specialise)
       : spec_(spec), volume_(volume), plan_(make_plan(spec, options)),
         camera_(spec.view, grid_box(volume), spec.image.width, spec.image.height),
         sampler_(spec, volume, camera_), points_(spec, volume, camera_, plan_) {
@@ -58,6 +59,11 @@ class RayCaster {
                            spec.color_lighting.composite_color == CompositeColor::Single);
     with_ends_ = spec.color_lighting.integration == ColorIntegration::Integrated;
     back_to_front_ = spec.color_lighting.direction == CompositingDirection::BackToFront;
+    // The classified-colour point loop (levoy, shear-warp, voltx): one interpolated colour
+    // per position, composited as it comes, without the general loop's bookkeeping.
+    voxel_points_ = specialise && point_mode_ && !mip_ && !back_to_front_ && points_.voxel_pipeline() &&
+                    spec.optical_model == OpticalModel::EmissionAbsorption &&
+                    rule_.integration != ColorIntegration::Integrated && !rule_.averaging;
     if (volume.grid() == GridKind::Rectilinear && plan_.empty_space) {
       plan_.empty_space = false;
       plan_.empty_space_reason = "rectilinear grids are not mapped into the Embree scene yet";
@@ -110,6 +116,9 @@ class RayCaster {
   };
   template <class T, bool Quantize>
   Accumulated trace(const dvrdiff::Ray& ray, bool record, Scratch& s, FrameStats& stats) const;
+  template <class T, bool Quantize>
+  Accumulated trace_voxel_points(const dvrdiff::Ray& ray, bool record, bool skipping, Scratch& s,
+                                 FrameStats& stats) const;
   std::uint32_t source_of(const dvrdiff::Ray& ray, double t) const noexcept;
 
   const Spec& spec_;
@@ -121,6 +130,7 @@ class RayCaster {
   IntervalRule rule_;
   std::optional<EmptySpaceBounds> bounds_;
   bool mip_ = false, point_mode_ = false, with_ends_ = true, back_to_front_ = false;
+  bool voxel_points_ = false;
 };
 
 std::uint32_t RayCaster::source_of(const dvrdiff::Ray& ray, double t) const noexcept {
@@ -164,6 +174,7 @@ RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Sc
     sampler_.positions(ray, t_in, t_out, with_ends_, s.t);
   const std::size_t n = s.t.size();
   if (n == 0) return {};
+  if (voxel_points_) return trace_voxel_points<T, Quantize>(ray, record, skipping, s, stats);
   s.points.resize(n);
   s.evaluated.assign(n, 0);
   auto point = [&](std::size_t k) -> const PointSample& {
@@ -265,6 +276,60 @@ RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Sc
   return {double(acc.r), double(acc.g), double(acc.b), double(acc.a)};
 }
 
+// The general loop of trace() specialised to SINGLE DISC / CONST front-to-back compositing
+// of interpolated classified colours: the same positions, skipping, contributions, records
+// and termination, in the same order and arithmetic, so the image is bit-identical to it
+// (tested against the general loop).
+template <class T, bool Quantize>
+RayCaster::Accumulated RayCaster::trace_voxel_points(const dvrdiff::Ray& ray, bool record,
+                                                     bool skipping, Scratch& s,
+                                                     FrameStats& stats) const {
+  const std::size_t n = s.t.size();
+  const double* t = s.t.data();
+  const Interval* intervals = s.intervals.data();
+  const std::size_t interval_count = skipping ? s.intervals.size() : 0;
+  const double constant = rule_.integration == ColorIntegration::Constant ? rule_.constant : 1.0;
+  const bool associated = rule_.equation_associated;
+  const bool terminate = plan_.early_termination;
+  const double termination = plan_.termination;
+  FrontToBack<T, Quantize> acc;
+  std::size_t next_interval = 0;
+  std::uint64_t samples = 0, composited = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    const double t0 = t[k];
+    const double t1 = k + 1 < n ? t[k + 1] : t0;
+    if (std::isnan(t0) || std::isnan(t1)) continue;  // between two runs of positions
+    if (skipping) {
+      while (next_interval < interval_count && intervals[next_interval].t1 < t0) ++next_interval;
+      if (!(next_interval < interval_count && intervals[next_interval].t0 <= t1)) {
+        ++stats.samples_skipped;
+        continue;
+      }
+    }
+    const Material m = points_.voxel_material(ray, t0);
+    ++samples;
+    // IntervalRule for SINGLE DISC / CONST.
+    const double a = std::clamp(double(m.a), 0.0, 1.0);
+    const double w = (associated ? 1.0 : a) * constant;
+    const Contribution c{m.r * w, m.g * w, m.b * w, a, a};
+    if (c.empty()) continue;
+    ++composited;
+    const double before = double(acc.a);
+    acc.add(c);
+    if (record && before < plan_.records_alpha)
+      s.ray_records.push_back({float(t0), float(t1), std::numeric_limits<float>::quiet_NaN(),
+                               float(c.r), float(c.g), float(c.b), float(c.alpha),
+                               float(c.alpha_raw), float(acc.a), source_of(ray, 0.5 * (t0 + t1))});
+    if (terminate && double(acc.a) >= termination) {
+      ++stats.early_terminations;
+      break;
+    }
+  }
+  stats.samples += samples;
+  stats.intervals_composited += composited;
+  return {double(acc.r), double(acc.g), double(acc.b), double(acc.a)};
+}
+
 template <class T, bool Quantize>
 void RayCaster::render_tile(int tx, int ty, Image& image, TileOutput& out, Scratch& s) const {
   const int w = spec_.image.width, h = spec_.image.height;
@@ -296,9 +361,8 @@ void RayCaster::render_tile(int tx, int ty, Image& image, TileOutput& out, Scrat
   out.stats.records += out.records.size();
 }
 
-}  // namespace
-
-Frame render(const Spec& spec, const Volume& volume, const RenderOptions& options) {
+Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& options,
+                  bool specialise) {
   if (spec.algorithm.engine != Engine::Raycast)
     throw Error(ErrorKind::Spec, "algorithm.engine: splat (expected raycast for the ray caster)");
   if (options.records && spec.image.supersampling != 1)
@@ -318,7 +382,7 @@ Frame render(const Spec& spec, const Volume& volume, const RenderOptions& option
   frame.stats.threads = threads;
   std::optional<RayCaster> caster;
   arena.execute([&] {
-    caster.emplace(spec, volume, options);
+    caster.emplace(spec, volume, options, specialise);
     caster->build_empty_space(frame.stats);
   });
   frame.stats.voxels_classified = caster->plan().voxel_classification ? std::uint64_t(volume.sample_count()) : 0;
@@ -366,6 +430,17 @@ Frame render(const Spec& spec, const Volume& volume, const RenderOptions& option
   }
   frame.stats.render_ms = ms_since(start);
   return frame;
+}
+
+}  // namespace
+
+Frame render(const Spec& spec, const Volume& volume, const RenderOptions& options) {
+  return render_with(spec, volume, options, true);
+}
+
+Frame detail::render_general_loop(const Spec& spec, const Volume& volume,
+                                  const RenderOptions& options) {
+  return render_with(spec, volume, options, false);
 }
 
 }  // namespace dvrdiff::raycast

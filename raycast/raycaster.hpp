@@ -14,4 +14,11 @@ namespace dvrdiff::raycast {
 // Renders a spec whose algorithm.engine is raycast. Throws a Spec error otherwise.
 Frame render(const Spec& spec, const Volume& volume, const RenderOptions& options = {});
 
+namespace detail {
+// The same render through the general per-sample loop only, never a specialised one: the
+// reference the specialised loops are tested against (their images and records must be
+// bit-identical to it).
+Frame render_general_loop(const Spec& spec, const Volume& volume, const RenderOptions& options);
+}  // namespace detail
+
 }  // namespace dvrdiff::raycast

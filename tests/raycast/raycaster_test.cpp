@@ -222,6 +222,52 @@ TEST(Raycast, EmptySpaceSkippingChangesNoPixelAndNoRecord) {
   }
 }
 
+// The specialised classified-colour loop (levoy, shear-warp, voltx: SINGLE DISC / CONST
+// front to back) against the general per-sample loop: the same pixels and records, bit for
+// bit, with and without empty-space skipping, for every opacity precision, and for filters
+// other than the trilinear fast path.
+TEST(Raycast, SpecialisedLoopsMatchTheGeneralLoop) {
+  const Volume v = sparse_volume();
+  RenderOptions options;
+  options.records = true;
+  std::vector<Spec> specs;
+  for (Spec s : variant_specs(40)) {
+    sparse_transfer_function(s);
+    specs.push_back(s);
+  }
+  Spec s = specs.front();  // levoy: COLOR, DISC, SINGLE
+  s.color_lighting.integration = ColorIntegration::Constant;
+  s.color_lighting.constant = 0.7;
+  specs.push_back(s);
+  s.color_lighting.opacity_precision = OpacityPrecision::Uint8;
+  specs.push_back(s);
+  s.color_lighting.opacity_precision = OpacityPrecision::Float64;
+  s.reconstruction.interpolation = {};
+  s.reconstruction.interpolation.kind = FilterKind::CatmullRom;
+  s.reconstruction.termination = 0.6;
+  specs.push_back(s);
+  s.algorithm.empty_space_bounds = false;
+  specs.push_back(s);
+  int specialised = 0;
+  for (const Spec& spec : specs) {
+    const Frame fast = render(spec, v, options);
+    const Frame general = detail::render_general_loop(spec, v, options);
+    EXPECT_TRUE(same_bits(fast.image, general.image)) << dump_spec(spec);
+    EXPECT_TRUE(bitwise_equal(*fast.records, *general.records)) << dump_spec(spec);
+    EXPECT_EQ(fast.stats.samples, general.stats.samples);
+    EXPECT_EQ(fast.stats.intervals_composited, general.stats.intervals_composited);
+    EXPECT_EQ(fast.stats.samples_skipped, general.stats.samples_skipped);
+    EXPECT_EQ(fast.stats.early_terminations, general.stats.early_terminations);
+    double alpha = 0;
+    for (const Rgba& p : fast.image.pixels()) alpha += p.a;
+    EXPECT_GT(alpha, 0.0) << "the sparse volume is visible";
+    if (spec.pipeline_order != PipelineOrder::Data &&
+        spec.color_lighting.composite_color == CompositeColor::Single)
+      ++specialised;
+  }
+  EXPECT_GE(specialised, 6);
+}
+
 TEST(Raycast, BitIdenticalForAnyThreadCount) {
   const Volume v = sparse_volume();
   for (Spec s : variant_specs(40)) {

@@ -1,2 +1,4 @@
-# metrics: its issue has not landed yet; the target exists so the dependency order holds.
-dvrdiff_module(metrics DEPS dvrdiff::core dvrdiff::render)
+# metrics: image- and data-level comparison (metrics, registration, maps) and the HTML report.
+dvrdiff_module(metrics
+  SOURCES image_metrics.cpp data_metrics.cpp colormap.cpp report.cpp
+  DEPS dvrdiff::core dvrdiff::render dvrdiff::io TBB::tbb)

@@ -1,0 +1,562 @@
+// dvrdiff compare: image- and data-level comparison of renderings given as specs, presets or
+// already-rendered EXR / deep-EXR files; prints the paper's Tables 8-9, writes difference
+// images, metric maps, metrics.exr, metrics.json and a self-contained report.html.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include <tbb/task_arena.h>
+
+#include "cli/commands.hpp"
+#include "core/atomic_file.hpp"
+#include "core/presets.hpp"
+#include "io/deep_exr.hpp"
+#include "io/exr.hpp"
+#include "io/inspect.hpp"
+#include "io/png.hpp"
+#include "metrics/colormap.hpp"
+#include "metrics/metrics.hpp"
+#include "metrics/report.hpp"
+#include "render/render.hpp"
+
+namespace dvrdiff::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace dvrdiff::metrics;
+
+struct CompareArgs {
+  std::vector<std::string> inputs;
+  std::string reference;
+  std::string alphas = "0.75,0.95";
+  std::string output;
+  std::string format = "text";
+  std::vector<std::string> fail_above;
+  std::vector<std::string> sets, sets_a, sets_b;
+  std::string pairing = "auto";
+  int threads = 0;
+  bool no_maps = false;
+  std::string command_line;
+};
+
+// One rendering: loaded from files or rendered from a spec.
+struct Loaded {
+  std::string label, source;
+  std::string spec_json;
+  std::optional<Spec> spec;  // when rendered from a spec
+  Image image;
+  std::optional<SampleRecords> records;
+  double cut_alpha = 1.0;       // see DataMetricsOptions::cut_alpha_a
+  double records_alpha = 1.0;   // what it was rendered with (1 for files)
+  bool rendered = false;
+  double render_ms = 0;
+  std::array<float, 3> background{0, 0, 0};
+  OpticalModel optical = OpticalModel::EmissionAbsorption;
+};
+
+std::vector<double> parse_alphas(const std::string& text) {
+  std::vector<double> out;
+  std::stringstream s(text);
+  std::string item;
+  while (std::getline(s, item, ',')) {
+    if (item.empty()) continue;
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (end == item.c_str() || *end != '\0' || !(v > 0 && v <= 1))
+      throw Error(ErrorKind::Usage, "--alpha " + item + " (expected opacities in (0, 1], e.g. 0.75,0.95)");
+    out.push_back(v);
+  }
+  if (out.empty()) throw Error(ErrorKind::Usage, "--alpha: no threshold given (e.g. 0.75,0.95)");
+  return out;
+}
+
+struct Bound {
+  std::string metric;
+  double value;
+};
+
+std::vector<Bound> parse_bounds(const std::vector<std::string>& items, const std::vector<double>& alphas) {
+  const auto allowed = bound_metric_names(alphas);
+  std::vector<Bound> out;
+  for (const auto& group : items) {
+    std::stringstream s(group);
+    std::string item;
+    while (std::getline(s, item, ',')) {
+      if (item.empty()) continue;
+      const auto eq = item.rfind('=');
+      if (eq == std::string::npos || eq == 0)
+        throw Error(ErrorKind::Usage, "--fail-above " + item + " (expected metric=value, e.g. rmse=2.5)");
+      const std::string name = item.substr(0, eq), value = item.substr(eq + 1);
+      if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
+        std::string list;
+        for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+        throw Error(ErrorKind::Usage, "--fail-above: unknown metric \"" + name + "\"; expected one of " + list);
+      }
+      char* end = nullptr;
+      const double v = std::strtod(value.c_str(), &end);
+      if (value.empty() || *end != '\0' || !std::isfinite(v))
+        throw Error(ErrorKind::Usage, "--fail-above " + item + ": \"" + value + "\" is not a number");
+      out.push_back({name, v});
+    }
+  }
+  return out;
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+bool is_exr(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  unsigned char magic[4] = {0, 0, 0, 0};
+  in.read(reinterpret_cast<char*>(magic), 4);
+  return in.gcount() == 4 && magic[0] == 0x76 && magic[1] == 0x2f && magic[2] == 0x31 && magic[3] == 0x01;
+}
+
+// Composites records front to back into the image they make (docs/file-formats.md).
+Image flatten(const SampleRecords& r, OpticalModel model) {
+  Image img(std::max(1, r.width()), std::max(1, r.height()));
+  for (std::size_t p = 0; p < r.pixel_count(); ++p) {
+    double c[3] = {0, 0, 0}, a = 0;
+    for (const auto& s : r.pixel(p)) {
+      if (model == OpticalModel::Mip) {
+        c[0] = s.r, c[1] = s.g, c[2] = s.b, a = s.alpha;
+      } else if (model == OpticalModel::Emission) {
+        c[0] += s.r, c[1] += s.g, c[2] += s.b, a += (1 - a) * s.alpha;
+      } else {
+        c[0] += (1 - a) * s.r, c[1] += (1 - a) * s.g, c[2] += (1 - a) * s.b, a += (1 - a) * s.alpha;
+      }
+    }
+    img.pixels()[p] = {float(c[0]), float(c[1]), float(c[2]), float(a)};
+  }
+  return img;
+}
+
+// What an embedded spec says about background, termination and optical model.
+void read_embedded_spec(Loaded& l) {
+  if (l.spec_json.empty()) return;
+  try {
+    const Spec s = spec_from_layers(Json::parse(l.spec_json), l.source);
+    l.background = {float(s.scene.background[0]), float(s.scene.background[1]), float(s.scene.background[2])};
+    l.optical = s.optical_model;
+    if (s.reconstruction.termination < 1) l.cut_alpha = s.reconstruction.termination;
+  } catch (const std::exception&) {
+    // A foreign or older spec: keep the defaults (black background, complete records).
+  }
+}
+
+void load_files(Loaded& l, const std::string& source) {
+  // "IMAGE.exr+RECORDS.exr": a flat image with its records.
+  std::vector<fs::path> parts;
+  if (fs::exists(source)) {
+    parts.push_back(source);
+  } else {
+    std::stringstream s(source);
+    std::string item;
+    while (std::getline(s, item, '+')) parts.push_back(item);
+  }
+  std::optional<Image> image;
+  for (const auto& p : parts) {
+    if (!fs::exists(p)) throw Error(ErrorKind::Input, p.string() + ": no such file");
+    if (!is_exr(p)) throw Error(ErrorKind::Input, p.string() + ": not an OpenEXR file (expected a flat or deep EXR)");
+    const io::FileInfo info = io::inspect_image_file(p);
+    if (info.kind == io::FileKind::DeepExr) {
+      io::DeepExr d = io::read_deep_exr(p);
+      if (l.spec_json.empty()) l.spec_json = d.spec_json;
+      l.records = std::move(d.records);
+    } else {
+      io::ExrImage e = io::read_exr(p);
+      l.spec_json = e.spec_json.empty() ? l.spec_json : e.spec_json;
+      image = std::move(e.image);
+    }
+  }
+  read_embedded_spec(l);
+  if (image) {
+    l.image = std::move(*image);
+  } else if (l.records) {
+    l.image = flatten(*l.records, l.optical);
+  }
+  if (l.records && (l.records->width() != l.image.width() || l.records->height() != l.image.height()))
+    throw Error(ErrorKind::Input, source + ": the image is " + std::to_string(l.image.width()) + "x" +
+                                      std::to_string(l.image.height()) + " but the records are " +
+                                      std::to_string(l.records->width()) + "x" +
+                                      std::to_string(l.records->height()));
+}
+
+bool looks_like_file(const std::string& s) {
+  if (s.find('/') != std::string::npos || s.find('+') != std::string::npos) return true;
+  const std::string ext = fs::path(s).extension().string();
+  return ext == ".exr" || ext == ".json" || ext == ".EXR";
+}
+
+void render_loaded(Loaded& l, double records_alpha, int threads) {
+  RenderOptions o;
+  o.threads = threads;
+  o.records = l.spec->image.supersampling == 1;
+  o.records_alpha = records_alpha;
+  if (!o.records)
+    std::cerr << "dvrdiff compare: " << l.label << " (" << l.source
+              << "): image.supersampling > 1, so no sample records: image-level metrics only\n";
+  const auto t0 = std::chrono::steady_clock::now();
+  Frame f = render(*l.spec, o);
+  l.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  l.image = std::move(f.image);
+  l.records = std::move(f.records);
+  l.records_alpha = records_alpha;
+  l.cut_alpha = std::min(records_alpha, l.spec->reconstruction.termination);
+}
+
+// `sets` apply to every spec input; `own_sets` (--set-a, --set-b) only to this one, which
+// must then be a spec or a preset.
+Loaded load_input(const std::string& label, const std::string& source, std::vector<std::string> sets,
+                  const std::vector<std::string>& own_sets, double records_alpha, int threads) {
+  Loaded l;
+  l.label = label;
+  l.source = source;
+  const bool exists = fs::exists(source);
+  const std::string ext = lower(fs::path(source).extension().string());
+  if ((exists && (is_exr(source) || ext == ".exr")) || (!exists && source.find('+') != std::string::npos)) {
+    if (!own_sets.empty())
+      throw Error(ErrorKind::Usage, source + ": --set-a and --set-b apply to specs and presets, not to EXR files");
+    load_files(l, source);
+    return l;
+  }
+  if (!exists && looks_like_file(source)) throw Error(ErrorKind::Input, source + ": no such file");
+  sets.insert(sets.end(), own_sets.begin(), own_sets.end());
+  l.spec = load_spec(source, sets);
+  l.spec_json = dump_spec(*l.spec);
+  l.background = {float(l.spec->scene.background[0]), float(l.spec->scene.background[1]),
+                  float(l.spec->scene.background[2])};
+  l.optical = l.spec->optical_model;
+  l.rendered = true;
+  render_loaded(l, records_alpha, threads);
+  return l;
+}
+
+std::string safe(std::string s) {
+  for (char& c : s)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '-' || c == '_')) c = '_';
+  return s;
+}
+
+struct MapWriter {
+  fs::path dir;
+  std::string spec_json;
+  bool enabled = true;
+
+  // Writes the map in both colormaps; returns the figure.
+  ReportFigure write(const std::string& group, const std::string& title, const std::string& stem,
+                     std::span<const float> values, int w, int h, std::optional<Range> fixed = std::nullopt) {
+    ReportFigure f;
+    f.group = group;
+    f.title = title;
+    std::size_t undefined = 0;
+    for (const float v : values) undefined += !std::isfinite(v);
+    const auto range = fixed ? fixed : finite_range(values);
+    MapLegend legend;
+    legend.title = title;
+    legend.undefined_count = undefined;
+    const Range r = range.value_or(Range{0, 1});
+    for (const Colormap c : {Colormap::Rainbow, Colormap::Viridis}) {
+      const fs::path p = dir / (stem + "_" + colormap_name(c) + ".png");
+      write_rgb_png(map_with_colorbar(values, w, h, c, r, legend), p, spec_json);
+      (c == Colormap::Rainbow ? f.rainbow : f.viridis) = p;
+    }
+    return f;
+  }
+};
+
+std::vector<float> to_float(const std::vector<std::int32_t>& v) {
+  std::vector<float> out(v.size());
+  for (std::size_t i = 0; i < v.size(); ++i) out[i] = v[i] < 0 ? NAN : float(v[i]);
+  return out;
+}
+
+void write_pair_files(PairResult& pr, const Loaded& test, const Loaded& ref, const fs::path& dir,
+                      const fs::path& top) {
+  fs::create_directories(dir);
+  const int w = test.image.width(), h = test.image.height();
+  MapWriter mw{dir, ""};
+  // Renderings (already written at the top) and |A - B|.
+  pr.figures.push_back({"renderings", test.label + " (" + test.source + ")", top / (safe(test.label) + ".png"), {}});
+  pr.figures.push_back({"renderings", ref.label + " (" + ref.source + ")", top / (safe(ref.label) + ".png"), {}});
+  Image diff = difference_image(test.image, ref.image);
+  {
+    io::write_png(diff, {0, 0, 0}, dir / "diff_rgb.png", "");
+    float mx = 0;
+    for (const auto& p : diff.pixels()) mx = std::max({mx, p.r, p.g, p.b});
+    Image scaled = diff;
+    const float k = mx > 0 ? 1.0f / mx : 1.0f;
+    for (auto& p : scaled.pixels()) p = {p.r * k, p.g * k, p.b * k, 1.0f};
+    io::write_png(scaled, {0, 0, 0}, dir / "diff_rgb_scaled.png", "");
+    char t[96];
+    std::snprintf(t, sizeof t, "|%s - %s| RGB, scaled by %.4g (max difference %.4g)", test.label.c_str(),
+                  ref.label.c_str(), double(k), double(mx));
+    pr.figures.push_back({"renderings", t, dir / "diff_rgb_scaled.png", {}});
+  }
+  const std::string pl = test.label + "-" + ref.label;
+  for (const Channel c : kChannels) {
+    std::vector<float> plane(diff.pixel_count());
+    if (c == Channel::Grey) {
+      plane = diff.find_channel("grey")->values;
+    } else {
+      for (std::size_t i = 0; i < plane.size(); ++i) {
+        const Rgba& p = diff.pixels()[i];
+        plane[i] = c == Channel::R ? p.r : c == Channel::G ? p.g : c == Channel::B ? p.b : p.a;
+      }
+    }
+    float mx = 0;
+    for (const float v : plane) mx = std::max(mx, v);
+    pr.figures.push_back(mw.write("difference images |" + test.label + " - " + ref.label + "| (0-1 scale)",
+                                  "|" + pl + "| " + channel_name(c), "diff_" + lower(channel_name(c)), plane, w,
+                                  h, Range{0, mx > 0 ? double(mx) : 1.0}));
+  }
+  // Metric maps, and every metric as a float channel of metrics.exr (NaN = undefined).
+  if (pr.has_data) {
+    for (const auto& ac : pr.data.alphas) {
+      const std::string a = alpha_text(ac.alpha);
+      const std::string group = "data level, alpha = " + a;
+      const auto ns_a = to_float(ac.a.ns), ns_b = to_float(ac.b.ns);
+      pr.figures.push_back(mw.write(group, "NS " + test.label + " a=" + a, std::string("ns_") + safe(test.label) + "_" + a, ns_a, w, h));
+      pr.figures.push_back(mw.write(group, "NS " + ref.label + " a=" + a, std::string("ns_") + safe(ref.label) + "_" + a, ns_b, w, h));
+      const auto nsd = ac.nsd_float();
+      pr.figures.push_back(mw.write(group, "NSD " + pl + " a=" + a, "nsd_" + a, nsd, w, h));
+      for (const Channel c : kChannels)
+        pr.figures.push_back(mw.write(group, std::string("Corr ") + channel_name(c) + " a=" + a,
+                                      "corr_" + lower(channel_name(c)) + "_" + a, ac[c].map, w, h, Range{-1, 1}));
+      pr.figures.push_back(mw.write(group, "depth " + test.label + " a=" + a, std::string("depth_") + safe(test.label) + "_" + a,
+                                    ac.a.depth, w, h));
+      pr.figures.push_back(mw.write(group, "depth " + ref.label + " a=" + a, std::string("depth_") + safe(ref.label) + "_" + a,
+                                    ac.b.depth, w, h));
+      pr.figures.push_back(mw.write(group, "cells " + test.label + " a=" + a, std::string("cells_") + safe(test.label) + "_" + a,
+                                    to_float(ac.a.cells), w, h));
+      pr.figures.push_back(mw.write(group, "cells " + ref.label + " a=" + a, std::string("cells_") + safe(ref.label) + "_" + a,
+                                    to_float(ac.b.cells), w, h));
+      diff.set_channel("NS_" + test.label + "_" + a, ns_a);
+      diff.set_channel("NS_" + ref.label + "_" + a, ns_b);
+      diff.set_channel("NSD_" + a, nsd);
+      for (const Channel c : kChannels) diff.set_channel(std::string("Corr_") + channel_name(c) + "_" + a, ac[c].map);
+      diff.set_channel("depth_" + test.label + "_" + a, ac.a.depth);
+      diff.set_channel("depth_" + ref.label + "_" + a, ac.b.depth);
+      diff.set_channel("cells_" + test.label + "_" + a, to_float(ac.a.cells));
+      diff.set_channel("cells_" + ref.label + "_" + a, to_float(ac.b.cells));
+    }
+    diff.set_channel("records_" + test.label, to_float(pr.data.records_a));
+    diff.set_channel("records_" + ref.label, to_float(pr.data.records_b));
+  }
+  io::write_exr(diff, dir / "metrics.exr", "");
+}
+
+int run_compare(const CompareArgs& args) {
+  const std::vector<double> alphas = parse_alphas(args.alphas);
+  const std::vector<Bound> bounds = parse_bounds(args.fail_above, alphas);
+  Pairing pairing = Pairing::Auto;
+  if (args.pairing == "index") pairing = Pairing::Index;
+  else if (args.pairing == "registered") pairing = Pairing::Registered;
+  if (args.reference.empty() && args.inputs.size() != 2)
+    throw Error(ErrorKind::Usage, "give two inputs A B, or any number with --reference R (got " +
+                                      std::to_string(args.inputs.size()) + ")");
+  if (!args.reference.empty() && args.inputs.empty())
+    throw Error(ErrorKind::Usage, "give at least one input to compare against --reference");
+  const double alpha_max = *std::max_element(alphas.begin(), alphas.end());
+
+  // Labels: A, B, C, ... for the inputs; the reference, when not one of them, is R.
+  std::vector<std::unique_ptr<Loaded>> loaded;
+  const std::vector<std::string> none;
+  for (std::size_t i = 0; i < args.inputs.size(); ++i) {
+    const std::string label = i < 26 ? std::string(1, char('A' + i)) : "I" + std::to_string(i + 1);
+    const auto& own = i == 0 ? args.sets_a : i == 1 ? args.sets_b : none;
+    loaded.push_back(
+        std::make_unique<Loaded>(load_input(label, args.inputs[i], args.sets, own, alpha_max, args.threads)));
+  }
+  std::vector<std::pair<Loaded*, Loaded*>> pair_ptrs;  // (test, reference)
+  if (args.reference.empty()) {
+    pair_ptrs.emplace_back(loaded[0].get(), loaded[1].get());
+  } else {
+    Loaded* ref = nullptr;
+    for (auto& l : loaded)
+      if (l->source == args.reference) ref = l.get();
+    if (!ref) {
+      loaded.push_back(std::make_unique<Loaded>(load_input("R", args.reference, args.sets, none, alpha_max, args.threads)));
+      ref = loaded.back().get();
+    }
+    for (auto& l : loaded)
+      if (l.get() != ref) pair_ptrs.emplace_back(l.get(), ref);
+  }
+
+  // Metrics, with records re-rendered complete where Corr needs them past alpha_max.
+  std::vector<PairResult> pairs(pair_ptrs.size());
+  std::vector<ReportInput> report_inputs;
+  report_inputs.reserve(loaded.size());
+  double metrics_ms = 0;
+  auto compute = [&](std::size_t k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto [t, r] = pair_ptrs[k];
+    PairResult& pr = pairs[k];
+    pr.image = compare_images(t->image, r->image);
+    pr.has_data = t->records.has_value() && r->records.has_value();
+    if (pr.has_data) {
+      DataMetricsOptions o;
+      o.alphas = alphas;
+      o.pairing = pairing;
+      o.cut_alpha_a = t->cut_alpha;
+      o.cut_alpha_b = r->cut_alpha;
+      o.threads = args.threads;
+      pr.data = compare_records(*t->records, *r->records, o);
+    }
+    metrics_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  };
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    compute(k);
+    std::size_t cut = 0;
+    if (pairs[k].has_data)
+      for (const auto& ac : pairs[k].data.alphas) cut += ac.records_cut;
+    if (cut == 0) continue;
+    bool again = false;
+    for (Loaded* side : {pair_ptrs[k].first, pair_ptrs[k].second})
+      if (side->rendered && side->records_alpha < 1 && side->cut_alpha < side->spec->reconstruction.termination) {
+        std::cerr << "dvrdiff compare: " << side->label << ": Corr needs records past alpha " << alpha_max
+                  << " at " << cut << " pixel comparisons; rendering " << side->label
+                  << " again with complete records\n";
+        render_loaded(*side, 1.0, args.threads);
+        again = true;
+      }
+    if (again)
+      for (std::size_t j = 0; j <= k; ++j) compute(j);
+  }
+
+  for (auto& l : loaded) {
+    ReportInput ri;
+    ri.label = l->label;
+    ri.source = l->source;
+    ri.spec_json = l->spec_json;
+    ri.image = &l->image;
+    ri.records = l->records ? &*l->records : nullptr;
+    ri.background = l->background;
+    report_inputs.push_back(ri);
+  }
+  auto input_of = [&](const Loaded* l) {
+    for (auto& ri : report_inputs)
+      if (ri.label == l->label) return &ri;
+    return &report_inputs.front();
+  };
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    pairs[k].test = input_of(pair_ptrs[k].first);
+    pairs[k].reference = input_of(pair_ptrs[k].second);
+  }
+
+  // Bounds.
+  std::vector<std::string> failed;
+  Json bounds_json = Json::array();
+  for (const auto& b : bounds)
+    for (const auto& pr : pairs) {
+      const auto v = bound_metric_value(pr, b.metric);
+      Json bj{{"pair", pr.label()}, {"metric", b.metric}, {"bound", b.value}};
+      if (!v) {
+        std::cerr << "dvrdiff compare: " << pr.label() << ": " << b.metric
+                  << " is undefined (no records, or no pixel where it is defined); bound not checked\n";
+        bj["value"] = nullptr;
+        bj["exceeded"] = false;
+      } else {
+        bj["value"] = *v;
+        bj["exceeded"] = *v > b.value;
+        if (*v > b.value) {
+          std::ostringstream s;
+          s << pr.label() << ": " << b.metric << " = " << format_value(*v) << " > " << format_value(b.value);
+          failed.push_back(s.str());
+        }
+      }
+      bounds_json.push_back(bj);
+    }
+
+  Json j = to_json(pairs, alphas);
+  j["bounds"] = bounds_json;
+  Json timing;
+  for (const auto& l : loaded) timing["render_ms_" + l->label] = l->rendered ? Json(l->render_ms) : Json(nullptr);
+  timing["metrics_ms"] = metrics_ms;
+  j["timing"] = timing;
+
+  if (!args.output.empty()) {
+    const fs::path dir = args.output;
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !fs::is_directory(dir))
+      throw Error(ErrorKind::Output, dir.string() + ": cannot create the output folder (" + ec.message() + ")");
+    for (const auto& l : loaded)
+      io::write_png(l->image, l->background, dir / (safe(l->label) + ".png"), l->spec_json);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+      const fs::path pd = pairs.size() == 1 ? dir : dir / safe(pair_ptrs[k].first->label + "-" + pair_ptrs[k].second->label);
+      write_pair_files(pairs[k], *pair_ptrs[k].first, *pair_ptrs[k].second, pd, dir);
+    }
+    write_file_atomically(dir / "metrics.json", j.dump(2) + "\n");
+    ReportOptions ro;
+    ro.command_line = args.command_line;
+    ro.alphas = alphas;
+    ro.failed = failed;
+    write_report(dir / "report.html", report_inputs, pairs, ro);
+  }
+
+  if (args.format == "json") {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << format_text(pairs, alphas);
+    if (!args.output.empty()) std::cout << "\nwrote " << (fs::path(args.output) / "report.html").string() << "\n";
+  }
+  for (const auto& f : failed) std::cerr << "dvrdiff compare: bound exceeded: " << f << "\n";
+  return failed.empty() ? 0 : static_cast<int>(ExitCode::BoundExceeded);
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app, Command& chosen) {
+  auto a = std::make_shared<CompareArgs>();
+  CLI::App* c = app.add_subcommand(
+      "compare", "compare renderings at the image and the data level (the paper's Tables 8-9, maps, report)");
+  c->add_option("inputs", a->inputs,
+                "A B: presets, spec files, or EXR files (flat, deep, or FLAT.exr+DEEP.exr); more with --reference")
+      ->required();
+  c->add_option("--reference", a->reference, "compare every input against this one (the paper's Fig. 8)");
+  c->add_option("--alpha", a->alphas, "opacity thresholds for NS, NSD and Corr, comma-separated, each in (0, 1]")
+      ->default_val("0.75,0.95");
+  c->add_option("-o,--output", a->output, "folder for difference images, metric maps, metrics.exr/json, report.html");
+  c->add_option("--format", a->format, "what goes to stdout")->check(CLI::IsMember({"text", "json"}))->default_val("text");
+  c->add_option("--fail-above", a->fail_above,
+                "exit 1 when a metric exceeds its bound: metric=value,... (e.g. rmse=2,nsd_abs_0.95=3)")
+      ->allow_extra_args(false);
+  c->add_option("--set", a->sets, "override an item of every spec input: path.to.key=value (repeatable)")
+      ->allow_extra_args(false);
+  c->add_option("--set-a", a->sets_a, "override an item of the first input's spec (repeatable)")
+      ->allow_extra_args(false);
+  c->add_option("--set-b", a->sets_b, "override an item of the second input's spec (repeatable)")
+      ->allow_extra_args(false);
+  c->add_option("--pairing", a->pairing, "how Corr pairs the sample vectors")
+      ->check(CLI::IsMember({"auto", "index", "registered"}))
+      ->default_val("auto");
+  c->add_option("--threads", a->threads, "worker threads (0: all)")->default_val(0)->check(CLI::Range(0, 1024));
+  c->callback([a, &chosen] {
+    chosen.name = "compare";
+    std::string line = "dvrdiff compare";
+    for (const auto& s : a->inputs) line += " " + s;
+    if (!a->reference.empty()) line += " --reference " + a->reference;
+    line += " --alpha " + a->alphas;
+    for (const auto& s : a->sets) line += " --set " + s;
+    for (const auto& s : a->sets_a) line += " --set-a " + s;
+    for (const auto& s : a->sets_b) line += " --set-b " + s;
+    if (a->pairing != "auto") line += " --pairing " + a->pairing;
+    a->command_line = line;
+    chosen.run = [a] {
+      if (a->threads <= 0) return run_compare(*a);
+      tbb::task_arena arena(a->threads);  // the image metrics and the maps too
+      return arena.execute([&] { return run_compare(*a); });
+    };
+  });
+}
+
+}  // namespace dvrdiff::cli

@@ -1,0 +1,630 @@
+// Data-level metrics from sample records: NS, NSD, Corr, MeanCorr, depth reached, cells.
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "core/error.hpp"
+#include "metrics/metrics.hpp"
+
+namespace dvrdiff::metrics {
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+constexpr std::int32_t kNsdUndefined = std::numeric_limits<std::int32_t>::min();
+
+template <class F>
+void parallel_pixels(std::size_t n, int threads, F&& body) {
+  auto run = [&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1024),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t p = r.begin(); p < r.end(); ++p) body(p);
+                      });
+  };
+  if (threads > 0) {
+    tbb::task_arena arena(threads);
+    arena.execute(run);
+  } else {
+    run();
+  }
+}
+
+bool close(double x, double y, double tolerance) noexcept {
+  return std::abs(x - y) <= tolerance * std::max({1.0, std::abs(x), std::abs(y)});
+}
+
+std::array<double, kChannelCount> values_of(const SampleRecord& r) noexcept {
+  return {double(r.r), double(r.g), double(r.b), double(r.alpha), grey(r.r, r.g, r.b)};
+}
+
+// Whether a side's records may stop before its contributions did.
+bool is_cut(std::span<const SampleRecord> recs, double cut_alpha) noexcept {
+  return !recs.empty() && recs.back().accumulated_alpha >= float(cut_alpha);
+}
+
+std::int32_t distinct_sources(std::span<const SampleRecord> recs, std::vector<std::uint32_t>& tmp) {
+  // Consecutive repeats first (a ray stays in a cell for several records); a monotone list
+  // of run heads is already distinct, anything else is sorted.
+  tmp.clear();
+  std::uint32_t last = kNoSource;
+  for (const auto& r : recs)
+    if (r.source != kNoSource && r.source != last) {
+      tmp.push_back(r.source);
+      last = r.source;
+    }
+  if (tmp.size() <= 1) return std::int32_t(tmp.size());
+  bool inc = true, dec = true;
+  for (std::size_t i = 1; i < tmp.size(); ++i) {
+    inc = inc && tmp[i] > tmp[i - 1];
+    dec = dec && tmp[i] < tmp[i - 1];
+  }
+  if (inc || dec) return std::int32_t(tmp.size());
+  std::sort(tmp.begin(), tmp.end());
+  return std::int32_t(std::unique(tmp.begin(), tmp.end()) - tmp.begin());
+}
+
+std::string alpha_string(double alpha) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", alpha);
+  return buf;
+}
+
+void check_alpha(double alpha) {
+  if (!(alpha > 0 && alpha <= 1))
+    throw Error(ErrorKind::Usage,
+                "alpha " + std::to_string(alpha) + " (expected an opacity in (0, 1])");
+}
+
+using Values = std::array<double, kChannelCount>;
+
+// Pearson correlation of every channel over n value tuples; same zero-variance rule as
+// pearson(). Two passes, all channels together.
+std::array<std::optional<double>, kChannelCount> pearson_all(const Values* v, const Values* w,
+                                                             std::size_t n) noexcept {
+  std::array<std::optional<double>, kChannelCount> out{};
+  if (n < 2) return out;
+  Values mv{}, mw{}, maxv{}, maxw{};
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t c = 0; c < kChannelCount; ++c) {
+      mv[c] += v[i][c];
+      mw[c] += w[i][c];
+      maxv[c] = std::max(maxv[c], std::abs(v[i][c]));
+      maxw[c] = std::max(maxw[c], std::abs(w[i][c]));
+    }
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    mv[c] /= double(n);
+    mw[c] /= double(n);
+  }
+  Values svv{}, sww{}, svw{};
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t c = 0; c < kChannelCount; ++c) {
+      const double dv = v[i][c] - mv[c], dw = w[i][c] - mw[c];
+      svv[c] += dv * dv;
+      sww[c] += dw * dw;
+      svw[c] += dv * dw;
+    }
+  for (std::size_t c = 0; c < kChannelCount; ++c) {
+    const double fv = 1e-6 * maxv[c], fw = 1e-6 * maxw[c];
+    if (svv[c] <= double(n) * fv * fv || sww[c] <= double(n) * fw * fw) continue;
+    out[c] = std::clamp(svw[c] / std::sqrt(svv[c] * sww[c]), -1.0, 1.0);
+  }
+  return out;
+}
+
+struct Scratch {
+  bool force_general = false;  // tests: the general registration even where the fast one applies
+  std::vector<double> tmp_a, tmp_b;
+  std::vector<std::array<double, kChannelCount>> va, vb;
+  std::vector<std::uint32_t> sources;
+  RegisteredVectors reg;
+  std::vector<double> bounds;
+  std::vector<int> cover_a, cover_b;
+  std::vector<std::array<double, kChannelCount>> sum_a, sum_b;
+  std::vector<int> point_a, point_b;  // zero-length records per boundary
+  std::vector<std::array<double, kChannelCount>> psum_a, psum_b;
+};
+
+// Records in the window (t0 < end - end_tol) of a side, when they are sorted, of positive
+// length and do not overlap: the case of every ray-cast and cell-projected pixel. Returns
+// how many there are, or -1 when the side needs the general algorithm.
+std::ptrdiff_t simple_window(std::span<const SampleRecord> r, double end, double end_tol, double tol) noexcept {
+  std::size_t n = 0;
+  double last_t1 = -std::numeric_limits<double>::infinity();
+  for (; n < r.size(); ++n) {
+    const double t0 = r[n].t0, t1 = r[n].t1;
+    if (!(t0 < end - end_tol)) break;
+    if (!(t1 > t0) || close(t0, t1, tol)) return -1;
+    if (t0 < last_t1 && !close(t0, last_t1, tol)) return -1;
+    last_t1 = t1;
+  }
+  for (std::size_t i = n; i < r.size(); ++i)
+    if (double(r[i].t0) < end - end_tol) return -1;  // unsorted
+  return std::ptrdiff_t(n);
+}
+
+// The same registration as the general algorithm below, in linear time: merge the two sorted
+// boundary lists, then walk the sub-intervals with one cursor per side.
+void register_simple(std::span<const SampleRecord> a, std::size_t na, std::span<const SampleRecord> b,
+                     std::size_t nb, double end, double tol, Scratch& s, RegisteredVectors& out,
+                     bool with_depths) {
+  auto& bd = s.bounds;
+  auto& ta = s.tmp_a;
+  auto& tb = s.tmp_b;
+  ta.clear();
+  tb.clear();
+  for (std::size_t i = 0; i < na; ++i) {
+    ta.push_back(a[i].t0);
+    ta.push_back(std::min(double(a[i].t1), end));
+  }
+  for (std::size_t i = 0; i < nb; ++i) {
+    tb.push_back(b[i].t0);
+    tb.push_back(std::min(double(b[i].t1), end));
+  }
+  ta.push_back(end);
+  bd.resize(ta.size() + tb.size());
+  std::merge(ta.begin(), ta.end(), tb.begin(), tb.end(), bd.begin());
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < bd.size(); ++i)
+    if (m == 0 || !close(bd[i], bd[m - 1], tol)) bd[m++] = bd[i];
+  bd.resize(m);
+  std::size_t ia = 0, ib = 0;
+  for (std::size_t k = 0; k + 1 < m; ++k) {
+    const double mid = 0.5 * (bd[k] + bd[k + 1]);
+    while (ia < na && double(a[ia].t1) <= mid) ++ia;
+    while (ib < nb && double(b[ib].t1) <= mid) ++ib;
+    const bool ca = ia < na && double(a[ia].t0) <= mid, cb = ib < nb && double(b[ib].t0) <= mid;
+    if (!ca && !cb) continue;
+    if (with_depths) {
+      out.t0.push_back(bd[k]);
+      out.t1.push_back(bd[k + 1]);
+    }
+    out.a.push_back(ca ? values_of(a[ia]) : Values{});
+    out.b.push_back(cb ? values_of(b[ib]) : Values{});
+  }
+}
+
+void register_into(std::span<const SampleRecord> a, std::span<const SampleRecord> b, double end,
+                   double tol, Scratch& s, RegisteredVectors& out, bool with_depths = true) {
+  out.t0.clear();
+  out.t1.clear();
+  out.a.clear();
+  out.b.clear();
+  const double end_tol = tol * std::max(1.0, std::abs(end));
+  const std::ptrdiff_t na = simple_window(a, end, end_tol, tol), nb = simple_window(b, end, end_tol, tol);
+  if (na >= 0 && nb >= 0 && !s.force_general) {
+    register_simple(a, std::size_t(na), b, std::size_t(nb), end, tol, s, out, with_depths);
+    return;
+  }
+  auto in_window = [&](const SampleRecord& r) { return double(r.t0) < end - end_tol; };
+  auto& bd = s.bounds;
+  bd.clear();
+  bd.push_back(end);
+  for (auto side : {a, b})
+    for (const auto& r : side)
+      if (in_window(r)) {
+        bd.push_back(r.t0);
+        bd.push_back(std::min(double(r.t1), end));
+      }
+  std::sort(bd.begin(), bd.end());
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < bd.size(); ++i)
+    if (m == 0 || !close(bd[i], bd[m - 1], tol)) bd[m++] = bd[i];
+  bd.resize(m);
+  const std::size_t segs = m ? m - 1 : 0;
+  s.cover_a.assign(segs, 0);
+  s.cover_b.assign(segs, 0);
+  s.sum_a.assign(segs, {});
+  s.sum_b.assign(segs, {});
+  s.point_a.assign(m, 0);
+  s.point_b.assign(m, 0);
+  s.psum_a.assign(m, {});
+  s.psum_b.assign(m, {});
+  auto index_of = [&](double t) {
+    // The merged boundary closest to t (t was one of the merged values).
+    auto it = std::lower_bound(bd.begin(), bd.end(), t);
+    std::size_t i = std::size_t(it - bd.begin());
+    if (i == bd.size()) --i;
+    if (i > 0 && std::abs(bd[i - 1] - t) < std::abs(bd[i] - t)) --i;
+    return i;
+  };
+  auto add_side = [&](std::span<const SampleRecord> side, std::vector<int>& cover,
+                      std::vector<std::array<double, kChannelCount>>& sum, std::vector<int>& point,
+                      std::vector<std::array<double, kChannelCount>>& psum) {
+    for (const auto& r : side) {
+      if (!in_window(r)) continue;
+      const auto v = values_of(r);
+      const std::size_t i0 = index_of(r.t0), i1 = index_of(std::min(double(r.t1), end));
+      if (i1 <= i0) {
+        point[i0] += 1;
+        for (std::size_t c = 0; c < kChannelCount; ++c) psum[i0][c] += v[c];
+        continue;
+      }
+      for (std::size_t k = i0; k < i1; ++k) {
+        cover[k] += 1;
+        for (std::size_t c = 0; c < kChannelCount; ++c) sum[k][c] += v[c];
+      }
+    }
+  };
+  add_side(a, s.cover_a, s.sum_a, s.point_a, s.psum_a);
+  add_side(b, s.cover_b, s.sum_b, s.point_b, s.psum_b);
+  for (std::size_t k = 0; k < m; ++k) {
+    if (s.point_a[k] || s.point_b[k]) {
+      out.t0.push_back(bd[k]);
+      out.t1.push_back(bd[k]);
+      out.a.push_back(s.psum_a[k]);
+      out.b.push_back(s.psum_b[k]);
+    }
+    if (k < segs && (s.cover_a[k] || s.cover_b[k])) {
+      out.t0.push_back(bd[k]);
+      out.t1.push_back(bd[k + 1]);
+      out.a.push_back(s.sum_a[k]);
+      out.b.push_back(s.sum_b[k]);
+    }
+  }
+}
+
+PixelCorr pixel_corr_impl(std::span<const SampleRecord> a, std::span<const SampleRecord> b,
+                          std::int32_t ns_a, std::int32_t ns_b, Pairing pairing, double cut_a,
+                          double cut_b, double tol, Scratch& s) {
+  PixelCorr pc;
+  pc.ns_a = ns_a;
+  pc.ns_b = ns_b;
+  if (ns_a < 0 || ns_b < 0) {
+    pc.status = CorrStatus::NotReached;
+    return pc;
+  }
+  const std::size_t n = std::size_t(std::max(ns_a, ns_b));
+  const double end = std::max(double(a[std::size_t(ns_a) - 1].t1), double(b[std::size_t(ns_b) - 1].t1));
+  const std::vector<std::array<double, kChannelCount>>* v = nullptr;
+  const std::vector<std::array<double, kChannelCount>>* w = nullptr;
+  if (pairing == Pairing::Index) {
+    if ((a.size() < n && is_cut(a, cut_a)) || (b.size() < n && is_cut(b, cut_b))) {
+      pc.status = CorrStatus::RecordsCut;
+      return pc;
+    }
+    s.va.assign(n, {});
+    s.vb.assign(n, {});
+    for (std::size_t i = 0; i < n; ++i) {
+      if (i < a.size()) s.va[i] = values_of(a[i]);
+      if (i < b.size()) s.vb[i] = values_of(b[i]);
+    }
+    v = &s.va;
+    w = &s.vb;
+  } else {
+    const double end_tol = tol * std::max(1.0, std::abs(end));
+    auto short_of = [&](std::span<const SampleRecord> r, double cut) {
+      double last = -std::numeric_limits<double>::infinity();
+      for (const auto& x : r) last = std::max(last, double(x.t1));
+      return last < end - end_tol && is_cut(r, cut);
+    };
+    if (short_of(a, cut_a) || short_of(b, cut_b)) {
+      pc.status = CorrStatus::RecordsCut;
+      return pc;
+    }
+    register_into(a, b, end, tol, s, s.reg, false);
+    v = &s.reg.a;
+    w = &s.reg.b;
+  }
+  pc.entries = v->size();
+  pc.corr = pearson_all(v->data(), w->data(), v->size());
+  bool any = false;
+  for (const auto& c : pc.corr) any = any || c.has_value();
+  pc.status = any ? CorrStatus::Defined : CorrStatus::ZeroVariance;
+  return pc;
+}
+
+}  // namespace
+
+// ---- One rendering --------------------------------------------------------------------------
+
+std::int32_t ns_alpha(std::span<const SampleRecord> records, double alpha) noexcept {
+  const float a = float(alpha);
+  for (std::size_t i = 0; i < records.size(); ++i)
+    if (records[i].accumulated_alpha >= a) return std::int32_t(i + 1);
+  return -1;
+}
+
+namespace {
+float depth_at(std::span<const SampleRecord> records, std::int32_t ns, double alpha) noexcept {
+  const SampleRecord& r = records[std::size_t(ns) - 1];
+  const double before = ns > 1 ? double(records[std::size_t(ns) - 2].accumulated_alpha) : 0.0;
+  double f = 0;
+  const double ak = double(r.alpha);
+  if (r.t1 > r.t0 && ak > 0 && ak < 1 && before < alpha) {
+    f = std::log((1 - alpha) / (1 - before)) / std::log(1 - ak);
+    if (!std::isfinite(f)) f = 1;
+    f = std::clamp(f, 0.0, 1.0);
+  }
+  return float(double(r.t0) + f * (double(r.t1) - double(r.t0)));
+}
+}  // namespace
+
+float depth_alpha(std::span<const SampleRecord> records, double alpha) noexcept {
+  const std::int32_t ns = ns_alpha(records, alpha);
+  return ns < 0 ? kNaN : depth_at(records, ns, alpha);
+}
+
+std::int32_t cells_alpha(std::span<const SampleRecord> records, double alpha) {
+  const std::int32_t ns = ns_alpha(records, alpha);
+  if (ns < 0) return -1;
+  std::vector<std::uint32_t> tmp;
+  return distinct_sources(records.first(std::size_t(ns)), tmp);
+}
+
+ThresholdMaps threshold_maps(const SampleRecords& records, double alpha, int threads) {
+  check_alpha(alpha);
+  ThresholdMaps m;
+  m.alpha = alpha;
+  const std::size_t n = records.pixel_count();
+  m.ns.assign(n, -1);
+  m.depth.assign(n, kNaN);
+  m.penetration.assign(n, kNaN);
+  m.cells.assign(n, -1);
+  tbb::enumerable_thread_specific<std::vector<std::uint32_t>> tmp;
+  parallel_pixels(n, threads, [&](std::size_t p) {
+    const auto recs = records.pixel(p);
+    const std::int32_t ns = ns_alpha(recs, alpha);
+    m.ns[p] = ns;
+    if (ns < 0) return;
+    m.depth[p] = depth_at(recs, ns, alpha);
+    m.penetration[p] = m.depth[p] - recs.front().t0;
+    m.cells[p] = distinct_sources(recs.first(std::size_t(ns)), tmp.local());
+  });
+  for (std::size_t p = 0; p < n; ++p) {
+    m.reached += m.ns[p] >= 0;
+    m.with_records += records.count(p) > 0;
+  }
+  return m;
+}
+
+// ---- Two renderings -------------------------------------------------------------------------
+
+const char* pairing_name(Pairing p) noexcept {
+  switch (p) {
+    case Pairing::Auto: return "auto";
+    case Pairing::Index: return "index";
+    case Pairing::Registered: return "registered";
+  }
+  return "?";
+}
+
+const char* corr_status_name(CorrStatus s) noexcept {
+  switch (s) {
+    case CorrStatus::Defined: return "defined";
+    case CorrStatus::NotReached: return "not reached";
+    case CorrStatus::ZeroVariance: return "zero variance";
+    case CorrStatus::RecordsCut: return "records cut";
+  }
+  return "?";
+}
+
+std::optional<double> pearson(std::span<const double> v, std::span<const double> w) {
+  if (v.size() != w.size()) throw std::invalid_argument("pearson: vectors of different sizes");
+  std::vector<Values> a(v.size()), b(w.size());
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    a[i][0] = v[i];
+    b[i][0] = w[i];
+  }
+  return pearson_all(a.data(), b.data(), a.size())[0];
+}
+
+bool same_depths(std::span<const SampleRecord> a, std::span<const SampleRecord> b, std::size_t n,
+                 double tolerance) noexcept {
+  if (a.size() < n || b.size() < n) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!close(a[i].t0, b[i].t0, tolerance) || !close(a[i].t1, b[i].t1, tolerance)) return false;
+  return true;
+}
+
+RegisteredVectors register_pixel(std::span<const SampleRecord> a, std::span<const SampleRecord> b,
+                                 double end, double tolerance, bool general_algorithm) {
+  Scratch s;
+  s.force_general = general_algorithm;
+  RegisteredVectors out;
+  register_into(a, b, end, tolerance, s, out);
+  return out;
+}
+
+PixelCorr pixel_corr(std::span<const SampleRecord> a, std::span<const SampleRecord> b, double alpha,
+                     Pairing pairing, double cut_alpha_a, double cut_alpha_b, double tolerance) {
+  check_alpha(alpha);
+  if (pairing == Pairing::Auto)
+    throw Error(ErrorKind::Usage, "pixel_corr: pairing must be index or registered");
+  Scratch s;
+  return pixel_corr_impl(a, b, ns_alpha(a, alpha), ns_alpha(b, alpha), pairing, cut_alpha_a,
+                         cut_alpha_b, tolerance, s);
+}
+
+std::vector<float> AlphaComparison::nsd_float() const {
+  std::vector<float> out(nsd.size());
+  for (std::size_t i = 0; i < nsd.size(); ++i)
+    out[i] = nsd[i] == kNsdUndefined ? kNaN : float(nsd[i]);
+  return out;
+}
+
+namespace {
+
+void init_maps(ThresholdMaps& m, double alpha, std::size_t n) {
+  m.alpha = alpha;
+  m.ns.assign(n, -1);
+  m.depth.assign(n, kNaN);
+  m.penetration.assign(n, kNaN);
+  m.cells.assign(n, -1);
+}
+
+void threshold_pixel(ThresholdMaps& m, std::size_t p, std::span<const SampleRecord> recs, double alpha,
+                     std::vector<std::uint32_t>& tmp) {
+  const std::int32_t ns = ns_alpha(recs, alpha);
+  m.ns[p] = ns;
+  if (ns < 0) return;
+  m.depth[p] = depth_at(recs, ns, alpha);
+  m.penetration[p] = m.depth[p] - recs.front().t0;
+  m.cells[p] = distinct_sources(recs.first(std::size_t(ns)), tmp);
+}
+
+Summary summarize_nsd(const std::vector<std::int32_t>& nsd) noexcept {
+  // -1 is a valid NSD, so not summarize(span<int32>): skip INT32_MIN instead.
+  Summary s;
+  double sum = 0;
+  for (const auto v : nsd) {
+    if (v == kNsdUndefined) continue;
+    if (s.count == 0) s.min = s.max = v;
+    s.min = std::min(s.min, double(v));
+    s.max = std::max(s.max, double(v));
+    sum += v;
+    ++s.count;
+  }
+  if (s.count) s.mean = sum / double(s.count);
+  return s;
+}
+
+}  // namespace
+
+DataComparison compare_records(const SampleRecords& a, const SampleRecords& b,
+                               const DataMetricsOptions& o) {
+  if (a.width() != b.width() || a.height() != b.height())
+    throw Error(ErrorKind::Input, "the sample records differ in size: " +
+                                      std::to_string(a.width()) + "x" + std::to_string(a.height()) +
+                                      " and " + std::to_string(b.width()) + "x" +
+                                      std::to_string(b.height()));
+  if (o.alphas.empty()) throw Error(ErrorKind::Usage, "no alpha threshold given");
+  for (const double al : o.alphas) check_alpha(al);
+  DataComparison d;
+  d.width = a.width();
+  d.height = a.height();
+  d.requested = o.pairing;
+  const std::size_t n = a.pixel_count(), na = o.alphas.size();
+  d.records_a.resize(n);
+  d.records_b.resize(n);
+  d.cells_a.resize(n);
+  d.cells_b.resize(n);
+  d.alphas.resize(na);
+  std::vector<std::vector<std::uint8_t>> matched(na), status(na);
+  for (std::size_t ai = 0; ai < na; ++ai) {
+    auto& ac = d.alphas[ai];
+    ac.alpha = o.alphas[ai];
+    init_maps(ac.a, ac.alpha, n);
+    init_maps(ac.b, ac.alpha, n);
+    ac.nsd.assign(n, kNsdUndefined);
+    for (auto& ch : ac.corr) ch.map.assign(n, kNaN);
+    matched[ai].assign(n, 0);
+    status[ai].assign(n, std::uint8_t(CorrStatus::NotReached));
+  }
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  auto corr_pixel = [&](std::size_t ai, std::size_t p, Pairing pairing, Scratch& s) {
+    auto& ac = d.alphas[ai];
+    const PixelCorr pc = pixel_corr_impl(a.pixel(p), b.pixel(p), ac.a.ns[p], ac.b.ns[p], pairing,
+                                         o.cut_alpha_a, o.cut_alpha_b, o.depth_tolerance, s);
+    status[ai][p] = std::uint8_t(pc.status);
+    for (std::size_t c = 0; c < kChannelCount; ++c)
+      ac.corr[c].map[p] = pc.corr[c] ? float(*pc.corr[c]) : kNaN;
+  };
+
+  // One pass over the records of every pixel (they stay in cache): counts, cells, threshold
+  // maps, NSD, whether the depths match, and Corr under the requested pairing (for auto,
+  // index pairing until a pixel's depths differ; a second pass then registers them all).
+  std::atomic<bool> mismatch{false};
+  parallel_pixels(n, o.threads, [&](std::size_t p) {
+    auto& s = scratch.local();
+    const auto ra = a.pixel(p), rb = b.pixel(p);
+    d.records_a[p] = std::int32_t(ra.size());
+    d.records_b[p] = std::int32_t(rb.size());
+    d.cells_a[p] = distinct_sources(ra, s.sources);
+    d.cells_b[p] = distinct_sources(rb, s.sources);
+    for (std::size_t ai = 0; ai < na; ++ai) {
+      auto& ac = d.alphas[ai];
+      threshold_pixel(ac.a, p, ra, ac.alpha, s.sources);
+      threshold_pixel(ac.b, p, rb, ac.alpha, s.sources);
+      const std::int32_t ka = ac.a.ns[p], kb = ac.b.ns[p];
+      if (ka < 0 || kb < 0) continue;
+      ac.nsd[p] = ka - kb;
+      const bool same = same_depths(ra, rb, std::size_t(std::max(ka, kb)), o.depth_tolerance);
+      matched[ai][p] = same;
+      if (!same && o.pairing == Pairing::Auto) mismatch.store(true, std::memory_order_relaxed);
+      if (o.pairing != Pairing::Auto)
+        corr_pixel(ai, p, o.pairing, s);
+      else if (!mismatch.load(std::memory_order_relaxed))
+        corr_pixel(ai, p, Pairing::Index, s);
+    }
+  });
+
+  std::size_t first_mismatch = n, compared = 0, matched_all = 0;
+  double first_mismatch_alpha = 0;
+  for (std::size_t ai = 0; ai < na; ++ai) {
+    auto& ac = d.alphas[ai];
+    for (std::size_t p = 0; p < n; ++p) {
+      const bool ra = ac.a.ns[p] >= 0, rb = ac.b.ns[p] >= 0;
+      ac.reached_a += ra;
+      ac.reached_b += rb;
+      ac.reached_both += ra && rb;
+      ac.depth_matched += matched[ai][p];
+      if (ra && rb && !matched[ai][p] && p < first_mismatch) {
+        first_mismatch = p;
+        first_mismatch_alpha = ac.alpha;
+      }
+    }
+    ac.a.reached = ac.reached_a;
+    ac.b.reached = ac.reached_b;
+    for (std::size_t p = 0; p < n; ++p) {
+      ac.a.with_records += d.records_a[p] > 0;
+      ac.b.with_records += d.records_b[p] > 0;
+    }
+    ac.nsd_summary = summarize_nsd(ac.nsd);
+    compared += ac.reached_both;
+    matched_all += ac.depth_matched;
+  }
+
+  // The pairing, one for the whole comparison.
+  auto where = [&](std::size_t p) {
+    return "pixel (" + std::to_string(p % std::size_t(d.width)) + ", " +
+           std::to_string(p / std::size_t(d.width)) + ")";
+  };
+  if (o.pairing == Pairing::Auto) {
+    if (first_mismatch == n) {
+      d.pairing = Pairing::Index;
+      d.pairing_reason = compared ? "index by index: at every pixel where both reach alpha, the "
+                                    "records of both renderings lie on the same depth intervals"
+                                  : "index by index: no pixel reaches alpha in both renderings";
+    } else {
+      d.pairing = Pairing::Registered;
+      d.pairing_reason = "registered onto common depths: the records of the two renderings lie on different "
+                         "depth intervals (" + std::to_string(compared - matched_all) + " of " +
+                         std::to_string(compared) + " pixel comparisons differ, the first at " +
+                         where(first_mismatch) + " for alpha " + alpha_string(first_mismatch_alpha) + ")";
+      parallel_pixels(n, o.threads, [&](std::size_t p) {
+        auto& s = scratch.local();
+        for (std::size_t ai = 0; ai < na; ++ai)
+          if (d.alphas[ai].a.ns[p] >= 0 && d.alphas[ai].b.ns[p] >= 0) corr_pixel(ai, p, Pairing::Registered, s);
+      });
+    }
+  } else {
+    d.pairing = o.pairing;
+    d.pairing_reason = std::string(o.pairing == Pairing::Index ? "index by index" :
+                                                                 "registered onto common depths") +
+                       ", as requested (" + std::to_string(matched_all) + " of " +
+                       std::to_string(compared) +
+                       " pixel comparisons have records on the same depth intervals)";
+  }
+
+  for (std::size_t ai = 0; ai < na; ++ai) {
+    auto& ac = d.alphas[ai];
+    for (std::size_t p = 0; p < n; ++p) {
+      const auto st = status[ai][p];
+      if (st == std::uint8_t(CorrStatus::RecordsCut)) ++ac.records_cut;
+      if (st == std::uint8_t(CorrStatus::NotReached) || st == std::uint8_t(CorrStatus::RecordsCut)) continue;
+      for (auto& ch : ac.corr)
+        if (std::isnan(ch.map[p])) ++ch.zero_variance;
+    }
+    for (auto& ch : ac.corr) ch.summary = summarize(ch.map);
+  }
+  return d;
+}
+
+}  // namespace dvrdiff::metrics

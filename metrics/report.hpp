@@ -1,0 +1,102 @@
+// Reports of a comparison: the paper-style tables as text and JSON, and one self-contained
+// HTML file (images as base64 PNG data URIs, inline script and data, no network) with the
+// tables, the images and metric maps, the specs side by side with their differences
+// highlighted, and a ray viewer: click a pixel to see both renderings' sample records along
+// its ray plotted against depth.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/image.hpp"
+#include "core/json_reader.hpp"
+#include "core/sample_records.hpp"
+#include "metrics/metrics.hpp"
+
+namespace dvrdiff::metrics {
+
+// One rendering taking part in a comparison.
+struct ReportInput {
+  std::string label;      // short name used in tables: "A", "B", "R", ...
+  std::string source;     // what the user named: a preset, a spec file, an EXR file
+  std::string spec_json;  // its resolved spec (empty when the file carries none)
+  const Image* image = nullptr;            // required
+  const SampleRecords* records = nullptr;  // null when there are none
+  std::array<float, 3> background{0, 0, 0};  // to show the image over (the spec's background)
+};
+
+// A picture written beside the report, shown in it.
+struct ReportFigure {
+  std::string group;   // section heading, e.g. "difference images", "alpha = 0.75"
+  std::string title;   // caption, e.g. "NSD (B - A)"
+  std::filesystem::path rainbow;  // PNG path (the only one for pictures that are not maps)
+  std::filesystem::path viridis;  // PNG path of the same map in viridis; empty if none
+};
+
+// One comparison: `test` against `reference` (the paper's "A - B" row has test A and
+// reference B).
+struct PairResult {
+  const ReportInput* test = nullptr;
+  const ReportInput* reference = nullptr;
+  ImageComparison image;
+  bool has_data = false;  // both have records
+  DataComparison data;
+  std::vector<ReportFigure> figures;
+  std::string label() const;  // "A - B"
+};
+
+// The metrics a --fail-above bound may name, and their value in a pair (empty when the
+// metric is undefined for that pair: no records, or no pixel where it is defined):
+//   mae, rmse                     grey channel, 0-255 scale
+//   mae_nonblack, rmse_nonblack   grey, over the non-black pixels, 0-255
+//   mae_<c>, rmse_<c>             c in r, g, b, a, grey; 0-255
+//   differing                     % of the pixels where |A - B| is non-black
+//   ssim_deficit                  1 - SSIM of grey
+//   nsd_abs_<alpha>               max |NSD| at that alpha (alpha as alpha_text writes it)
+//   nsd_mean_abs_<alpha>          |mean NSD|
+//   corr_deficit_<alpha>          1 - MeanCorr of grey
+//   corr_deficit_a_<alpha>        1 - MeanCorr of A (opacity)
+// bound_metric_names lists them for the given alphas, in this order.
+std::vector<std::string> bound_metric_names(const std::vector<double>& alphas);
+std::optional<double> bound_metric_value(const PairResult& pair, const std::string& name);
+// A threshold as the metric names write it: 0.95 -> "0.95", 0.5 -> "0.5".
+std::string alpha_text(double alpha);
+
+// The tables as plain text, like the paper's Tables 8 and 9 (and Fig. 8 when there are
+// several pairs): image metrics per channel on both scales, then NSD (min, max, mean) and
+// MeanCorr (grey, A) at every alpha, and the pairing rule used.
+std::string format_text(const std::vector<PairResult>& pairs, const std::vector<double>& alphas);
+
+// Everything in the tables as JSON (schema: docs/compare.md).
+Json to_json(const std::vector<PairResult>& pairs, const std::vector<double>& alphas);
+
+struct ReportOptions {
+  std::string title = "dvrdiff compare";
+  std::string command_line;         // shown at the top
+  std::vector<double> alphas;       // the thresholds of the comparison
+  std::vector<std::string> failed;  // --fail-above bounds that were exceeded, as text
+  // At most this many records (all inputs together) go into the ray viewer's inline data;
+  // above it the viewer offers the centre pixel of every cell of a coarse grid, the
+  // smallest grid (cells of s x s pixels) that fits.
+  std::size_t ray_record_budget = 150000;
+};
+
+// Writes the HTML report atomically. Figures' PNG files are read and embedded. Throws an
+// Output error naming `path`, or an Input error naming a figure that cannot be read.
+void write_report(const std::filesystem::path& path, const std::vector<ReportInput>& inputs,
+                  const std::vector<PairResult>& pairs, const ReportOptions& options);
+
+// The spec items of several specs, flattened to "path.to.key" = value text, in the order
+// they first appear; a missing item is empty. Used for the side-by-side table.
+struct SpecRow {
+  std::string key;
+  std::vector<std::string> values;  // one per spec
+  bool differs = false;
+};
+std::vector<SpecRow> spec_rows(const std::vector<std::string>& spec_jsons);
+
+// Base64 (RFC 4648, with padding).
+std::string base64(std::string_view bytes);
+
+}  // namespace dvrdiff::metrics

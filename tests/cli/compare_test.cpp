@@ -1,0 +1,226 @@
+// End to end: dvrdiff compare on presets, spec overrides and EXR files; its tables, JSON,
+// output folder, report, --fail-above exit codes and errors; the report in headless Chromium.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/process.hpp"
+
+namespace dvrdiff {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run_command;
+
+const std::string kCli = DVRDIFF_CLI_PATH;
+// A small scene whose rays reach 0.5 and 0.75 (not 0.95) with levoy.
+const std::string kSmall = " --set image.width=24 --set image.height=24 --set scene.volume.n=9 --set scene.volume.d=2";
+const std::string kLow = " --alpha 0.5,0.75";
+
+// A fresh folder for one test, removed afterwards (the process id keeps runs apart).
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& name)
+      : path(fs::temp_directory_path() /
+             ("dvrdiff-compare-test-" + std::to_string(::getpid()) + "-" + name)) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+};
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+nlohmann::json json_of(const std::string& text) {
+  const auto at = text.find('{');
+  return nlohmann::json::parse(text.substr(at == std::string::npos ? 0 : at));
+}
+
+TEST(Compare, ARenderingWithItself) {
+  const TempDir tmp("self");
+  const fs::path& dir = tmp.path;
+  const auto r = run_command(kCli + " compare levoy levoy" + kSmall + kLow + " -o " + dir.string() + " 2>&1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("Image level (as Table 8)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("Data level (as Table 9)"), std::string::npos);
+  EXPECT_NE(r.out.find("A - B"), std::string::npos);
+  EXPECT_NE(r.out.find("pairing index"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(0, 0) 0.000"), std::string::npos) << "NSD (min, max) mean of a rendering with itself";
+  for (const char* f : {"report.html", "metrics.json", "metrics.exr", "A.png", "B.png", "diff_rgb.png",
+                        "diff_grey_rainbow.png", "diff_a_viridis.png", "nsd_0.75_rainbow.png",
+                        "nsd_0.5_viridis.png", "corr_grey_0.5_rainbow.png", "corr_a_0.75_viridis.png",
+                        "ns_A_0.75_rainbow.png", "depth_B_0.5_viridis.png", "cells_A_0.75_rainbow.png"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  const auto j = nlohmann::json::parse(read(dir / "metrics.json"));
+  const auto& pair = j["pairs"][0];
+  EXPECT_EQ(pair["data"]["pairing"], "index");
+  for (const auto& a : pair["data"]["alphas"]) {
+    EXPECT_EQ(a["nsd"]["min"], 0);
+    EXPECT_EQ(a["nsd"]["max"], 0);
+    EXPECT_NEAR(a["corr"]["grey"]["mean"].get<double>(), 1.0, 1e-6);
+  }
+  EXPECT_EQ(pair["image"]["channels"]["grey"]["mae"], 0.0);
+  EXPECT_TRUE(pair["image"]["channels"]["grey"]["psnr_db"].is_null()) << "identical: infinite PSNR";
+  // The report is one file: images inline, no external references.
+  const std::string html = read(dir / "report.html");
+  EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);
+  EXPECT_EQ(html.find("src=\"http"), std::string::npos);
+  EXPECT_EQ(html.find("src=\"file"), std::string::npos);
+  EXPECT_NE(html.find("Pairing: index"), std::string::npos);
+  EXPECT_NE(html.find("id=\"raydata\""), std::string::npos);
+}
+
+TEST(Compare, CellFaceAgainstRegularSamplingIsRegistered) {
+  const auto r = run_command(kCli + " compare levoy levoy" + kSmall +
+                             " --set view.eye=[1.6,1.3,2.5] --set-b reconstruction.sampling.pattern=CF --format json" + kLow);
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = json_of(r.out);
+  const auto& d = j["pairs"][0]["data"];
+  EXPECT_EQ(d["pairing"], "registered");
+  EXPECT_NE(d["pairing_reason"].get<std::string>().find("different depth intervals"), std::string::npos);
+  for (const auto& a : d["alphas"]) {
+    ASSERT_GT(a["reached_both"].get<int>(), 0);
+    const auto& g = a["corr"]["grey"];
+    ASSERT_FALSE(g["mean"].is_null());
+    EXPECT_LE(g["max"].get<double>(), 1.0);
+  }
+  // Forcing index pairing is reported as such.
+  const auto ri = run_command(kCli + " compare levoy levoy" + kSmall +
+                              " --set view.eye=[1.6,1.3,2.5] --set-b reconstruction.sampling.pattern=CF --pairing index");
+  ASSERT_EQ(ri.code, 0);
+  EXPECT_NE(ri.out.find("pairing index: index by index, as requested"), std::string::npos) << ri.out;
+}
+
+TEST(Compare, FailAboveGatesTheExitCode) {
+  const std::string base = kCli + " compare levoy voltx" + kSmall;
+  const auto over = run_command(base + " --fail-above mae=0,rmse=1000 2>&1");
+  EXPECT_EQ(over.code, 1) << over.out;
+  EXPECT_NE(over.out.find("bound exceeded: A - B: mae"), std::string::npos) << over.out;
+  const auto under = run_command(base + " --fail-above mae=1000 --fail-above nsd_abs_0.95=1000");
+  EXPECT_EQ(under.code, 0) << under.out;
+  const auto j = json_of(run_command(base + " --fail-above rmse=0 --format json").out);
+  ASSERT_EQ(j["bounds"].size(), 1u);
+  EXPECT_EQ(j["bounds"][0]["exceeded"], true);
+}
+
+TEST(Compare, UsageErrors) {
+  const auto unknown = run_command(kCli + " compare levoy levoy --fail-above bogus=1 2>&1");
+  EXPECT_EQ(unknown.code, 2);
+  EXPECT_NE(unknown.out.find("unknown metric \"bogus\""), std::string::npos) << unknown.out;
+  EXPECT_NE(unknown.out.find("nsd_abs_0.95"), std::string::npos) << "lists the allowed names";
+  EXPECT_NE(unknown.out.find("corr_deficit_0.75"), std::string::npos);
+  EXPECT_EQ(run_command(kCli + " compare levoy levoy --fail-above mae=abc 2>&1").code, 2);
+  EXPECT_EQ(run_command(kCli + " compare levoy levoy --alpha 1.5 2>&1").code, 2);
+  EXPECT_EQ(run_command(kCli + " compare levoy levoy --format xml 2>&1").code, 2);
+  const auto three = run_command(kCli + " compare levoy voltx shear-warp 2>&1");
+  EXPECT_EQ(three.code, 2);
+  EXPECT_NE(three.out.find("--reference"), std::string::npos);
+  EXPECT_EQ(run_command(kCli + " compare levoy 2>&1").code, 2);
+  // Repeatable options take one value each, so inputs may follow them.
+  EXPECT_EQ(run_command(kCli + " compare --set-b image.width=16 --fail-above mae=1000 levoy levoy 2>&1").code, 3)
+      << "two sizes: the images differ in size";
+  // As dvrdiff render: neither a file nor a preset is an unreadable input.
+  const auto unknown_preset = run_command(kCli + " compare levoy nosuchpreset 2>&1");
+  EXPECT_EQ(unknown_preset.code, 3);
+  EXPECT_NE(unknown_preset.out.find("nosuchpreset: no such spec file or preset"), std::string::npos);
+}
+
+TEST(Compare, UnreadableInputs) {
+  const TempDir tmp("unreadable");
+  const fs::path& dir = tmp.path;
+  const auto missing = run_command(kCli + " compare " + (dir / "nothere.exr").string() + " levoy 2>&1");
+  EXPECT_EQ(missing.code, 3);
+  EXPECT_NE(missing.out.find("nothere.exr: no such file"), std::string::npos) << missing.out;
+  std::ofstream(dir / "garbage.exr") << "not an image";
+  EXPECT_EQ(run_command(kCli + " compare " + (dir / "garbage.exr").string() + " levoy 2>&1").code, 3);
+  std::ofstream(dir / "truncated.exr") << "v/1\x01garbage";
+  EXPECT_EQ(run_command(kCli + " compare " + (dir / "truncated.exr").string() + " levoy 2>&1").code, 3);
+}
+
+TEST(Compare, RenderedFilesAgainstSpecs) {
+  const TempDir tmp("files");
+  const fs::path& dir = tmp.path;
+  const std::string a = (dir / "a.exr").string(), rec = (dir / "a_rec.exr").string();
+  ASSERT_EQ(run_command(kCli + " render levoy" + kSmall + " -o " + a + " --records " + rec).code, 0);
+  // Flat image and records together, against the same spec rendered on the fly.
+  auto r = run_command(kCli + " compare " + a + "+" + rec + " levoy" + kSmall + kLow + " --format json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  auto j = json_of(r.out);
+  EXPECT_EQ(j["pairs"][0]["image"]["channels"]["R"]["mae"], 0.0);
+  EXPECT_EQ(j["pairs"][0]["data"]["alphas"][0]["nsd"]["max"], 0);
+  // The deep file alone: its image is the flattened records.
+  r = run_command(kCli + " compare " + rec + " " + a + " --format json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  j = json_of(r.out);
+  EXPECT_LT(j["pairs"][0]["image"]["channels"]["grey"]["max_abs"].get<double>(), 1e-6);
+  EXPECT_TRUE(j["pairs"][0]["data"].is_null()) << "the flat file has no records";
+  // A flat image alone gives image-level metrics only, and says so.
+  r = run_command(kCli + " compare " + a + " levoy" + kSmall);
+  ASSERT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("no sample records"), std::string::npos) << r.out;
+  // --set-a and --set-b do not apply to files (--set applies to the spec inputs only).
+  EXPECT_EQ(run_command(kCli + " compare " + a + " levoy --set-a image.width=8 2>&1").code, 2);
+}
+
+TEST(Compare, EveryInputAgainstAReference) {
+  const TempDir tmp("reference");
+  const fs::path& dir = tmp.path;
+  const auto r = run_command(kCli + " compare voltx shear-warp opacity-weighting --reference levoy" + kSmall +
+                             " -o " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* p : {"A - R", "B - R", "C - R"}) EXPECT_NE(r.out.find(p), std::string::npos) << p;
+  EXPECT_TRUE(fs::exists(dir / "A-R" / "metrics.exr"));
+  EXPECT_TRUE(fs::exists(dir / "C-R" / "nsd_0.75_rainbow.png"));
+  const std::string html = read(dir / "report.html");
+  EXPECT_NE(html.find("<svg class=\"chart\""), std::string::npos) << "the Fig. 8 bar chart";
+  EXPECT_NE(html.find("as the paper's Fig. 8"), std::string::npos);
+  // The reference may be one of the inputs: it is not compared with itself.
+  const auto s = run_command(kCli + " compare levoy voltx --reference levoy" + kSmall);
+  ASSERT_EQ(s.code, 0) << s.out;
+  EXPECT_NE(s.out.find("B - A"), std::string::npos) << s.out;
+  EXPECT_EQ(s.out.find("A - A"), std::string::npos);
+}
+
+TEST(Compare, ReportOpensInHeadlessChromium) {
+  std::string browser;
+  for (const char* b : {"chromium", "chromium-browser", "google-chrome"})
+    if (test::have_command(b)) {
+      browser = b;
+      break;
+    }
+  if (browser.empty()) GTEST_SKIP() << "chromium is not installed (apt-get install chromium): report check skipped";
+  const TempDir tmp("chromium");
+  const fs::path& dir = tmp.path;
+  ASSERT_EQ(run_command(kCli + " compare levoy levoy" + kSmall +
+                        " --set view.eye=[1.6,1.3,2.5] --set-b reconstruction.sampling.pattern=CF -o " + dir.string() + kLow)
+                .code,
+            0);
+  const std::string url = "file://" + fs::absolute(dir / "report.html").string() + "#selftest";
+  const auto r = run_command(browser +
+                             " --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run"
+                             " --user-data-dir=" + (dir / "profile").string() +
+                             " --virtual-time-budget=15000 --dump-dom '" + url + "' 2>/dev/null");
+  ASSERT_NE(r.out.find("data-selftest="), std::string::npos) << "the page's script did not run:\n"
+                                                             << r.out.substr(0, 2000);
+  EXPECT_NE(r.out.find("data-selftest=\"ok: 1 ray viewers\""), std::string::npos)
+      << r.out.substr(r.out.find("data-selftest="), 600);
+  // The ray viewer drew its plots into the page.
+  EXPECT_NE(r.out.find("class=\"plot\""), std::string::npos);
+  EXPECT_NE(r.out.find("accumulated opacity"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace dvrdiff

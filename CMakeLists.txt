@@ -71,3 +71,25 @@ endif()
 if(DVRDIFF_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# Install and package: `cmake --install build --prefix P` installs the libraries, headers
+# (P/include/dvrdiff/<module>/x.hpp), the dvrdiff command and the CMake package
+# (P/lib/cmake/dvrdiff), so that another project does find_package(dvrdiff 0.1 REQUIRED).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/DvrdiffPackage.cmake)
+
+# API documentation: `cmake --build build --target doc` runs Debian's doxygen over the
+# public headers when it is installed (build/doc/html/index.html); nothing else needs it.
+find_package(Doxygen QUIET)
+if(DOXYGEN_FOUND)
+  set(DVRDIFF_DOXYGEN_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/docs ${CMAKE_CURRENT_SOURCE_DIR}/CHANGELOG.md")
+  string(APPEND DVRDIFF_DOXYGEN_INPUT " ${PROJECT_BINARY_DIR}/generated/core")
+  foreach(module IN LISTS DVRDIFF_MODULES)
+    string(APPEND DVRDIFF_DOXYGEN_INPUT " ${CMAKE_CURRENT_SOURCE_DIR}/${module}")
+  endforeach()
+  configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/Doxyfile.in ${PROJECT_BINARY_DIR}/Doxyfile @ONLY)
+  add_custom_target(doc
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${PROJECT_BINARY_DIR}/doc
+    COMMAND ${DOXYGEN_EXECUTABLE} ${PROJECT_BINARY_DIR}/Doxyfile
+    WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+    COMMENT "API documentation (doxygen) in ${PROJECT_BINARY_DIR}/doc/html" VERBATIM)
+endif()

@@ -1,5 +1,5 @@
 // dvrdiff presets (the taxonomy of the paper's Tables 3 and 4, read from the preset specs
-// themselves) and dvrdiff spec show|check.
+// themselves) and dvrdiff spec show|check|reference.
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -7,6 +7,7 @@
 
 #include "cli/commands.hpp"
 #include "core/presets.hpp"
+#include "core/spec_reference.hpp"
 
 namespace dvrdiff::cli {
 namespace {
@@ -130,7 +131,7 @@ void add_presets_command(CLI::App& app, Command& chosen) {
 }
 
 void add_spec_command(CLI::App& app, Command& chosen) {
-  CLI::App* spec = app.add_subcommand("spec", "show or check specs");
+  CLI::App* spec = app.add_subcommand("spec", "show or check specs; list every spec key");
   spec->require_subcommand(1);
 
   auto show = std::make_shared<SpecOptions>();
@@ -157,6 +158,23 @@ void add_spec_command(CLI::App& app, Command& chosen) {
                 << (s.algorithm.preset.empty() ? std::string("no preset")
                                                : "preset " + s.algorithm.preset)
                 << ", engine " << enum_name<Engine>(kEngines, s.algorithm.engine) << ")\n";
+      return 0;
+    };
+  });
+
+  auto format = std::make_shared<std::string>("markdown");
+  CLI::App* r = spec->add_subcommand(
+      "reference", "every spec key with its values, default and meaning (docs/spec-reference.md)");
+  r->add_option("--format", *format, "markdown or json")
+      ->check(CLI::IsMember({"markdown", "json"}))
+      ->default_str("markdown");
+  r->callback([format, &chosen] {
+    chosen.name = "spec reference";
+    chosen.run = [format] {
+      if (*format == "json")
+        std::cout << spec_reference_json().dump(2, ' ', true) << "\n";
+      else
+        std::cout << spec_reference_markdown();
       return 0;
     };
   });

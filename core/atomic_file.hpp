@@ -10,9 +10,12 @@
 
 namespace dvrdiff {
 
+// One output file in the making: write to temporary(), then commit(). Not copyable.
 class AtomicFile {
  public:
-  // Chooses a temporary name beside `target` ("<target>.tmp-<pid>-<n>"); nothing is created.
+  // Chooses a temporary name beside `target` ("<target>.tmp-<pid>-<n>", in the same
+  // directory so that the rename is atomic) and registers it for interrupt cleanup;
+  // nothing is created.
   explicit AtomicFile(std::filesystem::path target);
   ~AtomicFile();  // removes the temporary file unless commit() succeeded
   AtomicFile(const AtomicFile&) = delete;
@@ -21,7 +24,9 @@ class AtomicFile {
   const std::filesystem::path& target() const noexcept { return target_; }
   const std::filesystem::path& temporary() const noexcept { return temporary_; }
 
-  // Renames the temporary over the target. Throws an Output error naming the target.
+  // fsyncs the temporary and renames it over the target (replacing an existing file).
+  // Throws an Output error naming the target when the temporary is missing or the rename
+  // fails; the temporary is then still removed by the destructor.
   void commit();
 
  private:
@@ -32,14 +37,17 @@ class AtomicFile {
 };
 
 // Writes `target` through an AtomicFile: `write(temporary_path)` produces the file (and may
-// throw), then it is committed. Errors name the target.
+// throw), then it is committed. A dvrdiff::Error from `write` passes unchanged; any other
+// exception becomes an Output error naming the target. On failure nothing is left behind.
 void write_atomically(const std::filesystem::path& target,
                       const std::function<void(const std::filesystem::path&)>& write);
 
-// Writes bytes to `target` atomically (flushed and fsync'ed before the rename).
+// Writes bytes to `target` atomically (flushed and fsync'ed before the rename). Throws an
+// Output error naming the target when it cannot be created or written.
 void write_file_atomically(const std::filesystem::path& target, const std::string& bytes);
 
-// Installs SIGINT/SIGTERM handlers that unlink live temporary files and exit with 130.
+// Installs SIGINT/SIGTERM handlers that unlink live temporary files and exit with 130
+// (ExitCode::Interrupted). Call once, early in main(); library code never calls it.
 void install_interrupt_cleanup();
 
 }  // namespace dvrdiff

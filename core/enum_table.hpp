@@ -11,6 +11,9 @@
 
 namespace dvrdiff {
 
+// One row of an enum table: an enumerator with its spellings and meaning. Tables are
+// `inline constexpr EnumEntry<E> kNames[] = {...}` arrays beside their enum, one row per
+// enumerator, in the order they are listed to users.
 template <class E>
 struct EnumEntry {
   E value;
@@ -19,13 +22,16 @@ struct EnumEntry {
   std::string_view alias = {};   // an accepted other spelling, or empty
 };
 
-// Edit distance, for "did you mean" suggestions.
+// Levenshtein distance between a and b (insertions, deletions and substitutions each
+// count 1; letters compare case-insensitively), for "did you mean" suggestions.
 std::size_t edit_distance(std::string_view a, std::string_view b);
 
-// The candidate closest to `word` when it is close enough to be a plausible typo, else "".
+// The candidate closest to `word` by edit_distance() when it is a plausible typo (at most a
+// third of the longer word's letters differ, and at least one edit is allowed), else "".
+// Ties go to the earlier candidate.
 std::string closest_match(std::string_view word, const std::vector<std::string>& candidates);
 
-// "A, B, C": the canonical names of a table.
+// "A, B, C": the canonical names of a table, in table order (aliases are not listed).
 template <class E>
 std::string enum_names(std::span<const EnumEntry<E>> table) {
   std::string out;
@@ -36,6 +42,7 @@ std::string enum_names(std::span<const EnumEntry<E>> table) {
   return out;
 }
 
+// The canonical name of `value` in `table`, or "?" when the table has no row for it.
 template <class E>
 std::string_view enum_name(std::span<const EnumEntry<E>> table, E value) {
   for (const auto& e : table)
@@ -44,8 +51,9 @@ std::string_view enum_name(std::span<const EnumEntry<E>> table, E value) {
 }
 
 // Parses `text` against the table (canonical names and aliases, exact and then
-// case-insensitive). On failure throws a Spec error naming `key`, the value, a suggestion
-// and the allowed names.
+// case-insensitive). On failure throws a Spec error naming `key` (the key path, used only
+// for the message), the value, a suggestion and the allowed names:
+// `pipeline_order: unknown value "COLR"; did you mean "COLOR"? expected DATA, COLOR, COLOR_OW`.
 template <class E>
 E parse_enum(std::span<const EnumEntry<E>> table, std::string_view text, std::string_view key);
 

@@ -28,25 +28,34 @@ enum class ExitCode : int {
   Interrupted = 130,  // SIGINT; no partial output is left behind
 };
 
+// The exception every dvrdiff function throws for a problem it can name. what() is one
+// line without a trailing newline: "<where>: <value> (expected <what is allowed>)".
 class Error : public std::runtime_error {
  public:
+  // `kind` decides the exit code; `message` is the whole text (context included).
   Error(ErrorKind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
   ErrorKind kind() const noexcept { return kind_; }
-  // A copy of this error with "context: " put in front of the message.
+  // A copy of this error, of the same kind, with "context: " put in front of the message
+  // (context is typically a file name or "preset NAME").
   Error with_context(std::string_view context) const;
 
  private:
   ErrorKind kind_;
 };
 
+// The process exit code of a failure of `kind`: Usage and Spec -> 2, Input and Output -> 3,
+// Internal -> 4 (the values of ExitCode).
 int exit_code(ErrorKind kind) noexcept;
 
+// Throw Error(ErrorKind::Spec, message) and Error(ErrorKind::Input, message).
 [[noreturn]] void throw_spec_error(const std::string& message);
 [[noreturn]] void throw_input_error(const std::string& message);
 
 }  // namespace dvrdiff
 
-// Debug-only invariant check, compiled out in Release (like pbrt's DCHECK).
+// Debug-only invariant check, compiled out in Release (like pbrt's DCHECK): when NDEBUG is
+// not defined and `cond` is false, prints file, line and the condition to stderr and aborts.
+// For a caller's bug, never for bad input (that throws an Error).
 #ifdef NDEBUG
 #define DVRDIFF_DCHECK(cond) ((void)0)
 #else

@@ -12,32 +12,42 @@
 
 namespace dvrdiff {
 
+// How to render (not what: that is the Spec). None of these change the image: the same
+// spec gives bit-identical output for any thread count.
 struct RenderOptions {
-  int threads = 0;              // 0: all hardware threads
-  bool records = false;         // keep sample records
-  double records_alpha = 1.0;   // stop recording a pixel once its opacity reaches this
-  // Called after each finished tile with (tiles done, tiles in all), from worker threads.
+  int threads = 0;              // worker threads, >= 0; 0: all hardware threads
+  bool records = false;         // keep sample records (Frame::records)
+  // In (0, 1]: stop recording a pixel once its accumulated opacity reaches this (the
+  // record that reaches it is kept); 1 records every contribution.
+  double records_alpha = 1.0;
+  // Called after each finished tile with (tiles done, tiles in all), from worker threads,
+  // so it must be thread-safe and quick; may be empty.
   std::function<void(std::size_t, std::size_t)> progress;
 };
 
+// What one render computed. Counters are exact and deterministic; times are wall clock.
+// The counters prove the Plan: gradient_evaluations is 0 when nothing needs gradients.
 struct FrameStats {
   double render_ms = 0;        // the render alone: no loading, no writing
   double setup_ms = 0;         // classification tables, empty-space scene (part of render_ms)
   double embree_ms = 0;        // building the Embree scene (part of setup_ms)
-  int threads = 1;
-  std::uint64_t rays = 0;
+  int threads = 1;             // worker threads used
+  std::uint64_t rays = 0;      // primary rays (image-order engine; supersampled rays count)
   std::uint64_t rays_hit = 0;            // rays that met the volume's domain
   std::uint64_t samples = 0;             // sample points reconstructed and classified
   std::uint64_t samples_skipped = 0;     // intervals in empty space, never evaluated
   std::uint64_t intervals_composited = 0;
   std::uint64_t gradient_evaluations = 0;
   std::uint64_t voxels_classified = 0;   // COLOR pipelines: grid points classified per frame
-  std::uint64_t early_terminations = 0;
-  std::uint64_t records = 0;
-  std::uint64_t macrocells = 0;
-  std::uint64_t macrocells_empty = 0;
-  std::uint64_t empty_space_queries = 0;
+  std::uint64_t early_terminations = 0;  // rays stopped by reconstruction.termination
+  std::uint64_t records = 0;             // sample records kept
+  std::uint64_t macrocells = 0;          // macrocells of the empty-space bounds
+  std::uint64_t macrocells_empty = 0;    // of which empty for this classification
+  std::uint64_t empty_space_queries = 0;  // Embree queries for non-empty intervals
 
+  // Adds o's per-ray and per-sample counters (rays ... empty_space_queries, except the
+  // per-frame voxels_classified, macrocells and macrocells_empty) to these: merging the
+  // stats of tiles.
   void add_counters(const FrameStats& o) noexcept {
     rays += o.rays;
     rays_hit += o.rays_hit;
@@ -49,12 +59,15 @@ struct FrameStats {
     records += o.records;
     empty_space_queries += o.empty_space_queries;
   }
+  // Every field as a JSON object keyed by the field names (what `dvrdiff render --stats`
+  // prints).
   Json to_json() const;
 };
 
+// The result of a render.
 struct Frame {
-  Image image;
-  std::optional<SampleRecords> records;
+  Image image;                           // width x height of the spec, associated RGBA
+  std::optional<SampleRecords> records;  // present when RenderOptions::records was set
   FrameStats stats;
 };
 

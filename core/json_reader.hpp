@@ -17,33 +17,48 @@
 
 namespace dvrdiff {
 
+// JSON values keep their keys in insertion order, so specs print in the paper's order.
 using Json = nlohmann::ordered_json;
 
-// A short rendering of a JSON value for messages (strings quoted, long values cut).
+// A short rendering of a JSON value for messages: compact JSON (strings quoted), cut to
+// 57 characters plus "..." when longer than 60.
 std::string json_brief(const Json& value);
 
+// Reads one JSON object of a spec. Every accessor records the key as one this object may
+// hold (for suggestions); the value accessors also mark it as read. All errors are Spec
+// errors whose message starts with the key path. `object` must outlive the reader.
 class ObjectReader {
  public:
-  // `path` is the key path of this object ("" for the top level).
+  // `path` is the key path of this object ("" for the top level, "scene.volume", ...).
+  // Throws a Spec error when `object` is not a JSON object.
   ObjectReader(const Json& object, std::string path);
 
   const std::string& path() const noexcept { return path_; }
+  // "path.key" ("key" at the top level).
   std::string key_path(std::string_view key) const;
+  // Whether the object has `key` (does not mark it as read).
   bool has(std::string_view key) const;
-  // The value at key (marked as read), or nullptr.
+  // The value at key (marked as read), or nullptr when absent.
   const Json* get(std::string_view key);
+  // The value at key (marked as read); throws "path.key: missing (...)" when absent.
   const Json& require(std::string_view key);
 
+  // The value at key converted, or `fallback` when the key is absent. Throw when the value
+  // has the wrong type: number() needs a finite number, integer() an integral number that
+  // fits an int (2 and 2.0 both do), boolean() true or false, string() a string.
   double number(std::string_view key, double fallback);
   int integer(std::string_view key, int fallback);
   bool boolean(std::string_view key, bool fallback);
   std::string string(std::string_view key, const std::string& fallback);
+  // A string naming a row of `table` (see parse_enum), or `fallback` when absent.
   template <class E>
   E enumeration(std::span<const EnumEntry<E>> table, std::string_view key, E fallback);
 
-  // Throws for keys nothing read.
+  // Throws for the first key nothing read, with the closest key this object may hold
+  // suggested and all of them listed. Call it after reading every key of the object.
   void finish() const;
 
+  // Throws "path.key: <value> (expected <expected>)".
   [[noreturn]] void fail(std::string_view key, const Json& value, std::string_view expected) const;
 
  private:
@@ -53,12 +68,17 @@ class ObjectReader {
   mutable std::set<std::string, std::less<>> looked_up_;  // keys this object may hold
 };
 
-// Typed conversions of a value found at `path` (for array elements and nested values).
+// Typed conversions of a value found at `path` (for array elements and nested values);
+// `path` only names the value in messages. Each throws a Spec error
+// "path: <value> (expected ...)" on a wrong type: json_number needs a finite number,
+// json_integer an integral number within int's range, json_string a string.
 double json_number(const Json& value, const std::string& path);
 int json_integer(const Json& value, const std::string& path);
 std::string json_string(const Json& value, const std::string& path);
+// An array of min_count to max_count finite numbers (elements named path[i] in messages).
 std::vector<double> json_numbers(const Json& value, const std::string& path,
                                  std::size_t min_count, std::size_t max_count);
+// Throws the Spec error "path: <json_brief(value)> (expected <expected>)".
 [[noreturn]] void fail_value(const std::string& path, const Json& value,
                              std::string_view expected);
 

@@ -11,8 +11,10 @@
 
 namespace dvrdiff {
 
+// SampleRecord::source of a contribution that came from no single cell or voxel.
 inline constexpr std::uint32_t kNoSource = std::numeric_limits<std::uint32_t>::max();
 
+// One contribution to one pixel.
 struct SampleRecord {
   float t0 = 0;  // depth interval along the pixel's view ray (world units from the eye
   float t1 = 0;  // or, for parallel views, from the image plane); t0 <= t1
@@ -21,10 +23,13 @@ struct SampleRecord {
   // records of a pixel front to back with "over" reproduces the pixel (for MIP, the record
   // that was kept).
   float r = 0, g = 0, b = 0;
-  float alpha = 0;      // opacity after interval-length correction
-  float alpha_raw = 0;  // opacity before interval-length correction
-  float accumulated_alpha = 0;  // accumulated opacity of the pixel after this record
-  std::uint32_t source = kNoSource;  // linear cell or voxel index, kNoSource if none
+  float alpha = 0;      // opacity after interval-length correction, [0, 1]
+  float alpha_raw = 0;  // opacity before interval-length correction, [0, 1]
+  float accumulated_alpha = 0;  // accumulated opacity of the pixel after this record, [0, 1]
+  // Where it came from: a cell, numbered i + (nx-1) (j + (ny-1) k) by its lowest corner
+  // (i, j, k) (CELL model), or a voxel, numbered Volume::index(i, j, k) (VOXEL model);
+  // kNoSource if none or when the number does not fit.
+  std::uint32_t source = kNoSource;
 
   friend bool operator==(const SampleRecord&, const SampleRecord&) = default;
 };
@@ -32,15 +37,16 @@ struct SampleRecord {
 // All records of one frame. Pixels are row-major, y = 0 at the top.
 class SampleRecords {
  public:
-  SampleRecords() = default;
-  SampleRecords(int width, int height);  // every pixel without records
+  SampleRecords() = default;  // 0 x 0
+  // Every pixel without records. Throws an Internal error for a negative size.
+  SampleRecords(int width, int height);
 
-  int width() const noexcept { return width_; }
-  int height() const noexcept { return height_; }
-  std::size_t pixel_count() const noexcept { return offsets_.size() - 1; }
-  std::size_t total() const noexcept { return records_.size(); }
+  int width() const noexcept { return width_; }    // pixels
+  int height() const noexcept { return height_; }  // pixels
+  std::size_t pixel_count() const noexcept { return offsets_.size() - 1; }  // width * height
+  std::size_t total() const noexcept { return records_.size(); }  // records of all pixels
 
-  // Records of pixel p = y * width + x, front to back.
+  // Records of pixel p = y * width + x (p < pixel_count(), unchecked), front to back.
   std::span<const SampleRecord> pixel(std::size_t p) const noexcept {
     return {records_.data() + offsets_[p], records_.data() + offsets_[p + 1]};
   }
@@ -48,21 +54,27 @@ class SampleRecords {
     return pixel(static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) +
                  static_cast<std::size_t>(x));
   }
+  // Number of records of pixel p.
   std::size_t count(std::size_t p) const noexcept { return offsets_[p + 1] - offsets_[p]; }
 
+  // pixel_count() + 1 offsets into records(): pixel p holds [offsets[p], offsets[p + 1]).
   const std::vector<std::uint64_t>& offsets() const noexcept { return offsets_; }
+  // Every record, pixel after pixel in row-major order.
   const std::vector<SampleRecord>& records() const noexcept { return records_; }
 
-  // Builds from per-pixel lists (e.g. one per tile, gathered in pixel order).
+  // Builds from width * height per-pixel lists in row-major pixel order (an Internal error
+  // when the number of lists is off).
   static SampleRecords from_lists(int width, int height,
                                   const std::vector<std::vector<SampleRecord>>& per_pixel);
-  // Builds from per-tile results: the image is cut into tile x tile squares numbered
-  // row-major; tile t holds its pixels' records in its own row-major pixel order, and
-  // counts[t] the number per pixel. The records come out in image pixel order.
+  // Builds from per-tile results: the image is cut into tile x tile squares (tile >= 1
+  // pixels; those on the right and bottom edges may be smaller) numbered row-major; tile t
+  // holds its pixels' records in its own row-major pixel order, and counts[t] the number
+  // per pixel. The records come out in image pixel order.
   static SampleRecords from_tiles(int width, int height, int tile,
                                   const std::vector<std::vector<SampleRecord>>& records,
                                   const std::vector<std::vector<std::uint32_t>>& counts);
-  // Builds from counts per pixel and the flat array; throws when they disagree.
+  // Builds from width * height counts per pixel and the flat array; throws an Input error
+  // when the number of counts or their sum disagrees with the records.
   static SampleRecords from_counts(int width, int height, std::span<const std::uint32_t> counts,
                                    std::vector<SampleRecord> records);
 
@@ -75,7 +87,8 @@ class SampleRecords {
   std::vector<SampleRecord> records_;
 };
 
-// Bitwise equality (NaN scalars compare equal to NaN): what a file round trip must keep.
+// Bitwise equality of size, offsets and every field of every record (so NaN scalars compare
+// equal to NaN, and -0 differs from +0): what a file round trip must keep.
 bool bitwise_equal(const SampleRecords& a, const SampleRecords& b) noexcept;
 
 }  // namespace dvrdiff

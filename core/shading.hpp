@@ -1,7 +1,10 @@
-// Phong shading with depth cueing (Levoy 1988), per colour channel:
-//   c = C ka + C / (k1 + k2 d) * (kd max(0, N.L) + ks max(0, N.H)^n) * light
-// N = grad f / |grad f|; a zero gradient leaves the ambient term only. Works on the
-// unassociated colour; associated colours are shaded as C = S / alpha and re-associated.
+// Phong shading with depth cueing (Levoy 1988), per colour channel and summed over lights:
+//   c = C ka + (C kd max(0, N.L) + ks max(0, N.H)^n) * light / (k1 + k2 d)
+// N = grad f / |grad f|, L the unit direction toward the light, H the unit half-way vector
+// of L and the direction toward the viewer; the specular term is the light's colour, not
+// the material's. A zero gradient leaves the ambient term only. Works on the unassociated
+// colour; associated colours are shaded as C = S / alpha and re-associated. The
+// coefficients are color_lighting.lighting's (LightingSpec).
 #pragma once
 
 #include <array>
@@ -15,18 +18,25 @@ namespace dvrdiff {
 
 using Vec3f = std::array<float, 3>;
 
+// A light as the shader uses it.
 struct ShadingLight {
-  Vec3f direction;  // unit, toward the light
-  Vec3f color;
+  Vec3f direction;  // unit, toward the light (world)
+  Vec3f color;      // per channel, >= 0
 };
 
+// The shading of one frame, set up once from the spec (lights normalised, H per light).
 class Shader {
  public:
-  // `view_direction` is the unit direction the rays travel (for headlights and H).
+  // `view_direction` is the unit world direction the rays travel (for headlights, which
+  // shine along it, and for H). H is fixed per light: exact for parallel views.
   Shader(const Spec& spec, const std::array<double, 3>& view_direction);
 
+  // Whether the spec asks for Phong lighting; when false, callers skip shade().
   bool enabled() const noexcept { return enabled_; }
-  // Shades m (associated or not) with gradient g at depth d (distance from the image plane).
+  // Shades m (associated when `associated`, with opacity m.a in [0, 1]) with gradient g (any
+  // length and units; only its direction matters) at depth d, the distance from the image
+  // plane in world units (for the depth cue). Returns the shaded material, associated
+  // like m, with the same opacity.
   Material shade(const Material& m, bool associated, const Vec3f& g, double depth) const noexcept;
 
  private:

@@ -13,14 +13,24 @@
 
 namespace dvrdiff {
 
+// The complete spec as JSON: every item of the chosen variants (and none of the others),
+// enums by their canonical names, numbers with round-trip precision, groups in the order
+// of the paper's Tables 1 and 2. spec_from_json(to_json(s)) == s for every valid s.
+// Does not validate.
 Json to_json(const Spec& spec);
-// Pretty JSON text (2-space indent, ASCII only, short arrays on one line), as written into
-// output files.
+// Pretty JSON text of to_json(spec) with a final newline (2-space indent, ASCII only,
+// short arrays on one line), as written into output files and by `dvrdiff spec show`.
 std::string dump_spec(const Spec& spec);
+// Any JSON value in that layout; `indent` is the column the value starts at (nested
+// lines are indented from it). No final newline.
 std::string pretty_json(const Json& json, int indent = 0);
 
 // Reads a spec object over `base` (items the object omits keep base's values; by default the
-// default spec), then validates it. Errors name the key path.
+// default spec), then validates it. Throws a Spec error naming the key path for an unknown
+// key, a wrong type, an unknown enum value or an invalid value (see validate()). When an
+// object changes its variant ("pattern": "CF" over a REG base), the new variant starts
+// from its own defaults, not from base's items. Note: only the one-argument form (base =
+// default_spec()) is defined so far; a call of the two-argument form does not link.
 Spec spec_from_json(const Json& json);
 Spec spec_from_json(const Json& json, const Spec& base);
 
@@ -32,7 +42,9 @@ Spec spec_from_json(const Json& json, const Spec& base);
 Json merge_spec_patch(Json base, const Json& patch);
 
 // "reconstruction.sampling.step=0.5" -> {"reconstruction":{"sampling":{"step":0.5}}}.
-// The value is read as JSON when it parses as JSON, else as a string.
+// The value is read as JSON when it parses as JSON, else as a string ("pipeline_order=DATA"
+// gives the string "DATA"). Throws a Usage error without "=", with an empty path or with an
+// empty key ("a..b=1").
 Json parse_set_override(std::string_view assignment);
 
 }  // namespace dvrdiff

@@ -11,8 +11,10 @@
 
 namespace dvrdiff {
 
+// Where the volume comes from: a built-in generator or a file.
 enum class VolumeSource { Generator, File };
 
+// The built-in test volumes (docs/data.md; data/generators.hpp makes them).
 enum class Generator { Checkerboard, Ramp, MarschnerLobb, VfCheckerboard };
 inline constexpr EnumEntry<Generator> kGenerators[] = {
     {Generator::Checkerboard, "checkerboard", "3DCheckerBoard(n, d, L, H) of the paper's Eq. 5",
@@ -34,6 +36,7 @@ inline constexpr EnumEntry<CheckerRule> kCheckerRules[] = {
      "L where floor((i+j+k)/d) is odd (Eq. 5 literally; diagonal slabs for d > 1)"},
 };
 
+// The direction a Ramp rises in: beta of the paper's Eq. 6-7 per sample (i, j, k).
 enum class RampAxis { X, Y, Z, XYZ };
 inline constexpr EnumEntry<RampAxis> kRampAxes[] = {
     {RampAxis::X, "x", "beta = i/(n-1)"},
@@ -49,6 +52,7 @@ inline constexpr EnumEntry<Lattice> kLattices[] = {
     {Lattice::Cell, "cell", "x_i = -1 + (2i+1)/n: samples at cell centres"},
 };
 
+// The file format of scene.volume.file.
 enum class VolumeFormat { Auto, Nrrd, Den, Raw };
 inline constexpr EnumEntry<VolumeFormat> kVolumeFormats[] = {
     {VolumeFormat::Auto, "auto", "by extension: .nrrd/.nhdr NRRD, .den VolPack, else raw"},
@@ -57,6 +61,7 @@ inline constexpr EnumEntry<VolumeFormat> kVolumeFormats[] = {
     {VolumeFormat::Raw, "raw", "headerless samples; type, dims and endianness given"},
 };
 
+// Byte order of multi-byte samples in a raw file.
 enum class Endian { Little, Big };
 inline constexpr EnumEntry<Endian> kEndians[] = {
     {Endian::Little, "little", "least significant byte first"},
@@ -66,8 +71,8 @@ inline constexpr EnumEntry<Endian> kEndians[] = {
 // The fixed Fig. 19 table: per block (numbered 3*row + column, row 0 at the bottom) and per
 // axis (x, y, z) the half period d and the step.
 struct VfBlock {
-  std::array<int, 3> d;
-  std::array<int, 3> step;
+  std::array<int, 3> d;     // half period of the triangle wave per axis, samples, in [1, 1024]
+  std::array<int, 3> step;  // quantisation step per axis, in [1, d]
   friend bool operator==(const VfBlock&, const VfBlock&) = default;
 };
 inline constexpr std::array<VfBlock, 9> kFig19Blocks = {{
@@ -82,41 +87,47 @@ inline constexpr std::array<VfBlock, 9> kFig19Blocks = {{
     {{3, 3, 3}, {3, 2, 3}},
 }};
 
+// A generator and its parameters (only the chosen generator's fields are read). The
+// ranges are those validate() enforces; the spec parser's defaults per generator are in
+// docs/spec-reference.md (n: 3 checkerboard, 4 ramp, 41 marschner-lobb).
 struct GeneratorParams {
   Generator generator = Generator::Checkerboard;
-  int n = 3;             // samples per axis (checkerboard, ramp, marschner-lobb)
-  int d = 1;             // checkerboard check width
-  double low = 0.0;      // L
-  double high = 255.0;   // H
-  CheckerRule rule = CheckerRule::BlockParity;
-  RampAxis axis = RampAxis::X;
-  double fm = 6.0;       // Marschner-Lobb f_M
-  double alpha = 0.25;   // Marschner-Lobb alpha
-  Lattice lattice = Lattice::Node;
-  std::array<VfBlock, 9> blocks = kFig19Blocks;  // vfcheckerboard
-  int block_size = 9;                            // vfcheckerboard block edge
+  int n = 3;             // samples per axis: checkerboard [1, 4096], ramp and ML [2, 4096]
+  int d = 1;             // checkerboard check width, samples, [1, 4096]
+  double low = 0.0;      // L, the low data value (finite; not Marschner-Lobb)
+  double high = 255.0;   // H, the high data value (finite; not Marschner-Lobb)
+  CheckerRule rule = CheckerRule::BlockParity;  // checkerboard
+  RampAxis axis = RampAxis::X;                  // ramp
+  double fm = 6.0;       // Marschner-Lobb f_M, > 0
+  double alpha = 0.25;   // Marschner-Lobb alpha, >= 0
+  Lattice lattice = Lattice::Node;              // Marschner-Lobb
+  std::array<VfBlock, 9> blocks = kFig19Blocks;  // vfcheckerboard: the 3x3 blocks
+  int block_size = 9;                            // vfcheckerboard block edge, [1, 1024]
   friend bool operator==(const GeneratorParams&, const GeneratorParams&) = default;
 };
 
+// A volume file and how to read it.
 struct FileParams {
-  std::string path;
+  std::string path;  // the file, relative to the working directory; never empty when valid
   VolumeFormat format = VolumeFormat::Auto;
   // Raw only (a raw file has no header): sample type, dims, endianness, header bytes to skip.
   ScalarType type = ScalarType::U8;
   Dims dims{0, 0, 0};
   Endian endian = Endian::Little;
-  std::int64_t header_bytes = 0;
-  // Raw always; NRRD/den when given, overriding the file's own values.
+  std::int64_t header_bytes = 0;  // >= 0
+  // Raw always; NRRD/den when given, overriding the file's own values. World units;
+  // spacing entries > 0. Empty: the file's values (raw: spacing 1, origin 0).
   std::optional<std::array<double, 3>> spacing;
   std::optional<std::array<double, 3>> origin;
   bool allow_nonfinite = false;  // accept NaN/Inf samples instead of failing
   friend bool operator==(const FileParams&, const FileParams&) = default;
 };
 
+// scene.volume: `source` says which of `generator` and `file` is meant; the other is ignored.
 struct VolumeSpec {
   VolumeSource source = VolumeSource::Generator;
-  GeneratorParams generator;
-  FileParams file;
+  GeneratorParams generator;  // used when source == Generator
+  FileParams file;            // used when source == File
   friend bool operator==(const VolumeSpec&, const VolumeSpec&) = default;
 };
 
@@ -124,6 +135,7 @@ struct VolumeSpec {
 
 namespace dvrdiff {
 // The format a file is read as: `format` unless Auto, else by extension (.nrrd and .nhdr:
-// NRRD; .den: VolPack; anything else: raw).
+// NRRD; .den: VolPack; anything else: raw; case-insensitive). Never returns Auto; does
+// not open the file.
 VolumeFormat resolve_volume_format(const FileParams& file);
 }  // namespace dvrdiff

@@ -15,6 +15,7 @@
 
 namespace dvrdiff::data {
 
+// How the samples of a NRRD file are encoded.
 enum class NrrdEncoding { Raw, Gzip };
 inline constexpr EnumEntry<NrrdEncoding> kNrrdEncodings[] = {
     {NrrdEncoding::Raw, "raw", "the samples' bytes as they are in memory"},
@@ -23,7 +24,7 @@ inline constexpr EnumEntry<NrrdEncoding> kNrrdEncodings[] = {
 
 // What a NRRD header says, checked: every field we read, with per-axis fields resolved.
 struct NrrdHeader {
-  std::filesystem::path header_path;
+  std::filesystem::path header_path;  // the file read
   int version = 0;  // the digit of NRRD000X
   ScalarType type = ScalarType::U8;
   Endian endian = Endian::Little;  // Little when the header has none (8-bit data)
@@ -38,23 +39,29 @@ struct NrrdHeader {
   std::int64_t byte_skip = 0;  // -1: the data is at the end of the file (raw only)
 };
 
-// Reads and checks the header of a NRRD file. Errors look like
-// `head.nrrd: line 4: unknown encoding "gz2" (expected raw, gzip)`.
+// Reads and checks the header of a NRRD file (not the samples). Throws an Input error for a
+// missing file, an unsupported field value, or a header that is not a 3-D scalar volume;
+// errors look like `head.nrrd: line 4: unknown encoding "gz2" (expected raw, gzip)`.
 NrrdHeader read_nrrd_header(const std::filesystem::path& path);
 
-// Reads a NRRD file (header and samples) into a float32 Volume whose source_type is the
-// file's type. params.spacing/origin override the header's.
+// Reads params.path, a NRRD file (header and samples), into a float32 Volume whose
+// source_type is the file's type. params.spacing/origin (world units) override the
+// header's; params.allow_nonfinite accepts NaN/Inf samples; params.type, dims, endian and
+// header_bytes are ignored (the header says them). Throws an Input error naming the file
+// (header or data file) when anything is missing, truncated or malformed.
 Volume read_nrrd(const FileParams& params);
 
 // Writes `volume` as an attached-header NRRD0004 file (little endian), atomically. `type`
 // defaults to the volume's source_type; integer types need integral, in-range values (an
 // Output error names the first sample that is not). Rectilinear grids are written with
-// their mean spacing and a comment saying so.
+// their mean spacing and a comment saying so. Throws an Output error naming `path` when it
+// cannot be written; nothing is left behind then.
 void write_nrrd(const Volume& volume, const std::filesystem::path& path,
                 NrrdEncoding encoding = NrrdEncoding::Raw,
                 std::optional<ScalarType> type = std::nullopt);
 
-// The bytes write_nrrd() would write (header and data).
+// The bytes write_nrrd() would write (header and data); `what` names the output in error
+// messages.
 std::string nrrd_file_bytes(const Volume& volume, NrrdEncoding encoding,
                             std::optional<ScalarType> type = std::nullopt,
                             const std::string& what = "nrrd");

@@ -15,10 +15,13 @@
 namespace dvrdiff::data {
 
 
-// Reads the volume file params describe: NRRD, VolPack .den or raw. Raw needs params.type
-// and params.dims (a Spec error says so when dims are all 0).
+// Reads the volume file params describe: NRRD, VolPack .den or raw, by
+// resolve_volume_format(params). Raw needs params.type and params.dims (a Spec error says
+// so when dims are all 0). Throws Input errors naming the file (see read_nrrd, read_den,
+// read_raw).
 Volume read_volume(const FileParams& params);
 
+// What a volume file holds, from its header alone.
 struct VolumeFileInfo {
   std::filesystem::path path;
   VolumeFormat format = VolumeFormat::Raw;  // resolved, never Auto
@@ -33,11 +36,13 @@ struct VolumeFileInfo {
   std::vector<std::filesystem::path> data_files;
 };
 
-// Reads only the header (NRRD, .den) or takes params as they are (raw).
+// Reads only the header (NRRD, .den) or takes params as they are (raw: the file is not
+// opened; a Spec error when its dims are all 0). Throws Input errors naming the file like
+// read_volume(). params.spacing/origin override what the header says.
 VolumeFileInfo inspect_volume_file(const FileParams& params);
 
-// One line, e.g. "NRRD, detached header (data in brain.raw), uint16, big
-// endian, gzip, 256x256x109, spacing 1 1 1.5, origin 0 0 0".
+// One line of text without a newline, e.g. "NRRD, detached header (data in brain.raw),
+// uint16, big endian, gzip, 256x256x109, spacing 1 1 1.5, origin 0 0 0".
 std::string describe_format(const VolumeFileInfo& info);
 
 }  // namespace dvrdiff::data

@@ -12,13 +12,15 @@
 namespace dvrdiff::io {
 
 // Writes `records` atomically, ZIPS-compressed, a band of scanlines at a time (so the
-// per-pixel pointer tables stay small). `spec_json` goes into "dvrdiff/spec" unless empty.
-// Throws an Output error naming `path`.
+// per-pixel pointer tables stay small); every field of every record is kept bit for bit.
+// `spec_json` goes into "dvrdiff/spec" unless empty, `version` into "dvrdiff/version"
+// unless null or empty. Throws an Output error naming `path`; nothing is left behind then.
 void write_deep_exr(const SampleRecords& records, const std::filesystem::path& path,
                     const std::string& spec_json, const char* version = writer_version());
 
+// A deep EXR as read back.
 struct DeepExr {
-  SampleRecords records;
+  SampleRecords records;  // pixels row-major, records in file order (front to back)
   std::string spec_json;  // empty when the file has no "dvrdiff/spec" attribute
 };
 

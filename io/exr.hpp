@@ -15,12 +15,15 @@ inline constexpr const char* kSpecAttribute = "dvrdiff/spec";              // re
 inline constexpr const char* kVersionAttribute = "dvrdiff/version";        // writer version
 inline constexpr const char* kChannelOrderAttribute = "dvrdiff/channels";  // extra channel order
 
-// The dvrdiff version written as "dvrdiff/version" (the CMake project version).
+// The dvrdiff version written as "dvrdiff/version": kVersion of core/version.hpp, the CMake
+// project version ("0.1.0").
 const char* writer_version() noexcept;
 
-// Writes `image` atomically (a temporary beside `path`, renamed into place when complete).
-// `spec_json` goes into the "dvrdiff/spec" attribute unless empty. Throws an Output error
-// naming `path`.
+// Writes `image` atomically (a temporary beside `path`, renamed into place when complete):
+// channels R, G, B, A and every extra channel as 32-bit float, ZIP-compressed. `spec_json`
+// (the resolved spec, normally dump_spec()) goes into the "dvrdiff/spec" attribute unless
+// empty; `version` into "dvrdiff/version" unless null or empty. The image must not be empty.
+// Throws an Output error naming `path`; nothing is left behind then.
 void write_exr(const Image& image, const std::filesystem::path& path, const std::string& spec_json,
                const char* version = writer_version());
 

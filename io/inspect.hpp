@@ -11,8 +11,11 @@
 
 namespace dvrdiff::io {
 
+// The image files `dvrdiff info` knows.
 enum class FileKind { FlatExr, DeepExr, Png };
 const char* file_kind_name(FileKind kind) noexcept;  // "flat EXR", "deep EXR", "PNG"
+
+// One channel of an image file.
 
 struct ChannelInfo {
   std::string name;
@@ -29,6 +32,7 @@ struct SampleCountStats {
   std::uint64_t empty_pixels = 0;  // pixels without samples
 };
 
+// What an image file's header says. width and height are pixels (of the data window).
 struct FileInfo {
   std::filesystem::path path;
   FileKind kind = FileKind::FlatExr;

@@ -17,11 +17,14 @@ namespace dvrdiff::io {
 inline constexpr const char* kPngSpecKey = "dvrdiff-spec";
 inline constexpr std::size_t kPngCompressAbove = 1024;
 
-// Writes 8-bit RGB, each pixel dvrdiff::to_rgb8_over(pixel, background); extra channels are
-// not written. Atomic like every output; throws an Output error naming `path`.
+// Writes 8-bit RGB, each pixel dvrdiff::to_rgb8_over(pixel, background) (background linear,
+// each channel in [0, 1], normally the spec's scene.background); extra channels are not
+// written. `spec_json` goes into the "dvrdiff-spec" text chunk unless empty. Atomic like
+// every output; throws an Output error naming `path`.
 void write_png(const Image& image, const std::array<float, 3>& background,
                const std::filesystem::path& path, const std::string& spec_json);
 
+// A PNG as read back.
 struct PngImage {
   int width = 0;
   int height = 0;
@@ -42,6 +45,7 @@ struct PngHeader {
   bool interlaced = false;
   std::string spec_json;  // from a text chunk before the image data
 };
+// Throws an Input error naming `path` when it is missing or not a PNG.
 PngHeader read_png_header(const std::filesystem::path& path);
 
 }  // namespace dvrdiff::io

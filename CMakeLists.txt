@@ -26,6 +26,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
+# Optional: VolPack (libvolpack1-dev) for the shear-warp peer engine.
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+find_package(VolPack)
 
 add_library(dvrdiff_warnings INTERFACE)
 target_compile_options(dvrdiff_warnings INTERFACE
@@ -48,6 +51,9 @@ add_subdirectory(io)
 add_subdirectory(footprints)
 add_subdirectory(raycast)
 add_subdirectory(splat)
+if(VolPack_FOUND)
+  add_subdirectory(volpack)
+endif()
 add_subdirectory(render)
 add_subdirectory(metrics)
 

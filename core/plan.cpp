@@ -26,8 +26,10 @@ Plan make_plan(const Spec& spec, const RenderOptions& options) {
       (c.integration != ColorIntegration::Integrated && c.equation == CompositingEquation::Associated);
   if (!spec.algorithm.empty_space_bounds) {
     p.empty_space_reason = "turned off by algorithm.empty_space_bounds";
-  } else if (p.engine != Engine::Raycast) {
+  } else if (p.engine == Engine::Splat) {
     p.empty_space_reason = "the splat engine skips transparent voxels itself";
+  } else if (p.engine == Engine::Volpack) {
+    p.empty_space_reason = "VolPack skips transparent voxels with its own run-length encoding";
   } else if (model == OpticalModel::Mip) {
     p.empty_space_reason = "MIP looks at every sample, transparent or not";
   } else {
@@ -43,7 +45,9 @@ Plan make_plan(const Spec& spec, const RenderOptions& options) {
 std::vector<std::string> Plan::describe() const {
   std::vector<std::string> lines;
   auto yes_no = [](bool b) { return b ? "yes" : "no"; };
-  lines.push_back(std::string("engine: ") + (engine == Engine::Raycast ? "raycast" : "splat"));
+  std::string engine_line = "engine: ";
+  engine_line += enum_name<Engine>(kEngines, engine);
+  lines.push_back(engine_line);
   if (!gradients)
     lines.push_back("gradients: none (no lighting and no gradient-dependent classification)");
   else

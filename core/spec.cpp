@@ -161,13 +161,14 @@ void validate_combinations(const Spec& s) {
   const ReconstructionSpec& r = s.reconstruction;
   const auto pattern = enum_name<SamplingPattern>(kSamplingPatterns, r.sampling.pattern);
   const auto profile = enum_name<FootprintProfile>(kFootprintProfiles, r.footprint.profile);
-  if (s.algorithm.engine == Engine::Raycast) {
+  if (s.algorithm.engine != Engine::Splat) {
+    const std::string engine(enum_name<Engine>(kEngines, s.algorithm.engine));
     if (r.footprint.profile != FootprintProfile::None)
       bad("reconstruction.footprint.profile", std::string(profile),
-          "NONE with algorithm.engine raycast: footprints belong to the splat engine");
+          "NONE with algorithm.engine " + engine + ": footprints belong to the splat engine");
     if (r.sampling.pattern == SamplingPattern::None)
       bad("reconstruction.sampling.pattern", "NONE",
-          "REG, CF or VS with algorithm.engine raycast");
+          "REG, CF or VS with algorithm.engine " + engine);
   } else {
     if (r.sampling.pattern != SamplingPattern::None)
       bad("reconstruction.sampling.pattern", std::string(pattern),

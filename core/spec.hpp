@@ -400,10 +400,21 @@ struct ColorLightingSpec {
 };
 
 // Which engine renders a spec.
-enum class Engine { Raycast, Splat };
+enum class Engine { Raycast, Splat, Volpack };
 inline constexpr EnumEntry<Engine> kEngines[] = {
     {Engine::Raycast, "raycast", "image-order ray caster"},
     {Engine::Splat, "splat", "object-order splatting / cell projection"},
+    {Engine::Volpack, "volpack",
+     "VolPack's shear-warp (libvolpack1-dev), for comparison: parallel views, classification "
+     "by value only"},
+};
+
+// algorithm.volpack_mode: which VolPack render call (engine volpack only).
+enum class VolpackMode { Raw, Classified };
+inline constexpr EnumEntry<VolpackMode> kVolpackModes[] = {
+    {VolpackMode::Raw, "raw", "vpRenderRawVolume: classify while rendering, every frame"},
+    {VolpackMode::Classified, "classified",
+     "vpClassifyVolume once (setup), then vpRenderClassifiedVolume (run-length encoded)"},
 };
 
 // algorithm: the engine, and where the spec came from.
@@ -411,6 +422,7 @@ struct AlgorithmSpec {
   Engine engine = Engine::Raycast;
   std::string preset;  // the preset this spec started from (a preset_infos() name), or empty
   bool empty_space_bounds = true;  // skip empty macrocells (never changes the image)
+  VolpackMode volpack_mode = VolpackMode::Raw;  // engine volpack only
   friend bool operator==(const AlgorithmSpec&, const AlgorithmSpec&) = default;
 };
 

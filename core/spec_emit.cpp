@@ -281,6 +281,8 @@ Json to_json(const Spec& s) {
   j["algorithm"] = {{"engine", name_of<Engine>(kEngines, s.algorithm.engine)},
                     {"preset", s.algorithm.preset.empty() ? Json(nullptr) : Json(s.algorithm.preset)},
                     {"empty_space_bounds", s.algorithm.empty_space_bounds}};
+  if (s.algorithm.engine == Engine::Volpack)
+    j["algorithm"]["volpack_mode"] = name_of<VolpackMode>(kVolpackModes, s.algorithm.volpack_mode);
   return j;
 }
 

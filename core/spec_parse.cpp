@@ -384,6 +384,13 @@ AlgorithmSpec read_algorithm(const Json& j, const AlgorithmSpec& base) {
   a.engine = o.enumeration<Engine>(kEngines, "engine", a.engine);
   if (const Json* p = o.get("preset")) a.preset = p->is_null() ? "" : json_string(*p, "algorithm.preset");
   a.empty_space_bounds = o.boolean("empty_space_bounds", a.empty_space_bounds);
+  if (o.get("volpack_mode") && a.engine != Engine::Volpack) {
+    std::string message = "algorithm.volpack_mode: given with algorithm.engine ";
+    message += enum_name<Engine>(kEngines, a.engine);
+    message += " (expected only with algorithm.engine volpack)";
+    throw Error(ErrorKind::Spec, message);
+  }
+  a.volpack_mode = o.enumeration<VolpackMode>(kVolpackModes, "volpack_mode", a.volpack_mode);
   o.finish();
   return a;
 }

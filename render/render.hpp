@@ -1,5 +1,6 @@
 // One entry point for rendering a spec with whichever engine its algorithm.engine names:
-// the ray caster (raycast/) or the object-order engine (splat/).
+// the ray caster (raycast/), the object-order engine (splat/), or VolPack's shear-warp
+// (volpack/, when built with it) for comparison.
 #pragma once
 
 #include "core/frame.hpp"
@@ -18,6 +19,9 @@ namespace dvrdiff {
 // view, coherent projection with MIP) and an Input error for a volume it cannot render
 // (e.g. coherent projection of a grid with fewer than 2 samples on an axis).
 Frame render(const Spec& spec, const Volume& volume, const RenderOptions& options = {});
+
+// Whether this build has the volpack engine (Debian's libvolpack1-dev was found).
+bool volpack_available() noexcept;
 
 // Builds the spec's volume (generator or file, data::make_volume), then renders it.
 // Throws dvrdiff::Error naming the file for unreadable volumes (an Input error) or the

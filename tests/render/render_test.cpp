@@ -37,3 +37,41 @@ TEST(Render, DispatchesToTheEngineTheSpecNames) {
 
 }  // namespace
 }  // namespace dvrdiff
+
+namespace dvrdiff {
+namespace {
+
+TEST(Render, VolpackEngineIsASpecItem) {
+  Spec spec = load_spec("levoy", {"image.width=24", "image.height=24", "classification.surface.type=NONE",
+                                  "algorithm.engine=volpack", "algorithm.volpack_mode=classified"});
+  EXPECT_EQ(spec.algorithm.volpack_mode, VolpackMode::Classified);
+  // Given with another engine, the mode is an error naming the key.
+  try {
+    load_spec("levoy", {"algorithm.volpack_mode=raw"});
+    FAIL() << "volpack_mode was accepted with the raycast engine";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Spec);
+    EXPECT_NE(std::string(e.what()).find("algorithm.volpack_mode"), std::string::npos) << e.what();
+  }
+  RenderOptions with_records;
+  with_records.records = true;
+  EXPECT_THROW(render(spec, with_records), Error);
+  if (!volpack_available()) {
+    EXPECT_THROW(render(spec), Error);
+    return;
+  }
+  const Frame f = render(spec);
+  const Frame ray = render(load_spec("levoy", {"image.width=24", "image.height=24",
+                                               "classification.surface.type=NONE"}));
+  // The 3^3 checkerboard under both: the same silhouette, similar opacity.
+  double a = 0, b = 0;
+  for (std::size_t i = 0; i < f.image.pixel_count(); ++i) {
+    a += f.image.pixels()[i].a;
+    b += ray.image.pixels()[i].a;
+  }
+  EXPECT_GT(a, 0.0);
+  EXPECT_NEAR(a / b, 1.0, 0.15);
+}
+
+}  // namespace
+}  // namespace dvrdiff

@@ -16,7 +16,7 @@ set(DVRDIFF_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/dvrdiff)
 # warns about it (add the package here and to cmake/dvrdiffConfig.cmake.in).
 set(DVRDIFF_EXPORTED_DEPENDENCY_TARGETS
   glm::glm embree OpenEXR::OpenEXR Imath::Imath TBB::tbb PNG::PNG ZLIB::ZLIB
-  nlohmann_json::nlohmann_json Threads::Threads)
+  nlohmann_json::nlohmann_json Threads::Threads VolPack::VolPack)
 
 get_property(DVRDIFF_MODULES GLOBAL PROPERTY DVRDIFF_MODULES)
 foreach(module IN LISTS DVRDIFF_MODULES)
@@ -71,6 +71,7 @@ write_basic_package_version_file(
   COMPATIBILITY ${DVRDIFF_VERSION_COMPATIBILITY})
 
 install(FILES
+  ${PROJECT_SOURCE_DIR}/cmake/FindVolPack.cmake
   ${PROJECT_BINARY_DIR}/package/dvrdiffConfig.cmake
   ${PROJECT_BINARY_DIR}/package/dvrdiffConfigVersion.cmake
   DESTINATION ${DVRDIFF_INSTALL_CMAKEDIR})

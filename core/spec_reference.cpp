@@ -332,6 +332,9 @@ void algorithm_keys(KeyList& l) {
     preset.values.push_back({std::string(p.name), "", std::string(p.citation)});
   l.other("algorithm.empty_space_bounds", "boolean", "",
           "skip empty macrocells (ray caster); never changes an image");
+  l.variant("engine volpack", R"({"algorithm": {"engine": "volpack"}})");
+  l.enumeration("algorithm.volpack_mode", kVolpackModes,
+                "which VolPack render call (docs/volpack.md)");
 }
 
 // "/a/b/0/c" from "a.b[].c".

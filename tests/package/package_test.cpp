@@ -23,7 +23,12 @@ using dvrdiff::test::run_command;
 
 namespace {
 
-std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string quoted(const fs::path& p) {
+  std::string q = "'";
+  q += p.string();
+  q += "'";
+  return q;
+}
 
 std::string read_file(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -122,10 +127,14 @@ TEST_F(Package, InstallsHeadersLibrariesCommandAndPackageFiles) {
 
   const auto v = run_command(quoted(prefix_ / "bin/dvrdiff") + " --version");
   EXPECT_EQ(v.code, 0);
-  EXPECT_EQ(v.out, "dvrdiff " + std::string(dvrdiff::kVersion) + "\n");
-  EXPECT_NE(read_file(prefix_ / "include/dvrdiff/core/version.hpp")
-                .find("\"" + std::string(dvrdiff::kVersion) + "\""),
-            std::string::npos);
+  std::string expected = "dvrdiff ";
+  expected += dvrdiff::kVersion;
+  expected += "\n";
+  EXPECT_EQ(v.out, expected);
+  std::string literal = "\"";
+  literal += dvrdiff::kVersion;
+  literal += "\"";
+  EXPECT_NE(read_file(prefix_ / "include/dvrdiff/core/version.hpp").find(literal), std::string::npos);
 }
 
 TEST_F(Package, ConsumerSeesEveryTargetHeaderAndVersionRule) {

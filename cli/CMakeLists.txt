@@ -1,4 +1,12 @@
 # cli: the dvrdiff command.
-add_executable(dvrdiff main.cpp cmd_data.cpp cmd_info.cpp cmd_spec.cpp cmd_render.cpp cmd_compare.cpp exit_codes.cpp)
+file(GLOB DVRDIFF_STUDY_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/studies/*.json)
+set(DVRDIFF_STUDIES_CPP ${CMAKE_CURRENT_BINARY_DIR}/studies_embedded.cpp)
+add_custom_command(OUTPUT ${DVRDIFF_STUDIES_CPP}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${DVRDIFF_STUDIES_CPP} "-DFILES=${DVRDIFF_STUDY_FILES}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/EmbedStudies.cmake
+  DEPENDS ${DVRDIFF_STUDY_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedStudies.cmake
+  COMMENT "Embedding the study files of studies/" VERBATIM)
+add_executable(dvrdiff main.cpp cmd_data.cpp cmd_info.cpp cmd_spec.cpp cmd_render.cpp cmd_compare.cpp
+  cmd_study.cpp exit_codes.cpp ${DVRDIFF_STUDIES_CPP})
 target_link_libraries(dvrdiff PRIVATE dvrdiff::dvrdiff CLI11::CLI11 dvrdiff_warnings)
 target_include_directories(dvrdiff PRIVATE ${DVRDIFF_INCLUDE_ROOT})

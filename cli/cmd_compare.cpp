@@ -14,6 +14,7 @@
 #include <tbb/task_arena.h>
 
 #include "cli/commands.hpp"
+#include "cli/compare.hpp"
 #include "core/atomic_file.hpp"
 #include "core/presets.hpp"
 #include "io/deep_exr.hpp"
@@ -30,20 +31,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace dvrdiff::metrics;
-
-struct CompareArgs {
-  std::vector<std::string> inputs;
-  std::string reference;
-  std::string alphas = "0.75,0.95";
-  std::string output;
-  std::string format = "text";
-  std::vector<std::string> fail_above;
-  std::vector<std::string> sets, sets_a, sets_b;
-  std::string pairing = "auto";
-  int threads = 0;
-  bool no_maps = false;
-  std::string command_line;
-};
 
 // One rendering: loaded from files or rendered from a spec.
 struct Loaded {
@@ -354,7 +341,9 @@ void write_pair_files(PairResult& pr, const Loaded& test, const Loaded& ref, con
   io::write_exr(diff, dir / "metrics.exr", "");
 }
 
-int run_compare(const CompareArgs& args) {
+}  // namespace
+
+int run_compare(const CompareArgs& args, std::ostream& out) {
   const std::vector<double> alphas = parse_alphas(args.alphas);
   const std::vector<Bound> bounds = parse_bounds(args.fail_above, alphas);
   Pairing pairing = Pairing::Auto;
@@ -371,7 +360,9 @@ int run_compare(const CompareArgs& args) {
   std::vector<std::unique_ptr<Loaded>> loaded;
   const std::vector<std::string> none;
   for (std::size_t i = 0; i < args.inputs.size(); ++i) {
-    const std::string label = i < 26 ? std::string(1, char('A' + i)) : "I" + std::to_string(i + 1);
+    const std::string label = i < args.labels.size() ? args.labels[i]
+                              : i < 26                ? std::string(1, char('A' + i))
+                                                      : "I" + std::to_string(i + 1);
     const auto& own = i == 0 ? args.sets_a : i == 1 ? args.sets_b : none;
     loaded.push_back(
         std::make_unique<Loaded>(load_input(label, args.inputs[i], args.sets, own, alpha_max, args.threads)));
@@ -384,7 +375,8 @@ int run_compare(const CompareArgs& args) {
     for (auto& l : loaded)
       if (l->source == args.reference) ref = l.get();
     if (!ref) {
-      loaded.push_back(std::make_unique<Loaded>(load_input("R", args.reference, args.sets, none, alpha_max, args.threads)));
+      const std::string label = args.reference_label.empty() ? "R" : args.reference_label;
+      loaded.push_back(std::make_unique<Loaded>(load_input(label, args.reference, args.sets, none, alpha_max, args.threads)));
       ref = loaded.back().get();
     }
     for (auto& l : loaded)
@@ -504,16 +496,14 @@ int run_compare(const CompareArgs& args) {
   }
 
   if (args.format == "json") {
-    std::cout << j.dump(2) << "\n";
+    out << j.dump(2) << "\n";
   } else {
-    std::cout << format_text(pairs, alphas);
-    if (!args.output.empty()) std::cout << "\nwrote " << (fs::path(args.output) / "report.html").string() << "\n";
+    out << format_text(pairs, alphas);
+    if (!args.output.empty()) out << "\nwrote " << (fs::path(args.output) / "report.html").string() << "\n";
   }
   for (const auto& f : failed) std::cerr << "dvrdiff compare: bound exceeded: " << f << "\n";
   return failed.empty() ? 0 : static_cast<int>(ExitCode::BoundExceeded);
 }
-
-}  // namespace
 
 void add_compare_command(CLI::App& app, Command& chosen) {
   auto a = std::make_shared<CompareArgs>();

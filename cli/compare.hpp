@@ -1,0 +1,30 @@
+// dvrdiff compare as a function, for the command and for the studies that run comparisons.
+#pragma once
+
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace dvrdiff::cli {
+
+struct CompareArgs {
+  std::vector<std::string> inputs;  // presets, spec files, EXR / deep EXR files
+  std::vector<std::string> labels;  // per input; default A, B, C, ...
+  std::string reference;            // compare every input against this one
+  std::string reference_label;      // when the reference is not an input; default R
+  std::string alphas = "0.75,0.95";
+  std::string output;               // folder for images, maps, metrics.json, report.html
+  std::string format = "text";      // text | json, to `out`
+  std::vector<std::string> fail_above;
+  std::vector<std::string> sets, sets_a, sets_b;
+  std::string pairing = "auto";
+  int threads = 0;
+  bool no_maps = false;
+  std::string command_line;
+};
+
+// Runs the comparison, printing the tables (or JSON) to `out`; returns the exit code (0, or
+// 1 when a --fail-above bound is exceeded). Throws dvrdiff::Error for bad input.
+int run_compare(const CompareArgs& args, std::ostream& out = std::cout);
+
+}  // namespace dvrdiff::cli

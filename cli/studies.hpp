@@ -1,0 +1,16 @@
+// The study files of studies/, carried by the command (generated from studies/*.json).
+#pragma once
+
+#include <string_view>
+#include <vector>
+
+namespace dvrdiff::cli {
+
+struct EmbeddedStudy {
+  std::string_view name;  // the file name without .json
+  std::string_view text;  // its JSON
+};
+
+const std::vector<EmbeddedStudy>& embedded_studies();
+
+}  // namespace dvrdiff::cli

@@ -5,8 +5,9 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libglm-dev libembree-dev libopenexr-dev libtbb-dev libcli11-dev nlohmann-json3-dev
   libpng-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
-  clang-14 libclang-rt-14-dev
+  clang-14 libclang-rt-14-dev llvm-14
   libvolpack1-dev teem-apps
+  chromium
 )
 missing=()
 for p in "${packages[@]}"; do

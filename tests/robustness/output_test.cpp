@@ -1,0 +1,288 @@
+// Outputs that cannot be written, and renders that do not finish: an unwritable path, a
+// read-only file system, a full disk, a render that fails after its first output, SIGINT
+// and SIGTERM during the render and during the writing. The user sees exit code 3 (or 130)
+// and one line; the output folder holds no partial and no temporary file. Rows of
+// docs/robustness.md.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/mount.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <thread>
+
+#include "tests/robustness/known_bugs.hpp"
+#include "tests/robustness/robustness_util.hpp"
+
+namespace dvrdiff::robustness {
+namespace {
+
+const std::string kSmall = " --set image.width=16 --set image.height=16";
+
+std::string render_args(const std::string& output, const std::string& extra = "") {
+  return "render levoy" + kSmall + " -o " + quoted(output) + extra;
+}
+
+// Output files are written to "<target>.tmp-<pid>-<n>" and renamed into place.
+bool has_temporary(const std::vector<std::string>& names) {
+  for (const auto& n : names)
+    if (n.find(".tmp-") != std::string::npos) return true;
+  return false;
+}
+
+TEST(Output, UnwritablePaths) {
+  Scratch s;
+  write_file(s.out("file"), "a regular file");
+  // Below a regular file.
+  const CliResult below = dvrdiff_cli(s, render_args(s.out("file/x.exr")));
+  EXPECT_EQ(below.code, 3);
+  EXPECT_EQ(below.err, "dvrdiff render: " + s.out("file/x.exr") + ": cannot create file: Not a directory\n");
+  // Onto an existing directory.
+  fs::create_directories(s.out("dir.exr"));
+  const CliResult dir = dvrdiff_cli(s, render_args(s.out("dir.exr")));
+  EXPECT_EQ(dir.code, 3);
+  EXPECT_EQ(dir.err.substr(0, ("dvrdiff render: " + s.out("dir.exr") + ": cannot rename ").size()),
+            "dvrdiff render: " + s.out("dir.exr") + ": cannot rename ")
+      << dir.err;
+  EXPECT_NE(dir.err.find(" into place: Is a directory"), std::string::npos) << dir.err;
+  // A volume file written by `dvrdiff data` the same way.
+  const CliResult data = dvrdiff_cli(s, "data checkerboard -o " + quoted(s.out("file/cb.nrrd")));
+  EXPECT_EQ(data.code, 3);
+  EXPECT_EQ(data.err, "dvrdiff data checkerboard: " + s.out("file/cb.nrrd") +
+                          ": cannot create file: Not a directory\n");
+  EXPECT_EQ(s.left_in_out(), (std::vector<std::string>{"dir.exr", "file"}));
+  EXPECT_TRUE(fs::is_empty(s.out("dir.exr")));
+  EXPECT_EQ(read_file(s.out("file")), "a regular file");
+}
+
+// A tmpfs mounted over out/ (root only). Unmounted when the test ends.
+class Mounted {
+ public:
+  Mounted(const std::string& dir, const std::string& options) : dir_(dir) {
+    if (::geteuid() != 0) {
+      reason_ = "mounting a tmpfs needs root (running as uid " + std::to_string(::geteuid()) + ")";
+      return;
+    }
+    if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, options.c_str()) != 0) {
+      reason_ = "mount -t tmpfs -o " + options + " failed: " + std::strerror(errno);
+      return;
+    }
+    mounted_ = true;
+  }
+  ~Mounted() {
+    if (mounted_) ::umount2(dir_.c_str(), MNT_DETACH);
+  }
+  bool ok() const { return mounted_; }
+  const std::string& reason() const { return reason_; }
+  void remount(const std::string& options) {
+    ASSERT_EQ(::mount("tmpfs", dir_.c_str(), "tmpfs", MS_REMOUNT | (options == "ro" ? MS_RDONLY : 0),
+                      options.c_str()), 0)
+        << std::strerror(errno);
+  }
+
+ private:
+  std::string dir_, reason_;
+  bool mounted_ = false;
+};
+
+TEST(Output, ReadOnlyFileSystem) {
+  Scratch s;
+  Mounted m(s.out(), "size=1m,mode=0755");
+  if (!m.ok()) GTEST_SKIP() << m.reason();
+  write_file(s.out("old.exr"), "the previous image");
+  m.remount("ro");
+  const CliResult r = dvrdiff_cli(s, render_args(s.out("x.exr")));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.err, "dvrdiff render: " + s.out("x.exr") + ": cannot create file: Read-only file system\n");
+  const CliResult over = dvrdiff_cli(s, render_args(s.out("old.exr")));
+  EXPECT_EQ(over.code, 3);
+  EXPECT_EQ(read_file(s.out("old.exr")), "the previous image");
+  EXPECT_EQ(s.left_in_out(), std::vector<std::string>{"old.exr"});
+}
+
+// Fills the file system holding `path` with one file until a write fails (ENOSPC).
+std::size_t fill_up(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "wb");
+  if (!f) return 0;
+  std::setvbuf(f, nullptr, _IONBF, 0);
+  const std::string block(4096, 'x');
+  std::size_t written = 0;
+  while (true) {
+    const std::size_t n = std::fwrite(block.data(), 1, block.size(), f);
+    written += n;
+    if (n < block.size()) break;
+  }
+  std::fclose(f);
+  return written;
+}
+
+// A 256 KiB tmpfs, filled up: every output fails with ENOSPC (the image, the PNG, the sample
+// records, a volume), the temporary is removed, and a previous file of the same name is left
+// as it was.
+TEST(Output, FullDisk) {
+  Scratch s;
+  Mounted m(s.out(), "size=256k,mode=0755");
+  if (!m.ok()) GTEST_SKIP() << m.reason();
+  write_file(s.out("old.exr"), "the previous image");
+  // A first render that does not fit: the disk fills while the image is written.
+  const std::string big = " --set image.width=512 --set image.height=512";
+  const CliResult partial = dvrdiff_cli(s, "render levoy" + big + " -o " + quoted(s.out("big.exr")));
+  EXPECT_EQ(partial.code, 3);
+  EXPECT_NE(partial.err.find("dvrdiff render: " + s.out("big.exr") + ": "), std::string::npos) << partial.err;
+  EXPECT_NE(partial.err.find("No space left on device"), std::string::npos) << partial.err;
+  EXPECT_EQ(s.left_in_out(), std::vector<std::string>{"old.exr"});
+  EXPECT_GT(fill_up(s.out("filler")), 0u);
+  const CliResult exr = dvrdiff_cli(s, render_args(s.out("x.exr")));
+  EXPECT_EQ(exr.code, 3);
+  EXPECT_NE(exr.err.find("dvrdiff render: " + s.out("x.exr") + ": "), std::string::npos) << exr.err;
+  EXPECT_NE(exr.err.find("No space left on device"), std::string::npos) << exr.err;
+  const CliResult over = dvrdiff_cli(s, render_args(s.out("old.exr")));
+  EXPECT_EQ(over.code, 3);
+  EXPECT_NE(over.err.find("No space left on device"), std::string::npos) << over.err;
+  EXPECT_EQ(read_file(s.out("old.exr")), "the previous image");
+  const CliResult png = dvrdiff_cli(s, render_args(s.log("x.exr"), " --png " + quoted(s.out("x.png"))));
+  EXPECT_EQ(png.code, 3);
+  EXPECT_NE(png.err.find("dvrdiff render: " + s.out("x.png") + ": "), std::string::npos) << png.err;
+  const CliResult records = dvrdiff_cli(s, render_args(s.log("y.exr"), " --records " + quoted(s.out("r.exr"))));
+  EXPECT_EQ(records.code, 3);
+  EXPECT_NE(records.err.find("dvrdiff render: " + s.out("r.exr") + ": "), std::string::npos) << records.err;
+  const CliResult nrrd = dvrdiff_cli(s, "data checkerboard -o " + quoted(s.out("cb.nrrd")));
+  EXPECT_EQ(nrrd.code, 3);
+  EXPECT_EQ(nrrd.err, "dvrdiff data checkerboard: " + s.out("cb.nrrd") +
+                          ": write failed: No space left on device\n");
+  EXPECT_EQ(s.left_in_out(), (std::vector<std::string>{"filler", "old.exr"}));
+}
+
+// A render whose image is written but whose sample records (or PNG) cannot be: exit 3, and
+// neither a partial nor a temporary file is left.
+TEST(Output, FailingRenderLeavesNoPartialFile) {
+  Scratch s;
+  const CliResult r = dvrdiff_cli(s, render_args(s.out("x.exr"), " --png " + quoted(s.out("x.png")) +
+                                                               " --records " +
+                                                               quoted(s.out("no/such/dir/r.exr"))));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("dvrdiff render: " + s.out("no/such/dir/r.exr") + ": "), std::string::npos)
+      << r.err;
+  EXPECT_FALSE(has_temporary(s.left_in_out())) << joined(s.left_in_out());
+  const CliResult png = dvrdiff_cli(s, render_args(s.out("y.exr"), " --png " + quoted(s.out("no/y.png"))));
+  EXPECT_EQ(png.code, 3);
+  EXPECT_FALSE(has_temporary(s.left_in_out())) << joined(s.left_in_out());
+}
+
+// The same run must leave nothing at all: a failed command should not leave the outputs it
+// wrote before the failure.
+TEST(Output, FailingRenderLeavesNothing) {
+  DVRDIFF_KNOWN_BUG("cli/cmd_render.cpp run_render() commits each output as it is written "
+                    "(-o, then --png, then --records): when --records cannot be written the "
+                    "command exits 3 but x.exr and x.png stay");
+  Scratch s;
+  const CliResult r = dvrdiff_cli(s, render_args(s.out("x.exr"), " --png " + quoted(s.out("x.png")) +
+                                                               " --records " +
+                                                               quoted(s.out("no/such/dir/r.exr"))));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_TRUE(s.left_in_out().empty()) << "left behind: " << joined(s.left_in_out());
+}
+
+// --- interrupted renders -----------------------------------------------------------------
+
+class Child {
+ public:
+  // Runs dvrdiff with `args` (no shell), stdout and stderr to log files.
+  Child(const Scratch& s, const std::vector<std::string>& args) {
+    std::vector<std::string> argv = {DVRDIFF_CLI_PATH};
+    argv.insert(argv.end(), args.begin(), args.end());
+    err_ = s.log("child-stderr");
+    const std::string out = s.log("child-stdout");
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      std::freopen(out.c_str(), "w", stdout);
+      std::freopen(err_.c_str(), "w", stderr);
+      std::vector<char*> c;
+      for (auto& a : argv) c.push_back(a.data());
+      c.push_back(nullptr);
+      ::execv(c[0], c.data());
+      ::_exit(127);
+    }
+  }
+  ~Child() {
+    if (pid_ > 0 && !reaped_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  bool running() {
+    if (reaped_) return false;
+    int status = 0;
+    const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+    if (r == pid_) {
+      reaped_ = true;
+      status_ = status;
+      return false;
+    }
+    return true;
+  }
+  void signal(int sig) { ::kill(pid_, sig); }
+  // The exit code, or 128 + the signal that killed it.
+  int wait() {
+    if (!reaped_) {
+      ::waitpid(pid_, &status_, 0);
+      reaped_ = true;
+    }
+    return WIFEXITED(status_) ? WEXITSTATUS(status_) : 128 + WTERMSIG(status_);
+  }
+  std::string stderr_text() const { return read_file(err_); }
+
+ private:
+  pid_t pid_ = -1;
+  int status_ = 0;
+  bool reaped_ = false;
+  std::string err_;
+};
+
+// A render that takes a while (minutes): Marschner-Lobb 41^3, 1024 x 1024, a step of 0.01.
+std::vector<std::string> long_render(const Scratch& s) {
+  return {"render", "levoy", "--set", "scene.volume={\"generator\": \"marschner-lobb\", \"n\": 41}",
+          "--set", "classification.surface.contours=[{\"value\": 0.5, \"thickness\": 1, \"opacity\": 0.8}]",
+          "--set", "classification.opacity=[[0, 0.1], [1, 0.8]]",
+          "--set", "classification.color=[[0, 1, 1, 1], [1, 1, 0, 0]]",
+          "--set", "image.width=1024", "--set", "image.height=1024",
+          "--set", "reconstruction.sampling.step=0.01",
+          "-o", s.out("x.exr"), "--png", s.out("x.png"), "--records", s.out("r.exr")};
+}
+
+TEST(Interrupt, DuringTheRender) {
+  for (int sig : {SIGINT, SIGTERM}) {
+    Scratch s;
+    Child child(s, long_render(s));
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    ASSERT_TRUE(child.running()) << "the render finished too soon to be interrupted: exit "
+                                  << child.wait() << ", " << child.stderr_text();
+    child.signal(sig);
+    EXPECT_EQ(child.wait(), 130) << child.stderr_text();
+    EXPECT_TRUE(s.left_in_out().empty()) << "left behind: " << joined(s.left_in_out());
+  }
+}
+
+// Interrupted while the output's temporary file is being written: a large image that
+// renders fast (an empty transfer function) and takes a while to write.
+TEST(Interrupt, DuringTheWriting) {
+  Scratch s;
+  Child child(s, {"render", "levoy", "--set", "image.width=4096", "--set", "image.height=4096",
+                  "--set", "classification.opacity=[[0, 0], [255, 0]]", "-o", s.out("x.exr")});
+  const auto start = std::chrono::steady_clock::now();
+  bool seen = false;
+  while (child.running() && std::chrono::steady_clock::now() - start < std::chrono::seconds(60)) {
+    if (has_temporary(s.left_in_out())) {
+      seen = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  if (!seen) GTEST_SKIP() << "the output was written before its temporary file was seen";
+  child.signal(SIGINT);
+  EXPECT_EQ(child.wait(), 130) << child.stderr_text();
+  EXPECT_TRUE(s.left_in_out().empty()) << "left behind: " << joined(s.left_in_out());
+}
+
+}  // namespace
+}  // namespace dvrdiff::robustness

@@ -1,0 +1,129 @@
+// Helpers of the robustness tests: a scratch folder per test (the folder outputs go to is
+// kept apart from the one the command's own stdout and stderr are captured in, so "nothing
+// left behind" is a plain emptiness check), running the dvrdiff command with its stderr
+// captured, and writing the bad input files the tests make.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <atomic>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "tests/support/process.hpp"
+
+namespace dvrdiff::robustness {
+
+namespace fs = std::filesystem;
+
+class Scratch {
+ public:
+  Scratch() {
+    static std::atomic<int> counter{0};
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = "dvrdiff-robustness-" + std::to_string(::getpid()) + "-" +
+                       std::to_string(counter++) + "-" + (info ? info->name() : "x");
+    for (char& c : name)
+      if (c == '/') c = '_';
+    root_ = fs::temp_directory_path() / name;
+    fs::create_directories(root_ / "in");
+    fs::create_directories(root_ / "out");
+    fs::create_directories(root_ / "log");
+  }
+  ~Scratch() {
+    std::error_code ignored;
+    fs::permissions(root_ / "out", fs::perms::owner_all, fs::perm_options::add, ignored);
+    fs::remove_all(root_, ignored);
+  }
+  // Input files the test makes.
+  std::string in(const std::string& name) const { return (root_ / "in" / name).string(); }
+  // Where the command writes; must be empty after a failed or interrupted run.
+  std::string out(const std::string& name = "") const {
+    return name.empty() ? (root_ / "out").string() : (root_ / "out" / name).string();
+  }
+  std::string log(const std::string& name) const { return (root_ / "log" / name).string(); }
+  const fs::path& root() const { return root_; }
+
+  // The names in out/ (sorted), to show what was left behind.
+  std::vector<std::string> left_in_out() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(root_ / "out"))
+      names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+ private:
+  fs::path root_;
+};
+
+inline std::string joined(const std::vector<std::string>& v) {
+  std::string out;
+  for (const auto& s : v) out += (out.empty() ? "" : ", ") + s;
+  return out.empty() ? "(nothing)" : out;
+}
+
+struct CliResult {
+  int code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+inline std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+inline void write_file(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+// Shell-quotes one argument.
+inline std::string quoted(const std::string& s) {
+  std::string out = "'";
+  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// `dvrdiff ARGS` (ARGS already quoted where needed), stdout and stderr captured apart.
+inline CliResult dvrdiff_cli(const Scratch& s, const std::string& args) {
+  static std::atomic<int> n{0};
+  const std::string tag = std::to_string(n++);
+  const std::string out = s.log("stdout-" + tag), err = s.log("stderr-" + tag);
+  const auto r = dvrdiff::test::run_command(std::string(DVRDIFF_CLI_PATH) + " " + args + " >" +
+                                            quoted(out) + " 2>" + quoted(err));
+  return {r.code, read_file(out), read_file(err)};
+}
+
+inline std::string gzip_bytes(const std::string& data, int level = 9) {
+  z_stream zs{};
+  deflateInit2(&zs, level, Z_DEFLATED, 15 + 16, 9, Z_DEFAULT_STRATEGY);
+  std::string out(deflateBound(&zs, static_cast<uLong>(data.size())) + 64, '\0');
+  zs.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(data.data()));
+  zs.avail_in = static_cast<uInt>(data.size());
+  zs.next_out = reinterpret_cast<Bytef*>(out.data());
+  zs.avail_out = static_cast<uInt>(out.size());
+  deflate(&zs, Z_FINISH);
+  out.resize(zs.total_out);
+  deflateEnd(&zs);
+  return out;
+}
+
+// A NRRD0004 header with the given fields (one "name: value" a line) and its blank line.
+inline std::string nrrd_header(const std::string& fields) { return "NRRD0004\n" + fields + "\n"; }
+
+// The largest resident set of the commands this process has waited for, in MiB.
+inline double children_max_rss_mib() {
+  rusage u{};
+  getrusage(RUSAGE_CHILDREN, &u);
+  return double(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+}  // namespace dvrdiff::robustness

@@ -134,7 +134,9 @@ Frame render(const Spec& spec, const Volume& volume, Mode mode) {
 
   // One 16-bit field, the value: the classifier's parameter and the shader's colour index.
   const std::size_t count = std::size_t(volume.sample_count());
-  std::vector<unsigned short> voxels(count);
+  // vpClassifyVolume reads a few bytes past the last voxel (seen under AddressSanitizer):
+  // the buffer has a zeroed scanline of slack that VolPack is not told about.
+  std::vector<unsigned short> voxels(count + std::size_t(n[0]) + 8, 0);
   for (std::size_t i = 0; i < count; ++i) voxels[i] = static_cast<unsigned short>(volume.values()[i]);
   check(vpc, vpSetVoxelSize(vpc, 2, 1, 1, 1), "vpSetVoxelSize");
   check(vpc, vpSetVoxelField(vpc, 0, 2, 0, 255), "vpSetVoxelField");

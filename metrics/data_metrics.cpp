@@ -13,6 +13,7 @@
 
 #include "core/error.hpp"
 #include "metrics/metrics.hpp"
+#include "metrics/summary_impl.hpp"
 
 namespace dvrdiff::metrics {
 namespace {
@@ -471,18 +472,8 @@ void threshold_pixel(ThresholdMaps& m, std::size_t p, std::span<const SampleReco
 
 Summary summarize_nsd(const std::vector<std::int32_t>& nsd) noexcept {
   // -1 is a valid NSD, so not summarize(span<int32>): skip INT32_MIN instead.
-  Summary s;
-  double sum = 0;
-  for (const auto v : nsd) {
-    if (v == kNsdUndefined) continue;
-    if (s.count == 0) s.min = s.max = v;
-    s.min = std::min(s.min, double(v));
-    s.max = std::max(s.max, double(v));
-    sum += v;
-    ++s.count;
-  }
-  if (s.count) s.mean = sum / double(s.count);
-  return s;
+  return detail::summarize_where(std::span<const std::int32_t>(nsd),
+                                 [](std::int32_t v) { return v != kNsdUndefined; });
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "metrics/metrics.hpp"
+#include "metrics/summary_impl.hpp"
 
 namespace dvrdiff::metrics {
 
@@ -34,33 +35,11 @@ double channel_value(const Rgba& p, Channel c) noexcept {
 }
 
 Summary summarize(std::span<const float> values) noexcept {
-  Summary s;
-  double sum = 0;
-  for (const float v : values) {
-    if (!std::isfinite(v)) continue;
-    if (s.count == 0) s.min = s.max = v;
-    s.min = std::min(s.min, double(v));
-    s.max = std::max(s.max, double(v));
-    sum += v;
-    ++s.count;
-  }
-  if (s.count) s.mean = sum / double(s.count);
-  return s;
+  return detail::summarize_where(values, [](float v) { return std::isfinite(v); });
 }
 
 Summary summarize(std::span<const std::int32_t> values) noexcept {
-  Summary s;
-  double sum = 0;
-  for (const std::int32_t v : values) {
-    if (v == -1) continue;
-    if (s.count == 0) s.min = s.max = v;
-    s.min = std::min(s.min, double(v));
-    s.max = std::max(s.max, double(v));
-    sum += v;
-    ++s.count;
-  }
-  if (s.count) s.mean = sum / double(s.count);
-  return s;
+  return detail::summarize_where(values, [](std::int32_t v) { return v != -1; });
 }
 
 double ImageComparison::nonblack_percent() const noexcept {

@@ -7,3 +7,6 @@ target_link_libraries(empty_space_bench PRIVATE dvrdiff::raycast benchmark::benc
 
 add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE dvrdiff::raycast dvrdiff::data benchmark::benchmark dvrdiff_warnings)
+
+add_executable(splat_bench splat_bench.cpp)
+target_link_libraries(splat_bench PRIVATE dvrdiff::splat dvrdiff::data benchmark::benchmark dvrdiff_warnings)

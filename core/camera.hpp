@@ -42,6 +42,15 @@ class Camera {
   const Vec3d& right() const noexcept { return right_; }
   const Vec3d& up() const noexcept { return up_; }
 
+  // Image size in pixels.
+  int width() const noexcept { return width_; }
+  int height() const noexcept { return height_; }
+  // The projection's scale (pixels are square): pixels per world unit on the view plane for
+  // parallel views, the focal length in pixels (height / (2 tan(fov / 2))) for perspective
+  // ones. With it the Jacobian of the projection at eye-space (x right, y down, z forward)
+  // is [[s, 0, 0], [0, s, 0]] (parallel) or [[s/z, 0, -s x/z^2], [0, s/z, -s y/z^2]].
+  double pixel_scale() const noexcept { return 0.5 * height_ / half_height_; }
+
  private:
   bool perspective_ = false;
   Vec3d eye_{}, forward_{}, right_{}, up_{};

@@ -141,26 +141,23 @@ struct CellView {
   double t_lo = 0, t_hi = 0;  // bounds of any depth inside the cell
 };
 
-// Entry and exit of the ray through (x, y): the last front-face plane it crosses going in and
-// the first back-face plane going out (the slab test without edge-on faces), clamped to the
-// cell's depth range so that slivers stay finite.
+// Entry and exit of the ray through (x, y) of a polygon labelled (front, back): the
+// intersections with those two face planes, clamped to the cell's depth range so that
+// slivers stay finite. Inside the polygon's region this is the slab test without edge-on
+// faces (the last front-face plane crossed going in, the first back-face plane going out:
+// they are the polygon's own faces there); taking the labelled faces keeps the depths of
+// the well-conditioned polygons exact when another face is nearly edge-on, whose plane
+// intersection is ill-conditioned (a view 1e-12 off an axis: its t is off by O(1)).
 ProjectedVertex vertex_at(const Camera& camera, const Box& cell, const CellView& view,
-                          const std::array<float, 8>& scalars, ScreenPoint p) {
+                          const std::array<float, 8>& scalars, ScreenPoint p, int front, int back) {
   const Ray r = camera.ray(p.x, p.y);
-  double tf = -kInf, tb = kInf;
-  for (int f = 0; f < kCellFaces; ++f) {
-    if (view.side[f] == FaceSide::EdgeOn) continue;
+  auto plane = [&](int f) {
     const int a = f / 2;
-    // Perspective rays differ in direction: a front face counts only for a ray going in
-    // through it, a back face only for one going out (d . outward normal < 0 or > 0).
-    const double outward = f % 2 ? r.direction[a] : -r.direction[a];
-    const bool front = view.side[f] == FaceSide::Front;
-    if (front ? !(outward < 0) : !(outward > 0)) continue;
-    const double t = ((f % 2 ? cell.hi[a] : cell.lo[a]) - r.origin[a]) / r.direction[a];
-    if (!std::isfinite(t)) continue;
-    if (front) tf = std::max(tf, t);
-    else tb = std::min(tb, t);
-  }
+    return ((f % 2 ? cell.hi[a] : cell.lo[a]) - r.origin[a]) / r.direction[a];
+  };
+  double tf = plane(front), tb = plane(back);
+  if (!std::isfinite(tf)) tf = view.t_lo;
+  if (!std::isfinite(tb)) tb = view.t_hi;
   tf = std::clamp(tf, view.t_lo, view.t_hi);
   tb = std::clamp(tb, tf, view.t_hi);
   auto at = [&](double t) {
@@ -183,7 +180,13 @@ FaceSide classify_face(const Camera& camera, const Box& cell, int face) noexcept
       scale = std::max({scale, cell.hi[k] - cell.lo[k], std::abs(camera.eye()[k] - plane)});
     g = (hi ? camera.eye()[a] - plane : plane - camera.eye()[a]) / scale;
   } else {
-    g = hi ? -camera.forward()[a] : camera.forward()[a];
+    // Relative to the face's share of the projected area: |d_a| / e_a against the largest
+    // |d_b| / e_b (the m_a of parallel_region_count), so that a thin cell's long faces are
+    // not taken for edge-on ones.
+    double m = 0;
+    for (int k = 0; k < 3; ++k) m = std::max(m, std::abs(camera.forward()[k]) / (cell.hi[k] - cell.lo[k]));
+    g = (hi ? -camera.forward()[a] : camera.forward()[a]) / (cell.hi[a] - cell.lo[a]);
+    g = m > 0 ? g / m : 0.0;
   }
   if (g > kEdgeOn) return FaceSide::Front;
   if (g < -kEdgeOn) return FaceSide::Back;
@@ -235,9 +238,11 @@ std::vector<ProjectedPolygon> project_cell(const Camera& camera, const Box& cell
   }
   for (int f = 0; f < kCellFaces; ++f) view.side[f] = classify_face(camera, cell, f);
 
-  double size = 0;
-  for (const ScreenPoint& p : outline)
-    size = std::max({size, std::abs(p.x - outline[0].x), std::abs(p.y - outline[0].y)});
+  // Vertices closer than kSamePoint of the silhouette's smaller extent merge (a thin cell's
+  // slivers are narrow in one direction only).
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (const ScreenPoint& p : outline) x0 = std::min(x0, p.x), x1 = std::max(x1, p.x), y0 = std::min(y0, p.y), y1 = std::max(y1, p.y);
+  const double size = std::min(x1 - x0, y1 - y0);
   const double min_area = kMinArea * signed_area(outline);
 
   auto projected_face = [&](int f) {
@@ -260,7 +265,7 @@ std::vector<ProjectedPolygon> project_cell(const Camera& camera, const Box& cell
       pp.front_face = f;
       pp.back_face = b;
       for (const ScreenPoint& p : poly)
-        pp.vertices.push_back(vertex_at(camera, cell, view, corner_scalars, p));
+        pp.vertices.push_back(vertex_at(camera, cell, view, corner_scalars, p, f, b));
       out.push_back(std::move(pp));
     }
   }

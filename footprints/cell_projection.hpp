@@ -39,7 +39,8 @@ struct ProjectedPolygon {
 };
 
 // How `face` of `cell` is seen from `camera` (a plane test against the view direction for
-// parallel views, against the eye for perspective ones).
+// parallel views, against the eye for perspective ones). Parallel: edge-on when its share
+// |d_a| / e_a of the projected area is at most 1e-12 of the largest face's.
 FaceSide classify_face(const Camera& camera, const Box& cell, int face) noexcept;
 
 // The screen position of a world point and its depth (t along the ray through it). Perspective

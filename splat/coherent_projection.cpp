@@ -1,43 +1,91 @@
-// Coherent projection (Wilhelms & Van Gelder, SIGGRAPH 1991) in software: every cell, in
+// Coherent projection (Wilhelms & Van Gelder, SIGGRAPH 1991) in software. Every cell, in
 // visibility order, is split into front/back-face polygons (footprints/cell_projection),
 // each polygon is cut into a fan of triangles and scan-converted with a watertight rule
-// (pixel centres, top-left ties), and the front and back depth and scalar are interpolated
-// across it (Gouraud, as the polygons were shaded in hardware). Each covered pixel gets
-// one interval: the two scalars classified, then composited as the spec's colour rules say
+// (pixel centres, top-left ties), and the front and back depth and data (scalar and
+// gradient, or classified colour) are interpolated across it (Gouraud, as the polygons were
+// shaded in hardware). Each covered pixel gets one interval: its two ends classified (DATA)
+// or taken as they are (COLOR pipelines), then composited as the spec's colour rules say
 // (the coherent-projection preset: AVERAGING, INTEG over the thickness, Eq. 3, BF).
+//
+// Coherence: under a parallel view every cell of a regular grid projects to the same
+// polygons up to a translation, so one template cell is decomposed once per frame and each
+// cell only translates it (corners exactly where the grid point projects, which keeps shared
+// edges watertight) and weighs its corner values with the template's trilinear weights.
+// Perspective views and rectilinear grids decompose every cell; cells reaching a
+// perspective eye plane (no bounded projection) are ray-cast per pixel instead.
 #include "splat/coherent_projection.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
-#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <optional>
 
-#include "core/classify.hpp"
-#include "core/composite.hpp"
-#include "core/plan.hpp"
+#include "core/volume_sampler.hpp"
 #include "footprints/cell_projection.hpp"
-#include "splat/visibility.hpp"
+#include "splat/engine_impl.hpp"
 
 namespace dvrdiff::splat {
 namespace {
 
-constexpr int kTile = 16;
+using namespace detail;
 
-struct Interp {
-  double t_front, t_back, s_front, s_back;
+constexpr int kValues = 4;  // scalar and gradient (DATA), or r, g, b, a (COLOR pipelines)
+
+struct Vtx {
+  double x = 0, y = 0, tf = 0, tb = 0;
+  double f[kValues] = {0, 0, 0, 0}, b[kValues] = {0, 0, 0, 0};
 };
+
+struct Poly {
+  std::uint32_t first = 0, count = 0;
+  int front = -1, back = -1;
+};
+
+enum class Kind : std::uint8_t { Empty, Template, Polygons, Raycast };
+
+struct CellItem {
+  std::int64_t i = 0, j = 0, k = 0;
+  std::uint32_t source = kNoSource;
+  std::array<float, 8> corner{};
+  Box box{};
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0;  // screen box, pixels
+  double t_lo = 0, t_hi = 0;              // perspective: bounds of any depth in the cell
+  Kind kind = Kind::Empty;
+  std::uint32_t gradients = 0;
+  std::vector<Vtx> vertices;  // Polygons
+  std::vector<Poly> polys;
+};
+
+// The template cell of a parallel view of a regular grid.
+struct TemplateVertex {
+  int corner = -1;             // the cell corner it is (exactly), or -1: interior
+  double dx = 0, dy = 0;       // interior: offset from corner 0's projection, pixels
+  double dtf = 0, dtb = 0;     // depths minus corner 0's depth
+  Vec3 uf{}, ub{};             // local (trilinear) coordinates of the entry and exit points
+  std::array<double, 8> wf{}, wb{};  // their trilinear weights of the 8 corners
+};
+
+std::array<double, 8> trilinear_weights(const Vec3& u) {
+  std::array<double, 8> w{};
+  for (int c = 0; c < 8; ++c)
+    w[std::size_t(c)] = ((c & 1) ? u[0] : 1 - u[0]) * ((c & 2) ? u[1] : 1 - u[1]) * ((c & 4) ? u[2] : 1 - u[2]);
+  return w;
+}
+
+double weigh(const std::array<double, 8>& w, const std::array<float, 8>& s) {
+  double v = 0;
+  for (int c = 0; c < 8; ++c) v += s[std::size_t(c)] * w[std::size_t(c)];
+  return v;
+}
 
 // Whether the pixel centre on an edge belongs to the triangle: exactly one of the two
 // triangles sharing the edge (with opposite directions) takes it.
 bool owns_tie(double dx, double dy) noexcept { return dy > 0 || (dy == 0 && dx < 0); }
 
-struct PixelState {
-  std::vector<Contribution> stack;  // BF: contributions front to back
-  std::vector<SampleRecord> records;
-  double r = 0, g = 0, b = 0, a = 0;
+struct TileState {
+  std::vector<Pixel> pixels;
+  std::vector<Vtx> scratch;
+  FrameStats stats;
 };
 
 class Projector {
@@ -45,198 +93,633 @@ class Projector {
   Projector(const Spec& spec, const Volume& volume, const RenderOptions& options)
       : spec_(spec), volume_(volume), options_(options), plan_(make_plan(spec, options)),
         camera_(spec.view, grid_box(volume), spec.image.width, spec.image.height),
-        classifier_(spec) {
-    if (spec.pipeline_order != PipelineOrder::Data)
-      throw Error(ErrorKind::Spec, "pipeline_order: " +
-                                       std::string(enum_name<PipelineOrder>(kPipelineOrders, spec.pipeline_order)) +
-                                       " (expected DATA for coherent projection in this version)");
-    if (plan_.gradients)
-      throw Error(ErrorKind::Spec,
-                  "color_lighting.lighting / classification.surface: coherent projection in this "
-                  "version has no gradients (expected no lighting and no ISO/RB classification)");
-    if (spec.optical_model == OpticalModel::Mip)
-      throw Error(ErrorKind::Spec, "optical_model: mip (expected a compositing model for coherent projection)");
-    unit_ = INFINITY;
-    for (int a = 0; a < 3; ++a)
-      for (std::int64_t i = 0; i + 1 < volume.dims()[a]; ++i)
-        unit_ = std::min(unit_, volume.coordinate(a, i + 1) - volume.coordinate(a, i));
-    if (!std::isfinite(unit_)) unit_ = 1.0;
-    rule_ = IntervalRule::from(spec, classifier_.output_associated(), unit_);
-    back_to_front_ = spec.color_lighting.direction == CompositingDirection::BackToFront;
-    need_zero_color_ = plan_.empty_space_needs_zero_color;
+        model_(spec, volume, camera_, plan_), compositor_(spec, plan_), grid_(spec.image.width, spec.image.height) {
+    color_ = plan_.voxel_classification;
+    gradients_ = !color_ && plan_.gradients;
+    values_ = color_ || gradients_ ? 4 : 1;
+    if (color_) sampler_.emplace(spec, volume, camera_, plan_);
+    const bool associated = color_ ? sampler_->colors_associated() : model_.classifier().output_associated();
+    rule_ = IntervalRule::from(spec, associated, voxel_unit(volume));
+    perspective_ = camera_.perspective();
+    if (color_) {
+      // Cells are skipped by their corners only where the interpolation stays inside the
+      // cell (the tent); a wider filter reads neighbours.
+      const Kernel& k = sampler_->kernel();
+      if (k.pieces == 2 && k.start == -1.0 && k.degree == 1) visible_ = sampler_->voxel_visibility(model_.needs_zero_color());
+    }
+    build_tables();
+    if (!perspective_ && volume.grid() == GridKind::Regular) build_template();
   }
 
-  Frame render() {
+  Frame render(ProjectionCounts* counts) {
     const auto start = std::chrono::steady_clock::now();
-    const int w = spec_.image.width, h = spec_.image.height;
-    const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
-    bin_cells(tiles_x, tiles_y);
-    Frame frame;
-    frame.image = Image(w, h);
-    std::vector<FrameStats> stats(bins_.size());
-    std::vector<std::vector<SampleRecord>> tile_records(bins_.size());
-    std::vector<std::vector<std::uint32_t>> tile_counts(bins_.size());
-    const int threads = options_.threads > 0 ? options_.threads
-                                             : int(tbb::this_task_arena::max_concurrency());
+    const Traversal order(cell_order(volume_, camera_), {2, 1, 0}, compositor_.back_to_front());
+    const int threads = thread_count(options_);
+    const auto allow = allow_threads(threads);
     tbb::task_arena arena(threads);
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bins_.size(), 1), [&](const auto& range) {
-        for (std::size_t t = range.begin(); t != range.end(); ++t)
-          render_tile(int(t % std::size_t(tiles_x)), int(t / std::size_t(tiles_x)), frame.image,
-                      tile_records[t], tile_counts[t], stats[t]);
+    std::vector<TileState> tiles(grid_.count());
+    std::vector<CellItem> items;
+    std::vector<std::vector<std::uint32_t>> bins(grid_.count());
+    std::vector<std::size_t> busy;
+    FrameStats totals;
+    ProjectionCounts local;
+    const std::int64_t chunk = template_ready_ ? (std::int64_t(1) << 16) : (std::int64_t(1) << 13);
+    const std::int64_t block = 1024;
+    const std::size_t chunks = std::size_t((order.size() + chunk - 1) / chunk);
+    for (std::int64_t n0 = 0; n0 < order.size(); n0 += chunk) {
+      const std::int64_t n1 = std::min(order.size(), n0 + chunk);
+      items.resize(std::size_t(n1 - n0));
+      const std::size_t blocks = std::size_t((n1 - n0 + block - 1) / block);
+      parallel(arena, blocks, [&](std::size_t b) {
+        const std::int64_t b0 = n0 + std::int64_t(b) * block, b1 = std::min(n1, b0 + block);
+        for (std::int64_t m = b0; m < b1; ++m) prepare(order.at(m), items[std::size_t(m - n0)]);
       });
-    });
-    frame.stats.threads = threads;
-    for (const FrameStats& s : stats) frame.stats.add_counters(s);
-    frame.stats.rays = std::uint64_t(w) * std::uint64_t(h);
-    if (options_.records) frame.records = SampleRecords::from_tiles(w, h, kTile, tile_records, tile_counts);
+      busy.clear();
+      for (std::size_t q = 0; q < items.size(); ++q) {
+        const CellItem& it = items[q];
+        totals.gradient_evaluations += it.gradients;
+        if (it.kind == Kind::Empty) continue;
+        ++local.cells;
+        local.polygons += it.kind == Kind::Template ? template_polys_.size() : it.polys.size();
+        local.raycast_cells += it.kind == Kind::Raycast;
+        Span tx, ty;
+        if (!grid_.tiles_of(it.x0, it.x1, it.y0, it.y1, tx, ty)) continue;
+        for (int y = ty.lo; y <= ty.hi; ++y)
+          for (int x = tx.lo; x <= tx.hi; ++x) {
+            const std::size_t t = std::size_t(y) * std::size_t(grid_.tiles_x) + std::size_t(x);
+            if (bins[t].empty()) busy.push_back(t);
+            bins[t].push_back(std::uint32_t(q));
+          }
+      }
+      parallel(arena, busy.size(), [&](std::size_t b) {
+        const std::size_t t = busy[b];
+        render_tile(t, tiles[t], items, bins[t]);
+        bins[t].clear();
+      });
+      if (options_.progress) options_.progress(std::size_t((n1 + chunk - 1) / chunk), chunks);
+    }
+
+    Frame frame;
+    std::vector<std::vector<Pixel>> pixels(tiles.size());
+    for (std::size_t t = 0; t < tiles.size(); ++t) {
+      totals.add_counters(tiles[t].stats);
+      pixels[t] = std::move(tiles[t].pixels);
+    }
+    write_tiles(grid_, compositor_, pixels, frame, options_.records);
+    totals.records = frame.stats.records;
+    totals.threads = threads;
+    totals.rays = std::uint64_t(grid_.width) * std::uint64_t(grid_.height);
+    if (color_) {
+      totals.voxels_classified = std::uint64_t(volume_.sample_count());
+      // COLOR pipelines take one gradient per grid point (VolumeSampler) when they need any.
+      if (plan_.gradients) totals.gradient_evaluations += std::uint64_t(volume_.sample_count());
+    }
+    frame.stats = totals;
+    if (counts) *counts = local;
     frame.stats.render_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return frame;
   }
 
  private:
+  // Grid point projections for parallel views: each a sum of per-axis terms, so that a
+  // grid point projects to exactly the same pixel position from every cell it belongs to.
+  void build_tables() {
+    const Ray r00 = camera_.ray(0.0, 0.0), r10 = camera_.ray(1.0, 0.0), r01 = camera_.ray(0.0, 1.0);
+    Vec3d ex, ey;
+    for (int a = 0; a < 3; ++a) ex[a] = r10.origin[a] - r00.origin[a], ey[a] = r01.origin[a] - r00.origin[a];
+    const double ex2 = ex[0] * ex[0] + ex[1] * ex[1] + ex[2] * ex[2];
+    const double ey2 = ey[0] * ey[0] + ey[1] * ey[1] + ey[2] * ey[2];
+    for (int a = 0; a < 3; ++a) {
+      const std::int64_t n = volume_.dims()[a];
+      tx_[a].resize(std::size_t(n));
+      ty_[a].resize(std::size_t(n));
+      td_[a].resize(std::size_t(n));
+      for (std::int64_t i = 0; i < n; ++i) {
+        const double c = volume_.coordinate(a, i);
+        tx_[a][std::size_t(i)] = (c - r00.origin[a]) * ex[a] / ex2;
+        ty_[a][std::size_t(i)] = (c - r00.origin[a]) * ey[a] / ey2;
+        td_[a][std::size_t(i)] = (c - camera_.eye()[a]) * camera_.forward()[a];
+      }
+    }
+  }
+  double gx(std::int64_t i, std::int64_t j, std::int64_t k) const noexcept {
+    return tx_[0][std::size_t(i)] + tx_[1][std::size_t(j)] + tx_[2][std::size_t(k)];
+  }
+  double gy(std::int64_t i, std::int64_t j, std::int64_t k) const noexcept {
+    return ty_[0][std::size_t(i)] + ty_[1][std::size_t(j)] + ty_[2][std::size_t(k)];
+  }
+  double gd(std::int64_t i, std::int64_t j, std::int64_t k) const noexcept {
+    return td_[0][std::size_t(i)] + td_[1][std::size_t(j)] + td_[2][std::size_t(k)];
+  }
+
+  // Decomposes cell (0, 0, 0) once; every vertex becomes a corner (exact) or an offset
+  // from corner 0, with the depths and trilinear coordinates of its entry and exit points.
+  void build_template() {
+    const Box box = cell_box(0, 0, 0);
+    const auto polys = footprints::project_cell(camera_, box, {});
+    if (polys.empty()) return;
+    std::array<std::vector<footprints::ProjectedPolygon>, 3> coords;
+    for (int a = 0; a < 3; ++a) {
+      std::array<float, 8> s{};
+      for (int c = 0; c < 8; ++c) s[std::size_t(c)] = float((c >> a) & 1);
+      coords[std::size_t(a)] = footprints::project_cell(camera_, box, s);
+      if (coords[std::size_t(a)].size() != polys.size()) return;
+    }
+    std::array<footprints::ScreenDepth, 8> corner{};
+    double size = 0;
+    for (int c = 0; c < 8; ++c) {
+      corner[std::size_t(c)] = footprints::project_point(
+          camera_, {c & 1 ? box.hi[0] : box.lo[0], c & 2 ? box.hi[1] : box.lo[1], c & 4 ? box.hi[2] : box.lo[2]});
+      size = std::max({size, std::fabs(corner[std::size_t(c)].p.x - corner[0].p.x),
+                       std::fabs(corner[std::size_t(c)].p.y - corner[0].p.y)});
+    }
+    const double eps = 1e-9 * size;
+    // Corners that project onto one point (the near and far corner of a view along a
+    // diagonal, the front and back corners of an axis view) are one vertex: the lowest.
+    std::array<int, 8> alias{};
+    for (int c = 0; c < 8; ++c) {
+      alias[std::size_t(c)] = c;
+      for (int e = 0; e < c; ++e)
+        if (std::hypot(corner[std::size_t(c)].p.x - corner[std::size_t(e)].p.x,
+                       corner[std::size_t(c)].p.y - corner[std::size_t(e)].p.y) <= eps) {
+          alias[std::size_t(c)] = alias[std::size_t(e)];
+          break;
+        }
+    }
+    const double d0 = corner[0].depth;
+    double depth_range = 0;
+    for (int c = 0; c < 8; ++c) depth_range = std::max(depth_range, std::fabs(corner[std::size_t(c)].depth - d0));
+    const double eps_t = 1e-9 * depth_range;
+    for (std::size_t p = 0; p < polys.size(); ++p) {
+      std::vector<int> ids;
+      const auto& vs = polys[p].vertices;
+      if (coords[0][p].vertices.size() != vs.size() || coords[1][p].vertices.size() != vs.size() ||
+          coords[2][p].vertices.size() != vs.size())
+        return;
+      for (std::size_t q = 0; q < vs.size(); ++q) {
+        const auto& v = vs[q];
+        // Its position: the nearest corner within eps, else its own offset. Vertices of one
+        // position and the same depths (to rounding) are one vertex of the template, so that
+        // polygons sharing it share it exactly; a sliver's vertices at one position with
+        // different depths (a silhouette vertex and one 1e-9 px inside it) stay apart.
+        int match = -1;
+        double best = eps;
+        for (int c = 0; c < 8; ++c) {
+          const double d = std::hypot(v.x - corner[std::size_t(c)].p.x, v.y - corner[std::size_t(c)].p.y);
+          if (d <= best) best = d, match = c;
+        }
+        if (match >= 0) match = alias[std::size_t(match)];
+        int id = -1;
+        for (std::size_t t = 0; t < template_vertices_.size() && id < 0; ++t) {
+          const TemplateVertex& tv = template_vertices_[t];
+          const bool here = match >= 0 ? tv.corner == match
+                                       : tv.corner < 0 && std::hypot(v.x - corner[0].p.x - tv.dx, v.y - corner[0].p.y - tv.dy) <= eps;
+          if (here && std::fabs(v.t_front - d0 - tv.dtf) <= eps_t && std::fabs(v.t_back - d0 - tv.dtb) <= eps_t)
+            id = int(t);
+        }
+        if (id < 0) {
+          TemplateVertex tv;
+          tv.corner = match;
+          tv.dx = v.x - corner[0].p.x;
+          tv.dy = v.y - corner[0].p.y;
+          tv.dtf = v.t_front - d0;
+          tv.dtb = v.t_back - d0;
+          for (int a = 0; a < 3; ++a) {
+            tv.uf[a] = coords[std::size_t(a)][p].vertices[q].s_front;
+            tv.ub[a] = coords[std::size_t(a)][p].vertices[q].s_back;
+          }
+          tv.wf = trilinear_weights(tv.uf);
+          tv.wb = trilinear_weights(tv.ub);
+          id = int(template_vertices_.size());
+          template_vertices_.push_back(tv);
+        }
+        ids.push_back(id);
+      }
+      template_polys_.push_back({std::move(ids), polys[p].front_face, polys[p].back_face});
+    }
+    template_ready_ = true;
+  }
+
   Box cell_box(std::int64_t i, std::int64_t j, std::int64_t k) const {
     return {{volume_.coordinate(0, i), volume_.coordinate(1, j), volume_.coordinate(2, k)},
             {volume_.coordinate(0, i + 1), volume_.coordinate(1, j + 1), volume_.coordinate(2, k + 1)}};
   }
-  std::array<float, 8> corners(std::int64_t i, std::int64_t j, std::int64_t k) const {
-    std::array<float, 8> c;
-    for (int m = 0; m < 8; ++m) c[std::size_t(m)] = volume_.at(i + (m & 1), j + ((m >> 1) & 1), k + ((m >> 2) & 1));
-    return c;
+
+  // Index-space position of a world point inside cell (i, j, k), clamped to the cell.
+  Vec3 index_in_cell(const CellItem& it, const Vec3d& w) const noexcept {
+    const std::int64_t c[3] = {it.i, it.j, it.k};
+    Vec3 p;
+    for (int a = 0; a < 3; ++a) {
+      const double u = (w[a] - it.box.lo[a]) / (it.box.hi[a] - it.box.lo[a]);
+      p[a] = double(c[a]) + std::clamp(u, 0.0, 1.0);
+    }
+    return p;
+  }
+  Vec3d world_of(const Vec3& p) const noexcept {
+    Vec3d w;
+    for (int a = 0; a < 3; ++a) {
+      const double f = std::floor(p[a]);
+      const std::int64_t i = std::clamp<std::int64_t>(std::int64_t(f), 0, volume_.dims()[a] - 2);
+      const double c0 = volume_.coordinate(a, i), c1 = volume_.coordinate(a, i + 1);
+      w[a] = c0 + (p[a] - double(i)) * (c1 - c0);
+    }
+    return w;
   }
 
-  // Cells in visibility order, binned to the tiles their projected corners reach.
-  void bin_cells(int tiles_x, int tiles_y) {
-    bins_.assign(std::size_t(tiles_x) * std::size_t(tiles_y), {});
-    const AxisOrder order = cell_order(volume_, camera_);
+  // The data at an index-space point beside the scalar: the gradient (DATA) or the
+  // classified colour (COLOR pipelines).
+  void point_values(const Vec3& p, double* out, std::uint32_t& gradients) const {
+    if (color_) {
+      FrameStats unused;
+      const PointSample s = sampler_->evaluate(Ray{world_of(p), camera_.forward()}, 0.0, unused);
+      out[0] = s.m.r, out[1] = s.m.g, out[2] = s.m.b, out[3] = s.m.a;
+    } else if (gradients_) {
+      const Vec3 g = model_.gradient(p);
+      out[1] = g[0], out[2] = g[1], out[3] = g[2];
+      ++gradients;
+    }
+  }
+
+  void prepare(const std::array<std::int64_t, 3>& ijk, CellItem& it) const {
+    it.kind = Kind::Empty;
+    it.gradients = 0;
+    it.i = ijk[0], it.j = ijk[1], it.k = ijk[2];
+    const std::int64_t i = it.i, j = it.j, k = it.k;
+    for (int m = 0; m < 8; ++m)
+      it.corner[std::size_t(m)] = volume_.at(i + (m & 1), j + ((m >> 1) & 1), k + ((m >> 2) & 1));
+    if (!visible_.empty()) {
+      bool any = false;
+      for (int m = 0; m < 8 && !any; ++m)
+        any = visible_[volume_.index(i + (m & 1), j + ((m >> 1) & 1), k + ((m >> 2) & 1))] != 0;
+      if (!any) return;
+    } else if (!color_) {
+      const auto [lo, hi] = std::minmax_element(it.corner.begin(), it.corner.end());
+      if (model_.empty_on(*lo, *hi)) return;  // empty over its whole corner range
+    }
     const Dims& n = volume_.dims();
-    for (std::int64_t k : order[2])
-      for (std::int64_t j : order[1])
-        for (std::int64_t i : order[0]) {
-          const auto c = corners(i, j, k);
-          const auto [lo, hi] = std::minmax_element(c.begin(), c.end());
-          if (classifier_.transparent_on(*lo, *hi) && (!need_zero_color_ || classifier_.colorless_on(*lo, *hi)))
-            continue;  // transparent over its whole corner range
-          const Box box = cell_box(i, j, k);
-          double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
-          bool behind = false;
-          for (int m = 0; m < 8; ++m) {
-            const auto p = footprints::project_point(
-                camera_, {m & 1 ? box.hi[0] : box.lo[0], m & 2 ? box.hi[1] : box.lo[1], m & 4 ? box.hi[2] : box.lo[2]});
-            if (camera_.perspective() && !(p.depth > 0)) behind = true;
-            x0 = std::min(x0, p.p.x), x1 = std::max(x1, p.p.x);
-            y0 = std::min(y0, p.p.y), y1 = std::max(y1, p.p.y);
-          }
-          if (behind) continue;
-          const int tx0 = std::max(0, int(std::floor((x0 - 0.5) / kTile)));
-          const int ty0 = std::max(0, int(std::floor((y0 - 0.5) / kTile)));
-          const int tx1 = std::min(tiles_x - 1, int(std::floor((x1 - 0.5) / kTile)));
-          const int ty1 = std::min(tiles_y - 1, int(std::floor((y1 - 0.5) / kTile)));
-          const std::int64_t id = i + (n[0] - 1) * (j + (n[1] - 1) * k);
-          for (int ty = ty0; ty <= ty1; ++ty)
-            for (int tx = tx0; tx <= tx1; ++tx) bins_[std::size_t(ty) * std::size_t(tiles_x) + std::size_t(tx)].push_back(id);
+    const std::int64_t id = i + (n[0] - 1) * (j + (n[1] - 1) * k);
+    it.source = id < std::int64_t(kNoSource) ? std::uint32_t(id) : kNoSource;
+    if (template_ready_) {
+      it.x0 = it.y0 = INFINITY, it.x1 = it.y1 = -INFINITY;
+      for (int m = 0; m < 8; ++m) {
+        const double x = gx(i + (m & 1), j + ((m >> 1) & 1), k + ((m >> 2) & 1));
+        const double y = gy(i + (m & 1), j + ((m >> 1) & 1), k + ((m >> 2) & 1));
+        it.x0 = std::min(it.x0, x), it.x1 = std::max(it.x1, x);
+        it.y0 = std::min(it.y0, y), it.y1 = std::max(it.y1, y);
+      }
+      it.kind = Kind::Template;
+      return;
+    }
+    it.box = cell_box(i, j, k);
+    if (perspective_ && !in_frustum(it.box)) return;
+    const auto polys = footprints::project_cell(camera_, it.box, it.corner);
+    it.vertices.clear();
+    it.polys.clear();
+    if (polys.empty()) {
+      if (perspective_) raycast_box(it);
+      return;
+    }
+    it.x0 = it.y0 = INFINITY, it.x1 = it.y1 = -INFINITY;
+    // Bounds of any depth in the cell (as project_cell clamps): the nearest corner's
+    // eye-plane depth and the farthest corner's distance.
+    it.t_lo = INFINITY, it.t_hi = -INFINITY;
+    for (int m = 0; m < 8; ++m) {
+      const Vec3d d{(m & 1 ? it.box.hi[0] : it.box.lo[0]) - camera_.eye()[0],
+                    (m & 2 ? it.box.hi[1] : it.box.lo[1]) - camera_.eye()[1],
+                    (m & 4 ? it.box.hi[2] : it.box.lo[2]) - camera_.eye()[2]};
+      const double z = d[0] * camera_.forward()[0] + d[1] * camera_.forward()[1] + d[2] * camera_.forward()[2];
+      it.t_lo = std::min(it.t_lo, z);
+      it.t_hi = std::max(it.t_hi, perspective_ ? std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]) : z);
+    }
+    for (const auto& poly : polys) {
+      it.polys.push_back({std::uint32_t(it.vertices.size()), std::uint32_t(poly.vertices.size()), poly.front_face,
+                          poly.back_face});
+      for (const auto& v : poly.vertices) {
+        Vtx x;
+        x.x = v.x, x.y = v.y, x.tf = v.t_front, x.tb = v.t_back;
+        x.f[0] = v.s_front, x.b[0] = v.s_back;
+        if (values_ > 1) {
+          const Ray r = camera_.ray(v.x, v.y);
+          auto at = [&](double t) {
+            return Vec3d{r.origin[0] + t * r.direction[0], r.origin[1] + t * r.direction[1],
+                         r.origin[2] + t * r.direction[2]};
+          };
+          point_values(index_in_cell(it, at(v.t_front)), x.f, it.gradients);
+          point_values(index_in_cell(it, at(v.t_back)), x.b, it.gradients);
         }
-  }
-
-  void render_tile(int tx, int ty, Image& image, std::vector<SampleRecord>& records,
-                   std::vector<std::uint32_t>& counts, FrameStats& stats) const {
-    const int w = spec_.image.width, h = spec_.image.height;
-    const int x0 = tx * kTile, y0 = ty * kTile, x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
-    const int tw = x1 - x0;
-    std::vector<PixelState> px(std::size_t(tw) * std::size_t(y1 - y0));
-    const Dims& n = volume_.dims();
-    const std::size_t tile = std::size_t(ty) * std::size_t((w + kTile - 1) / kTile) + std::size_t(tx);
-    for (std::int64_t id : bins_[tile]) {
-      const std::int64_t i = id % (n[0] - 1), j = (id / (n[0] - 1)) % (n[1] - 1), k = id / ((n[0] - 1) * (n[1] - 1));
-      const auto polygons = footprints::project_cell(camera_, cell_box(i, j, k), corners(i, j, k));
-      for (const auto& poly : polygons) {
-        const auto& v = poly.vertices;
-        for (std::size_t q = 1; q + 1 < v.size(); ++q)
-          rasterize(v[0], v[q], v[q + 1], x0, y0, x1, y1, tw, px, std::uint32_t(id), stats);
+        it.vertices.push_back(x);
+        it.x0 = std::min(it.x0, v.x), it.x1 = std::max(it.x1, v.x);
+        it.y0 = std::min(it.y0, v.y), it.y1 = std::max(it.y1, v.y);
       }
     }
-    std::size_t p = 0;
-    counts.assign(px.size(), 0);
-    for (int y = y0; y < y1; ++y)
-      for (int x = x0; x < x1; ++x, ++p) {
-        PixelState& s = px[p];
-        if (back_to_front_) {
-          double r = 0, g = 0, b = 0, a = 0;
-          for (auto it = s.stack.rbegin(); it != s.stack.rend(); ++it) {
-            const double keep = 1.0 - it->alpha;
-            r = it->r + keep * r, g = it->g + keep * g, b = it->b + keep * b, a = it->alpha + keep * a;
-          }
-          image.at(x, y) = {float(r), float(g), float(b), float(a)};
-        } else {
-          image.at(x, y) = {float(s.r), float(s.g), float(s.b), float(s.a)};
-        }
-        records.insert(records.end(), s.records.begin(), s.records.end());
-        counts[p] = std::uint32_t(s.records.size());
-      }
-    stats.records += records.size();
+    snap_vertices(it);
+    it.kind = Kind::Polygons;
   }
 
-  void rasterize(const footprints::ProjectedVertex& a, const footprints::ProjectedVertex& b,
-                 const footprints::ProjectedVertex& c, int x0, int y0, int x1, int y1, int tw,
-                 std::vector<PixelState>& px, std::uint32_t source, FrameStats& stats) const {
-    const double area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+  // Polygons of one cell meet at vertices that the clipping computed separately: vertices
+  // within 1e-9 of the cell's size of a projected corner become that corner exactly (as
+  // every cell sharing it computes it), and of an earlier vertex that vertex, so shared
+  // edges are bitwise shared and the edge functions decide them exactly once.
+  void snap_vertices(CellItem& it) const {
+    std::array<footprints::ScreenPoint, 8> corner{};
+    double size = 0;
+    for (int m = 0; m < 8; ++m) {
+      corner[std::size_t(m)] = footprints::project_point(
+          camera_, {m & 1 ? it.box.hi[0] : it.box.lo[0], m & 2 ? it.box.hi[1] : it.box.lo[1], m & 4 ? it.box.hi[2] : it.box.lo[2]}).p;
+      size = std::max({size, std::fabs(corner[std::size_t(m)].x - corner[0].x), std::fabs(corner[std::size_t(m)].y - corner[0].y)});
+    }
+    const double eps = 1e-9 * size;
+    for (std::size_t q = 0; q < it.vertices.size(); ++q) {
+      Vtx& v = it.vertices[q];
+      bool snapped = false;
+      for (int m = 0; m < 8 && !snapped; ++m)
+        if (std::hypot(v.x - corner[std::size_t(m)].x, v.y - corner[std::size_t(m)].y) <= eps)
+          v.x = corner[std::size_t(m)].x, v.y = corner[std::size_t(m)].y, snapped = true;
+      for (std::size_t r = 0; r < q && !snapped; ++r)
+        if (std::hypot(v.x - it.vertices[r].x, v.y - it.vertices[r].y) <= eps)
+          v.x = it.vertices[r].x, v.y = it.vertices[r].y, snapped = true;
+    }
+  }
+
+  // Perspective: whether the cell can reach the image (not wholly beyond one side plane of
+  // the view frustum; the planes pass through the eye).
+  bool in_frustum(const Box& b) const noexcept {
+    const double s = camera_.pixel_scale(), hw = 0.5 * grid_.width, hh = 0.5 * grid_.height;
+    const Vec3d& e = camera_.eye();
+    bool out[4] = {true, true, true, true};
+    for (int m = 0; m < 8; ++m) {
+      const Vec3d d{(m & 1 ? b.hi[0] : b.lo[0]) - e[0], (m & 2 ? b.hi[1] : b.lo[1]) - e[1], (m & 4 ? b.hi[2] : b.lo[2]) - e[2]};
+      const double x = d[0] * camera_.right()[0] + d[1] * camera_.right()[1] + d[2] * camera_.right()[2];
+      const double y = -(d[0] * camera_.up()[0] + d[1] * camera_.up()[1] + d[2] * camera_.up()[2]);
+      const double z = d[0] * camera_.forward()[0] + d[1] * camera_.forward()[1] + d[2] * camera_.forward()[2];
+      out[0] = out[0] && s * x > hw * z;
+      out[1] = out[1] && -s * x > hw * z;
+      out[2] = out[2] && s * y > hh * z;
+      out[3] = out[3] && -s * y > hh * z;
+    }
+    return !(out[0] || out[1] || out[2] || out[3]);
+  }
+
+  // A perspective cell on or across the eye plane: ray-cast per pixel over the screen box of
+  // its part in front of the eye (corners in front, and directions to infinity where an
+  // edge crosses the eye plane).
+  void raycast_box(CellItem& it) const {
+    const Vec3d& e = camera_.eye();
+    const double s = camera_.pixel_scale(), cx = 0.5 * grid_.width, cy = 0.5 * grid_.height;
+    it.x0 = it.y0 = INFINITY, it.x1 = it.y1 = -INFINITY;
+    std::array<Vec3d, 8> p{};
+    bool any = false;
+    for (int m = 0; m < 8; ++m) {
+      const Vec3d d{(m & 1 ? it.box.hi[0] : it.box.lo[0]) - e[0], (m & 2 ? it.box.hi[1] : it.box.lo[1]) - e[1],
+                    (m & 4 ? it.box.hi[2] : it.box.lo[2]) - e[2]};
+      auto dot = [&](const Vec3d& v) { return d[0] * v[0] + d[1] * v[1] + d[2] * v[2]; };
+      p[std::size_t(m)] = {dot(camera_.right()), -dot(camera_.up()), dot(camera_.forward())};
+      const Vec3d& q = p[std::size_t(m)];
+      if (q[2] > 0) {
+        any = true;
+        const double x = cx + s * q[0] / q[2], y = cy + s * q[1] / q[2];
+        it.x0 = std::min(it.x0, x), it.x1 = std::max(it.x1, x);
+        it.y0 = std::min(it.y0, y), it.y1 = std::max(it.y1, y);
+      }
+    }
+    if (!any) return;  // wholly behind the eye
+    for (int m = 0; m < 8; ++m)
+      for (int a = 0; a < 3; ++a) {
+        const int n = m | (1 << a);
+        if (n == m) continue;
+        const Vec3d& u = p[std::size_t(m)];
+        const Vec3d& v = p[std::size_t(n)];
+        if ((u[2] > 0) == (v[2] > 0)) continue;
+        const double t = u[2] / (u[2] - v[2]);
+        const double x = u[0] + t * (v[0] - u[0]), y = u[1] + t * (v[1] - u[1]);
+        if (!(x < 0)) it.x1 = INFINITY;
+        if (!(x > 0)) it.x0 = -INFINITY;
+        if (!(y < 0)) it.y1 = INFINITY;
+        if (!(y > 0)) it.y0 = -INFINITY;
+      }
+    it.kind = Kind::Raycast;
+  }
+
+  void render_tile(std::size_t t, TileState& tile, const std::vector<CellItem>& items,
+                   const std::vector<std::uint32_t>& bin) const {
+    const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
+    const int x1 = std::min(x0 + kTile, grid_.width), y1 = std::min(y0 + kTile, grid_.height);
+    const Window win{x0, y0, x1, y1, x1 - x0};
+    if (tile.pixels.empty()) tile.pixels.resize(std::size_t(win.x1 - win.x0) * std::size_t(win.y1 - win.y0));
+    for (std::uint32_t q : bin) {
+      const CellItem& it = items[q];
+      switch (it.kind) {
+        case Kind::Template: {
+          if (pixel_span(it.x0, it.x1, win.x0, win.x1 - 1).empty() || pixel_span(it.y0, it.y1, win.y0, win.y1 - 1).empty())
+            break;  // the cell's pixels are in other tiles
+          expand(it, tile.scratch, tile.stats);
+          for (const auto& tp : template_polys_) {
+            const auto& v = tp.vertices;
+            if (!covers_pixel(tile.scratch, v, win)) continue;
+            for (std::size_t m = 1; m + 1 < v.size(); ++m)
+              rasterize(tile.scratch[std::size_t(v[0])], tile.scratch[std::size_t(v[m])],
+                        tile.scratch[std::size_t(v[m + 1])], win, tile, it, nullptr);
+          }
+          break;
+        }
+        case Kind::Polygons:
+          for (const Poly& poly : it.polys) {
+            const Vtx* v = it.vertices.data() + poly.first;
+            for (std::uint32_t m = 1; m + 1 < poly.count; ++m) rasterize(v[0], v[m], v[m + 1], win, tile, it, &poly);
+          }
+          break;
+        case Kind::Raycast: raycast(it, win, tile); break;
+        case Kind::Empty: break;
+      }
+    }
+  }
+
+  struct Window {
+    int x0, y0, x1, y1, tw;
+  };
+
+  // Whether the polygon's box holds a pixel centre of the window (most polygons of cells a
+  // few pixels wide hold none).
+  static bool covers_pixel(const std::vector<Vtx>& vs, const std::vector<int>& ids, const Window& w) noexcept {
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    for (int id : ids) {
+      const Vtx& v = vs[std::size_t(id)];
+      x0 = std::min(x0, v.x), x1 = std::max(x1, v.x), y0 = std::min(y0, v.y), y1 = std::max(y1, v.y);
+    }
+    return !pixel_span(x0, x1, w.x0, w.x1 - 1).empty() && !pixel_span(y0, y1, w.y0, w.y1 - 1).empty();
+  }
+
+  // The template translated to the cell, with its corner values weighed.
+  void expand(const CellItem& it, std::vector<Vtx>& out, FrameStats& stats) const {
+    const std::int64_t i = it.i, j = it.j, k = it.k;
+    double cxs[8], cys[8];
+    for (int m = 0; m < 8; ++m) {
+      cxs[m] = gx(i + (m & 1), j + ((m >> 1) & 1), k + ((m >> 2) & 1));
+      cys[m] = gy(i + (m & 1), j + ((m >> 1) & 1), k + ((m >> 2) & 1));
+    }
+    const double d0 = gd(i, j, k);
+    out.resize(template_vertices_.size());
+    for (std::size_t q = 0; q < template_vertices_.size(); ++q) {
+      const TemplateVertex& tv = template_vertices_[q];
+      Vtx& v = out[q];
+      v.x = tv.corner >= 0 ? cxs[tv.corner] : cxs[0] + tv.dx;
+      v.y = tv.corner >= 0 ? cys[tv.corner] : cys[0] + tv.dy;
+      v.tf = d0 + tv.dtf;
+      v.tb = d0 + tv.dtb;
+      v.f[0] = weigh(tv.wf, it.corner);
+      v.b[0] = weigh(tv.wb, it.corner);
+      if (values_ > 1) {
+        std::uint32_t g = 0;
+        const Vec3 base{double(i), double(j), double(k)};
+        point_values({base[0] + tv.uf[0], base[1] + tv.uf[1], base[2] + tv.uf[2]}, v.f, g);
+        point_values({base[0] + tv.ub[0], base[1] + tv.ub[1], base[2] + tv.ub[2]}, v.b, g);
+        stats.gradient_evaluations += g;
+      }
+    }
+  }
+
+  // An edge function computed from the edge's lexicographically smaller end, so that the
+  // two triangles sharing an edge evaluate exactly opposite values at every point (and
+  // exactly 0 at both ends): with the tie rule, a pixel centre on a shared edge or vertex is
+  // covered exactly once, whatever the rounding.
+  struct Edge {
+    double x0, y0, dx, dy, sign;
+    bool owns;
+    Edge(const Vtx& p, const Vtx& q) noexcept {
+      const bool forward = p.x < q.x || (p.x == q.x && p.y < q.y);
+      const Vtx& a = forward ? p : q;
+      const Vtx& b = forward ? q : p;
+      x0 = a.x, y0 = a.y, dx = b.x - a.x, dy = b.y - a.y, sign = forward ? 1.0 : -1.0;
+      owns = owns_tie(sign * dx, sign * dy);
+    }
+    double operator()(double cx, double cy) const noexcept { return sign * (dx * (cy - y0) - dy * (cx - x0)); }
+  };
+
+  void rasterize(const Vtx& a, const Vtx& b, const Vtx& c, const Window& w, TileState& tile,
+                 const CellItem& item, const Poly* poly) const {
+    const Edge edges[3] = {Edge(a, b), Edge(b, c), Edge(c, a)};
+    // Twice the signed area, as the edge functions sum to it at any point.
+    const double area = edges[0](c.x, c.y);
     if (!(area > 0)) return;  // polygons are counter-clockwise; degenerate fans contribute nothing
-    const int bx0 = std::max(x0, int(std::ceil(std::min({a.x, b.x, c.x}) - 0.5)));
-    const int bx1 = std::min(x1 - 1, int(std::floor(std::max({a.x, b.x, c.x}) - 0.5)));
-    const int by0 = std::max(y0, int(std::ceil(std::min({a.y, b.y, c.y}) - 0.5)));
-    const int by1 = std::min(y1 - 1, int(std::floor(std::max({a.y, b.y, c.y}) - 0.5)));
-    const footprints::ProjectedVertex* v[3] = {&a, &b, &c};
-    for (int y = by0; y <= by1; ++y)
-      for (int x = bx0; x <= bx1; ++x) {
+    const Span xs = pixel_span(std::min({a.x, b.x, c.x}), std::max({a.x, b.x, c.x}), w.x0, w.x1 - 1);
+    const Span ys = pixel_span(std::min({a.y, b.y, c.y}), std::max({a.y, b.y, c.y}), w.y0, w.y1 - 1);
+    if (xs.empty() || ys.empty()) return;
+    for (int y = ys.lo; y <= ys.hi; ++y)
+      for (int x = xs.lo; x <= xs.hi; ++x) {
         const double cx = x + 0.5, cy = y + 0.5;
         double e[3];
         bool inside = true;
         for (int m = 0; m < 3 && inside; ++m) {
-          const auto& p = *v[m];
-          const auto& q = *v[(m + 1) % 3];
-          const double dx = q.x - p.x, dy = q.y - p.y;
-          e[m] = dx * (cy - p.y) - dy * (cx - p.x);  // > 0 inside (counter-clockwise)
-          inside = e[m] > 0 || (e[m] == 0 && owns_tie(dx, dy));
+          e[m] = edges[m](cx, cy);  // > 0 inside (counter-clockwise)
+          inside = e[m] > 0 || (e[m] == 0 && edges[m].owns);
         }
         if (!inside) continue;
         // Barycentric weights: e[m] belongs to the edge opposite vertex (m + 2) % 3.
-        const double wa = e[1] / area, wb = e[2] / area, wc = e[0] / area;
-        const Interp it{wa * a.t_front + wb * b.t_front + wc * c.t_front,
-                        wa * a.t_back + wb * b.t_back + wc * c.t_back,
-                        wa * a.s_front + wb * b.s_front + wc * c.s_front,
-                        wa * a.s_back + wb * b.s_back + wc * c.s_back};
-        composite(px[std::size_t(y - y0) * std::size_t(tw) + std::size_t(x - x0)], it, source, stats);
+        const double sum = e[0] + e[1] + e[2];
+        if (!(sum > 0)) continue;
+        const double wa = e[1] / sum, wb = e[2] / sum, wc = e[0] / sum;
+        Sample s;
+        s.tf = wa * a.tf + wb * b.tf + wc * c.tf;
+        s.tb = wa * a.tb + wb * b.tb + wc * c.tb;
+        for (int n = 0; n < values_; ++n) {
+          s.f[n] = wa * a.f[n] + wb * b.f[n] + wc * c.f[n];
+          s.b[n] = wa * a.b[n] + wb * b.b[n] + wc * c.b[n];
+        }
+        Pixel& px = tile.pixels[std::size_t(y - w.y0) * std::size_t(w.tw) + std::size_t(x - w.x0)];
+        if (compositor_.culled(px)) continue;  // the pixel is already opaque enough
+        double cosine = 1.0;
+        if (perspective_ && poly) per_pixel_depths(item, *poly, cx, cy, s, cosine);
+        composite(px, s, cosine, item.source, tile.stats);
       }
   }
 
-  void composite(PixelState& s, const Interp& it, std::uint32_t source, FrameStats& stats) const {
-    const bool terminated = plan_.early_termination && s.a >= plan_.termination;
-    if (terminated) return;  // culled: the pixel is already opaque enough
-    const double t0 = std::max(it.t_front, 0.0), t1 = std::max(it.t_back, t0);
-    const Material front = classifier_.classify(it.s_front, 0.0);
-    const Material back = classifier_.classify(it.s_back, 0.0);
-    ++stats.samples;
-    Contribution c = rule_(front, back, t1 - t0);
-    if (spec_.optical_model == OpticalModel::Absorption) c.r = c.g = c.b = 0;
-    if (c.empty()) return;
-    ++stats.intervals_composited;
-    const double before = s.a;
-    if (back_to_front_) {
-      s.stack.push_back(c);
-      s.a += (1 - s.a) * c.alpha;  // for the records' accumulated opacity
-    } else if (spec_.optical_model == OpticalModel::Emission) {
-      s.r += c.r, s.g += c.g, s.b += c.b;
-      s.a += (1 - s.a) * c.alpha;
+  struct Sample {
+    double tf = 0, tb = 0;
+    double f[kValues] = {0, 0, 0, 0}, b[kValues] = {0, 0, 0, 0};
+  };
+
+  // Perspective: depth along the pixel's own ray is not affine in the pixel position, so
+  // the entry and exit come from the polygon's front and back face planes.
+  void per_pixel_depths(const CellItem& it, const Poly& poly, double px, double py, Sample& s, double& cosine) const {
+    const Ray r = camera_.ray(px, py);
+    cosine = r.direction[0] * camera_.forward()[0] + r.direction[1] * camera_.forward()[1] +
+             r.direction[2] * camera_.forward()[2];
+    auto plane = [&](int face, double fallback) {
+      const int a = face / 2;
+      const double t = ((face % 2 ? it.box.hi[a] : it.box.lo[a]) - r.origin[a]) / r.direction[a];
+      return std::isfinite(t) ? t : fallback;
+    };
+    s.tf = std::clamp(plane(poly.front, s.tf), it.t_lo, it.t_hi);
+    s.tb = std::clamp(plane(poly.back, s.tb), s.tf, it.t_hi);
+  }
+
+  // Exact per-pixel intervals of a cell that has no bounded projection.
+  void raycast(const CellItem& it, const Window& w, TileState& tile) const {
+    const Span xs = pixel_span(it.x0, it.x1, w.x0, w.x1 - 1), ys = pixel_span(it.y0, it.y1, w.y0, w.y1 - 1);
+    if (xs.empty() || ys.empty()) return;
+    for (int y = ys.lo; y <= ys.hi; ++y)
+      for (int x = xs.lo; x <= xs.hi; ++x) {
+        Pixel& px = tile.pixels[std::size_t(y - w.y0) * std::size_t(w.tw) + std::size_t(x - w.x0)];
+        if (compositor_.culled(px)) continue;
+        const Ray r = camera_.ray(x + 0.5, y + 0.5);
+        double t0 = 0, t1 = INFINITY;
+        for (int a = 0; a < 3 && t0 <= t1; ++a) {
+          if (r.direction[a] == 0) {
+            if (r.origin[a] < it.box.lo[a] || r.origin[a] > it.box.hi[a]) t1 = -INFINITY;
+            continue;
+          }
+          double u = (it.box.lo[a] - r.origin[a]) / r.direction[a], v = (it.box.hi[a] - r.origin[a]) / r.direction[a];
+          if (u > v) std::swap(u, v);
+          t0 = std::max(t0, u), t1 = std::min(t1, v);
+        }
+        if (!(t1 > t0)) continue;
+        Sample s;
+        s.tf = t0, s.tb = t1;
+        auto at = [&](double t) {
+          return Vec3d{r.origin[0] + t * r.direction[0], r.origin[1] + t * r.direction[1], r.origin[2] + t * r.direction[2]};
+        };
+        const Vec3 pf = index_in_cell(it, at(t0)), pb = index_in_cell(it, at(t1));
+        auto scalar = [&](const Vec3& p) {
+          return weigh(trilinear_weights({p[0] - double(it.i), p[1] - double(it.j), p[2] - double(it.k)}), it.corner);
+        };
+        s.f[0] = scalar(pf), s.b[0] = scalar(pb);
+        if (values_ > 1) {
+          std::uint32_t g = 0;
+          point_values(pf, s.f, g);
+          point_values(pb, s.b, g);
+          tile.stats.gradient_evaluations += g;
+        }
+        const double cosine = r.direction[0] * camera_.forward()[0] + r.direction[1] * camera_.forward()[1] +
+                              r.direction[2] * camera_.forward()[2];
+        composite(px, s, cosine, it.source, tile.stats);
+      }
+  }
+
+  void composite(Pixel& px, const Sample& s, double cosine, std::uint32_t source, FrameStats& stats) const {
+    const double t0 = std::max(s.tf, 0.0), t1 = std::max(s.tb, t0);
+    Material front, back;
+    if (color_) {
+      front = {float(s.f[0]), float(s.f[1]), float(s.f[2]), std::clamp(float(s.f[3]), 0.0f, 1.0f)};
+      back = {float(s.b[0]), float(s.b[1]), float(s.b[2]), std::clamp(float(s.b[3]), 0.0f, 1.0f)};
+    } else if (gradients_) {
+      front = model_.material(s.f[0], {s.f[1], s.f[2], s.f[3]}, t0 * cosine);
+      back = model_.material(s.b[0], {s.b[1], s.b[2], s.b[3]}, t1 * cosine);
     } else {
-      const double keep = 1 - s.a;
-      s.r += keep * c.r, s.g += keep * c.g, s.b += keep * c.b, s.a += keep * c.alpha;
+      front = model_.classifier().classify(s.f[0], 0.0);
+      back = model_.classifier().classify(s.b[0], 0.0);
     }
-    if (options_.records && before < plan_.records_alpha) {
-      const float scalar = float(rule_.averaging ? 0.5 * (it.s_front + it.s_back) : it.s_front);
-      s.records.push_back({float(t0), float(t1), scalar, float(c.r), float(c.g), float(c.b),
-                           float(c.alpha), float(c.alpha_raw), float(s.a), source});
+    ++stats.samples;
+    const Contribution c = rule_(front, back, t1 - t0);
+    SampleRecord rec;
+    if (compositor_.wants_record(px)) {
+      rec.t0 = float(t0);
+      rec.t1 = float(t1);
+      rec.scalar = color_ ? std::numeric_limits<float>::quiet_NaN()
+                          : float(rule_.averaging ? 0.5 * (s.f[0] + s.b[0]) : s.f[0]);
+      rec.source = source;
     }
+    if (compositor_.add(px, c, rec)) ++stats.intervals_composited;
   }
 
   const Spec& spec_;
@@ -244,23 +727,36 @@ class Projector {
   const RenderOptions& options_;
   Plan plan_;
   Camera camera_;
-  Classifier classifier_;
+  MaterialModel model_;
+  Compositor compositor_;
+  TileGrid grid_;
+  std::optional<VolumeSampler> sampler_;
+  std::vector<float> visible_;  // COLOR pipelines with the tent: grid points that can contribute
   IntervalRule rule_;
-  double unit_ = 1.0;
-  bool back_to_front_ = false, need_zero_color_ = false;
-  std::vector<std::vector<std::int64_t>> bins_;
+  bool color_ = false, gradients_ = false, perspective_ = false, template_ready_ = false;
+  int values_ = 1;
+  std::array<std::vector<double>, 3> tx_, ty_, td_;
+  struct TemplatePoly {
+    std::vector<int> vertices;
+    int front = -1, back = -1;
+  };
+  std::vector<TemplateVertex> template_vertices_;
+  std::vector<TemplatePoly> template_polys_;
 };
 
 }  // namespace
 
-Frame render_coherent_projection(const Spec& spec, const Volume& volume, const RenderOptions& options) {
+Frame render_coherent_projection(const Spec& spec, const Volume& volume, const RenderOptions& options,
+                                 ProjectionCounts* counts) {
   for (int a = 0; a < 3; ++a)
     if (volume.dims()[a] < 2)
       throw Error(ErrorKind::Input, "coherent projection needs at least 2 samples per axis (dims " +
                                         std::to_string(volume.dims()[0]) + "x" + std::to_string(volume.dims()[1]) +
                                         "x" + std::to_string(volume.dims()[2]) + ")");
+  if (spec.optical_model == OpticalModel::Mip)
+    throw Error(ErrorKind::Spec, "optical_model: mip (expected a compositing model for coherent projection)");
   Projector projector(spec, volume, options);
-  return projector.render();
+  return projector.render(counts);
 }
 
 }  // namespace dvrdiff::splat

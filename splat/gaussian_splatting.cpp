@@ -1,163 +1,353 @@
-// Gaussian splatting (Westover 1990; Laur & Hanrahan 1991), composite-every-splat variant:
-// each voxel, in front-to-back visibility order, is classified and splatted with the
-// footprint of its truncated Gaussian kernel (the exact line integral, tabulated by r^2 as
-// reconstruction.footprint.table_size says). The footprint divided by the kernel's 3-D
-// integral is the length of material the splat stands for at that pixel, so its opacity is
-// corrected for that length as an interval's is: a constant field splats to the same
-// opacity as a ray through it (up to the lattice ripple of the kernel).
+// Gaussian splatting (Westover 1990; Laur & Hanrahan 1991; EWA footprints after Zwicker et
+// al. 2001). Voxels are visited in visibility order, sheet by sheet along the principal
+// axis; each is classified at its grid point (and shaded there when the spec lights), and
+// its footprint -- the truncated Gaussian's line integral along the pixel's ray, an ellipse
+// on screen (footprints/splat_footprint.hpp) -- is the length of material it stands for at
+// each pixel. That length corrects its opacity and colour as an interval's are (INTEG), and
+// the splat is composited into the pixel ("composite every splat"), or added into the
+// sheet's buffer, which is composited when the sheet is done (Westover's sheet buffers).
 #include "splat/gaussian_splatting.hpp"
-
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 
-#include "core/classify.hpp"
-#include "core/composite.hpp"
-#include "core/plan.hpp"
-#include "footprints/cell_projection.hpp"
-#include "footprints/gaussian.hpp"
+#include "footprints/splat_footprint.hpp"
 #include "footprints/table.hpp"
-#include "splat/visibility.hpp"
+#include "splat/engine_impl.hpp"
 
 namespace dvrdiff::splat {
 namespace {
 
-constexpr int kTile = 16;
+using namespace detail;
 
-struct Splat {
-  double x, y, t;      // screen centre (pixels) and depth of the voxel centre
-  Material m;          // classified
-  float scalar;
-  std::uint32_t source;
+constexpr std::int64_t kChunk = std::int64_t(1) << 16;  // traversal positions per chunk
+constexpr std::int64_t kBlock = 2048;                   // positions per parallel task
+
+struct VoxelItem {
+  footprints::SplatShape shape;
+  Vec3d world{};
+  Material m;
+  float scalar = 0;
+  std::uint32_t source = kNoSource;
+  std::int64_t sheet = 0;
+  bool visible = false;
+  bool gradient = false;
 };
 
-struct Pixel {
-  double r = 0, g = 0, b = 0, a = 0;
-  std::vector<SampleRecord> records;
+// A pixel's sheet buffer: the splats of one sheet added (Westover). Optical depth W (finite
+// part) and the colour integrated with it; opaque splats (alpha 1 under the power law, an
+// infinite extinction) are kept apart as lengths. Records: the chord's hull, the
+// length-weighted scalar and raw opacity, and the voxel of the longest length.
+struct SheetPixel {
+  double w = 0, cw[3] = {0, 0, 0};
+  double opaque = 0, co[3] = {0, 0, 0};
+  double length = 0, scalar = 0, alpha_raw = 0, best = -1;
+  double t0 = INFINITY, t1 = -INFINITY;
+  std::uint32_t source = kNoSource;
+  bool touched = false;
+};
+
+struct TileState {
+  std::vector<Pixel> pixels;
+  std::vector<SheetPixel> sheet;
+  std::vector<std::uint32_t> touched;
+  std::int64_t current_sheet = -1;
+  FrameStats stats;
+};
+
+class Splatter {
+ public:
+  Splatter(const Spec& spec, const Volume& volume, const RenderOptions& options)
+      : spec_(spec), volume_(volume), options_(options), plan_(make_plan(spec, options)),
+        camera_(spec.view, grid_box(volume), spec.image.width, spec.image.height),
+        model_(spec, volume, camera_, plan_), compositor_(spec, plan_),
+        kernel_(footprints::gaussian(spec.reconstruction.footprint)),
+        geometry_(camera_, kernel_, volume.spacing(), footprints::low_pass_variance(spec.reconstruction.footprint)),
+        table_([this](double r) { return kernel_.footprint(r); }, kernel_.radius,
+               spec.reconstruction.footprint.table_size),
+        grid_(spec.image.width, spec.image.height) {
+    unit_ = voxel_unit(volume);
+    rule_ = IntervalRule::from(spec, model_.colors_associated(), unit_);
+    sheets_ = spec.reconstruction.footprint.sheet_buffer;
+    power_ = rule_.correction == OpacityCorrection::Power;
+    radius2_ = kernel_.radius * kernel_.radius;
+    if (camera_.perspective()) {
+      // The exact direction factor of each pixel's ray (footprints/splat_footprint.hpp).
+      inverse_ray_norm_.resize(std::size_t(grid_.width) * std::size_t(grid_.height));
+      for (int y = 0; y < grid_.height; ++y)
+        for (int x = 0; x < grid_.width; ++x)
+          inverse_ray_norm_[std::size_t(y) * std::size_t(grid_.width) + std::size_t(x)] =
+              geometry_.inverse_ray_norm(camera_.ray(x + 0.5, y + 0.5).direction);
+    }
+    scalar_ = spec.pipeline_order == PipelineOrder::Data;
+  }
+
+  Frame render() {
+    const auto start = std::chrono::steady_clock::now();
+    const int axis = principal_axis(camera_, volume_);
+    std::array<int, 3> nesting{axis, 0, 0};
+    // The other two axes, z before y before x, so that x runs innermost when it can.
+    int n = 1;
+    for (int a = 2; a >= 0; --a)
+      if (a != axis) nesting[std::size_t(n++)] = a;
+    const Traversal order(voxel_order(volume_, camera_), nesting, compositor_.back_to_front());
+
+    const int threads = thread_count(options_);
+    const auto allow = allow_threads(threads);
+    tbb::task_arena arena(threads);
+    std::vector<TileState> tiles(grid_.count());
+    std::vector<VoxelItem> items;
+    std::vector<std::vector<std::uint32_t>> bins(grid_.count());
+    std::vector<std::size_t> busy;
+    FrameStats totals;
+    const std::size_t chunks = std::size_t((order.size() + kChunk - 1) / kChunk);
+    for (std::int64_t n0 = 0; n0 < order.size(); n0 += kChunk) {
+      const std::int64_t n1 = std::min(order.size(), n0 + kChunk);
+      items.resize(std::size_t(n1 - n0));
+      const std::size_t blocks = std::size_t((n1 - n0 + kBlock - 1) / kBlock);
+      parallel(arena, blocks, [&](std::size_t b) {
+        const std::int64_t b0 = n0 + std::int64_t(b) * kBlock, b1 = std::min(n1, b0 + kBlock);
+        for (std::int64_t m = b0; m < b1; ++m) prepare(order, m, items[std::size_t(m - n0)]);
+      });
+      busy.clear();
+      for (std::size_t q = 0; q < items.size(); ++q) {
+        const VoxelItem& it = items[q];
+        totals.gradient_evaluations += it.gradient;
+        if (!it.visible) continue;
+        ++totals.samples;
+        Span tx, ty;
+        const auto& s = it.shape;
+        if (!grid_.tiles_of(s.x - s.half_width, s.x + s.half_width, s.y - s.half_height, s.y + s.half_height, tx, ty))
+          continue;
+        for (int y = ty.lo; y <= ty.hi; ++y)
+          for (int x = tx.lo; x <= tx.hi; ++x) {
+            auto& bin = bins[std::size_t(y) * std::size_t(grid_.tiles_x) + std::size_t(x)];
+            if (bin.empty()) busy.push_back(std::size_t(y) * std::size_t(grid_.tiles_x) + std::size_t(x));
+            bin.push_back(std::uint32_t(q));
+          }
+      }
+      parallel(arena, busy.size(), [&](std::size_t b) {
+        const std::size_t t = busy[b];
+        splat_tile(t, tiles[t], items, bins[t]);
+        bins[t].clear();
+      });
+      if (options_.progress) options_.progress(std::size_t(n1 + kChunk - 1) / std::size_t(kChunk), chunks);
+    }
+    if (sheets_)
+      parallel(arena, tiles.size(), [&](std::size_t t) {
+        if (!tiles[t].pixels.empty()) resolve_sheet(tiles[t]);
+      });
+
+    Frame frame;
+    std::vector<std::vector<Pixel>> pixels(tiles.size());
+    for (std::size_t t = 0; t < tiles.size(); ++t) {
+      totals.add_counters(tiles[t].stats);
+      pixels[t] = std::move(tiles[t].pixels);
+    }
+    write_tiles(grid_, compositor_, pixels, frame, options_.records);
+    totals.records = frame.stats.records;
+    totals.threads = threads;
+    totals.rays = std::uint64_t(grid_.width) * std::uint64_t(grid_.height);
+    totals.voxels_classified = plan_.voxel_classification ? std::uint64_t(volume_.sample_count()) : 0;
+    frame.stats = totals;
+    frame.stats.render_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return frame;
+  }
+
+ private:
+  void prepare(const Traversal& order, std::int64_t n, VoxelItem& it) const {
+    it.visible = it.gradient = false;
+    const auto ijk = order.at(n, &it.sheet);
+    std::uint64_t gradients = 0;
+    const bool live = model_.grid_material(ijk[0], ijk[1], ijk[2], it.m, gradients);
+    it.gradient = gradients != 0;
+    if (!live) return;
+    it.world = {volume_.coordinate(0, ijk[0]), volume_.coordinate(1, ijk[1]), volume_.coordinate(2, ijk[2])};
+    it.shape = geometry_.shape(it.world);
+    if (!it.shape.visible) return;
+    it.visible = true;
+    it.scalar = scalar_ ? volume_.at(ijk[0], ijk[1], ijk[2]) : std::numeric_limits<float>::quiet_NaN();
+    const std::size_t id = volume_.index(ijk[0], ijk[1], ijk[2]);
+    it.source = id < std::size_t(kNoSource) ? std::uint32_t(id) : kNoSource;
+  }
+
+  void splat_tile(std::size_t t, TileState& tile, const std::vector<VoxelItem>& items,
+                  const std::vector<std::uint32_t>& bin) const {
+    const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
+    const int x1 = std::min(x0 + kTile, grid_.width), y1 = std::min(y0 + kTile, grid_.height), tw = x1 - x0;
+    if (tile.pixels.empty()) {
+      tile.pixels.resize(std::size_t(tw) * std::size_t(y1 - y0));
+      if (sheets_) tile.sheet.resize(tile.pixels.size());
+    }
+    for (std::uint32_t q : bin) {
+      const VoxelItem& it = items[q];
+      if (sheets_ && it.sheet != tile.current_sheet) {
+        resolve_sheet(tile);
+        tile.current_sheet = it.sheet;
+      }
+      const auto& s = it.shape;
+      const Span xs = pixel_span(s.x - s.half_width, s.x + s.half_width, x0, x1 - 1);
+      const Span ys = pixel_span(s.y - s.half_height, s.y + s.half_height, y0, y1 - 1);
+      if (xs.empty() || ys.empty()) continue;
+      const SplatRule rule(rule_, it.m);
+      const SheetTerms terms = sheets_ ? sheet_terms(it.m) : SheetTerms{};
+      const double m00 = s.form[0][0], m01 = 0.5 * (s.form[0][1] + s.form[1][0]), m11 = s.form[1][1];
+      for (int y = ys.lo; y <= ys.hi; ++y) {
+        const double dy = y + 0.5 - s.y;
+        // The row's part of the ellipse r^2 < R^2: m00 dx^2 + 2 m01 dy dx + m11 dy^2 < R^2.
+        const double b = m01 * dy, disc = b * b - m00 * (m11 * dy * dy - radius2_);
+        if (!(disc > 0)) continue;
+        const double root = std::sqrt(disc);
+        const Span row = pixel_span(s.x + (-b - root) / m00, s.x + (-b + root) / m00, xs.lo, xs.hi);
+        for (int x = row.lo; x <= row.hi; ++x) {
+          const std::size_t p = std::size_t(y - y0) * std::size_t(tw) + std::size_t(x - x0);
+          if (compositor_.culled(tile.pixels[p])) continue;
+          const double dx = x + 0.5 - s.x;
+          const double r2 = s.r2(dx, dy);
+          if (!(r2 < radius2_)) continue;
+          double length = s.scale * table_.lookup_r2(r2);
+          if (!inverse_ray_norm_.empty())
+            length *= s.ray_norm * inverse_ray_norm_[std::size_t(y) * std::size_t(grid_.width) + std::size_t(x)];
+          if (!(length > 0)) continue;
+          if (sheets_) {
+            add_to_sheet(tile, p, it, terms, length, x, y, r2);
+            continue;
+          }
+          const Contribution c = rule(length);
+          Pixel& px = tile.pixels[p];
+          if (compositor_.add(px, c, compositor_.wants_record(px) ? record(it, x, y, r2) : SampleRecord{}))
+            ++tile.stats.intervals_composited;
+        }
+      }
+    }
+  }
+
+  SampleRecord record(const VoxelItem& it, int x, int y, double r2) const {
+    const auto chord = geometry_.chord(camera_.ray(x + 0.5, y + 0.5), it.world, r2);
+    SampleRecord rec;
+    rec.t0 = float(chord.t_mid - chord.half);
+    rec.t1 = float(chord.t_mid + chord.half);
+    rec.scalar = it.scalar;
+    rec.source = it.source;
+    return rec;
+  }
+
+  // A splat's terms in the sheet buffer per unit of length / u: its extinction tau (power:
+  // -log(1 - a); exponential: a) and its colour's weight, C tau for an unassociated colour
+  // C, S tau / a for an associated S (tau / a -> 1 as a -> 0). Opaque splats (a = 1 under
+  // the power law: infinite extinction) are kept apart.
+  struct SheetTerms {
+    double a = 0, tau = 0, colour = 0;
+    bool opaque = false;
+  };
+  SheetTerms sheet_terms(const Material& m) const noexcept {
+    SheetTerms t;
+    t.a = std::clamp(double(m.a), 0.0, 1.0);
+    t.opaque = power_ && t.a >= 1.0;
+    if (t.opaque) return t;
+    t.tau = power_ ? -std::log1p(-t.a) : t.a;
+    const double per_alpha = !power_ ? 1.0 : t.a > 1e-8 ? t.tau / t.a : 1.0 + 0.5 * t.a;
+    t.colour = rule_.colors_associated ? per_alpha : t.tau;
+    return t;
+  }
+
+  // Westover: the splat's optical depth (and the colour integrated with it) is added to the
+  // sheet's buffer. For one splat the sheet gives exactly the composite-every-splat
+  // contribution (see resolve_sheet).
+  void add_to_sheet(TileState& tile, std::size_t p, const VoxelItem& it, const SheetTerms& terms, double length,
+                    int x, int y, double r2) const {
+    SheetPixel& sp = tile.sheet[p];
+    if (!sp.touched) {
+      sp.touched = true;
+      tile.touched.push_back(std::uint32_t(p));
+    }
+    const double ratio = length / rule_.unit;
+    const double c[3] = {it.m.r, it.m.g, it.m.b};
+    if (terms.opaque) {
+      sp.opaque += ratio;
+      for (int k = 0; k < 3; ++k) sp.co[k] += c[k] * ratio;
+    } else {
+      sp.w += terms.tau * ratio;
+      const double colour = terms.colour * ratio;
+      for (int k = 0; k < 3; ++k) sp.cw[k] += c[k] * colour;
+    }
+    sp.length += length;
+    sp.scalar += length * double(it.scalar);
+    sp.alpha_raw += length * terms.a;
+    if (length > sp.best) sp.best = length, sp.source = it.source;
+    if (compositor_.recording()) {
+      const auto chord = geometry_.chord(camera_.ray(x + 0.5, y + 0.5), it.world, r2);
+      sp.t0 = std::min(sp.t0, chord.t_mid - chord.half);
+      sp.t1 = std::max(sp.t1, chord.t_mid + chord.half);
+    }
+  }
+
+  // The sheet's contribution: alpha = 1 - exp(-W), colour = (sum C tau l) alpha / W.
+  void resolve_sheet(TileState& tile) const {
+    for (std::uint32_t p : tile.touched) {
+      SheetPixel& sp = tile.sheet[p];
+      Contribution c;
+      if (sp.opaque > 0) {
+        c.alpha = 1.0;
+        c.r = sp.co[0] / sp.opaque, c.g = sp.co[1] / sp.opaque, c.b = sp.co[2] / sp.opaque;
+      } else {
+        c.alpha = -std::expm1(-sp.w);
+        const double k = sp.w > 1e-8 ? c.alpha / sp.w : 1.0 - 0.5 * sp.w;
+        c.r = sp.cw[0] * k, c.g = sp.cw[1] * k, c.b = sp.cw[2] * k;
+      }
+      c.alpha_raw = sp.alpha_raw / sp.length;
+      SampleRecord rec;
+      if (compositor_.recording()) {
+        rec.t0 = float(sp.t0);
+        rec.t1 = float(sp.t1);
+        rec.scalar = float(sp.scalar / sp.length);
+        rec.source = sp.source;
+      }
+      if (compositor_.add(tile.pixels[p], c, rec)) ++tile.stats.intervals_composited;
+      sp = SheetPixel{};
+    }
+    tile.touched.clear();
+  }
+
+  const Spec& spec_;
+  const Volume& volume_;
+  const RenderOptions& options_;
+  Plan plan_;
+  Camera camera_;
+  MaterialModel model_;
+  Compositor compositor_;
+  footprints::Gaussian kernel_;
+  footprints::SplatGeometry geometry_;
+  footprints::RadialTable table_;
+  TileGrid grid_;
+  IntervalRule rule_;
+  double unit_ = 1, radius2_ = 4;
+  std::vector<double> inverse_ray_norm_;  // perspective: 1 / |S^-1 r| per pixel
+  bool sheets_ = false, power_ = true, scalar_ = true;
 };
 
 }  // namespace
 
 Frame render_gaussian_splatting(const Spec& spec, const Volume& volume, const RenderOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
   const FootprintSpec& fp = spec.reconstruction.footprint;
-  if (spec.view.projection != Projection::Parallel)
-    throw Error(ErrorKind::Spec, "view.projection: perspective (expected parallel for Gaussian splatting in this version)");
-  if (fp.sheet_buffer)
-    throw Error(ErrorKind::Spec, "reconstruction.footprint.sheet_buffer: true (sheet buffers are not in this version; expected false)");
-  if (spec.pipeline_order != PipelineOrder::Data)
-    throw Error(ErrorKind::Spec, "pipeline_order: expected DATA for Gaussian splatting (a voxel is classified as it is splatted)");
-  const auto& sp = volume.spacing();
-  if (volume.grid() != GridKind::Regular || sp[0] != sp[1] || sp[1] != sp[2])
-    throw Error(ErrorKind::Spec, "scene.volume: Gaussian splatting in this version needs a regular grid with equal spacings");
-  const Plan plan = make_plan(spec, options);
-  if (plan.gradients)
-    throw Error(ErrorKind::Spec, "color_lighting.lighting / classification.surface: Gaussian splatting in this version has no gradients");
-
-  const int w = spec.image.width, h = spec.image.height;
-  const Camera camera(spec.view, grid_box(volume), w, h);
-  const Classifier classifier(spec);
-  const double spacing = sp[0];
-  const footprints::Gaussian kernel = footprints::gaussian(fp);
-  const footprints::RadialTable table([&](double r) { return kernel.footprint(r); }, kernel.radius, fp.table_size);
-  const double volume_integral = kernel.integral();
-  // Pixels per world unit, from the projection of a unit step along the image's x axis.
-  const auto p0 = footprints::project_point(camera, camera.eye());
-  const auto p1 = footprints::project_point(
-      camera, {camera.eye()[0] + camera.right()[0], camera.eye()[1] + camera.right()[1], camera.eye()[2] + camera.right()[2]});
-  const double pixels_per_unit = std::hypot(p1.p.x - p0.p.x, p1.p.y - p0.p.y);
-  const double radius_px = kernel.radius * spacing * pixels_per_unit;
-  const IntervalRule rule = IntervalRule::from(spec, classifier.output_associated(), 1.0);
-  const bool need_zero_color = plan.empty_space_needs_zero_color;
-
-  // Classify the voxels in visibility order and bin the visible ones to tiles.
-  const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
-  std::vector<std::vector<Splat>> bins(std::size_t(tiles_x) * std::size_t(tiles_y));
-  const AxisOrder order = voxel_order(volume, camera);
-  FrameStats frame_stats;
-  for (std::int64_t k : order[2])
-    for (std::int64_t j : order[1])
-      for (std::int64_t i : order[0]) {
-        const float f = volume.at(i, j, k);
-        const Material m = classifier.classify(f, 0.0);
-        if (m.a == 0 && (!need_zero_color || (m.r == 0 && m.g == 0 && m.b == 0))) continue;  // transparent
-        ++frame_stats.samples;
-        const auto p = footprints::project_point(camera, {volume.coordinate(0, i), volume.coordinate(1, j), volume.coordinate(2, k)});
-        const Splat s{p.p.x, p.p.y, p.depth, m, f, static_cast<std::uint32_t>(volume.index(i, j, k))};
-        const int tx0 = std::max(0, int(std::floor((s.x - radius_px - 0.5) / kTile)));
-        const int ty0 = std::max(0, int(std::floor((s.y - radius_px - 0.5) / kTile)));
-        const int tx1 = std::min(tiles_x - 1, int(std::floor((s.x + radius_px - 0.5) / kTile)));
-        const int ty1 = std::min(tiles_y - 1, int(std::floor((s.y + radius_px - 0.5) / kTile)));
-        for (int ty = ty0; ty <= ty1; ++ty)
-          for (int tx = tx0; tx <= tx1; ++tx) bins[std::size_t(ty) * std::size_t(tiles_x) + std::size_t(tx)].push_back(s);
-      }
-
-  Frame frame;
-  frame.image = Image(w, h);
-  std::vector<std::vector<SampleRecord>> tile_records(bins.size());
-  std::vector<std::vector<std::uint32_t>> tile_counts(bins.size());
-  std::vector<FrameStats> stats(bins.size());
-  const int threads = options.threads > 0 ? options.threads : int(tbb::this_task_arena::max_concurrency());
-  tbb::task_arena arena(threads);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, bins.size(), 1), [&](const auto& range) {
-      for (std::size_t t = range.begin(); t != range.end(); ++t) {
-        const int x0 = int(t % std::size_t(tiles_x)) * kTile, y0 = int(t / std::size_t(tiles_x)) * kTile;
-        const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h), tw = x1 - x0;
-        std::vector<Pixel> px(std::size_t(tw) * std::size_t(y1 - y0));
-        for (const Splat& s : bins[t]) {
-          const int bx0 = std::max(x0, int(std::ceil(s.x - radius_px - 0.5)));
-          const int bx1 = std::min(x1 - 1, int(std::floor(s.x + radius_px - 0.5)));
-          const int by0 = std::max(y0, int(std::ceil(s.y - radius_px - 0.5)));
-          const int by1 = std::min(y1 - 1, int(std::floor(s.y + radius_px - 0.5)));
-          for (int y = by0; y <= by1; ++y)
-            for (int x = bx0; x <= bx1; ++x) {
-              Pixel& p = px[std::size_t(y - y0) * std::size_t(tw) + std::size_t(x - x0)];
-              if (plan.early_termination && p.a >= plan.termination) continue;  // culled
-              const double dx = (x + 0.5 - s.x) / (pixels_per_unit * spacing);
-              const double dy = (y + 0.5 - s.y) / (pixels_per_unit * spacing);
-              const double r2 = dx * dx + dy * dy;
-              const double footprint = table.lookup_r2(r2);
-              if (footprint <= 0) continue;
-              // The length of material (voxel units) this splat stands for at the pixel.
-              const double length = footprint / volume_integral;
-              Contribution c = rule(s.m, s.m, length);
-              if (c.empty()) continue;
-              ++stats[t].intervals_composited;
-              const double keep = 1.0 - p.a;
-              p.r += keep * c.r, p.g += keep * c.g, p.b += keep * c.b;
-              const double before = p.a;
-              p.a += keep * c.alpha;
-              if (options.records && before < plan.records_alpha) {
-                const double half = std::sqrt(std::max(0.0, kernel.radius * kernel.radius - r2)) * spacing;
-                p.records.push_back({float(s.t - half), float(s.t + half), s.scalar, float(c.r), float(c.g),
-                                     float(c.b), float(c.alpha), float(c.alpha_raw), float(p.a), s.source});
-              }
-            }
-        }
-        tile_counts[t].assign(px.size(), 0);
-        std::size_t q = 0;
-        for (int y = y0; y < y1; ++y)
-          for (int x = x0; x < x1; ++x, ++q) {
-            const Pixel& p = px[q];
-            frame.image.at(x, y) = {float(p.r), float(p.g), float(p.b), float(p.a)};
-            tile_records[t].insert(tile_records[t].end(), p.records.begin(), p.records.end());
-            tile_counts[t][q] = std::uint32_t(p.records.size());
-            stats[t].records += p.records.size();
-          }
-      }
-    });
-  });
-  for (const FrameStats& s : stats) frame_stats.add_counters(s);
-  frame_stats.threads = threads;
-  frame_stats.rays = std::uint64_t(w) * std::uint64_t(h);
-  frame.stats = frame_stats;
-  if (options.records) frame.records = SampleRecords::from_tiles(w, h, kTile, tile_records, tile_counts);
-  frame.stats.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  return frame;
+  if (spec.optical_model == OpticalModel::Mip)
+    throw Error(ErrorKind::Spec, "optical_model: mip (expected a compositing model for Gaussian splatting)");
+  if (volume.grid() != GridKind::Regular)
+    throw Error(ErrorKind::Spec, "scene.volume: a rectilinear grid (Gaussian splatting needs a regular grid: "
+                                 "the Gaussians are no partition of unity on uneven spacings)");
+  if (fp.sheet_buffer) {
+    const ColorLightingSpec& c = spec.color_lighting;
+    if (c.integration != ColorIntegration::Integrated)
+      throw Error(ErrorKind::Spec, "color_lighting.integration: sheet buffers add optical depths (expected "
+                                   "INTEG with reconstruction.footprint.sheet_buffer)");
+    if (c.opacity_correction == OpacityCorrection::None)
+      throw Error(ErrorKind::Spec, "color_lighting.opacity_correction: none (sheet buffers add optical depths: "
+                                   "expected power or exponential with reconstruction.footprint.sheet_buffer)");
+  }
+  Splatter splatter(spec, volume, options);
+  return splatter.render();
 }
 
 }  // namespace dvrdiff::splat

@@ -194,9 +194,9 @@ TEST_F(Cli, RenderFlagsAreChecked) {
 }
 
 TEST_F(Cli, RenderErrorsLeaveNoFiles) {
-  const Result splat = run("render splatting --set view.projection=perspective -o " + path("s.exr"));
+  const Result splat = run("render splatting --set optical_model=mip -o " + path("s.exr"));
   EXPECT_EQ(splat.code, 2) << splat.out;
-  EXPECT_NE(splat.out.find("view.projection: perspective"), std::string::npos) << splat.out;
+  EXPECT_NE(splat.out.find("optical_model: mip"), std::string::npos) << splat.out;
   const Result bad = run("render levoy --set image.width=-3 -o " + path("b.exr"));
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("image.width: -3"), std::string::npos) << bad.out;

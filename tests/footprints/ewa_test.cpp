@@ -7,7 +7,10 @@
 #include <numbers>
 #include <random>
 
+#include "core/camera.hpp"
+#include "footprints/cell_projection.hpp"
 #include "footprints/ewa.hpp"
+#include "footprints/splat_footprint.hpp"
 
 namespace dvrdiff::footprints {
 namespace {
@@ -177,6 +180,60 @@ TEST(Ewa, MatchesTheMomentsOfAProjectedGaussian) {
                                 (syy - v[1][1]) * (syy - v[1][1]));
   EXPECT_LT(diff / scale, 0.02);
   EXPECT_GT(std::fabs(v[0][1]), 0.05 * scale);  // the case is genuinely oblique
+}
+
+// SplatGeometry under a core Camera: in an axis view of an isotropic grid the footprint is
+// the circle r^2 = (q / (k s))^2 (k pixels per world unit), its scale s / I, its centre the
+// point's projection, its extents R k s, and the chord along a pixel's ray +-sqrt(R^2 - r^2) s.
+TEST(SplatGeometry, AxisViewOfAnIsotropicGrid) {
+  ViewSpec view;
+  view.units = ViewUnits::World;
+  view.eye = {2, 2, 20};
+  view.look_at = {2, 2, 0};
+  view.parallel_extent = 8;  // 64 px over 8 world units: k = 8
+  const Camera camera(view, Box{{0, 0, 0}, {4, 4, 4}}, 64, 64);
+  EXPECT_DOUBLE_EQ(camera.pixel_scale(), 8.0);
+  const Gaussian g{0.7, 2.0};
+  const double s = 0.5;
+  const SplatGeometry geometry(camera, g, {s, s, s}, 0.0);
+  const SplatShape shape = geometry.shape({2.5, 1.0, 3.0});
+  ASSERT_TRUE(shape.visible);
+  const ScreenDepth p = project_point(camera, {2.5, 1.0, 3.0});
+  EXPECT_NEAR(shape.x, p.p.x, 1e-12);
+  EXPECT_NEAR(shape.y, p.p.y, 1e-12);
+  EXPECT_NEAR(shape.depth, p.depth, 1e-12);
+  const double k = 8.0;
+  EXPECT_NEAR(shape.form[0][0], 1 / (k * s * k * s), 1e-12);
+  EXPECT_NEAR(shape.form[1][1], 1 / (k * s * k * s), 1e-12);
+  EXPECT_NEAR(shape.form[0][1], 0.0, 1e-15);
+  EXPECT_NEAR(shape.scale, s / g.integral(), 1e-15);
+  EXPECT_NEAR(shape.half_width, g.radius * k * s, 1e-12);
+  // The chord of the ray 1 px from the centre.
+  const Ray ray = camera.ray(shape.x + 1.0, shape.y);
+  const double r2 = shape.r2(1.0, 0.0);
+  const auto chord = geometry.chord(ray, {2.5, 1.0, 3.0}, r2);
+  EXPECT_NEAR(chord.t_mid, p.depth, 1e-12);
+  EXPECT_NEAR(chord.half, std::sqrt(g.radius * g.radius - r2) * s, 1e-12);
+  // The low-pass widens the splat by 0.3 px^2 and keeps its integral.
+  const SplatGeometry soft(camera, g, {s, s, s}, 0.3);
+  const SplatShape w = soft.shape({2.5, 1.0, 3.0});
+  const double v = (g.sigma * k * s) * (g.sigma * k * s);
+  EXPECT_NEAR(w.form[0][0], g.sigma * g.sigma / (v + 0.3), 1e-12);
+  EXPECT_NEAR(w.scale, shape.scale * v / (v + 0.3), 1e-15);
+}
+
+// Perspective: voxels whose kernel reaches the eye plane are not visible.
+TEST(SplatGeometry, PerspectiveSupportBehindTheEyeIsNotVisible) {
+  ViewSpec view;
+  view.projection = Projection::Perspective;
+  view.units = ViewUnits::World;
+  view.eye = {0, 0, 10};
+  view.look_at = {0, 0, 0};
+  const Camera camera(view, Box{{0, 0, 0}, {1, 1, 1}}, 32, 32);
+  const SplatGeometry geometry(camera, Gaussian{0.7, 2.0}, {1, 1, 1}, 0.3);
+  EXPECT_TRUE(geometry.shape({0, 0, 7.9}).visible);
+  EXPECT_FALSE(geometry.shape({0, 0, 8.1}).visible);
+  EXPECT_FALSE(geometry.shape({0, 0, 12}).visible);
 }
 
 }  // namespace

@@ -1,2 +1,7 @@
-dvrdiff_test(splat SOURCES coherent_projection_test.cpp gaussian_splatting_test.cpp
+dvrdiff_test(splat SOURCES coherent_projection_test.cpp gaussian_splatting_test.cpp ewa_splatting_test.cpp pipeline_test.cpp
+    ray_comparison_test.cpp
   DEPS dvrdiff::splat dvrdiff::raycast dvrdiff::data)
+
+# The object-order engine's hard cases (ctest -L stability).
+dvrdiff_test(splat_stability LABEL stability SOURCES splat_stability_test.cpp
+  DEPS dvrdiff::splat dvrdiff::data)

@@ -87,12 +87,12 @@ TEST(GaussianSplatting, TerminationCullsSplats) {
 
 TEST(GaussianSplatting, UnsupportedItemsAreSpecErrors) {
   Spec s = splat_spec(8);
-  s.view.projection = Projection::Perspective;
   const Volume v = data::make_volume(s.scene.volume);
+  s.optical_model = OpticalModel::Mip;
   EXPECT_THROW(render(s, v), Error);
   s = splat_spec(8);
-  s.reconstruction.footprint.sheet_buffer = true;
-  EXPECT_THROW(render(s, v), Error);
+  const Volume rl = Volume::rectilinear({2, 2, 2}, std::vector<float>(8, 1.0f), {{{0, 1}, {0, 2}, {0, 1.5}}});
+  EXPECT_THROW(render(s, rl), Error);
 }
 
 }  // namespace

@@ -1,0 +1,111 @@
+// The object-order engine on brainsmall (VolPack's example, 128 x 128 x 84): coherent
+// projection (polygons/s: the non-empty cells' polygons) and Gaussian splatting (splats/s:
+// the non-empty voxels), at 256^2 and 512^2, 1 and 2 threads, front and oblique views.
+//   build-s-bench/bench/splat_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+#include <thread>
+
+#include "core/presets.hpp"
+#include "data/volume_file.hpp"
+#include "splat/coherent_projection.hpp"
+#include "splat/splat.hpp"
+
+namespace dvrdiff {
+namespace {
+
+constexpr const char* kBrain = "/usr/share/doc/libvolpack1-dev/examples/brainsmall.den";
+
+const Volume* brain() {
+  static const Volume* v = [] {
+    if (!std::filesystem::exists(kBrain)) return static_cast<Volume*>(nullptr);
+    FileParams file;
+    file.path = kBrain;
+    return new Volume(data::read_volume(file));
+  }();
+  return v;
+}
+
+// The ray caster's benchmark opacity function (VolPack's brain example), white, unlit; the
+// view of render_bench: the window of the longest axis, "oblique" = rx 20, ry 30.
+Spec brain_spec(const char* preset, int size, bool oblique) {
+  Spec s = preset_spec(preset);
+  s.classification.opacity = {{0, 0}, {40, 0}, {100, 0.05}, {255, 0.2}};
+  s.classification.color = {{0, 1, 1, 1}, {255, 1, 1, 1}};
+  if (s.classification.color_domain == ColorDomain::Associative)
+    s.classification.color = {{0, 0, 0, 0}, {40, 0, 0, 0}, {100, 0.05, 0.05, 0.05}, {255, 0.2, 0.2, 0.2}};
+  s.image.width = s.image.height = size;
+  s.view.parallel_extent = 128.0 / 127.0;
+  if (oblique) {
+    s.view.eye = {0.5 - 2.0 * 0.469846, 0.5 + 2.0 * 0.342020, 0.5 + 2.0 * 0.813798};
+    s.view.up = {0.171010, 0.939693, -0.296198};
+  }
+  return s;
+}
+
+void coherent_projection(benchmark::State& state) {
+  if (!brain()) {
+    state.SkipWithError("brainsmall.den is not installed (libvolpack1-dev)");
+    return;
+  }
+  const Spec spec = brain_spec("coherent-projection", int(state.range(0)), state.range(1) != 0);
+  RenderOptions options;
+  options.threads = int(state.range(2));
+  splat::ProjectionCounts counts;
+  double polygons = 0;
+  for (auto _ : state) {
+    const Frame f = splat::render_coherent_projection(spec, *brain(), options, &counts);
+    polygons += double(counts.polygons);
+    state.counters["intervals"] = double(f.stats.intervals_composited);
+  }
+  state.counters["cells"] = double(counts.cells);
+  state.counters["polygons"] = double(counts.polygons);
+  state.SetItemsProcessed(int64_t(polygons));
+  state.SetLabel(std::string(state.range(1) ? "oblique" : "front") + ", " + std::to_string(state.range(2)) +
+                 " threads, polygons/s");
+}
+BENCHMARK(coherent_projection)
+    ->ArgNames({"size", "oblique", "threads"})
+    ->ArgsProduct({{256, 512}, {0, 1}, {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Gaussian splatting: composite every splat (sheets 0) or sheet buffers (sheets 1).
+void gaussian_splatting(benchmark::State& state) {
+  if (!brain()) {
+    state.SkipWithError("brainsmall.den is not installed (libvolpack1-dev)");
+    return;
+  }
+  Spec spec = brain_spec("splatting", int(state.range(0)), state.range(1) != 0);
+  spec.reconstruction.footprint.sheet_buffer = state.range(3) != 0;
+  RenderOptions options;
+  options.threads = int(state.range(2));
+  double splats = 0, last = 0;
+  for (auto _ : state) {
+    const Frame f = splat::render(spec, *brain(), options);
+    splats += double(f.stats.samples);
+    last = double(f.stats.samples);
+    state.counters["composited"] = double(f.stats.intervals_composited);  // splat or sheet pixels
+  }
+  state.counters["splats"] = last;
+  state.SetItemsProcessed(int64_t(splats));
+  state.SetLabel(std::string(state.range(1) ? "oblique" : "front") + (state.range(3) ? ", sheet buffers" : "") +
+                 ", " + std::to_string(state.range(2)) + " threads, splats/s");
+}
+BENCHMARK(gaussian_splatting)
+    ->ArgNames({"size", "oblique", "threads", "sheets"})
+    ->ArgsProduct({{256, 512}, {0, 1}, {1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace dvrdiff
+
+int main(int argc, char** argv) {
+  benchmark::AddCustomContext("hardware_threads", std::to_string(std::thread::hardware_concurrency()));
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

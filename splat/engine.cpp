@@ -1,0 +1,183 @@
+#include "splat/engine_impl.hpp"
+
+#include <numeric>
+
+#include "core/reconstruct.hpp"
+
+namespace dvrdiff::splat::detail {
+
+Traversal::Traversal(const AxisOrder& order, std::array<int, 3> nesting, bool reversed)
+    : order_(order), nesting_(nesting), reversed_(reversed) {
+  size_ = 1;
+  for (int n = 0; n < 3; ++n) {
+    count_[std::size_t(n)] = std::int64_t(order_[std::size_t(nesting_[std::size_t(n)])].size());
+    size_ *= count_[std::size_t(n)];
+  }
+}
+
+int principal_axis(const Camera& camera, const Volume& volume) noexcept {
+  int best = 2;
+  double m = -1;
+  for (int a = 2; a >= 0; --a) {
+    const double c = std::fabs(camera.forward()[a]) / volume.spacing()[a];
+    if (c > m) m = c, best = a;
+  }
+  return best;
+}
+
+Compositor::Compositor(const Spec& spec, const Plan& plan)
+    : back_to_front_(spec.color_lighting.direction == CompositingDirection::BackToFront),
+      emission_(spec.optical_model == OpticalModel::Emission),
+      absorption_(spec.optical_model == OpticalModel::Absorption),
+      early_termination_(plan.early_termination), records_(plan.records),
+      termination_(plan.termination), records_alpha_(plan.records_alpha) {}
+
+void Compositor::push_record(Pixel& p, const Contribution& c, SampleRecord record) const {
+  record.r = float(c.r), record.g = float(c.g), record.b = float(c.b);
+  record.alpha = float(c.alpha), record.alpha_raw = float(c.alpha_raw);
+  record.accumulated_alpha = float(p.a);
+  p.records.push_back(record);
+}
+
+void Compositor::finish(Pixel& p) const {
+  if (!back_to_front_ || !records_) return;
+  std::reverse(p.records.begin(), p.records.end());
+  double a = 0;
+  std::size_t keep = 0;
+  for (SampleRecord& r : p.records) {
+    if (!(a < records_alpha_)) break;
+    a += (1 - a) * double(r.alpha);
+    r.accumulated_alpha = float(a);
+    ++keep;
+  }
+  p.records.resize(keep);
+}
+
+MaterialModel::MaterialModel(const Spec& spec, const Volume& volume, const Camera& camera, const Plan& plan)
+    : volume_(volume), spec_(spec), plan_(plan), classifier_(spec), shader_(spec, camera.forward()),
+      kernel_(reconstruction_kernel(spec.reconstruction.interpolation)), eye_(camera.eye()),
+      forward_(camera.forward()) {
+  if (spec.gradient.method == GradientMethod::Filter) derivative_ = derivative_kernel(spec.gradient, kernel_);
+  for (int a = 0; a < 3; ++a) inverse_spacing_[a] = 1.0 / volume.spacing()[a];
+  world_units_ = spec.gradient.units == GradientUnits::World;
+  weighted_ = spec.pipeline_order == PipelineOrder::ColorOpacityWeighted && !classifier_.output_associated();
+  colors_associated_ = spec.pipeline_order == PipelineOrder::ColorOpacityWeighted || classifier_.output_associated();
+}
+
+Vec3 MaterialModel::gradient(const Vec3& p) const noexcept {
+  std::array<float, 3> g{};
+  const Boundary b = spec_.gradient.boundary;
+  switch (spec_.gradient.method) {
+    case GradientMethod::CentralDifference:
+      g = centdiff_gradient_trilinear(volume_, p, spec_.gradient.centdiff_scale, b);
+      break;
+    case GradientMethod::IntermediateDifference: g = interdiff_gradient(volume_, p, b); break;
+    case GradientMethod::Filter: g = reconstruct_gradient(volume_, derivative_, kernel_, p, b); break;
+  }
+  return {g[0], g[1], g[2]};
+}
+
+Vec3 MaterialModel::grid_gradient(std::int64_t i, std::int64_t j, std::int64_t k) const noexcept {
+  const Vec3 p{double(i), double(j), double(k)};
+  if (spec_.gradient.method == GradientMethod::IntermediateDifference) {
+    const auto g = centdiff_gradient_trilinear(volume_, p, 0.5, spec_.gradient.boundary);
+    return {g[0], g[1], g[2]};
+  }
+  return gradient(p);
+}
+
+Material MaterialModel::shade(Material m, const Vec3& g, double depth) const noexcept {
+  if (plan_.shading) {
+    const Vec3f gw{float(g[0] * inverse_spacing_[0]), float(g[1] * inverse_spacing_[1]),
+                   float(g[2] * inverse_spacing_[2])};
+    m = shader_.shade(m, classifier_.output_associated(), gw, depth);
+  }
+  if (weighted_) m = {m.r * m.a, m.g * m.a, m.b * m.a, m.a};
+  return m;
+}
+
+Material MaterialModel::material(double f, const Vec3& g, double depth) const noexcept {
+  double magnitude = 0;
+  if (plan_.gradient_magnitude) {
+    const Vec3 u = world_units_ ? Vec3{g[0] * inverse_spacing_[0], g[1] * inverse_spacing_[1], g[2] * inverse_spacing_[2]} : g;
+    magnitude = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+  }
+  return shade(classifier_.classify(f, magnitude), g, depth);
+}
+
+bool MaterialModel::grid_material(std::int64_t i, std::int64_t j, std::int64_t k, Material& out,
+                                  std::uint64_t& gradients) const noexcept {
+  const double f = volume_.at(i, j, k);
+  const Vec3d w{volume_.coordinate(0, i), volume_.coordinate(1, j), volume_.coordinate(2, k)};
+  if (plan_.gradient_magnitude) {
+    if (empty_on(f, f)) return false;  // whatever the gradient
+    const Vec3 g = grid_gradient(i, j, k);
+    ++gradients;
+    out = material(f, g, depth(w));
+  } else {
+    const Material m = classifier_.classify(f, 0.0);
+    if (empty(m)) return false;
+    Vec3 g{0, 0, 0};
+    if (plan_.shading) {
+      g = grid_gradient(i, j, k);
+      ++gradients;
+    }
+    out = shade(m, g, plan_.shading ? depth(w) : 0.0);
+  }
+  return !empty(out);
+}
+
+double voxel_unit(const Volume& volume) noexcept {
+  double unit = INFINITY;
+  for (int a = 0; a < 3; ++a)
+    for (std::int64_t i = 0; i + 1 < volume.dims()[a]; ++i)
+      unit = std::min(unit, volume.coordinate(a, i + 1) - volume.coordinate(a, i));
+  return std::isfinite(unit) ? unit : volume.spacing()[0];
+}
+
+int thread_count(const RenderOptions& options) noexcept {
+  return options.threads > 0 ? options.threads : int(tbb::this_task_arena::max_concurrency());
+}
+
+std::unique_ptr<tbb::global_control> allow_threads(int threads) {
+  return std::make_unique<tbb::global_control>(
+      tbb::global_control::max_allowed_parallelism,
+      std::max<std::size_t>(std::size_t(threads),
+                            tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism)));
+}
+
+void write_tiles(const TileGrid& grid, const Compositor& compositor, std::vector<std::vector<Pixel>>& tiles,
+                 Frame& frame, bool records) {
+  frame.image = Image(grid.width, grid.height);
+  std::vector<std::uint32_t> counts(records ? std::size_t(grid.width) * std::size_t(grid.height) : 0);
+  auto each_pixel = [&](auto&& fn) {
+    for (std::size_t t = 0; t < tiles.size(); ++t) {
+      if (tiles[t].empty()) continue;  // nothing reached the tile
+      const int x0 = int(t % std::size_t(grid.tiles_x)) * kTile, y0 = int(t / std::size_t(grid.tiles_x)) * kTile;
+      const int x1 = std::min(x0 + kTile, grid.width), y1 = std::min(y0 + kTile, grid.height);
+      std::size_t q = 0;
+      for (int y = y0; y < y1; ++y)
+        for (int x = x0; x < x1; ++x, ++q) fn(x, y, tiles[t][q]);
+    }
+  };
+  each_pixel([&](int x, int y, Pixel& p) {
+    compositor.finish(p);
+    frame.image.at(x, y) = {float(p.r), float(p.g), float(p.b), float(p.a)};
+    if (records) counts[frame.image.index(x, y)] = std::uint32_t(p.records.size());
+  });
+  if (records) {
+    // One copy of every record, straight to its place in image pixel order.
+    std::vector<std::uint64_t> offset(counts.size() + 1, 0);
+    for (std::size_t p = 0; p < counts.size(); ++p) offset[p + 1] = offset[p] + counts[p];
+    std::vector<SampleRecord> all(offset.back());
+    each_pixel([&](int x, int y, Pixel& p) {
+      std::copy(p.records.begin(), p.records.end(), all.begin() + std::ptrdiff_t(offset[frame.image.index(x, y)]));
+      std::vector<SampleRecord>().swap(p.records);
+    });
+    frame.stats.records = all.size();
+    frame.records = SampleRecords::from_counts(grid.width, grid.height, counts, std::move(all));
+  }
+  for (auto& t : tiles) std::vector<Pixel>().swap(t);
+}
+
+}  // namespace dvrdiff::splat::detail

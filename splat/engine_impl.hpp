@@ -1,0 +1,271 @@
+// What the two object-order renderers share (internal to splat/, not installed): the 16 x 16
+// tile grid, pixel bounds of a screen box, the nested visibility-order traversal cut into chunks, the
+// per-pixel compositor (FB or BF, records), grid-point and sample shading, and the parallel
+// driver that keeps the output bit-identical for any thread count.
+//
+// The driver streams the traversal in chunks: each chunk's items (voxels or cells) are
+// prepared in parallel (classified, projected), binned to the tiles their screen boxes reach
+// in traversal order, and then every tile composites its own items in that order into its
+// own pixels. A pixel's work is therefore the same sequence of operations whatever thread
+// runs it, and memory stays bounded by a chunk.
+#pragma once
+
+#include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/camera.hpp"
+#include "core/classify.hpp"
+#include "core/composite.hpp"
+#include "core/filters.hpp"
+#include "core/frame.hpp"
+#include "core/plan.hpp"
+#include "core/shading.hpp"
+#include "core/spec.hpp"
+#include "core/volume.hpp"
+#include "splat/visibility.hpp"
+
+namespace dvrdiff::splat::detail {
+
+inline constexpr int kTile = 16;
+
+// The inclusive range of pixel indices whose centres (k + 0.5) lie in [lo, hi], clamped to
+// [first, last]; empty (lo > hi) when there are none. Works in double before converting, so
+// boxes of any size (or infinite ones) are safe.
+struct Span {
+  int lo = 0, hi = -1;
+  bool empty() const noexcept { return lo > hi; }
+};
+inline Span pixel_span(double lo, double hi, int first, int last) noexcept {
+  if (!(lo <= hi)) return {};  // also NaN
+  const double a = std::max(std::ceil(lo - 0.5), double(first));
+  const double b = std::min(std::floor(hi - 0.5), double(last));
+  if (!(a <= b)) return {};
+  return {int(a), int(b)};
+}
+
+struct TileGrid {
+  int width = 0, height = 0, tiles_x = 0, tiles_y = 0;
+  TileGrid(int w, int h) : width(w), height(h), tiles_x((w + kTile - 1) / kTile), tiles_y((h + kTile - 1) / kTile) {}
+  std::size_t count() const noexcept { return std::size_t(tiles_x) * std::size_t(tiles_y); }
+  // Tiles holding a pixel centre of the box [x0, x1] x [y0, y1] (pixels).
+  bool tiles_of(double x0, double x1, double y0, double y1, Span& tx, Span& ty) const noexcept {
+    const Span px = pixel_span(x0, x1, 0, width - 1), py = pixel_span(y0, y1, 0, height - 1);
+    if (px.empty() || py.empty()) return false;
+    tx = {px.lo / kTile, px.hi / kTile};
+    ty = {py.lo / kTile, py.hi / kTile};
+    return true;
+  }
+};
+
+// Nested loops over the three axes, outermost first, each axis in its visibility order; the
+// position n in [0, size) of the whole traversal maps to grid indices (reversed for BF).
+class Traversal {
+ public:
+  Traversal(const AxisOrder& order, std::array<int, 3> nesting, bool reversed);
+  std::int64_t size() const noexcept { return size_; }
+  // Grid indices (i, j, k) at traversal position n, and the outermost loop's counter.
+  std::array<std::int64_t, 3> at(std::int64_t n, std::int64_t* outer = nullptr) const noexcept {
+    if (reversed_) n = size_ - 1 - n;
+    const std::int64_t inner = n % count_[2], rest = n / count_[2];
+    const std::int64_t mid = rest % count_[1], out = rest / count_[1];
+    std::array<std::int64_t, 3> ijk{};
+    ijk[std::size_t(nesting_[0])] = order_[std::size_t(nesting_[0])][std::size_t(out)];
+    ijk[std::size_t(nesting_[1])] = order_[std::size_t(nesting_[1])][std::size_t(mid)];
+    ijk[std::size_t(nesting_[2])] = order_[std::size_t(nesting_[2])][std::size_t(inner)];
+    if (outer) *outer = out;
+    return ijk;
+  }
+  const std::array<int, 3>& nesting() const noexcept { return nesting_; }
+
+ private:
+  AxisOrder order_;
+  std::array<int, 3> nesting_;
+  std::array<std::int64_t, 3> count_{};
+  std::int64_t size_ = 0;
+  bool reversed_ = false;
+};
+
+// The axis of the largest view-direction component in index units (|forward_a| / s_a).
+int principal_axis(const Camera& camera, const Volume& volume) noexcept;
+
+// One pixel of a tile: the colour and opacity so far (double), and its records.
+struct Pixel {
+  double r = 0, g = 0, b = 0, a = 0;
+  std::vector<SampleRecord> records;
+};
+
+// Per-pixel compositing as the spec says. FB: "over" in traversal order (emission only adds
+// colours; absorption keeps no colour); early termination culls. BF: the traversal runs
+// back to front and each contribution goes under what is there, C = c + (1 - a_c) C, which
+// is bit for bit the FB contributions composited from the back. Records are kept front to
+// back with the FB accumulated opacity, until it reaches records_alpha (BF: after the fact).
+class Compositor {
+ public:
+  Compositor(const Spec& spec, const Plan& plan);
+
+  bool back_to_front() const noexcept { return back_to_front_; }
+  bool recording() const noexcept { return records_; }
+  // Whether add() would keep a record for the pixel now (build the record only then).
+  bool wants_record(const Pixel& p) const noexcept { return records_ && (back_to_front_ || p.a < records_alpha_); }
+  // Whether the pixel takes no more contributions (FB early termination).
+  bool culled(const Pixel& p) const noexcept { return early_termination_ && p.a >= termination_; }
+  // Composites c (already interval-corrected); `record` is filled in with the colour,
+  // opacity and accumulated opacity when records are kept. Returns false for an empty c.
+  bool add(Pixel& p, Contribution c, const SampleRecord& record) const {
+    if (absorption_) c.r = c.g = c.b = 0;
+    if (c.empty()) return false;
+    const double before = p.a;
+    if (back_to_front_) {
+      const double keep = 1.0 - c.alpha;
+      if (emission_) {
+        p.r += c.r, p.g += c.g, p.b += c.b;
+      } else {
+        p.r = c.r + keep * p.r, p.g = c.g + keep * p.g, p.b = c.b + keep * p.b;
+      }
+      p.a = c.alpha + keep * p.a;
+    } else if (emission_) {
+      p.r += c.r, p.g += c.g, p.b += c.b;
+      p.a += (1 - p.a) * c.alpha;
+    } else {
+      const double keep = 1 - p.a;
+      p.r += keep * c.r, p.g += keep * c.g, p.b += keep * c.b, p.a += keep * c.alpha;
+    }
+    if (records_ && (back_to_front_ || before < records_alpha_)) push_record(p, c, record);
+    return true;
+  }
+  // BF: puts the records front to back and computes their accumulated opacity.
+  void finish(Pixel& p) const;
+
+ private:
+  void push_record(Pixel& p, const Contribution& c, SampleRecord record) const;
+
+  bool back_to_front_ = false, emission_ = false, absorption_ = false;
+  bool early_termination_ = false, records_ = false;
+  double termination_ = 1.0, records_alpha_ = 1.0;
+};
+
+// IntervalRule's INTEG contribution of one material over many lengths (a splat at many
+// pixels), with the per-material logarithm of the power law taken once: bit for bit the
+// IntervalRule result (the same operations on the same values), one expm1 per length.
+// Other integrations and corrections fall back to the rule itself.
+class SplatRule {
+ public:
+  SplatRule(const IntervalRule& rule, const Material& m) noexcept
+      : rule_(&rule), m_(m), a_(std::clamp(double(m.a), 0.0, 1.0)) {
+    fast_ = rule.integration == ColorIntegration::Integrated &&
+            (rule.correction == OpacityCorrection::Power || rule.correction == OpacityCorrection::Exponential);
+    power_ = rule.correction == OpacityCorrection::Power;
+    if (fast_ && power_ && a_ > 0.0 && a_ < 1.0) log_keep_ = std::log1p(-a_);
+  }
+  Contribution operator()(double length) const noexcept {
+    if (!fast_) return (*rule_)(m_, m_, length);
+    const double ratio = length / rule_->unit;
+    double ac;  // corrected_opacity
+    if (!(a_ > 0.0) || !(ratio > 0.0)) ac = 0.0;
+    else if (!power_) ac = -std::expm1(-a_ * ratio);
+    else if (a_ >= 1.0) ac = 1.0;
+    else if (ratio == 1.0) ac = a_;
+    else ac = -std::expm1(ratio * log_keep_);
+    double k = ac;
+    if (rule_->colors_associated) {  // opacity_ratio
+      if (power_ && ratio == 1.0) k = 1.0;
+      else if (a_ > 1e-8) k = ac / a_;
+      else k = power_ ? ratio * (1.0 + (1.0 - ratio) * a_ / 2.0) : ratio * (1.0 - a_ * ratio / 2.0);
+    }
+    return {m_.r * k, m_.g * k, m_.b * k, ac, a_};
+  }
+
+ private:
+  const IntervalRule* rule_;
+  Material m_;
+  double a_ = 0, log_keep_ = 0;
+  bool fast_ = false, power_ = true;
+};
+
+// Classification and shading of grid points and of interpolated samples, as the spec says:
+// the classifier reads |grad f| in the spec's gradient units, the shader the world-space
+// gradient at the point's depth (distance from the image plane). COLOR_OW premultiplies.
+class MaterialModel {
+ public:
+  MaterialModel(const Spec& spec, const Volume& volume, const Camera& camera, const Plan& plan);
+
+  const Classifier& classifier() const noexcept { return classifier_; }
+  const Plan& plan() const noexcept { return plan_; }
+  // Whether the contributions' colours are associated (an AS transfer function or COLOR_OW).
+  bool colors_associated() const noexcept { return colors_associated_; }
+  // Whether colour counts where opacity is 0 (then empty means transparent and colourless).
+  bool needs_zero_color() const noexcept { return plan_.empty_space_needs_zero_color; }
+  bool empty(const Material& m) const noexcept {
+    return m.a == 0 && (!needs_zero_color() || (m.r == 0 && m.g == 0 && m.b == 0));
+  }
+  // Whether every value in [lo, hi] is empty for every gradient magnitude.
+  bool empty_on(double lo, double hi) const noexcept {
+    return classifier_.transparent_on(lo, hi) && (!needs_zero_color() || classifier_.colorless_on(lo, hi));
+  }
+
+  // The gradient (index units) at an index-space point, by the spec's method.
+  Vec3 gradient(const Vec3& p) const noexcept;
+  // The gradient at grid point (i, j, k): CENTDIFF there (INTERDIFF reduces to it), or the
+  // derivative filter at the integer position.
+  Vec3 grid_gradient(std::int64_t i, std::int64_t j, std::int64_t k) const noexcept;
+  // Classifies value f with index-space gradient g (read only when the plan has
+  // gradients) and shades it at `depth`; COLOR_OW colours come out premultiplied.
+  Material material(double f, const Vec3& g, double depth) const noexcept;
+  // The material of grid point (i, j, k), or false when it is empty; computes the gradient
+  // only when shading or the classification needs it, and only for points that can be
+  // visible (counted in `gradients`).
+  bool grid_material(std::int64_t i, std::int64_t j, std::int64_t k, Material& out,
+                     std::uint64_t& gradients) const noexcept;
+  // Distance of a world point from the image plane.
+  double depth(const Vec3d& world) const noexcept {
+    return (world[0] - eye_[0]) * forward_[0] + (world[1] - eye_[1]) * forward_[1] +
+           (world[2] - eye_[2]) * forward_[2];
+  }
+
+ private:
+  Material shade(Material m, const Vec3& g, double depth) const noexcept;
+
+  const Volume& volume_;
+  const Spec& spec_;
+  Plan plan_;
+  Classifier classifier_;
+  Shader shader_;
+  Kernel kernel_, derivative_;
+  Vec3 inverse_spacing_{1, 1, 1};
+  Vec3d eye_{}, forward_{};
+  bool world_units_ = false, weighted_ = false, colors_associated_ = false;
+};
+
+// The smallest distance between neighbouring grid lines (world units): the voxel unit of
+// lengths and of the opacity correction.
+double voxel_unit(const Volume& volume) noexcept;
+
+// Runs fn(t) for t in [0, n) on the arena, one index at a time.
+template <class Fn>
+void parallel(tbb::task_arena& arena, std::size_t n, const Fn& fn) {
+  arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const auto& r) {
+      for (std::size_t t = r.begin(); t != r.end(); ++t) fn(t);
+    });
+  });
+}
+
+// The worker count of RenderOptions, and a global_control that allows more workers than
+// cores when asked (tests run 8 threads on 2 cores).
+int thread_count(const RenderOptions& options) noexcept;
+std::unique_ptr<tbb::global_control> allow_threads(int threads);
+
+// Writes each tile's pixels to the image and gathers records and counters, tile by tile.
+void write_tiles(const TileGrid& grid, const Compositor& compositor,
+                 std::vector<std::vector<Pixel>>& tiles, Frame& frame, bool records);
+
+}  // namespace dvrdiff::splat::detail

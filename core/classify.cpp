@@ -118,28 +118,38 @@ Material Classifier::surface(double f, double g) const noexcept {
       // Levoy's iso-value contour; several contours combine as 1 - prod(1 - alpha_n).
       double transparency = 1.0;
       for (const IsoContour& c : s.contours) {
+        // r |grad f| may underflow to 0 for a tiny r or a denormal |grad f|: that is the
+        // zero-gradient case too (else the contour itself would be 0 / 0).
         const double distance = std::fabs(c.value - f);
+        const double width = c.thickness * g;
         double a = 0.0;
-        if (g == 0.0) {
+        if (width == 0.0) {
           a = distance == 0.0 ? c.opacity : 0.0;
-        } else if (distance <= c.thickness * g) {
-          a = c.opacity * (1.0 - distance / (c.thickness * g));
+        } else if (distance <= width) {
+          a = c.opacity * (1.0 - distance / width);
         }
         transparency *= 1.0 - a;
       }
       m = {float(s.color[0]), float(s.color[1]), float(s.color[2]), float(1.0 - transparency)};
       break;
     }
-    case SurfaceType::RegionBoundary:
-      // Without a scaling table Levoy's raw |grad f| multiplies the ramp (clamped below).
+    case SurfaceType::RegionBoundary: {
+      // Without a scaling table Levoy's raw |grad f| multiplies the ramp (clamped below); a
+      // transparent region stays transparent where |grad f| overflowed (not 0 * inf).
+      const double ramp = rb_alpha_(f);
       m = {float(rb_red_(f)), float(rb_green_(f)), float(rb_blue_(f)),
-           float(rb_alpha_(f) * (scaling_.empty() ? g : 1.0))};
+           float(scaling_.empty() && ramp != 0.0 ? ramp * g : ramp)};
       break;
+    }
   }
   return m;
 }
 
 Material Classifier::classify(double f, double g) const noexcept {
+  // A NaN sample (a NaN voxel, or an interpolation that weights an infinite voxel by 0 or
+  // mixes +inf and -inf) is transparent; a NaN gradient magnitude counts as zero.
+  if (std::isnan(f)) return {};
+  if (std::isnan(g)) g = 0.0;
   Material tf = transfer(f);
   Rgb color{tf.r, tf.g, tf.b};
   double alpha = tf.a;
@@ -153,7 +163,7 @@ Material Classifier::classify(double f, double g) const noexcept {
       sa *= k;
       if (scaling_target_ == ScalingTarget::OpacityAndColor) sc = {sc.r * k, sc.g * k, sc.b * k};
     }
-    sa = std::clamp(sa, 0.0, 1.0);
+    sa = sa > 0.0 ? std::min(sa, 1.0) : 0.0;  // a NaN is 0, as std::clamp would not make it
     if (combine_ == SurfaceCombine::Replace) {
       color = sc;
       alpha = sa;

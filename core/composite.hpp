@@ -83,17 +83,30 @@ struct IntervalRule {
 };
 
 // Front-to-back accumulation ("over"); T is float or double, Quantize rounds the opacity to
-// 8 bits after each step (opacity precision uint8).
+// 8 bits after each step (opacity precision uint8). The colour follows the opacity that was
+// actually added: a contribution's colour is scaled by (rounded increment) / (exact
+// increment), so when the rounded opacity stalls under many thin intervals the colour stalls
+// with it and never exceeds the opacity (an emission-only contribution, alpha 0, is added as
+// it is).
 template <class T, bool Quantize>
 struct FrontToBack {
   T r = 0, g = 0, b = 0, a = 0;
   void add(const Contribution& c) noexcept {
     const T w = T(1) - a;
-    r += w * T(c.r);
-    g += w * T(c.g);
-    b += w * T(c.b);
-    a += w * T(c.alpha);
-    if constexpr (Quantize) a = std::nearbyint(a * T(255)) / T(255);
+    if constexpr (Quantize) {
+      const T exact = w * T(c.alpha);
+      const T next = std::nearbyint((a + exact) * T(255)) / T(255);
+      const T k = exact > T(0) ? (next - a) / exact : T(1);
+      r += k * w * T(c.r);
+      g += k * w * T(c.g);
+      b += k * w * T(c.b);
+      a = next;
+    } else {
+      r += w * T(c.r);
+      g += w * T(c.g);
+      b += w * T(c.b);
+      a += w * T(c.alpha);
+    }
   }
 };
 

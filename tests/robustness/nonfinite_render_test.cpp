@@ -8,7 +8,6 @@
 
 #include "core/presets.hpp"
 #include "render/render.hpp"
-#include "tests/robustness/known_bugs.hpp"
 
 namespace dvrdiff {
 namespace {
@@ -39,13 +38,21 @@ TEST(NonFiniteVoxels, RenderToFinitePixels) {
       const int n = nonfinite_pixels(f);
       if (n) report += std::string(info.name) + " (" + std::to_string(bad) + "): " + std::to_string(n) + " of 144 pixels; ";
     }
-  if (!report.empty()) {
-    DVRDIFF_KNOWN_BUG(
-        "raycast/ and splat/: a NaN voxel accepted with scene.volume.allow_nonfinite makes the "
-        "whole image NaN (every sample of a 3^3 volume interpolates the centre voxel, and "
-        "0 * NaN = NaN), and an infinite one does for coherent projection; nothing defines what "
-        "a non-finite sample renders as (transparent, or refused at render time): " + report);
-    ADD_FAILURE() << report;
+  EXPECT_TRUE(report.empty()) << report;
+}
+
+// The rule (docs/render.md): a NaN sample is transparent. A volume of NaN only renders to
+// transparent black under every preset, with no sample record contributing.
+TEST(NonFiniteVoxels, AllNanVolumeIsTransparent) {
+  const Volume nan_only({3, 3, 3}, std::vector<float>(27, std::numeric_limits<float>::quiet_NaN()));
+  for (const auto& info : preset_infos()) {
+    Spec s = preset_spec(info.name);
+    s.image.width = s.image.height = 8;
+    const Frame f = render(s, nan_only);
+    for (const Rgba& p : f.image.pixels()) {
+      EXPECT_EQ(p.a, 0.0f) << info.name;
+      EXPECT_EQ(p.r + p.g + p.b, 0.0f) << info.name;
+    }
   }
 }
 

@@ -56,7 +56,9 @@ Frame deterministic(const Spec& s, const Volume& v, const std::string& what, dou
     const Frame f = render(s, v, options);
     EXPECT_EQ(std::memcmp(one.image.pixels().data(), f.image.pixels().data(), one.image.pixels().size() * sizeof(Rgba)), 0)
         << what << ", " << threads << " threads";
-    if (options.records) EXPECT_TRUE(bitwise_equal(*one.records, *f.records)) << what << ", " << threads << " threads";
+    if (options.records) {
+      EXPECT_TRUE(bitwise_equal(*one.records, *f.records)) << what << ", " << threads << " threads";
+    }
     EXPECT_EQ(one.stats.intervals_composited, f.stats.intervals_composited) << what;
   }
   return one;

@@ -8,7 +8,6 @@
 
 #include "core/classify.hpp"
 #include "data/generators.hpp"
-#include "tests/robustness/known_bugs.hpp"
 #include "tests/stability/stability_util.hpp"
 
 namespace dvrdiff::stability {
@@ -59,11 +58,6 @@ TEST(ClassifyStability, IsoValueWithZeroGradient) {
 // r |grad f| underflowing to 0 while |grad f| > 0 (a denormal gradient, or a tiny thickness):
 // on the contour that is 0 / 0.
 TEST(ClassifyStability, IsoValueWhereThicknessTimesGradientUnderflows) {
-  DVRDIFF_KNOWN_BUG(
-      "core/classify.cpp:123-126 (Classifier::surface, ISO): the zero-gradient case tests g == 0, "
-      "but distance <= thickness * g and distance / (thickness * g) use the product, which "
-      "underflows to 0 for g = 4.9e-324 (or thickness 1e-300 and g 1e-30): on the contour "
-      "(distance 0) the opacity is 0/0 = NaN");
   Spec s = default_spec();
   s.classification.surface.type = SurfaceType::IsoValue;
   s.classification.surface.contours = {{100.0, 1.0, 0.8}, {200.0, 1e-300, 0.6}};
@@ -97,10 +91,6 @@ TEST(ClassifyStability, RegionBoundaryWithZeroGradient) {
 // An infinite gradient magnitude (float differences overflow for data near the float maximum)
 // times a zero region opacity.
 TEST(ClassifyStability, RegionBoundaryWithInfiniteGradient) {
-  DVRDIFF_KNOWN_BUG(
-      "core/classify.cpp:136 (Classifier::surface, RB without a scaling table): rb_alpha_(f) * g "
-      "is 0 * inf = NaN where the region opacity is 0 and |grad f| overflowed, and std::clamp "
-      "keeps the NaN (classify(127.0, inf) with the shear-warp boundaries)");
   Spec s = preset_spec("shear-warp");
   s.classification.combine = SurfaceCombine::Replace;
   s.classification.gradient_scaling.clear();

@@ -9,7 +9,6 @@
 #include <random>
 
 #include "core/composite.hpp"
-#include "tests/robustness/known_bugs.hpp"
 #include "tests/stability/stability_util.hpp"
 
 namespace dvrdiff::stability {
@@ -243,11 +242,6 @@ TEST(CompositeStability, OpacityNearOneThroughTheEngine) {
 // 1/255 after each step, so with many thin intervals it stops rising (the quantizer the item
 // asks for). The associated colour must still never exceed the opacity.
 TEST(CompositeStability, Uint8AccumulationKeepsTheColourWithinTheOpacity) {
-  DVRDIFF_KNOWN_BUG(
-      "core/composite.hpp FrontToBack<T, true>::add() rounds only the opacity: once the "
-      "rounded opacity stalls, the colour keeps growing by (1 - a) c.r per step. A chord of 4 "
-      "with REG step 0.001 at opacity 0.9999 gives colour 8.24 at opacity 0.788 (at step 0.37: "
-      "colour 1.0018 at opacity 1)");
   const Volume v = constant_volume({5, 5, 5}, 100.0f);
   for (double alpha0 : {1.0 - 1.0 / 16777216.0, 0.9999, 0.5})
     for (double step : {1e-3, 0.37, 1.0}) {

@@ -5,10 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "data/generators.hpp"
 #include "footprints/cell_projection.hpp"
-#include "tests/robustness/known_bugs.hpp"
 #include "tests/stability/stability_util.hpp"
 
 namespace dvrdiff::stability {
@@ -158,13 +158,6 @@ TEST(GeometryStability, GrazingRaysCellProjection) {
 // Looking along a cell's diagonal, its two corners on the line of sight project onto one
 // point, where all of its polygons meet; a pixel centre there must be covered exactly once.
 TEST(GeometryStability, RaysThroughProjectedCornersCellProjection) {
-  DVRDIFF_KNOWN_BUG(
-      "splat/coherent_projection.cpp rasterize(): a pixel centre on the projected corner shared "
-      "by a cell's polygons is covered by none, one or two of them (the per-edge tie rule does "
-      "not make a shared vertex belong to exactly one polygon). One cell (2^3 constant, "
-      "coherent-projection, view along (1,1,1), 1x1 image): alpha 0 instead of 0.4609; 3x3 "
-      "image: two records of the cell at the centre pixel, alpha 0.7093; 5^3, 17x5, extent 0.5: "
-      "three of the four diagonal cells are missed, alpha 0.4609 instead of 0.9155");
   for (int n : {2, 5})
     for (int size : {1, 3, 17}) {
       const Volume v = constant_volume({n, n, n}, 100.0f);
@@ -301,11 +294,6 @@ TEST(GeometryStability, EyeInsideTheVolumeRaycast) {
 
 // The same for coherent projection, which does not render cells that reach the eye plane.
 TEST(GeometryStability, EyeInsideTheVolumeCellProjection) {
-  DVRDIFF_KNOWN_BUG("splat/coherent_projection.cpp bin_cells() drops every cell with a corner on "
-                  "or behind the eye plane (`if (behind) continue;`) instead of ray-casting it, "
-                  "as footprints/cell_projection.hpp says a renderer must: with the eye inside "
-                  "the volume the cells around the eye are missing and every pixel is too "
-                  "transparent (reported; see docs/robustness.md)");
   const Volume v = constant_volume({9, 9, 9}, 50.0f);
   Spec s = cell_projection_slab_spec(kAlpha0, 9, 7);
   s.view.projection = Projection::Perspective;
@@ -400,16 +388,15 @@ TEST(GeometryStability, SliverAndDegeneratePolygons) {
   EXPECT_TRUE(footprints::project_cell(parallel_camera({0.3, 0.4, 0.866}), Box{{0, 0, 0}, {1, 0, 1}}, scalars).empty());
 }
 
-// The same in views 1e-12 to 1e-6 off an axis or off a region-class tie, where the polygon
-// decomposition loses depth precision roughly as 1e-14 / (the small direction component).
+// The same in views 1e-12 to 1e-6 off an axis or off a region-class tie. The polygons take
+// their depths from their own labelled faces, so nearly edge-on faces do not spoil them and
+// the thickness integral holds 1e-6 of the volume. Except where no method can: in a cell
+// 1e-9 thin seen 1e-7 off its face, the rays leave through faces at cosine 1e-7, and a depth
+// read off the plane of a face at cosine c, at a screen point known to the rounding of its
+// coordinates (eps |p|, |p| <= 4 here), is off by about eps |p| / c. For such sliver cells
+// (thinnest extent under 1e-6 of the largest) the bound adds 256 eps |p| / c_min per unit of
+// projected area, c_min the smallest non-zero direction cosine.
 TEST(GeometryStability, NearDegenerateViewsKeepTheThickness) {
-  DVRDIFF_KNOWN_BUG(
-      "footprints/cell_projection.cpp project_cell(): in parallel views whose direction has a "
-      "component between 1e-12 and 1e-6 of the largest (or nearly ties two), the polygons tile "
-      "the silhouette but their vertex depths are off: the unit cube's thickness integral is "
-      "7.7% low at direction (1e-12, 0, 1) (one polygon, thickness 0.846 at three corners), "
-      "10% at (1e-12, 1e-12, 1), 0.16% at (1e-10, 0, 1), 5.5e-5 at (1e-9, 0, 1), 3.3e-4 at "
-      "(1, 1, 1e-10); a cell 1e-9 thin loses 50% at (1, 1, 1e-7)");
   const Vec3 directions[] = {{1e-12, 0, 1},  {1e-12, 1e-12, 1}, {1e-11, 0, 1}, {1e-10, 0, 1},
                              {1e-9, 0, 1},   {1e-8, 0, 1},      {1e-7, 1e-7, 1}, {1, 1e-12, 1},
                              {1, 1e-9, 1},   {1, 1, 1e-10},     {1, 1, 1e-7},  {1, 1, 1e-9},
@@ -418,7 +405,19 @@ TEST(GeometryStability, NearDegenerateViewsKeepTheThickness) {
     for (const Box& cell : kCells) {
       const std::string what = "direction " + text(d) + ", cell " + text(cell.hi);
       const PolygonCheck c = check_polygons(d, cell, what);
-      EXPECT_TRUE(c.bounded()) << what << ": thickness integral off by " << c.error << " of " << c.volume;
+      const double n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+      double c_min = 1;
+      for (double di : d)
+        if (di != 0) c_min = std::min(c_min, std::fabs(di) / n);
+      double thinnest = std::numeric_limits<double>::infinity(), largest = 0;
+      for (int a = 0; a < 3; ++a) {
+        thinnest = std::min(thinnest, cell.hi[a] - cell.lo[a]);
+        largest = std::max(largest, cell.hi[a] - cell.lo[a]);
+      }
+      const bool sliver = thinnest < 1e-6 * largest;
+      const double conditioning = sliver ? 256 * std::numeric_limits<double>::epsilon() * 4 / c_min : 0.0;
+      EXPECT_LE(c.error, 1e-6 * c.volume + 1e-12 * c.area + conditioning * c.area)
+          << what << ": thickness integral off by " << c.error << " of " << c.volume;
     }
 }
 
@@ -462,11 +461,6 @@ TEST(GeometryStability, CellProjectionInNearAxisViews) {
 }
 
 TEST(GeometryStability, CellProjectionInNearDegenerateViews) {
-  DVRDIFF_KNOWN_BUG(
-      "footprints/cell_projection.cpp project_cell() depth error in near-axis views (see "
-      "NearDegenerateViewsKeepTheThickness): coherent projection of a constant 4x3x5 field is "
-      "off by up to 8.8e-6 in opacity at direction (1e-9, 0, 1), 2e-5 at (1, 1.5, 1e-9); the "
-      "records cover 2.99997 of a chord of 3 at (1, 1e-8, 1e-8)");
   for (const Vec3& d : {Vec3{1e-12, 1e-12, 1}, Vec3{1e-9, 0, 1}, Vec3{1e-7, 1e-7, 1},
                         Vec3{1, 1e-8, 1e-8}, Vec3{1, 1.5, 1e-9}})
     expect_cell_projection_exact(d, 1e-6);

@@ -8,7 +8,6 @@
 #include <cmath>
 
 #include "footprints/gaussian.hpp"
-#include "tests/robustness/known_bugs.hpp"
 #include "tests/stability/stability_util.hpp"
 
 namespace dvrdiff::stability {
@@ -111,11 +110,6 @@ TEST(GaussianSplatStability, HugeSplats) {
 
 // Past 2^31 pixels the splat's pixel bounds no longer fit an int.
 TEST(GaussianSplatStability, SplatsBeyondTheIntRange) {
-  DVRDIFF_KNOWN_BUG("splat/gaussian_splatting.cpp converts the splat's tile and pixel bounds with "
-                    "int(std::floor(...)) without clamping: a splat radius over 2^31 pixels "
-                    "(parallel_extent 1e-9 on a 5^3 volume: 4e9 px) overflows the conversion "
-                    "(undefined behaviour; on x86-64 the bound becomes INT_MIN and the splat is "
-                    "dropped): alpha 0.0108 instead of 0.2241 at every pixel");
   const Volume v = constant_volume({5, 5, 5}, 100.0f);
   Spec s = splat_spec(8, 8);
   s.view.parallel_extent = 1e-9;

@@ -487,7 +487,7 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
       const fs::path pd = pairs.size() == 1 ? dir : dir / safe(pair_ptrs[k].first->label + "-" + pair_ptrs[k].second->label);
       write_pair_files(pairs[k], *pair_ptrs[k].first, *pair_ptrs[k].second, pd, dir);
     }
-    write_file_atomically(dir / "metrics.json", j.dump(2) + "\n");
+    write_file_atomically(dir / "metrics.json", json_dump(j, 2) + "\n");
     ReportOptions ro;
     ro.command_line = args.command_line;
     ro.alphas = alphas;
@@ -496,7 +496,7 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
   }
 
   if (args.format == "json") {
-    out << j.dump(2) << "\n";
+    out << json_dump(j, 2) << "\n";
   } else {
     out << format_text(pairs, alphas);
     if (!args.output.empty()) out << "\nwrote " << (fs::path(args.output) / "report.html").string() << "\n";

@@ -94,7 +94,7 @@ int run_presets(const std::string& format) {
                      {"description", info.description},
                      {"notes", info.notes},
                      {"spec", to_json(preset_spec(info.name))}});
-    std::cout << out.dump(2, ' ', true) << "\n";
+    std::cout << json_dump(out, 2, true) << "\n";
     return 0;
   }
   print_table("Table 3 (data location, pipeline order, sampling, transfer function, footprint):",

@@ -5,8 +5,81 @@
 
 namespace dvrdiff {
 
+std::string json_dump(const Json& value, int indent, bool ascii) {
+  return value.dump(indent, ' ', ascii, nlohmann::json::error_handler_t::replace);
+}
+
+namespace {
+
+// Line and column (from 1) of byte `offset` of `text`.
+std::string line_column(const std::string& text, std::size_t offset) {
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(column);
+}
+
+// Where the number literal `literal` (from a number-overflow message) starts in `text`:
+// its first occurrence not inside a longer number.
+std::size_t find_number(const std::string& text, const std::string& literal) {
+  auto numeric = [](char c) { return (c >= '0' && c <= '9') || c == '.' || c == '-' || c == '+' || c == 'e' || c == 'E'; };
+  for (std::size_t at = text.find(literal); at != std::string::npos; at = text.find(literal, at + 1)) {
+    const bool starts = at == 0 || !numeric(text[at - 1]);
+    const bool ends = at + literal.size() >= text.size() || !numeric(text[at + literal.size()]);
+    if (starts && ends) return at;
+  }
+  return 0;
+}
+
+struct TooDeep {};
+
+}  // namespace
+
+Json parse_json_text(const std::string& text, const std::string& source, bool string_if_invalid) {
+  // nlohmann's parser is iterative; the callback stops it at kMaxJsonDepth, before the
+  // recursive copy, dump and comparison of the value could exhaust the stack.
+  const Json::parser_callback_t limit = [](int depth, Json::parse_event_t event, Json&) {
+    if (depth >= kMaxJsonDepth &&
+        (event == Json::parse_event_t::object_start || event == Json::parse_event_t::array_start))
+      throw TooDeep{};
+    return true;
+  };
+  try {
+    return Json::parse(text, limit);
+  } catch (const TooDeep&) {
+    throw Error(ErrorKind::Spec, source + ": invalid JSON: nested deeper than " +
+                                     std::to_string(kMaxJsonDepth) + " levels");
+  } catch (const nlohmann::json::parse_error& e) {
+    if (string_if_invalid) return Json(text);
+    // Keep nlohmann's reason, without its own prefix and position.
+    std::string reason = e.what();
+    const auto at = reason.find(", column ");
+    const auto colon = at == std::string::npos ? at : reason.find(": ", at);
+    if (colon != std::string::npos) reason = reason.substr(colon + 2);
+    throw Error(ErrorKind::Spec, source + ": " + line_column(text, e.byte == 0 ? 0 : e.byte - 1) +
+                                     ": invalid JSON: " + reason);
+  } catch (const nlohmann::json::out_of_range& e) {
+    if (string_if_invalid) return Json(text);
+    // 406: "number overflow parsing '1e400'", which carries no position.
+    std::string literal;
+    const std::string what = e.what();
+    const auto q0 = what.find('\'');
+    const auto q1 = q0 == std::string::npos ? q0 : what.find('\'', q0 + 1);
+    if (q1 != std::string::npos) literal = what.substr(q0 + 1, q1 - q0 - 1);
+    throw Error(ErrorKind::Spec, source + ": " + line_column(text, find_number(text, literal)) +
+                                     ": invalid JSON: number " + literal +
+                                     " (expected a number within the double range)");
+  }
+}
+
 std::string json_brief(const Json& value) {
-  std::string text = value.dump();
+  std::string text = json_dump(value);
   if (text.size() > 60) text = text.substr(0, 57) + "...";
   return text;
 }

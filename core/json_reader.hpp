@@ -24,6 +24,22 @@ using Json = nlohmann::ordered_json;
 // 57 characters plus "..." when longer than 60.
 std::string json_brief(const Json& value);
 
+// JSON text of `value` (compact, or pretty with `indent` >= 0). Strings that are not valid
+// UTF-8 (a Latin-1 file name, a byte of a --set value) are written with U+FFFD in place of
+// each invalid byte instead of failing; `ascii` escapes every non-ASCII character.
+std::string json_dump(const Json& value, int indent = -1, bool ascii = false);
+
+// The deepest nesting of arrays and objects a spec, study or --set value may have: far
+// beyond any real file, well within the stack of the recursive copies and dumps.
+inline constexpr int kMaxJsonDepth = 256;
+
+// Parses JSON text read from `source` (a file name, or "--set ..."). Throws a Spec error
+// "SOURCE: line L, column C: invalid JSON: REASON" for a syntax error or a number outside
+// the double range, and "SOURCE: invalid JSON: nested deeper than 256 levels" beyond
+// kMaxJsonDepth. With `string_if_invalid` (a --set value), text that is not JSON is the
+// string itself; too deep a nesting is still an error.
+Json parse_json_text(const std::string& text, const std::string& source, bool string_if_invalid = false);
+
 // Reads one JSON object of a spec. Every accessor records the key as one this object may
 // hold (for suggestions); the value accessors also mark it as read. All errors are Spec
 // errors whose message starts with the key path. `object` must outlive the reader.

@@ -197,28 +197,7 @@ Spec load_spec(const std::string& source, const std::vector<std::string>& assign
     throw Error(ErrorKind::Input, message);
   }
   const std::string text = read_text_file(source);
-  Json json;
-  try {
-    json = Json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // nlohmann's message carries the byte position; add line and column.
-    std::size_t line = 1, column = 1;
-    for (std::size_t i = 0; i < e.byte - 1 && i < text.size(); ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
-    // Keep nlohmann's reason, without its own prefix and position.
-    std::string reason = e.what();
-    const auto at = reason.find(", column ");
-    const auto colon = at == std::string::npos ? at : reason.find(": ", at);
-    if (colon != std::string::npos) reason = reason.substr(colon + 2);
-    throw Error(ErrorKind::Spec, source + ": line " + std::to_string(line) + ", column " +
-                                     std::to_string(column) + ": invalid JSON: " + reason);
-  }
+  const Json json = parse_json_text(text, source);
   return spec_from_layers(json, source, assignments);
 }
 

@@ -305,7 +305,7 @@ std::string pretty_json(const Json& j, int indent) {
     for (auto it = j.begin(); it != j.end(); ++it) {
       if (!first) out += ",\n";
       first = false;
-      out += pad + Json(it.key()).dump(-1, ' ', true) + ": " + pretty_json(*it, indent + 2);
+      out += pad + json_dump(Json(it.key()), -1, true) + ": " + pretty_json(*it, indent + 2);
     }
     return out + "\n" + close + "}";
   }
@@ -315,7 +315,7 @@ std::string pretty_json(const Json& j, int indent) {
       out += pad + pretty_json(j[i], indent + 2) + (i + 1 < j.size() ? ",\n" : "\n");
     return out + close + "]";
   }
-  std::string out = j.dump(-1, ' ', true);
+  std::string out = json_dump(j, -1, true);
   if (j.is_array()) {  // "[1,2]" -> "[1, 2]"
     std::string spaced;
     bool in_string = false;
@@ -341,8 +341,8 @@ Json parse_set_override(std::string_view assignment) {
     throw Error(ErrorKind::Usage, "expected path.to.key=value");
   const std::string path(assignment.substr(0, eq));
   const std::string text(assignment.substr(eq + 1));
-  Json value = Json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (value.is_discarded()) value = text;
+  // A value that is not JSON is the string itself.
+  const Json value = parse_json_text(text, path, /*string_if_invalid=*/true);
   std::vector<std::string> keys;
   std::size_t start = 0;
   while (true) {

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 
 #include "core/error.hpp"
 #include "data/samples_impl.hpp"
@@ -53,7 +54,8 @@ std::string read_raw_source(const DataSource& source, std::int64_t expected) {
     if (size - offset < expected) throw_truncated(source.path, expected, size - offset);
     offset = size - expected;
   } else {
-    offset += source.byte_skip;
+    // A skip past the end leaves nothing (and must not overflow the offset).
+    offset = source.byte_skip > size - offset ? size : offset + source.byte_skip;
   }
   const std::int64_t found = size - offset < 0 ? 0 : size - offset;
   if (found < expected) throw_truncated(source.path, expected, found);
@@ -75,6 +77,12 @@ std::string read_gzip_source(const DataSource& source, std::int64_t expected) {
   const std::int64_t size = file_size_of(source.path);
   std::ifstream in = open_input(source.path);
   skip_lines(in, source, size);
+  // Deflate expands at most 1032:1, so a gzip file of `size` bytes inflates to no more than
+  // 1032 * size: a skip beyond that leaves nothing, and bounding it keeps want + 1 in range.
+  const std::int64_t int64_max = std::numeric_limits<std::int64_t>::max() - 1;
+  const std::int64_t inflated_max = size > int64_max / 1032 ? int64_max : size * 1032;
+  if (source.byte_skip > inflated_max - std::min(expected, inflated_max))
+    throw_truncated(source.path, expected, 0);
   const std::int64_t want = source.byte_skip + expected;
   const std::string where = source.path.string();
 

@@ -97,7 +97,7 @@ void flatten(const Json& j, const std::string& prefix, std::vector<std::pair<std
   } else if (j.is_array() && !j.empty() && (j[0].is_object() || j[0].is_array()) && j.size() <= 64) {
     for (std::size_t i = 0; i < j.size(); ++i) flatten(j[i], prefix + "[" + std::to_string(i) + "]", out);
   } else {
-    out.emplace_back(prefix, j.dump());
+    out.emplace_back(prefix, json_dump(j));
   }
 }
 

@@ -14,7 +14,6 @@
 #include "core/spec_json.hpp"
 #include "data/nrrd.hpp"
 #include "data/volume_file.hpp"
-#include "tests/robustness/known_bugs.hpp"
 
 namespace dvrdiff {
 namespace {
@@ -68,9 +67,6 @@ const std::string kHeader = "NRRD0004\ntype: uchar\ndimension: 3\nsizes: 2 2 2\n
 // 9223372036854775807 cannot be represented in type 'long'". Without UBSan the offset wraps
 // negative and the message is "too much data: expected 8 bytes, found 9223372036854775...".
 TEST(FuzzRegressions, NrrdByteSkipPastInt64) {
-  DVRDIFF_KNOWN_BUG("data/samples.cpp:56 (read_raw_source): offset += source.byte_skip overflows "
-                    "int64 for an attached header with byte skip near 2^63 (nrrd fuzzer, "
-                    "crash-ce6bd775); the NRRD header parser accepts any byte skip >= -1");
   const TempFile f("skip.nrrd", kHeader + "encoding: raw\nbyte skip: 9223372036854775807\n\n" +
                                     std::string(8, 'x'));
   EXPECT_EQ(error_of([&] { read(f.str()); }, ErrorKind::Input),
@@ -81,9 +77,6 @@ TEST(FuzzRegressions, NrrdByteSkipPastInt64) {
 // and the wrapped size reaches std::string::resize: std::length_error escapes the reader,
 // and the command says "internal error: basic_string::_M_replace_aux" (exit 4).
 TEST(FuzzRegressions, NrrdGzipByteSkipPastInt64) {
-  DVRDIFF_KNOWN_BUG("data/samples.cpp:78 and :98 (read_gzip_source): want = byte_skip + expected "
-                    "and want + 1 overflow int64 for byte skip near 2^63; without UBSan the "
-                    "wrapped room reaches out.resize() and std::length_error escapes (exit 4)");
   const TempFile f("skip.nrrd", kHeader + "encoding: gzip\nbyte skip: 9223372036854775807\n\n" +
                                     std::string(8, 'x'));
   const std::string message = error_of([&] { read(f.str()); }, ErrorKind::Input);
@@ -103,9 +96,6 @@ TEST(FuzzRegressions, NrrdLargeByteSkipIsTruncatedData) {
 // ObjectReader's constructor and from enumeration()) throws nlohmann::type_error 316, which
 // the command reports as "internal error" (exit 4) instead of a spec error naming the key.
 TEST(FuzzRegressions, SetValueThatIsNotUtf8) {
-  DVRDIFF_KNOWN_BUG("core/spec_emit.cpp parse_set_override() keeps a non-UTF-8 value as a JSON "
-                    "string; core/json_reader.cpp json_brief() then throws nlohmann type_error "
-                    "316 (dvrdiff spec check levoy --set image.width=$'\\xff' exits 4)");
   const std::pair<const char*, const char*> cases[] = {
       {"image.width=\xff", "image.width"},          // json_integer
       {"gradient=ph\xd8", "gradient"},              // ObjectReader: not an object
@@ -121,9 +111,6 @@ TEST(FuzzRegressions, SetValueThatIsNotUtf8) {
 // A volume file whose name is not UTF-8 (a Latin-1 "café.nrrd") loads, but the spec cannot be
 // written into the output files: dump_spec() throws nlohmann::type_error after the render.
 TEST(FuzzRegressions, FileNameThatIsNotUtf8) {
-  DVRDIFF_KNOWN_BUG("core/spec_emit.cpp dump_spec()/pretty_json() dump a non-UTF-8 file name "
-                    "with nlohmann's strict error handler: type_error 316 (dvrdiff render levoy "
-                    "--set scene.volume.file=$'caf\\xe9.nrrd' renders, then exits 4)");
   try {
     const Spec s = load_spec("levoy", {"scene.volume.file=caf\xe9.nrrd"});
     EXPECT_NO_THROW(dump_spec(s));
@@ -135,9 +122,6 @@ TEST(FuzzRegressions, FileNameThatIsNotUtf8) {
 // A number beyond double range: nlohmann's parser throws out_of_range 406, not parse_error,
 // so load_spec() lets it through and the command says "internal error" (exit 4).
 TEST(FuzzRegressions, NumberOutOfDoubleRange) {
-  DVRDIFF_KNOWN_BUG("core/presets.cpp load_spec() catches nlohmann::json::parse_error only; "
-                    "'1e400' makes the parser throw out_of_range 406 (dvrdiff spec check on "
-                    "{\"reconstruction\": {\"termination\": 1e400}} exits 4)");
   const TempFile f("big.json", R"({"reconstruction": {"termination": 1e400}})");
   const std::string message = error_of([&] { load_spec(f.str()); }, ErrorKind::Spec);
   EXPECT_EQ(message.rfind(f.str() + ": ", 0), 0u) << message;

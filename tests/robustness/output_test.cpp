@@ -11,7 +11,6 @@
 #include <chrono>
 #include <thread>
 
-#include "tests/robustness/known_bugs.hpp"
 #include "tests/robustness/robustness_util.hpp"
 
 namespace dvrdiff::robustness {
@@ -172,9 +171,6 @@ TEST(Output, FailingRenderLeavesNoPartialFile) {
 // The same run must leave nothing at all: a failed command should not leave the outputs it
 // wrote before the failure.
 TEST(Output, FailingRenderLeavesNothing) {
-  DVRDIFF_KNOWN_BUG("cli/cmd_render.cpp run_render() commits each output as it is written "
-                    "(-o, then --png, then --records): when --records cannot be written the "
-                    "command exits 3 but x.exr and x.png stay");
   Scratch s;
   const CliResult r = dvrdiff_cli(s, render_args(s.out("x.exr"), " --png " + quoted(s.out("x.png")) +
                                                                " --records " +

@@ -3,7 +3,6 @@
 // value and what was expected. Rows of docs/robustness.md.
 #include <gtest/gtest.h>
 
-#include "tests/robustness/known_bugs.hpp"
 #include "tests/robustness/robustness_util.hpp"
 
 namespace dvrdiff::robustness {
@@ -165,19 +164,11 @@ TEST(SpecInput, SpecFileThatIsAFolder) {
 }
 
 TEST(SpecInput, NumberOutOfDoubleRange) {
-  DVRDIFF_KNOWN_BUG("core/presets.cpp load_spec() catches nlohmann::json::parse_error only; "
-                    "1e400 makes the parser throw out_of_range 406: exit 4, \"dvrdiff spec "
-                    "check: internal error: [json.exception.out_of_range.406] number overflow "
-                    "parsing '1e400'\"");
   run_cases({{"a number out of double range", R"({"reconstruction": {"termination": 1e400}})",
               "line 1, column ", true}});
 }
 
 TEST(SpecInput, SetValueThatIsNotUtf8) {
-  DVRDIFF_KNOWN_BUG("core/spec_emit.cpp parse_set_override() keeps a non-UTF-8 value as a JSON "
-                    "string, which json_brief() cannot dump: exit 4, \"dvrdiff spec check: "
-                    "internal error: [json.exception.type_error.316] invalid UTF-8 byte at "
-                    "index 0: 0xFF\"");
   Scratch s;
   const CliResult r = dvrdiff_cli(s, "spec check levoy --set " + quoted("image.width=\xff"));
   EXPECT_EQ(r.code, 2) << r.err;
@@ -186,10 +177,6 @@ TEST(SpecInput, SetValueThatIsNotUtf8) {
 }
 
 TEST(SpecInput, VolumeFileNameThatIsNotUtf8) {
-  DVRDIFF_KNOWN_BUG("core/spec_emit.cpp pretty_json() dumps the spec with nlohmann's strict UTF-8 "
-                    "handling: a Latin-1 file name renders, then the output's embedded spec "
-                    "cannot be written: exit 4, \"dvrdiff render: internal error: "
-                    "[json.exception.type_error.316] invalid UTF-8 byte at index 4: 0x2E\"");
   Scratch s;
   const std::string name = s.in("caf\xe9.nrrd");
   const CliResult made = dvrdiff_cli(s, "data checkerboard -o " + quoted(name));
@@ -201,9 +188,6 @@ TEST(SpecInput, VolumeFileNameThatIsNotUtf8) {
 
 // A spec nested 100000 deep (200 KB) overflows the stack: nlohmann's copies and dumps recurse.
 TEST(SpecInput, DeeplyNestedJson) {
-  DVRDIFF_KNOWN_BUG("core/presets.cpp spec_from_layers()/merge_spec_patch() copy and "
-                    "json_brief() dumps the parsed value recursively: a spec nested ~60000 deep "
-                    "(\"[[[[...]]]]\", 120 KB) ends in SIGSEGV (exit 139) instead of a spec error");
   Scratch s;
   const std::size_t depth = 100000;
   write_file(s.in("deep.json"), "{\"scene\": " + std::string(depth, '[') + std::string(depth, ']') + "}");

@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
+#include <string>
+#include <vector>
 
 namespace dvrdiff {
 
@@ -38,23 +41,36 @@ std::size_t find_number(const std::string& text, const std::string& literal) {
 }
 
 struct TooDeep {};
+struct DuplicateKey {
+  std::string key;
+};
 
 }  // namespace
 
 Json parse_json_text(const std::string& text, const std::string& source, bool string_if_invalid) {
   // nlohmann's parser is iterative; the callback stops it at kMaxJsonDepth, before the
   // recursive copy, dump and comparison of the value could exhaust the stack.
-  const Json::parser_callback_t limit = [](int depth, Json::parse_event_t event, Json&) {
-    if (depth >= kMaxJsonDepth &&
-        (event == Json::parse_event_t::object_start || event == Json::parse_event_t::array_start))
-      throw TooDeep{};
+  // It also refuses a key given twice in one object (JSON leaves that undefined; nlohmann
+  // would keep the last silently).
+  std::vector<std::set<std::string>> keys;
+  const Json::parser_callback_t check = [&keys](int depth, Json::parse_event_t event, Json& parsed) {
+    using E = Json::parse_event_t;
+    if (depth >= kMaxJsonDepth && (event == E::object_start || event == E::array_start)) throw TooDeep{};
+    if (event == E::object_start) keys.emplace_back();
+    if (event == E::object_end && !keys.empty()) keys.pop_back();
+    if (event == E::key && !keys.empty() && !keys.back().insert(parsed.get<std::string>()).second)
+      throw DuplicateKey{parsed.get<std::string>()};
     return true;
   };
   try {
-    return Json::parse(text, limit);
+    return Json::parse(text, check);
   } catch (const TooDeep&) {
     throw Error(ErrorKind::Spec, source + ": invalid JSON: nested deeper than " +
                                      std::to_string(kMaxJsonDepth) + " levels");
+  } catch (const DuplicateKey& d) {
+    if (string_if_invalid) return Json(text);
+    throw Error(ErrorKind::Spec, source + ": invalid JSON: key " + json_dump(Json(d.key)) +
+                                     " given twice in one object");
   } catch (const nlohmann::json::parse_error& e) {
     if (string_if_invalid) return Json(text);
     // Keep nlohmann's reason, without its own prefix and position.

@@ -1,7 +1,7 @@
 // What the fuzz targets (fuzz/, scripts/fuzz.sh) and the hand-made bad inputs of
 // docs/robustness.md found in the readers and the spec parser, each input generated here.
 // Every test states the correct answer (a dvrdiff::Error of the right kind, naming the
-// problem); the ones whose bug is not fixed yet are skipped with DVRDIFF_KNOWN_BUG.
+// problem).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -127,10 +127,15 @@ TEST(FuzzRegressions, NumberOutOfDoubleRange) {
   EXPECT_EQ(message.rfind(f.str() + ": ", 0), 0u) << message;
 }
 
-// Duplicate keys are not an error: the last one counts (nlohmann's behaviour), silently.
-TEST(FuzzRegressions, DuplicateKeysTakeTheLastValue) {
+// A key given twice in one object is a spec error naming it (JSON leaves the meaning
+// undefined; taking the last silently would hide a typo); the same key in two objects is not.
+TEST(FuzzRegressions, DuplicateKeysAreAnError) {
   const TempFile f("dup.json", R"({"image": {"width": 8, "width": 16}})");
-  EXPECT_EQ(load_spec(f.str()).image.width, 16);
+  EXPECT_EQ(error_of([&] { load_spec(f.str()); }, ErrorKind::Spec),
+            f.str() + ": invalid JSON: key \"width\" given twice in one object");
+  const TempFile g("two.json", R"({"image": {"width": 8}, "scene": {"background": [0, 0, 0]},
+                                  "view": {"eye": [0, 0, 4], "up": [0, 1, 0]}})");
+  EXPECT_EQ(load_spec(g.str()).image.width, 8);
 }
 
 }  // namespace

@@ -144,12 +144,9 @@ TEST(SpecInput, MalformedJson) {
   });
 }
 
-TEST(SpecInput, DuplicateKeysTakeTheLastValue) {
-  Scratch s;
-  write_file(s.in("dup.json"), R"({"image": {"width": 8, "width": 16}})");
-  const CliResult r = dvrdiff_cli(s, "spec show " + quoted(s.in("dup.json")));
-  EXPECT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.out.find("\"width\": 16,"), std::string::npos) << r.out;
+TEST(SpecInput, DuplicateKeysAreAnError) {
+  run_cases({{"a key given twice", R"({"image": {"width": 8, "width": 16}})",
+              "invalid JSON: key \"width\" given twice in one object"}});
 }
 
 // A spec file that is a folder reads as an empty file.

@@ -219,10 +219,17 @@ void write_png(const Image& image, const std::array<float, 3>& background,
     job.rgb = rgb.data();
     job.text = spec_json.empty() ? nullptr : spec_json.c_str();
     job.text_length = spec_json.size();
+    errno = 0;
     const bool ok = run_png_write(&job);
+    const int write_errno = errno;
+    errno = 0;
     const bool closed = std::fclose(job.file) == 0;
-    if (!ok) throw Error(ErrorKind::Output, path.string() + ": " + job.error);
-    if (!closed) throw Error(ErrorKind::Output, path.string() + ": write failed");
+    const int close_errno = errno;
+    // The reason of a failed write (a full disk) is in errno: from the write, or from the
+    // close that flushed the last buffer.
+    auto reason = [](int e) { return e != 0 ? std::string(": ") + std::strerror(e) : std::string(); };
+    if (!ok) throw Error(ErrorKind::Output, path.string() + ": " + job.error + reason(write_errno));
+    if (!closed) throw Error(ErrorKind::Output, path.string() + ": write failed" + reason(close_errno));
   });
 }
 

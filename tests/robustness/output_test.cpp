@@ -142,6 +142,7 @@ TEST(Output, FullDisk) {
   const CliResult png = dvrdiff_cli(s, render_args(s.log("x.exr"), " --png " + quoted(s.out("x.png"))));
   EXPECT_EQ(png.code, 3);
   EXPECT_NE(png.err.find("dvrdiff render: " + s.out("x.png") + ": "), std::string::npos) << png.err;
+  EXPECT_NE(png.err.find("No space left on device"), std::string::npos) << png.err;
   const CliResult records = dvrdiff_cli(s, render_args(s.log("y.exr"), " --records " + quoted(s.out("r.exr"))));
   EXPECT_EQ(records.code, 3);
   EXPECT_NE(records.err.find("dvrdiff render: " + s.out("r.exr") + ": "), std::string::npos) << records.err;

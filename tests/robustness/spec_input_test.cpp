@@ -40,8 +40,11 @@ TEST(SpecInput, UnknownKeys) {
       {"unknown key (a typo)", R"({"image": {"heigth": 8}})",
        "image: unknown key \"heigth\"; did you mean \"height\"? expected one of height, "
        "supersampling, width"},
-      {"unknown key (two letters swapped in a short key: no suggestion)", R"({"image": {"widht": 8}})",
-       "image: unknown key \"widht\" expected one of height, supersampling, width"},
+      {"unknown key (two letters swapped in a short key)", R"({"image": {"widht": 8}})",
+       "image: unknown key \"widht\"; did you mean \"width\"? expected one of height, "
+       "supersampling, width"},
+      {"unknown key (nothing close)", R"({"image": {"depth": 8}})",
+       "image: unknown key \"depth\" expected one of height, supersampling, width"},
       {"unknown group", R"({"colour_lighting": {}})",
        "spec: unknown key \"colour_lighting\"; did you mean \"color_lighting\"? expected one of ",
        true},

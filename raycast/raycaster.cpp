@@ -261,13 +261,15 @@ RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Sc
   }
 
   if (back_to_front_) {
-    // The same contributions, composited from the back: C = c + (1 - a_c) C.
+    // The same contributions, composited from the back: C = c + (1 - a_c) C (emission
+    // only: C = c + C, nothing occludes, as front to back).
     T r = 0, g = 0, b = 0, a = 0;
     for (auto it = s.contributions.rbegin(); it != s.contributions.rend(); ++it) {
       const T w = T(1) - T(it->alpha);
-      r = T(it->r) + w * r;
-      g = T(it->g) + w * g;
-      b = T(it->b) + w * b;
+      const T wc = emission_only ? T(1) : w;
+      r = T(it->r) + wc * r;
+      g = T(it->g) + wc * g;
+      b = T(it->b) + wc * b;
       a = T(it->alpha) + w * a;
       if constexpr (Quantize) a = std::nearbyint(a * T(255)) / T(255);
     }

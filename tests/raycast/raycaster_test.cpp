@@ -330,14 +330,20 @@ TEST(Raycast, RecordsFlattenToTheImage) {
 
 TEST(Raycast, BackToFrontAgreesWithFrontToBack) {
   const Volume v = sparse_volume();
-  Spec s = base_spec(24);
-  sparse_transfer_function(s);
-  const Frame fb = render(s, v);
-  s.color_lighting.direction = CompositingDirection::BackToFront;
-  const Frame bf = render(s, v);
-  for (std::size_t i = 0; i < fb.image.pixels().size(); ++i) {
-    EXPECT_NEAR(fb.image.pixels()[i].r, bf.image.pixels()[i].r, 1e-5);
-    EXPECT_NEAR(fb.image.pixels()[i].a, bf.image.pixels()[i].a, 1e-5);
+  for (OpticalModel model : {OpticalModel::EmissionAbsorption, OpticalModel::Emission, OpticalModel::Absorption}) {
+    Spec s = base_spec(24);
+    s.optical_model = model;
+    sparse_transfer_function(s);
+    const Frame fb = render(s, v);
+    s.color_lighting.direction = CompositingDirection::BackToFront;
+    const Frame bf = render(s, v);
+    double brightest = 0;
+    for (std::size_t i = 0; i < fb.image.pixels().size(); ++i) {
+      EXPECT_NEAR(fb.image.pixels()[i].r, bf.image.pixels()[i].r, 1e-5) << int(model);
+      EXPECT_NEAR(fb.image.pixels()[i].a, bf.image.pixels()[i].a, 1e-5) << int(model);
+      brightest = std::max(brightest, double(fb.image.pixels()[i].r));
+    }
+    if (model != OpticalModel::Absorption) EXPECT_GT(brightest, 0.01) << int(model);  // not vacuous
   }
 }
 

@@ -10,3 +10,7 @@ target_link_libraries(render_bench PRIVATE dvrdiff::raycast dvrdiff::data benchm
 
 add_executable(splat_bench splat_bench.cpp)
 target_link_libraries(splat_bench PRIVATE dvrdiff::splat dvrdiff::data benchmark::benchmark dvrdiff_warnings)
+
+add_executable(kernels_bench kernels_bench.cpp)
+target_link_libraries(kernels_bench PRIVATE dvrdiff::footprints dvrdiff::data benchmark::benchmark dvrdiff_warnings)
+

@@ -1,66 +1,17 @@
-// Per-sample kernels and whole ray-cast frames. Items are samples (kernels) or rays
-// (frames); run one binary, read the ratios from one run (the machine is shared).
+// Whole ray-cast frames of brainsmall (items: rays); the per-sample kernels are in
+// kernels_bench. Read the ratios from one run (the machine is shared).
 //   build-bench/bench/render_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
-#include <random>
 #include <thread>
 
 #include "core/presets.hpp"
-#include "core/reconstruct.hpp"
-#include "data/generators.hpp"
 #include "data/volume_file.hpp"
 #include "raycast/raycaster.hpp"
 
 namespace dvrdiff {
 namespace {
-
-const Volume& ml64() {
-  static const Volume v = data::marschner_lobb(64);
-  return v;
-}
-
-std::vector<Vec3> positions(int count) {
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(2.0, 61.0);
-  std::vector<Vec3> p(static_cast<std::size_t>(count));
-  for (auto& x : p) x = {u(rng), u(rng), u(rng)};
-  return p;
-}
-
-void value_sample(benchmark::State& state, Kernel kernel) {
-  const auto p = positions(4096);
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(reconstruct_value(ml64(), kernel, p[i++ & 4095], Boundary::Clamp));
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.SetLabel(kernel.name + " value, samples/s");
-}
-BENCHMARK_CAPTURE(value_sample, trilinear, tent_kernel());
-BENCHMARK_CAPTURE(value_sample, catmull_rom, catmull_rom_kernel());
-BENCHMARK_CAPTURE(value_sample, bspline, bspline_kernel());
-BENCHMARK_CAPTURE(value_sample, tmf_0_3_4, tmf_kernel(0, 3, 4));
-
-void gradient_sample(benchmark::State& state, int method) {
-  const auto p = positions(4096);
-  const Kernel tent = tent_kernel(), d114 = tmf_kernel(1, 1, 4), cr = catmull_rom_kernel();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    const Vec3& x = p[i++ & 4095];
-    switch (method) {
-      case 0: benchmark::DoNotOptimize(centdiff_gradient_trilinear(ml64(), x, 0.5, Boundary::Clamp)); break;
-      case 1: benchmark::DoNotOptimize(interdiff_gradient(ml64(), x, Boundary::Clamp)); break;
-      default: benchmark::DoNotOptimize(reconstruct_gradient(ml64(), d114, cr, x, Boundary::Clamp)); break;
-    }
-  }
-  state.SetItemsProcessed(state.iterations());
-  state.SetLabel(method == 0 ? "CENTDIFF+trilinear" : method == 1 ? "INTERDIFF" : "tmf:1,1,4 x catmull-rom");
-}
-BENCHMARK_CAPTURE(gradient_sample, centdiff, 0);
-BENCHMARK_CAPTURE(gradient_sample, interdiff, 1);
-BENCHMARK_CAPTURE(gradient_sample, tmf_1_1_4, 2);
 
 // The target spec of the ray caster: levoy-style, unlit, VolPack's opacity function.
 Spec brain_spec(int size, bool oblique, bool empty_space) {

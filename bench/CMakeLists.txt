@@ -14,3 +14,7 @@ target_link_libraries(splat_bench PRIVATE dvrdiff::splat dvrdiff::data benchmark
 add_executable(kernels_bench kernels_bench.cpp)
 target_link_libraries(kernels_bench PRIVATE dvrdiff::footprints dvrdiff::data benchmark::benchmark dvrdiff_warnings)
 
+# Frames of every engine through render() (VolPack in-process when the build has it).
+add_executable(engines_bench engines_bench.cpp)
+target_link_libraries(engines_bench PRIVATE dvrdiff::render benchmark::benchmark dvrdiff_warnings)
+

@@ -18,3 +18,5 @@ target_link_libraries(kernels_bench PRIVATE dvrdiff::footprints dvrdiff::data be
 add_executable(engines_bench engines_bench.cpp)
 target_link_libraries(engines_bench PRIVATE dvrdiff::render benchmark::benchmark dvrdiff_warnings)
 
+add_executable(scaling_bench scaling_bench.cpp)
+target_link_libraries(scaling_bench PRIVATE dvrdiff::render benchmark::benchmark dvrdiff_warnings)

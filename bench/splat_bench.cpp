@@ -1,12 +1,15 @@
 // The object-order engine on brainsmall (VolPack's example, 128 x 128 x 84): coherent
 // projection (polygons/s: the non-empty cells' polygons) and Gaussian splatting (splats/s:
-// the non-empty voxels), at 256^2 and 512^2, 1 and 2 threads, front and oblique views.
-//   build-s-bench/bench/splat_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
+// the non-empty voxels), at 256^2 and 512^2, 1 and 2 threads, front and oblique views; a
+// 256^3 Marschner-Lobb at 512^2 in both visibility orders; and brainsmall's frame time
+// against its number of non-empty voxels (the opacity threshold moved from 20 to 100).
+//   build-bench/bench/splat_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only
 #include <benchmark/benchmark.h>
 
 #include <filesystem>
 #include <thread>
 
+#include "bench/scenes.hpp"
 #include "core/presets.hpp"
 #include "data/volume_file.hpp"
 #include "splat/coherent_projection.hpp"
@@ -15,17 +18,7 @@
 namespace dvrdiff {
 namespace {
 
-constexpr const char* kBrain = "/usr/share/doc/libvolpack1-dev/examples/brainsmall.den";
-
-const Volume* brain() {
-  static const Volume* v = [] {
-    if (!std::filesystem::exists(kBrain)) return static_cast<Volume*>(nullptr);
-    FileParams file;
-    file.path = kBrain;
-    return new Volume(data::read_volume(file));
-  }();
-  return v;
-}
+using bench::brain;
 
 // The ray caster's benchmark opacity function (VolPack's brain example), white, unlit; the
 // view of render_bench: the window of the longest axis, "oblique" = rx 20, ry 30.
@@ -96,6 +89,79 @@ void gaussian_splatting(benchmark::State& state) {
 BENCHMARK(gaussian_splatting)
     ->ArgNames({"size", "oblique", "threads", "sheets"})
     ->ArgsProduct({{256, 512}, {0, 1}, {1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// A 256^3 Marschner-Lobb (bench/scenes.hpp: empty below 0.7) at 512^2, front to back and
+// back to front, both with termination 1 so that only the order differs.
+void ml256_order(benchmark::State& state) {
+  const auto variant = bench::EngineVariant(state.range(0));
+  const bool bf = state.range(1) != 0;
+  Spec spec = bench::variant_spec(variant);
+  spec.color_lighting.direction = bf ? CompositingDirection::BackToFront : CompositingDirection::FrontToBack;
+  spec.reconstruction.termination = 1.0;
+  spec = bench::ml_spec(spec, 512);
+  const Volume& volume = bench::marschner_lobb(256);
+  RenderOptions options;
+  options.threads = int(state.range(2));
+  const bool cells = variant == bench::EngineVariant::CoherentProjection;
+  double items = 0, last = 0;
+  for (auto _ : state) {
+    splat::ProjectionCounts counts;
+    const Frame f = cells ? splat::render_coherent_projection(spec, volume, options, &counts)
+                          : splat::render(spec, volume, options);
+    last = cells ? double(counts.polygons) : double(f.stats.samples);
+    items += last;
+  }
+  state.counters[cells ? "polygons" : "splats"] = last;
+  state.SetItemsProcessed(int64_t(items));
+  state.SetLabel(std::string(bench::name_of(variant)) + (bf ? ", BF, " : ", FB, ") +
+                 std::to_string(state.range(2)) + (cells ? " threads, polygons/s" : " threads, splats/s"));
+}
+BENCHMARK(ml256_order)
+    ->ArgNames({"engine", "bf", "threads"})
+    ->ArgsProduct({{int(bench::EngineVariant::SplatEvery), int(bench::EngineVariant::SplatSheets),
+                    int(bench::EngineVariant::CoherentProjection)},
+                   {0, 1},
+                   {1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// brainsmall at 512^2, 2 threads, front view, opacity 0 up to the threshold t and from
+// 0.05 (t + 1) to 0.2 (255) above it: the non-empty voxels (and cells) fall from 274 k
+// (t = 20) to 12 k (t = 100).
+void brain_nonempty(benchmark::State& state) {
+  if (!brain()) {
+    state.SkipWithError("brainsmall.den is not installed (libvolpack1-dev)");
+    return;
+  }
+  const auto variant = bench::EngineVariant(state.range(0));
+  const double t = double(state.range(1));
+  Spec spec = bench::brain_spec(bench::variant_spec(variant), 512, false);
+  bench::set_transfer(spec, {{0, 0}, {t, 0}, {t + 1, 0.05}, {255, 0.2}});
+  validate(spec);
+  RenderOptions options;
+  options.threads = 2;
+  const bool cells = variant == bench::EngineVariant::CoherentProjection;
+  double items = 0, last = 0;
+  splat::ProjectionCounts counts;
+  for (auto _ : state) {
+    const Frame f = cells ? splat::render_coherent_projection(spec, *brain(), options, &counts)
+                          : splat::render(spec, *brain(), options);
+    last = cells ? double(counts.cells) : double(f.stats.samples);
+    items += last;
+  }
+  state.counters["nonempty"] = last;  // voxels (splats) or cells
+  if (cells) state.counters["polygons"] = double(counts.polygons);
+  state.SetItemsProcessed(int64_t(items));
+  state.SetLabel(std::string(bench::name_of(variant)) + ", threshold " + std::to_string(int(t)) +
+                 (cells ? ", 2 threads, non-empty cells/s" : ", 2 threads, splats/s"));
+}
+BENCHMARK(brain_nonempty)
+    ->ArgNames({"engine", "threshold"})
+    ->ArgsProduct({{int(bench::EngineVariant::SplatEvery), int(bench::EngineVariant::SplatSheets),
+                    int(bench::EngineVariant::CoherentProjection)},
+                   {20, 40, 60, 80, 100}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

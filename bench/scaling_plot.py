@@ -5,7 +5,8 @@ Usage: bench/scaling_plot.py OUT_DIR scaling_bench.json [splat_bench.json]
 For each family (volume_size: time against n at 512^2; image_size: against the image side
 at 128^3; brain_nonempty: against the non-empty voxels or cells of brainsmall) prints a
 markdown table of median milliseconds per engine with the least-squares slope of log time
-against log x, and writes OUT_DIR/scaling_<family>.svg. Standard library only.
+against log x (and the slope between the two largest x, where fixed costs weigh least), and
+writes OUT_DIR/scaling_<family>.svg. Standard library only.
 """
 import json
 import math
@@ -21,6 +22,9 @@ FAMILIES = {
     "brain_nonempty": ("nonempty", "non-empty voxels (cells for coherent projection)",
                        lambda a, c: c["nonempty"]),
 }
+
+
+labels = {}  # brain_nonempty: (engine, x) -> opacity threshold
 
 
 def medians(paths):
@@ -40,6 +44,7 @@ def medians(paths):
             scale = {"ns": 1e-6, "us": 1e-3, "ms": 1.0, "s": 1e3}[b["time_unit"]]
             x = FAMILIES[family][2](args, b)
             rows.setdefault(family, {}).setdefault(args["engine"], []).append((x, b["real_time"] * scale))
+            labels.setdefault(family, {})[(args["engine"], x)] = args.get("threshold")
     return rows
 
 
@@ -68,7 +73,8 @@ def svg(family, series, path):
         out.append(f'<text x="{left - 4}" y="{y + 4:.1f}" text-anchor="end">{10 ** e:g} ms</text>')
     xticks = sorted({p[0] for p in pts})
     if len(xticks) > 6:
-        xticks = [10 ** e for e in range(math.ceil(lx0), math.floor(lx1) + 1)]
+        xticks = [m * 10 ** e for e in range(math.floor(lx0), math.ceil(lx1) + 1) for m in (1, 2, 5)
+                  if lx0 <= math.log10(m * 10 ** e) <= lx1]
     for x in xticks:
         out.append(f'<text x="{px(x):.1f}" y="{h - bottom + 14}" text-anchor="middle">{x:g}</text>')
     out.append(f'<text x="{(left + w - right) / 2}" y="{h - 8}" text-anchor="middle">{FAMILIES[family][1]}</text>')
@@ -95,17 +101,20 @@ def main():
         xs = sorted({x for s in series.values() for x, _ in s})
         print(f"\n{family} (median ms; exponent = slope of log t against log {FAMILIES[family][0]})\n")
         if family == "brain_nonempty":
-            print("| engine | (non-empty, ms) ... | exponent |\n|---|---|---:|")
+            ts = sorted({t for t in labels[family].values()})
+            print("| engine | " + " | ".join(f"t = {t}" for t in ts) + " | exponent |")
+            print("|---|" + "---:|" * (len(ts) + 1))
             for engine, s in sorted(series.items()):
-                cells = ", ".join(f"{x:.0f}: {y:.3g}" for x, y in sorted(s))
+                by_t = {labels[family][(engine, x)]: (x, y) for x, y in s}
+                cells = " | ".join(f"{by_t[t][0] / 1e3:.0f} k: {by_t[t][1]:.0f} ms" for t in ts)
                 print(f"| {ENGINES[engine]} | {cells} | {slope(s):.2f} |")
         else:
-            print("| engine | " + " | ".join(f"{x:g}" for x in xs) + " | exponent |")
-            print("|---|" + "---:|" * (len(xs) + 1))
+            print("| engine | " + " | ".join(f"{x:g}" for x in xs) + " | exponent | last step |")
+            print("|---|" + "---:|" * (len(xs) + 2))
             for engine, s in sorted(series.items()):
                 d = dict(s)
                 cells = " | ".join(f"{d[x]:.3g}" if x in d else "—" for x in xs)
-                print(f"| {ENGINES[engine]} | {cells} | {slope(s):.2f} |")
+                print(f"| {ENGINES[engine]} | {cells} | {slope(s):.2f} | {slope(sorted(s)[-2:]):.2f} |")
         svg(family, series, f"{sys.argv[1]}/scaling_{family}.svg")
 
 

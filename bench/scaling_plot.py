@@ -48,6 +48,10 @@ def medians(paths):
     return rows
 
 
+def ms(v):
+    return f"{v:.0f}" if v >= 100 else f"{v:.3g}"
+
+
 def slope(points):
     xs = [math.log(x) for x, _ in points]
     ys = [math.log(y) for _, y in points]
@@ -113,7 +117,7 @@ def main():
             print("|---|" + "---:|" * (len(xs) + 2))
             for engine, s in sorted(series.items()):
                 d = dict(s)
-                cells = " | ".join(f"{d[x]:.3g}" if x in d else "—" for x in xs)
+                cells = " | ".join(ms(d[x]) if x in d else "—" for x in xs)
                 print(f"| {ENGINES[engine]} | {cells} | {slope(s):.2f} | {slope(sorted(s)[-2:]):.2f} |")
         svg(family, series, f"{sys.argv[1]}/scaling_{family}.svg")
 

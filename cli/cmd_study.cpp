@@ -1,14 +1,18 @@
 // dvrdiff study list | show | run: the paper's experiments as study files (studies/*.json,
 // carried by the command). A study names its renderings (spec patches over a common base)
 // and the comparisons to run between them; `run` resolves every spec, runs each comparison
-// as `dvrdiff compare` would, and writes one folder per comparison plus an index.
+// as `dvrdiff compare` would, renders the threshold maps of single renderings (the paper's
+// Fig. 5), and writes one folder per comparison or map set plus an index.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <memory>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include "cli/commands.hpp"
@@ -18,6 +22,12 @@
 #include "core/enum_table.hpp"
 #include "core/presets.hpp"
 #include "core/spec_json.hpp"
+#include "io/exr.hpp"
+#include "io/png.hpp"
+#include "metrics/colormap.hpp"
+#include "metrics/metrics.hpp"
+#include "metrics/report.hpp"
+#include "render/render.hpp"
 
 namespace dvrdiff::cli {
 namespace {
@@ -39,11 +49,20 @@ struct StudyComparison {
   std::string pairing = "auto";
 };
 
+// NS maps of single renderings at several thresholds (the paper's Fig. 5).
+struct StudyMaps {
+  std::string name;                 // folder name, e.g. "NS"
+  std::string title;
+  std::vector<std::string> images;  // image ids
+  std::vector<double> alphas;
+};
+
 struct Study {
   std::string name, title, paper, notes, source;
   Json base = Json::object();
   std::vector<StudyImage> images;
   std::vector<StudyComparison> comparisons;
+  std::vector<StudyMaps> maps;
 };
 
 [[noreturn]] void bad(const std::string& where, const std::string& what) {
@@ -76,6 +95,28 @@ void only_keys(const Json& o, const std::string& where, std::initializer_list<co
   }
 }
 
+std::vector<double> alphas_of(const Json& o, const std::string& where) {
+  if (!o.is_array() || o.empty()) bad(where, "expected an array of opacities");
+  std::vector<double> out;
+  for (const Json& a : o) {
+    if (!a.is_number() || !(a.get<double>() > 0 && a.get<double>() <= 1))
+      bad(where, a.dump() + " (expected opacities in (0, 1])");
+    out.push_back(a.get<double>());
+  }
+  return out;
+}
+
+std::vector<std::string> ids_of(const Json& o, const std::string& where, const std::set<std::string>& ids) {
+  if (!o.is_array() || o.empty()) bad(where, "expected a non-empty array of image ids");
+  std::vector<std::string> out;
+  for (const Json& id : o) {
+    if (!id.is_string() || !ids.count(id.get<std::string>()))
+      bad(where, id.dump() + " (expected one of the images' ids)");
+    out.push_back(id.get<std::string>());
+  }
+  return out;
+}
+
 Study parse_study(const std::string& text, const std::string& source) {
   Json j;
   try {
@@ -84,7 +125,7 @@ Study parse_study(const std::string& text, const std::string& source) {
     throw Error(ErrorKind::Spec, source + ": not JSON (" + e.what() + ")");
   }
   if (!j.is_object()) bad(source, "a study is a JSON object");
-  only_keys(j, source, {"name", "title", "paper", "notes", "base", "images", "comparisons"});
+  only_keys(j, source, {"name", "title", "paper", "notes", "base", "images", "comparisons", "maps"});
   Study s;
   s.source = source;
   s.name = text_of(j, source, "name", true);
@@ -113,10 +154,10 @@ Study parse_study(const std::string& text, const std::string& source) {
     if (!im.spec.is_object()) bad(where + ".spec", "expected a spec object");
     s.images.push_back(std::move(im));
   }
-  if (!j.contains("comparisons") || !j["comparisons"].is_array())
-    bad(source + ".comparisons", "expected an array");
-  for (std::size_t i = 0; i < j["comparisons"].size(); ++i) {
-    const Json& o = j["comparisons"][i];
+  const Json comparisons = j.value("comparisons", Json::array());
+  if (!comparisons.is_array()) bad(source + ".comparisons", "expected an array");
+  for (std::size_t i = 0; i < comparisons.size(); ++i) {
+    const Json& o = comparisons[i];
     const std::string where = source + ".comparisons[" + std::to_string(i) + "]";
     if (!o.is_object()) bad(where, "expected an object");
     only_keys(o, where, {"name", "title", "inputs", "reference", "alphas", "pairing"});
@@ -125,31 +166,44 @@ Study parse_study(const std::string& text, const std::string& source) {
     c.title = text_of(o, where, "title", false);
     c.reference = text_of(o, where, "reference", false);
     c.pairing = text_of(o, where, "pairing", false, "auto");
-    if (!o.contains("inputs") || !o["inputs"].is_array() || o["inputs"].empty())
-      bad(where + ".inputs", "expected a non-empty array of image ids");
-    for (const Json& id : o["inputs"]) {
-      if (!id.is_string() || !ids.count(id.get<std::string>()))
-        bad(where + ".inputs", id.dump() + " (expected one of the images' ids)");
-      c.inputs.push_back(id.get<std::string>());
-    }
+    c.inputs = ids_of(o.value("inputs", Json()), where + ".inputs", ids);
     if (!c.reference.empty() && !ids.count(c.reference))
       bad(where + ".reference", "\"" + c.reference + "\" (expected one of the images' ids)");
     if (c.reference.empty() && c.inputs.size() != 2)
       bad(where + ".inputs", "two images, or any number with a \"reference\"");
     if (o.contains("alphas")) {
-      if (!o["alphas"].is_array() || o["alphas"].empty()) bad(where + ".alphas", "expected an array of opacities");
       std::string list;
-      for (const Json& a : o["alphas"]) {
-        if (!a.is_number() || !(a.get<double>() > 0 && a.get<double>() <= 1))
-          bad(where + ".alphas", a.dump() + " (expected opacities in (0, 1])");
+      for (const double a : alphas_of(o["alphas"], where + ".alphas")) {
         std::ostringstream t;
-        t << a.get<double>();
+        t << a;
         list += (list.empty() ? "" : ",") + t.str();
       }
       c.alphas = list;
     }
     s.comparisons.push_back(std::move(c));
   }
+  std::set<std::string> names;
+  for (const auto& c : s.comparisons)
+    if (!names.insert(c.name).second) bad(source + ".comparisons", "\"" + c.name + "\" is given twice");
+  if (j.contains("maps")) {
+    if (!j["maps"].is_array()) bad(source + ".maps", "expected an array of {\"name\", \"images\", \"alphas\"}");
+    for (std::size_t i = 0; i < j["maps"].size(); ++i) {
+      const Json& o = j["maps"][i];
+      const std::string where = source + ".maps[" + std::to_string(i) + "]";
+      if (!o.is_object()) bad(where, "expected an object");
+      only_keys(o, where, {"name", "title", "images", "alphas"});
+      StudyMaps m;
+      m.name = text_of(o, where, "name", true);
+      m.title = text_of(o, where, "title", false);
+      m.images = ids_of(o.value("images", Json()), where + ".images", ids);
+      if (!o.contains("alphas")) bad(where, "missing key \"alphas\"");
+      m.alphas = alphas_of(o["alphas"], where + ".alphas");
+      if (!names.insert(m.name).second) bad(where + ".name", "\"" + m.name + "\" is given twice (comparisons and maps share folder names)");
+      s.maps.push_back(std::move(m));
+    }
+  }
+  if (s.comparisons.empty() && s.maps.empty())
+    bad(source, "a study needs at least one comparison or map set");
   return s;
 }
 
@@ -193,6 +247,96 @@ std::string html_escape(const std::string& s) {
   return out;
 }
 
+// A volume file that is not there fails the study before anything is rendered, naming the
+// file (an Input error: exit 3), rather than after the renderings that do not need it.
+void check_volume_file(const Json& spec, const std::string& where) {
+  const auto scene = spec.find("scene");
+  if (scene == spec.end() || !scene->is_object()) return;
+  const auto volume = scene->find("volume");
+  if (volume == scene->end() || !volume->is_object() || !volume->contains("file")) return;
+  const Json& file = (*volume)["file"];
+  if (!file.is_string()) return;  // load_spec has reported it
+  const std::string path = file.get<std::string>();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    throw Error(ErrorKind::Input, where + ": volume file " + path + ": no such file" +
+                                      (path.find("brainsmall") != std::string::npos
+                                           ? " (the UNC MRI head of Debian's libvolpack1-dev package)"
+                                           : ""));
+}
+
+// Renders each image of `m` once with records and writes, per image and threshold, the NS
+// map in both colormaps (ns_ID_ALPHA_{rainbow,viridis}.png, black where the threshold is
+// not reached), every map as a float channel NS_ID_ALPHA of ns.exr (NaN where not
+// reached), the renderings as ID.png and the summaries as maps.json. Returns the table.
+std::string run_maps(const StudyMaps& m, const Study& study, const std::map<std::string, fs::path>& spec_files,
+                     const fs::path& dir, int threads) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw Error(ErrorKind::Output, dir.string() + ": cannot create the folder (" + ec.message() + ")");
+  const double alpha_max = *std::max_element(m.alphas.begin(), m.alphas.end());
+  std::ostringstream table;
+  table << "NS (number of samples until the accumulated opacity reaches alpha): pixels reaching it, (min, max) mean\n";
+  char line[160];
+  std::snprintf(line, sizeof line, "%-8s %7s %9s %9s %6s %6s %9s\n", "image", "alpha", "reached", "%reached", "min",
+                "max", "mean");
+  table << line;
+  Json report = {{"study", study.name}, {"name", m.name}, {"title", m.title}, {"alphas", m.alphas},
+                 {"images", Json::array()}};
+  Image channels;
+  for (const auto& id : m.images) {
+    const Spec spec = load_spec(spec_files.at(id).string());
+    RenderOptions o;
+    o.threads = threads;
+    o.records = true;
+    o.records_alpha = alpha_max;
+    const Frame f = render(spec, o);
+    const std::string spec_json = dump_spec(spec);
+    const std::array<float, 3> background{float(spec.scene.background[0]), float(spec.scene.background[1]),
+                                          float(spec.scene.background[2])};
+    io::write_png(f.image, background, dir / (id + ".png"), spec_json);
+    if (channels.width() == 0) channels = Image(f.image.width(), f.image.height());
+    if (channels.width() != f.image.width() || channels.height() != f.image.height())
+      throw Error(ErrorKind::Input, study.source + ": maps " + m.name + ": image " + id +
+                                        " differs in size from the first image of the set");
+    Json entry = {{"id", id}, {"width", f.image.width()}, {"height", f.image.height()},
+                  {"pixels", f.image.pixel_count()}, {"alphas", Json::array()}};
+    for (const auto& im : study.images)
+      if (im.id == id) entry["label"] = im.label;
+    for (const double alpha : m.alphas) {
+      const metrics::ThresholdMaps t = metrics::threshold_maps(*f.records, alpha, threads);
+      const metrics::Summary ns = metrics::summarize(std::span<const std::int32_t>(t.ns));
+      std::vector<float> values(t.ns.size());
+      for (std::size_t p = 0; p < values.size(); ++p) values[p] = t.ns[p] < 0 ? NAN : float(t.ns[p]);
+      const std::string a = metrics::alpha_text(alpha);
+      metrics::MapLegend legend;
+      legend.title = "NS " + id + " a=" + a;
+      legend.undefined_count = f.image.pixel_count() - t.reached;
+      const metrics::Range range = metrics::finite_range(values).value_or(metrics::Range{0, 1});
+      for (const metrics::Colormap c : {metrics::Colormap::Rainbow, metrics::Colormap::Viridis})
+        metrics::write_rgb_png(metrics::map_with_colorbar(values, f.image.width(), f.image.height(), c, range, legend),
+                               dir / ("ns_" + id + "_" + a + "_" + metrics::colormap_name(c) + ".png"), spec_json);
+      channels.set_channel("NS_" + id + "_" + a, std::move(values));
+      const double percent = 100.0 * double(t.reached) / double(std::max<std::size_t>(1, f.image.pixel_count()));
+      Json summary = Json(nullptr);
+      if (ns.count > 0) summary = {{"count", ns.count}, {"min", ns.min}, {"max", ns.max}, {"mean", ns.mean}};
+      entry["alphas"].push_back({{"alpha", alpha}, {"reached", t.reached}, {"with_records", t.with_records},
+                                 {"reached_percent", percent}, {"ns", summary}});
+      if (ns.count > 0)
+        std::snprintf(line, sizeof line, "%-8s %7s %9zu %9.2f %6.0f %6.0f %9.3f\n", id.c_str(), a.c_str(), t.reached,
+                      percent, ns.min, ns.max, ns.mean);
+      else
+        std::snprintf(line, sizeof line, "%-8s %7s %9zu %9.2f %6s %6s %9s\n", id.c_str(), a.c_str(), t.reached,
+                      percent, "-", "-", "-");
+      table << line;
+    }
+    report["images"].push_back(std::move(entry));
+  }
+  io::write_exr(channels, dir / "ns.exr", "");
+  write_file_atomically(dir / "maps.json", report.dump(2) + "\n");
+  return table.str();
+}
+
 int run_study(const RunArgs& a) {
   const Study study = find_study(a.study);
   if (!(a.scale > 0 && a.scale <= 4))
@@ -200,8 +344,24 @@ int run_study(const RunArgs& a) {
   for (const auto& name : a.only) {
     bool known = false;
     for (const auto& c : study.comparisons) known = known || c.name == name;
-    if (!known) throw Error(ErrorKind::Usage, "--only " + name + ": no such comparison in " + study.name);
+    for (const auto& m : study.maps) known = known || m.name == name;
+    if (!known) throw Error(ErrorKind::Usage, "--only " + name + ": no such comparison or map set in " + study.name);
   }
+  auto wanted = [&](const std::string& name) {
+    return a.only.empty() || std::find(a.only.begin(), a.only.end(), name) != a.only.end();
+  };
+  // The images the chosen comparisons and map sets need: only these are resolved, so that
+  // --only can leave out a rendering whose volume file is missing.
+  std::set<std::string> needed;
+  for (const auto& c : study.comparisons)
+    if (wanted(c.name)) {
+      needed.insert(c.inputs.begin(), c.inputs.end());
+      if (!c.reference.empty()) needed.insert(c.reference);
+    }
+  for (const auto& m : study.maps)
+    if (wanted(m.name)) needed.insert(m.images.begin(), m.images.end());
+  for (const StudyImage& im : study.images)
+    if (needed.count(im.id)) check_volume_file(merge_spec_patch(study.base, im.spec), study.source + ": image " + im.id);
   const fs::path dir = a.output;
   std::error_code ec;
   fs::create_directories(dir / "specs", ec);
@@ -211,6 +371,7 @@ int run_study(const RunArgs& a) {
   // where the comparisons read it and where a reader can re-render it.
   std::map<std::string, fs::path> spec_files;
   for (const StudyImage& im : study.images) {
+    if (!needed.count(im.id)) continue;
     const Json merged = merge_spec_patch(study.base, im.spec);
     const fs::path input = dir / "specs" / (im.id + ".input.json");
     write_file_atomically(input, merged.dump(2) + "\n");
@@ -242,13 +403,17 @@ int run_study(const RunArgs& a) {
   if (!study.paper.empty()) index << "<p>" << html_escape(study.paper) << "</p>\n";
   if (!study.notes.empty()) index << "<p>" << html_escape(study.notes) << "</p>\n";
   index << "<h2>Renderings</h2><ul>\n";
-  for (const StudyImage& im : study.images)
-    index << "<li><b>" << html_escape(im.id) << "</b>: " << html_escape(im.label) << " (<a href=\"specs/"
-          << html_escape(im.id) << ".json\">spec</a>)</li>\n";
+  for (const StudyImage& im : study.images) {
+    index << "<li><b>" << html_escape(im.id) << "</b>: " << html_escape(im.label);
+    if (needed.count(im.id))
+      index << " (<a href=\"specs/" << html_escape(im.id) << ".json\">spec</a>)</li>\n";
+    else
+      index << " (not run: left out by --only)</li>\n";
+  }
   index << "</ul><h2>Comparisons</h2>\n";
 
   for (const StudyComparison& c : study.comparisons) {
-    if (!a.only.empty() && std::find(a.only.begin(), a.only.end(), c.name) == a.only.end()) continue;
+    if (!wanted(c.name)) continue;
     CompareArgs args;
     for (const auto& id : c.inputs) {
       args.inputs.push_back(spec_files[id].string());
@@ -274,6 +439,21 @@ int run_study(const RunArgs& a) {
     index << "<h3><a href=\"" << html_escape(c.name) << "/report.html\">" << html_escape(heading)
           << "</a></h3>\n<pre>" << html_escape(out.str()) << "</pre>\n";
   }
+  if (!study.maps.empty()) index << "<h2>Threshold maps</h2>\n";
+  for (const StudyMaps& m : study.maps) {
+    if (!wanted(m.name)) continue;
+    const std::string out = run_maps(m, study, spec_files, dir / m.name, a.threads);
+    const std::string heading = m.name + (m.title.empty() ? "" : ": " + m.title);
+    std::cout << "== " << heading << "\n" << out << "\n";
+    tables << "\n== " << heading << "\n" << out;
+    index << "<h3>" << html_escape(heading) << "</h3>\n<pre>" << html_escape(out) << "</pre>\n<p>";
+    for (const auto& id : m.images)
+      for (const double alpha : m.alphas) {
+        const std::string stem = "ns_" + id + "_" + metrics::alpha_text(alpha) + "_rainbow.png";
+        index << "<img alt=\"NS " << html_escape(id) << "\" src=\"" << html_escape(m.name + "/" + stem) << "\"> ";
+      }
+    index << "</p>\n";
+  }
   index << "</body></html>\n";
   write_file_atomically(dir / "tables.txt", tables.str());
   write_file_atomically(dir / "index.html", index.str());
@@ -298,7 +478,8 @@ void add_study_command(CLI::App& app, Command& chosen) {
         const Study s = parse_study(std::string(e.text), "study " + std::string(e.name));
         if (*format == "json")
           all.push_back({{"name", s.name}, {"title", s.title}, {"paper", s.paper},
-                         {"images", s.images.size()}, {"comparisons", s.comparisons.size()}});
+                         {"images", s.images.size()}, {"comparisons", s.comparisons.size()},
+                         {"maps", s.maps.size()}});
         else
           std::cout << s.name << "  " << s.title << (s.paper.empty() ? "" : " (" + s.paper + ")") << "\n";
       }

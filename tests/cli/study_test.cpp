@@ -1,14 +1,23 @@
-// End to end: dvrdiff study list / show / run on the built-in studies, and study files with
-// errors.
+// End to end: dvrdiff study list / show / run on the built-in studies, study files with
+// errors, and every built-in study at reduced size against what the paper says of its
+// figures (and what our notes say where the paper is silent).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "core/camera.hpp"
+#include "core/presets.hpp"
+#include "data/generators.hpp"
+#include "io/exr.hpp"
+#include "io/png.hpp"
+#include "render/render.hpp"
 #include "tests/support/process.hpp"
 
 namespace dvrdiff {
@@ -47,7 +56,7 @@ TEST(Study, ListNamesEveryStudyFileWithItsParts) {
   for (const auto& s : j) {
     names.push_back(s["name"].get<std::string>());
     EXPECT_GT(s["images"].get<int>(), 1);
-    EXPECT_GT(s["comparisons"].get<int>(), 0);
+    EXPECT_GT(s["comparisons"].get<int>() + s["maps"].get<int>(), 0);
   }
   // Every file in studies/ is carried by the command, and nothing else.
   std::vector<std::string> files;
@@ -116,6 +125,369 @@ TEST(Study, BadStudiesNameTheKeyAndExit2) {
   const auto r3 = run_command(kCli + " study run '" + f3 + "' -o '" + d.path.string() + "/o3' 2>&1");
   EXPECT_EQ(r3.code, 2);
   EXPECT_NE(r3.out.find("unknown key \"colour\""), std::string::npos) << r3.out;
+}
+
+// ---- The built-in studies at reduced size, against what the paper says in words ----------
+
+const std::string kBrain = "/usr/share/doc/libvolpack1-dev/examples/brainsmall.den";
+bool have_brain() { return fs::exists(kBrain); }
+
+// Sanitizer builds run ten times slower: there the studies run at half the size again.
+// The studies with the most renderings (fig1, fig15, ray-vs-splat) run at kSmall.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kScale = 0.125, kSmall = 0.0625;
+#else
+constexpr double kScale = 0.25, kSmall = 0.125;
+#endif
+
+// Runs a built-in study at reduced size (only the given comparisons or map sets, when any).
+void run_study(const std::string& name, const fs::path& out, const std::vector<std::string>& only = {},
+               double scale = kScale) {
+  std::ostringstream cmd;
+  cmd << kCli << " study run " << name << " --scale " << scale << " -o '" << out.string() << "'";
+  for (const auto& o : only) cmd << " --only " << o;
+  const auto r = run_command(cmd.str() + " 2>&1");
+  ASSERT_EQ(r.code, 0) << cmd.str() << "\n" << r.out;
+}
+
+nlohmann::json metrics_of(const fs::path& dir) { return nlohmann::json::parse(read(dir / "metrics.json")); }
+
+// The pair `test - reference` of a comparison's metrics.json.
+nlohmann::json pair_of(const nlohmann::json& m, const std::string& test, const std::string& reference) {
+  for (const auto& p : m["pairs"])
+    if (p["test"]["label"] == test && p["reference"]["label"] == reference) return p;
+  ADD_FAILURE() << "no pair " << test << " - " << reference;
+  return nlohmann::json::object();
+}
+
+nlohmann::json alpha_of(const nlohmann::json& pair, double alpha) {
+  for (const auto& a : pair["data"]["alphas"])
+    if (std::fabs(a["alpha"].get<double>() - alpha) < 1e-9) return a;
+  ADD_FAILURE() << "no alpha " << alpha;
+  return nlohmann::json::object();
+}
+
+struct Rgb8 {
+  int r, g, b;
+};
+Rgb8 pixel(const io::PngImage& p, int x, int y) {
+  const std::size_t i = 3 * (std::size_t(y) * p.width + x);
+  return {p.rgb[i], p.rgb[i + 1], p.rgb[i + 2]};
+}
+int colour_distance(Rgb8 a, Rgb8 b) { return std::max({std::abs(a.r - b.r), std::abs(a.g - b.g), std::abs(a.b - b.b)}); }
+std::size_t distinct_colours(const io::PngImage& p) {
+  std::set<int> colours;
+  for (int y = 0; y < p.height; ++y)
+    for (int x = 0; x < p.width; ++x) {
+      const Rgb8 c = pixel(p, x, y);
+      colours.insert((c.r << 16) | (c.g << 8) | c.b);
+    }
+  return colours.size();
+}
+
+// Fig. 6: "Image D, produced by Coherent Projection, appears as a homogeneous block because
+// ... the volume cells are projected into four abutting square polygons" whose colours are
+// homogeneous; E, with COLOR, shows "the blending of only two materials - either red or
+// white".
+TEST(Study, Fig6CoherentProjectionIsOneHomogeneousBlockAndLevoyBlendsTwoMaterials) {
+  StudyDir d("fig6");
+  run_study("fig6", d.path, {"F-I"});
+  const io::PngImage D = io::read_png(d.path / "F-I" / "D.png");
+  const int w = D.width, h = D.height;
+  ASSERT_GE(w, 16);
+  // Every vertex ray crosses one low and one high sample per cell, so every polygon vertex
+  // gets the same front-back average: the four squares are one homogeneous block (to 8-bit
+  // rounding), a blend of the two materials, neither white nor red.
+  const Rgb8 c0 = pixel(D, w / 2, h / 2);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) ASSERT_LE(colour_distance(pixel(D, x, y), c0), 1) << "D at " << x << "," << y;
+  EXPECT_GT(c0.r, c0.g + 10);
+  EXPECT_GT(c0.g, 10);
+  EXPECT_LE(distinct_colours(D), 4u);
+  // E: every pixel a blend of white (1, 1, 1) and red (1, 0, 0) over black: G = B <= R.
+  const io::PngImage E = io::read_png(d.path / "F-I" / "E.png");
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const Rgb8 c = pixel(E, x, y);
+      ASSERT_LE(std::abs(c.g - c.b), 1) << "E at " << x << "," << y;
+      ASSERT_GE(c.r + 1, c.g) << "E at " << x << "," << y;
+    }
+  EXPECT_GT(distinct_colours(E), 8u);  // not blocks: the blend varies across the image
+}
+
+// Fig. 11: "Binary classification (A) requires a uniform NS value for half of all the
+// pixels in the image, where there is surface material."
+TEST(Study, Fig11BinaryClassificationHasUniformNsOverTheMaterialHalf) {
+  StudyDir d("fig11-ns");
+  run_study("fig11", d.path, {"A-B"});
+  const auto pair = pair_of(metrics_of(d.path / "A-B"), "A", "B");
+  const auto a = alpha_of(pair, 0.75);
+  const double pixels = pair["image"]["pixels"].get<double>();
+  EXPECT_EQ(a["ns_test"]["min"], a["ns_test"]["max"]) << a.dump();
+  EXPECT_GT(a["reached_test"].get<double>(), 0.4 * pixels);
+  EXPECT_LT(a["reached_test"].get<double>(), 0.6 * pixels);
+  // The region-boundary surface is not uniform there: B's NS varies.
+  EXPECT_LT(a["ns_reference"]["min"], a["ns_reference"]["max"]) << a.dump();
+}
+
+// Fig. 9: the perspective view changes the image of algorithm A.
+TEST(Study, Fig9PerspectiveDiffersFromParallel) {
+  StudyDir d("fig9");
+  run_study("fig9", d.path);
+  const auto ap = pair_of(metrics_of(d.path / "A-P"), "A", "P");
+  EXPECT_GT(ap["image"]["channels"]["grey"]["mae255"].get<double>(), 1.0) << ap["image"].dump();
+  EXPECT_GT(ap["image"]["differing_percent"].get<double>(), 50.0);
+  const auto fi = metrics_of(d.path / "F-I");
+  for (const char* id : {"B", "C", "E"})
+    EXPECT_GT(pair_of(fi, id, "A")["image"]["channels"]["grey"]["mae255"].get<double>(), 0.0) << id;
+  // E (one sample per voxel, DISC) stays the farthest from A, as in Fig. 6.
+  EXPECT_GT(pair_of(fi, "E", "A")["image"]["channels"]["grey"]["mae255"].get<double>(),
+            pair_of(fi, "C", "A")["image"]["channels"]["grey"]["mae255"].get<double>());
+}
+
+// Fig. 10: coherent projection in an oblique view "shows more material content because
+// each volume cell is projected into more than one polygon": no longer four squares, and
+// unlike cell-face ray casting of the same intervals, since it interpolates the vertex
+// values linearly across each polygon. On a Ramp linear in space that interpolation is
+// exact, and the two agree within the tolerance of tests/splat/ray_comparison_test.cpp.
+TEST(Study, Fig10ObliqueCoherentProjectionAgainstCellFaceRayCasting) {
+  StudyDir d("fig10");
+  run_study("fig10", d.path);
+  const auto ramp = pair_of(metrics_of(d.path / "ramp-D-CF"), "ramp-D", "ramp-CF");
+  for (const char* c : {"R", "G", "B", "A"})
+    EXPECT_LT(ramp["image"]["channels"][c]["max_abs"].get<double>(), 1e-6) << c;
+  for (const double alpha : {0.3, 0.5}) {
+    const auto a = alpha_of(ramp, alpha);
+    EXPECT_GT(a["reached_both"].get<double>(), 0) << alpha;
+    EXPECT_EQ(a["nsd"]["min"], 0) << alpha;
+    EXPECT_EQ(a["nsd"]["max"], 0) << alpha;
+  }
+  EXPECT_GT(ramp["image"]["nonblack_percent"].get<double>(), 30.0);
+  // The checkerboard: same intervals (NSD within one sample), different values inside them.
+  const auto ck = pair_of(metrics_of(d.path / "D-CF"), "D", "CF");
+  EXPECT_GT(ck["image"]["channels"]["A"]["mae255"].get<double>(), 1.0);
+  EXPECT_EQ(ck["data"]["pairing"], "index");
+  const io::PngImage D = io::read_png(d.path / "A-D" / "D.png");
+  EXPECT_GT(distinct_colours(D), 50u);
+  const auto ad = pair_of(metrics_of(d.path / "A-D"), "A", "D");
+  EXPECT_GT(ad["image"]["channels"]["grey"]["mae255"].get<double>(), 0.5);
+}
+
+// Fig. 12 A: "the gradient magnitude will always be zero because data values alternate ...
+// Figure 12A shows the rendering of ambient colors only." Every sample of A inside the
+// volume's interior cells (the only place the clamped CENTDIFF is zero; the study's notes)
+// must equal the ambient-only rendering A0's, sample for sample, while INTERDIFF's (B) do
+// not, and A is lit in the cells touching the volume's faces.
+TEST(Study, Fig12CentralDifferencesLeaveAmbientLightOnlyInside) {
+  StudyDir d("fig12");
+  run_study("fig12", d.path, {"A-B", "A-A0"});
+  RenderOptions o;
+  o.records = true;
+  const Spec a = load_spec((d.path / "specs/A.json").string());
+  const Spec a0 = load_spec((d.path / "specs/A0.json").string());
+  const Spec b = load_spec((d.path / "specs/B.json").string());
+  const Frame fa = render(a, o), fa0 = render(a0, o), fb = render(b, o);
+  const Volume v = data::make_volume(a.scene.volume);
+  const Box box = grid_box(v);
+  const Camera camera(a.view, box, a.image.width, a.image.height);
+  std::size_t inside = 0;
+  double worst_a = 0, worst_b = 0, boundary_a = 0;
+  for (int y = 0; y < a.image.height; ++y)
+    for (int x = 0; x < a.image.width; ++x) {
+      const Ray r = camera.ray(x + 0.5, y + 0.5);
+      const auto ra = fa.records->pixel(x, y), ra0 = fa0.records->pixel(x, y), rb = fb.records->pixel(x, y);
+      ASSERT_EQ(ra.size(), ra0.size());
+      for (std::size_t q = 0; q < ra.size(); ++q) {
+        const double t = 0.5 * (ra[q].t0 + ra[q].t1);
+        bool interior = true;
+        for (int k = 0; k < 3; ++k) {
+          const double p = r.origin[k] + t * r.direction[k];
+          interior = interior && p > box.lo[k] + 1 && p < box.hi[k] - 1;
+        }
+        const double da = std::max({std::fabs(ra[q].r - ra0[q].r), std::fabs(ra[q].g - ra0[q].g),
+                                    std::fabs(ra[q].b - ra0[q].b), std::fabs(ra[q].alpha - ra0[q].alpha)});
+        if (interior) {
+          ++inside;
+          worst_a = std::max(worst_a, da);
+          if (q < rb.size())
+            worst_b = std::max({worst_b, double(std::fabs(rb[q].g - ra0[q].g)), double(std::fabs(rb[q].alpha - ra0[q].alpha))});
+        } else {
+          boundary_a = std::max(boundary_a, da);
+        }
+      }
+    }
+  EXPECT_GT(inside, std::size_t(a.image.width * a.image.height));
+  EXPECT_LT(worst_a, 1e-6) << "CENTDIFF's interior samples are more than ambient-lit";
+  EXPECT_GT(worst_b, 1e-3) << "INTERDIFF's interior samples should not be ambient only";
+  EXPECT_GT(boundary_a, 1e-3) << "the clamped CENTDIFF lights the boundary cells";
+  // The study's own tables: |A - B| is not zero, and the Corr at 0.1 is defined.
+  const auto ab = pair_of(metrics_of(d.path / "A-B"), "A", "B");
+  EXPECT_GT(ab["image"]["channels"]["G"]["mae255"].get<double>(), 0.5);
+  EXPECT_GT(alpha_of(ab, 0.1)["corr"]["G"]["count"].get<double>(), 0);
+}
+
+// Fig. 15: a binary surface's opacity does not depend on the gradient, so the derivative
+// filters change only its shading (A, B: alpha identical, colour not); a region boundary
+// surface's opacity is scaled by the gradient magnitude, so there they change it (C, D).
+TEST(Study, Fig15FiltersChangeOnlyShadingUnderBinaryClassification) {
+  StudyDir d("fig15");
+  run_study("fig15", d.path, {}, kSmall);
+  const std::pair<const char*, std::pair<const char*, const char*>> cases[] = {
+      {"A", {"BIN-2", "BIN-c"}}, {"B", {"BIN-4", "BIN-c"}}, {"C", {"RB-2", "RB-c"}}, {"D", {"RB-4", "RB-c"}}};
+  for (const auto& [name, ids] : cases) {
+    const auto p = pair_of(metrics_of(d.path / name), ids.first, ids.second);
+    const double alpha_diff = p["image"]["channels"]["A"]["max_abs"].get<double>();
+    EXPECT_GT(p["image"]["channels"]["grey"]["mae255"].get<double>(), 0.05) << name;
+    if (name[0] == 'A' || name[0] == 'B')
+      EXPECT_EQ(alpha_diff, 0.0) << name;
+    else
+      EXPECT_GT(alpha_diff, 1e-3) << name;
+  }
+}
+
+// Fig. 5: NS at a higher threshold counts at least the samples of a lower one, pixel by
+// pixel, and no pixel reaches a higher threshold without reaching the lower ones.
+void expect_ns_monotone(const fs::path& dir, const std::string& id) {
+  const io::ExrImage e = io::read_exr(dir / "ns.exr");
+  const double alphas[] = {0.1, 0.15, 0.2, 0.3};
+  const char* names[] = {"0.1", "0.15", "0.2", "0.3"};
+  std::vector<const std::vector<float>*> maps;
+  for (const char* a : names) {
+    const auto* c = e.image.find_channel("NS_" + id + "_" + a);
+    ASSERT_NE(c, nullptr) << id << " " << a;
+    maps.push_back(&c->values);
+  }
+  std::size_t reached_last = 0;
+  for (std::size_t p = 0; p < maps[0]->size(); ++p) {
+    for (std::size_t k = 1; k < maps.size(); ++k) {
+      const float lo = (*maps[k - 1])[p], hi = (*maps[k])[p];
+      if (std::isnan(hi)) continue;
+      ASSERT_FALSE(std::isnan(lo)) << id << " pixel " << p << " reaches " << alphas[k] << " but not " << alphas[k - 1];
+      ASSERT_LE(lo, hi) << id << " pixel " << p << " alpha " << alphas[k];
+    }
+    reached_last += !std::isnan((*maps.back())[p]);
+  }
+  EXPECT_GT(reached_last, maps[0]->size() / 20) << id;  // the maps are not empty
+  const auto j = nlohmann::json::parse(read(dir / "maps.json"));
+  const auto& per = j["images"][0]["alphas"];
+  ASSERT_EQ(per.size(), 4u);
+  for (std::size_t k = 1; k < 4; ++k) {
+    EXPECT_LE(per[k]["reached"].get<double>(), per[k - 1]["reached"].get<double>());
+    EXPECT_GE(per[k]["ns"]["mean"].get<double>(), per[k - 1]["ns"]["mean"].get<double>() - 1e-9);
+  }
+}
+
+TEST(Study, Fig5NsIsMonotoneInTheThreshold) {
+  StudyDir d("fig5");
+  run_study("fig5", d.path, {"marschner-lobb"});
+  expect_ns_monotone(d.path / "marschner-lobb", "ml");
+  EXPECT_TRUE(fs::exists(d.path / "marschner-lobb" / "ns_ml_0.15_rainbow.png"));
+  EXPECT_NE(read(d.path / "tables.txt").find("== marschner-lobb"), std::string::npos);
+  if (!have_brain()) GTEST_SKIP() << kBrain << " is absent (Debian's libvolpack1-dev): the MRI head was not checked";
+  run_study("fig5", d.path / "head", {"brainsmall"});
+  expect_ns_monotone(d.path / "head" / "brainsmall", "head");
+}
+
+// Fig. 1: every variant differs from A on every volume, and the checkerboard shows the
+// differences more clearly than the smooth Marschner-Lobb data ([KWP] Sec. 7.1: "Our test
+// data more clearly indicates differences amongst the variations").
+TEST(Study, Fig1CheckerboardShowsTheVariantsMoreClearly) {
+  StudyDir d("fig1");
+  std::vector<std::string> rows = {"ck", "ml"};
+  if (have_brain()) rows.push_back("br");
+  run_study("fig1", d.path, rows, kSmall);
+  std::map<std::string, double> mean_mae;
+  for (const auto& row : rows) {
+    const auto m = metrics_of(d.path / row);
+    for (const char* v : {"B", "C", "D", "E"}) {
+      const double mae = pair_of(m, row + "-" + v, row + "-A")["image"]["channels"]["grey"]["mae255"].get<double>();
+      EXPECT_GT(mae, 0.0) << row << " " << v;
+      mean_mae[row] += mae / 4;
+    }
+  }
+  EXPECT_GT(mean_mae["ck"], mean_mae["ml"]);
+  if (!have_brain()) GTEST_SKIP() << kBrain << " is absent: the MRI head row was not run";
+}
+
+// Ray against splat: coherent projection and cell-face ray casting have the same
+// intervals, so on the checkerboard and the Ramp they agree to rounding and need the same
+// number of samples; Gaussian splatting does not share them, and differs.
+TEST(Study, RayVsSplatCoherentProjectionMatchesCellFaceRayCasting) {
+  StudyDir d("ray-vs-splat");
+  std::vector<std::string> only = {"ck-CF", "ramp-CF", "ck-REG"};
+  if (have_brain()) only.push_back("br-CF");
+  run_study("ray-vs-splat", d.path, only, kSmall);
+  for (const std::string v : {"ck", "ramp"}) {
+    const auto m = metrics_of(d.path / (v + "-CF"));
+    const auto cp = pair_of(m, v + "-CP", v + "-CF");
+    for (const char* c : {"R", "G", "B", "A"})
+      EXPECT_LT(cp["image"]["channels"][c]["max_abs"].get<double>(), 1e-5) << v << " " << c;
+    for (const double alpha : {0.3, 0.5}) {
+      const auto a = alpha_of(cp, alpha);
+      if (a["reached_both"].get<double>() == 0) continue;
+      EXPECT_EQ(a["nsd"]["min"], 0) << v << " " << alpha;
+      EXPECT_EQ(a["nsd"]["max"], 0) << v << " " << alpha;
+    }
+    const auto gs = pair_of(m, v + "-GS", v + "-CF");
+    EXPECT_GT(gs["image"]["channels"]["grey"]["mae255"].get<double>(), 0.1) << v;
+    EXPECT_FALSE(gs["data"].is_null()) << v;
+  }
+  // REG ray casting samples every 0.1 voxel: far more samples than a cell crossing.
+  const auto reg = pair_of(metrics_of(d.path / "ck-REG"), "ck-CP", "ck-REG");
+  EXPECT_LT(alpha_of(reg, 0.3)["nsd"]["mean"].get<double>(), -1.0);
+  if (!have_brain()) GTEST_SKIP() << kBrain << " is absent: the MRI head was not run";
+  // Real data is not linear inside the cells: close (the projection's linear interpolation
+  // of the face values against the trilinear field), not equal.
+  const auto br = pair_of(metrics_of(d.path / "br-CF"), "br-CP", "br-CF");
+  EXPECT_GT(br["image"]["channels"]["A"]["mae255"].get<double>(), 0.0);
+  EXPECT_LT(br["image"]["channels"]["A"]["mae255"].get<double>(), 5.0);
+}
+
+// A study whose volume file is missing stops before rendering, with an input error (exit 3)
+// naming the file.
+TEST(Study, MissingVolumeFileIsAnInputErrorNamingTheFile) {
+  StudyDir d("missing");
+  const fs::path f = d.path / "s.json";
+  std::ofstream(f) << R"({"name": "s", "title": "t",
+      "images": [{"id": "A", "spec": {"scene": {"volume": {"file": "/nonexistent/brainsmall.den"}}}},
+                 {"id": "B"}],
+      "comparisons": [{"name": "x", "inputs": ["A", "B"]}]})";
+  const auto r = run_command(kCli + " study run '" + f.string() + "' -o '" + (d.path / "o").string() + "' 2>&1");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("/nonexistent/brainsmall.den"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("image A"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d.path / "o" / "x"));
+  // --only around it: the comparison that does not need the file runs.
+  std::ofstream(f) << R"({"name": "s", "title": "t",
+      "images": [{"id": "A", "spec": {"scene": {"volume": {"file": "/nonexistent/brainsmall.den"}}}},
+                 {"id": "B"}, {"id": "C"}],
+      "comparisons": [{"name": "x", "inputs": ["A", "B"]}, {"name": "y", "inputs": ["B", "C"]}]})";
+  const auto r2 = run_command(kCli + " study run '" + f.string() + "' --scale 0.125 --only y -o '" +
+                              (d.path / "o2").string() + "' 2>&1");
+  EXPECT_EQ(r2.code, 0) << r2.out;
+  EXPECT_TRUE(fs::exists(d.path / "o2" / "y" / "metrics.json"));
+}
+
+// The maps of a study file are validated like its comparisons, errors naming the key.
+TEST(Study, BadMapsNameTheKeyAndExit2) {
+  StudyDir d("badmaps");
+  auto run = [&](const std::string& maps) {
+    std::ofstream(d.path / "s.json") << R"({"name": "s", "title": "t", "images": [{"id": "A"}, {"id": "B"}],
+        "maps": )" + maps + "}";
+    return run_command(kCli + " study run '" + (d.path / "s.json").string() + "' -o '" + (d.path / "o").string() + "' 2>&1");
+  };
+  const auto r1 = run(R"([{"name": "m", "images": ["Z"], "alphas": [0.1]}])");
+  EXPECT_EQ(r1.code, 2);
+  EXPECT_NE(r1.out.find("maps[0].images"), std::string::npos) << r1.out;
+  const auto r2 = run(R"([{"name": "m", "images": ["A"], "alphas": [0.1, 1.5]}])");
+  EXPECT_EQ(r2.code, 2);
+  EXPECT_NE(r2.out.find("maps[0].alphas"), std::string::npos) << r2.out;
+  const auto r3 = run(R"([{"name": "m", "images": ["A"], "alpha": [0.1]}])");
+  EXPECT_EQ(r3.code, 2);
+  EXPECT_NE(r3.out.find("unknown key \"alpha\""), std::string::npos) << r3.out;
+  const auto r4 = run(R"([])");
+  EXPECT_EQ(r4.code, 2);
+  EXPECT_NE(r4.out.find("at least one comparison or map set"), std::string::npos) << r4.out;
 }
 
 }  // namespace

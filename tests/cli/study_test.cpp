@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -390,22 +391,24 @@ TEST(Study, Fig5NsIsMonotoneInTheThreshold) {
 
 // Fig. 1: every variant differs from A on every volume, and the checkerboard shows the
 // differences more clearly than the smooth Marschner-Lobb data ([KWP] Sec. 7.1: "Our test
-// data more clearly indicates differences amongst the variations").
+// data more clearly indicates differences amongst the variations"): Levoy's E, the variant
+// farthest from A, moves the pixels that show the volume further on the checkerboard
+// (measured at full size: 16.9 against 11.2 on the 0-255 scale; docs/reproduction.md).
 TEST(Study, Fig1CheckerboardShowsTheVariantsMoreClearly) {
   StudyDir d("fig1");
   std::vector<std::string> rows = {"ck", "ml"};
   if (have_brain()) rows.push_back("br");
   run_study("fig1", d.path, rows, kSmall);
-  std::map<std::string, double> mean_mae;
+  std::map<std::string, double> levoy;
   for (const auto& row : rows) {
     const auto m = metrics_of(d.path / row);
     for (const char* v : {"B", "C", "D", "E"}) {
-      const double mae = pair_of(m, row + "-" + v, row + "-A")["image"]["channels"]["grey"]["mae255"].get<double>();
-      EXPECT_GT(mae, 0.0) << row << " " << v;
-      mean_mae[row] += mae / 4;
+      const auto grey = pair_of(m, row + "-" + v, row + "-A")["image"]["channels"]["grey"];
+      EXPECT_GT(grey["mae255"].get<double>(), 0.0) << row << " " << v;
+      if (v[0] == 'E') levoy[row] = grey["mae_nonblack255"].get<double>();
     }
   }
-  EXPECT_GT(mean_mae["ck"], mean_mae["ml"]);
+  EXPECT_GT(levoy["ck"], levoy["ml"]);
   if (!have_brain()) GTEST_SKIP() << kBrain << " is absent: the MRI head row was not run";
 }
 

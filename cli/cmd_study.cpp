@@ -194,6 +194,8 @@ Study parse_study(const std::string& text, const std::string& source) {
       only_keys(o, where, {"name", "title", "images", "alphas"});
       StudyMaps m;
       m.name = text_of(o, where, "name", true);
+      if (m.name.empty() || m.name.find_first_of("/\\. ") != std::string::npos)
+        bad(where + ".name", "\"" + m.name + "\" (expected a folder name without / \\ . or spaces)");
       m.title = text_of(o, where, "title", false);
       m.images = ids_of(o.value("images", Json()), where + ".images", ids);
       if (!o.contains("alphas")) bad(where, "missing key \"alphas\"");
@@ -286,6 +288,10 @@ std::string run_maps(const StudyMaps& m, const Study& study, const std::map<std:
   Image channels;
   for (const auto& id : m.images) {
     const Spec spec = load_spec(spec_files.at(id).string());
+    if (spec.image.supersampling != 1)
+      throw Error(ErrorKind::Spec, study.source + ": maps " + m.name + ": image " + id + ": image.supersampling " +
+                                       std::to_string(spec.image.supersampling) +
+                                       " (expected 1: NS maps need the sample records of single rays)");
     RenderOptions o;
     o.threads = threads;
     o.records = true;

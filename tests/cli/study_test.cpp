@@ -488,6 +488,17 @@ TEST(Study, BadMapsNameTheKeyAndExit2) {
   const auto r3 = run(R"([{"name": "m", "images": ["A"], "alpha": [0.1]}])");
   EXPECT_EQ(r3.code, 2);
   EXPECT_NE(r3.out.find("unknown key \"alpha\""), std::string::npos) << r3.out;
+  const auto r5 = run(R"([{"name": "a/b", "images": ["A"], "alphas": [0.1]}])");
+  EXPECT_EQ(r5.code, 2);
+  EXPECT_NE(r5.out.find("maps[0].name"), std::string::npos) << r5.out;
+  // NS needs the records of single rays: a supersampled image is refused, naming the key.
+  std::ofstream(d.path / "ss.json") << R"({"name": "s", "title": "t",
+      "images": [{"id": "A", "spec": {"image": {"width": 16, "height": 16, "supersampling": 2}}}],
+      "maps": [{"name": "m", "images": ["A"], "alphas": [0.5]}]})";
+  const auto r6 = run_command(kCli + " study run '" + (d.path / "ss.json").string() + "' -o '" +
+                              (d.path / "o6").string() + "' 2>&1");
+  EXPECT_EQ(r6.code, 2);
+  EXPECT_NE(r6.out.find("image.supersampling"), std::string::npos) << r6.out;
   const auto r4 = run(R"([])");
   EXPECT_EQ(r4.code, 2);
   EXPECT_NE(r4.out.find("at least one comparison or map set"), std::string::npos) << r4.out;

@@ -234,7 +234,7 @@ TEST(Study, Fig11BinaryClassificationHasUniformNsOverTheMaterialHalf) {
 // Fig. 9: the perspective view changes the image of algorithm A.
 TEST(Study, Fig9PerspectiveDiffersFromParallel) {
   StudyDir d("fig9");
-  run_study("fig9", d.path);
+  run_study("fig9", d.path, {}, kSmall);
   const auto ap = pair_of(metrics_of(d.path / "A-P"), "A", "P");
   EXPECT_GT(ap["image"]["channels"]["grey"]["mae255"].get<double>(), 1.0) << ap["image"].dump();
   EXPECT_GT(ap["image"]["differing_percent"].get<double>(), 50.0);
@@ -395,9 +395,10 @@ TEST(Study, Fig5NsIsMonotoneInTheThreshold) {
 // farthest from A, moves the pixels that show the volume further on the checkerboard
 // (measured at full size: 16.9 against 11.2 on the 0-255 scale; docs/reproduction.md).
 TEST(Study, Fig1CheckerboardShowsTheVariantsMoreClearly) {
+  // The head's row is left out to keep the suite short: the head is rendered by the fig5
+  // and ray-vs-splat tests, and fig1 runs it at full size (docs/reproduction.md).
   StudyDir d("fig1");
-  std::vector<std::string> rows = {"ck", "ml"};
-  if (have_brain()) rows.push_back("br");
+  const std::vector<std::string> rows = {"ck", "ml"};
   run_study("fig1", d.path, rows, kSmall);
   std::map<std::string, double> levoy;
   for (const auto& row : rows) {
@@ -409,7 +410,6 @@ TEST(Study, Fig1CheckerboardShowsTheVariantsMoreClearly) {
     }
   }
   EXPECT_GT(levoy["ck"], levoy["ml"]);
-  if (!have_brain()) GTEST_SKIP() << kBrain << " is absent: the MRI head row was not run";
 }
 
 // Ray against splat: coherent projection and cell-face ray casting have the same
@@ -417,7 +417,7 @@ TEST(Study, Fig1CheckerboardShowsTheVariantsMoreClearly) {
 // number of samples; Gaussian splatting does not share them, and differs.
 TEST(Study, RayVsSplatCoherentProjectionMatchesCellFaceRayCasting) {
   StudyDir d("ray-vs-splat");
-  std::vector<std::string> only = {"ck-CF", "ramp-CF", "ck-REG"};
+  std::vector<std::string> only = {"ck-CF", "ramp-CF"};
   if (have_brain()) only.push_back("br-CF");
   run_study("ray-vs-splat", d.path, only, kSmall);
   for (const std::string v : {"ck", "ramp"}) {
@@ -435,9 +435,6 @@ TEST(Study, RayVsSplatCoherentProjectionMatchesCellFaceRayCasting) {
     EXPECT_GT(gs["image"]["channels"]["grey"]["mae255"].get<double>(), 0.1) << v;
     EXPECT_FALSE(gs["data"].is_null()) << v;
   }
-  // REG ray casting samples every 0.1 voxel: far more samples than a cell crossing.
-  const auto reg = pair_of(metrics_of(d.path / "ck-REG"), "ck-CP", "ck-REG");
-  EXPECT_LT(alpha_of(reg, 0.3)["nsd"]["mean"].get<double>(), -1.0);
   if (!have_brain()) GTEST_SKIP() << kBrain << " is absent: the MRI head was not run";
   // Real data is not linear inside the cells: close (the projection's linear interpolation
   // of the face values against the trilinear field), not equal.

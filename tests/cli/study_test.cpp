@@ -133,12 +133,15 @@ TEST(Study, BadStudiesNameTheKeyAndExit2) {
 const std::string kBrain = "/usr/share/doc/libvolpack1-dev/examples/brainsmall.den";
 bool have_brain() { return fs::exists(kBrain); }
 
-// Sanitizer builds run ten times slower: there the studies run at half the size again.
-// The studies with the most renderings (fig1, fig15, ray-vs-splat) run at kSmall.
+// Sanitizer builds run ten times slower: there the studies run at half the size again,
+// and the head's splats (minutes under AddressSanitizer, whatever the image size) are left
+// out. The studies with the most renderings (fig1, fig9, fig15, ray-vs-splat) run at kSmall.
 #if defined(__SANITIZE_ADDRESS__)
 constexpr double kScale = 0.125, kSmall = 0.0625;
+constexpr bool kSanitized = true;
 #else
 constexpr double kScale = 0.25, kSmall = 0.125;
+constexpr bool kSanitized = false;
 #endif
 
 // Runs a built-in study at reduced size (only the given comparisons or map sets, when any).
@@ -418,7 +421,8 @@ TEST(Study, Fig1CheckerboardShowsTheVariantsMoreClearly) {
 TEST(Study, RayVsSplatCoherentProjectionMatchesCellFaceRayCasting) {
   StudyDir d("ray-vs-splat");
   std::vector<std::string> only = {"ck-CF", "ramp-CF"};
-  if (have_brain()) only.push_back("br-CF");
+  const bool head = have_brain() && !kSanitized;
+  if (head) only.push_back("br-CF");
   run_study("ray-vs-splat", d.path, only, kSmall);
   for (const std::string v : {"ck", "ramp"}) {
     const auto m = metrics_of(d.path / (v + "-CF"));
@@ -435,7 +439,8 @@ TEST(Study, RayVsSplatCoherentProjectionMatchesCellFaceRayCasting) {
     EXPECT_GT(gs["image"]["channels"]["grey"]["mae255"].get<double>(), 0.1) << v;
     EXPECT_FALSE(gs["data"].is_null()) << v;
   }
-  if (!have_brain()) GTEST_SKIP() << kBrain << " is absent: the MRI head was not run";
+  if (kSanitized) return;  // the head's splats: Release only (see kSanitized)
+  if (!head) GTEST_SKIP() << kBrain << " is absent: the MRI head was not run";
   // Real data is not linear inside the cells: close (the projection's linear interpolation
   // of the face values against the trilinear field), not equal.
   const auto br = pair_of(metrics_of(d.path / "br-CF"), "br-CP", "br-CF");

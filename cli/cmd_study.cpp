@@ -118,12 +118,7 @@ std::vector<std::string> ids_of(const Json& o, const std::string& where, const s
 }
 
 Study parse_study(const std::string& text, const std::string& source) {
-  Json j;
-  try {
-    j = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    throw Error(ErrorKind::Spec, source + ": not JSON (" + e.what() + ")");
-  }
+  const Json j = parse_json_text(text, source);  // line and column; depth and duplicates checked
   if (!j.is_object()) bad(source, "a study is a JSON object");
   only_keys(j, source, {"name", "title", "paper", "notes", "base", "images", "comparisons", "maps"});
   Study s;

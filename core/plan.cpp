@@ -23,7 +23,8 @@ Plan make_plan(const Spec& spec, const RenderOptions& options) {
   // Where the colour counts without opacity, empty space must also be colourless.
   p.empty_space_needs_zero_color =
       classifier.output_associated() ||
-      (c.integration != ColorIntegration::Integrated && c.equation == CompositingEquation::Associated);
+      (c.integration != ColorIntegration::Integrated && c.integration != ColorIntegration::PreIntegrated &&
+       c.equation == CompositingEquation::Associated);
   if (!spec.algorithm.empty_space_bounds) {
     p.empty_space_reason = "turned off by algorithm.empty_space_bounds";
   } else if (p.engine == Engine::Splat) {

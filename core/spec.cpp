@@ -157,6 +157,32 @@ void validate_classification(const ClassificationSpec& c) {
   }
 }
 
+// PREINT integrates the transfer function of the scalar along each interval: the ray caster,
+// a scalar at every sample (DATA), classification by value alone, an extinction to integrate.
+void validate_preintegrated(const Spec& s) {
+  const std::string why = " with color_lighting.integration PREINT";
+  const ColorLightingSpec& c = s.color_lighting;
+  if (s.algorithm.engine != Engine::Raycast)
+    bad("algorithm.engine", std::string(enum_name<Engine>(kEngines, s.algorithm.engine)), "raycast" + why);
+  if (s.pipeline_order != PipelineOrder::Data)
+    bad("pipeline_order", std::string(enum_name<PipelineOrder>(kPipelineOrders, s.pipeline_order)),
+        "DATA" + why + ": the scalar is integrated, not classified colours");
+  if (s.classification.surface.type != SurfaceType::None)
+    bad("classification.surface.type",
+        std::string(enum_name<SurfaceType>(kSurfaceTypes, s.classification.surface.type)),
+        "none" + why + ": only the transfer function of the value is pre-integrated");
+  if (c.lighting.model != LightingModel::None)
+    bad("color_lighting.lighting.model", std::string(enum_name<LightingModel>(kLightingModels, c.lighting.model)),
+        "none" + why);
+  if (c.opacity_correction == OpacityCorrection::None)
+    bad("color_lighting.opacity_correction.convention", "none", "power or exponential" + why + ": it defines the extinction");
+  if (c.composite_color != CompositeColor::Single)
+    bad("color_lighting.composite_color", "AVERAGING", "SINGLE" + why + ": both ends are always used");
+  if (s.optical_model == OpticalModel::Mip || s.optical_model == OpticalModel::Emission)
+    bad("optical_model", std::string(enum_name<OpticalModel>(kOpticalModels, s.optical_model)),
+        "emission_absorption or absorption" + why);
+}
+
 void validate_combinations(const Spec& s) {
   const ReconstructionSpec& r = s.reconstruction;
   const auto pattern = enum_name<SamplingPattern>(kSamplingPatterns, r.sampling.pattern);
@@ -184,6 +210,7 @@ void validate_combinations(const Spec& s) {
   if (s.color_lighting.direction == CompositingDirection::BackToFront && r.termination < 1.0)
     bad("reconstruction.termination", num(r.termination),
         "1 with color_lighting.direction BF: back-to-front compositing cannot stop early");
+  if (s.color_lighting.integration == ColorIntegration::PreIntegrated) validate_preintegrated(s);
   if (s.optical_model == OpticalModel::Mip &&
       s.color_lighting.composite_color == CompositeColor::Averaging)
     bad("color_lighting.composite_color", "AVERAGING",

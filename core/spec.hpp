@@ -317,12 +317,15 @@ inline constexpr EnumEntry<PipelineOrder> kPipelineOrders[] = {
 };
 
 // Table 2, colour and lighting: how a sample's colour becomes an interval's contribution.
-enum class ColorIntegration { Discrete, Integrated, Constant };
+enum class ColorIntegration { Discrete, Integrated, Constant, PreIntegrated };
 inline constexpr EnumEntry<ColorIntegration> kColorIntegrations[] = {
     {ColorIntegration::Discrete, "DISC", "sample colour used as is, no interval length",
      "DISCRETE"},
     {ColorIntegration::Integrated, "INTEG", "colour integrated over the interval length"},
     {ColorIntegration::Constant, "CONST", "colour multiplied by a constant"},
+    {ColorIntegration::PreIntegrated, "PREINT",
+     "transfer function integrated exactly along a linear segment (Engel et al. 2001)",
+     "PREINTEGRATED"},
 };
 
 // Table 2: the compositing order along a ray.

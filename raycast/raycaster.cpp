@@ -14,6 +14,7 @@
 
 #include "core/composite.hpp"
 #include "core/plan.hpp"
+#include "core/preintegrate.hpp"
 #include "core/shading.hpp"
 #include "raycast/empty_space.hpp"
 #include "raycast/macrocells.hpp"
@@ -55,9 +56,12 @@ class RayCaster {
         sampler_(spec, volume, camera_), points_(spec, volume, camera_, plan_) {
     rule_ = IntervalRule::from(spec, points_.colors_associated(), sampler_.voxel_unit());
     mip_ = spec.optical_model == OpticalModel::Mip;
-    point_mode_ = mip_ || (spec.color_lighting.integration != ColorIntegration::Integrated &&
-                           spec.color_lighting.composite_color == CompositeColor::Single);
-    with_ends_ = spec.color_lighting.integration == ColorIntegration::Integrated;
+    const ColorIntegration integration = spec.color_lighting.integration;
+    const bool integrated = integration == ColorIntegration::Integrated ||
+                            integration == ColorIntegration::PreIntegrated;
+    if (integration == ColorIntegration::PreIntegrated) preintegrator_.emplace(spec, sampler_.voxel_unit());
+    point_mode_ = mip_ || (!integrated && spec.color_lighting.composite_color == CompositeColor::Single);
+    with_ends_ = integrated;
     back_to_front_ = spec.color_lighting.direction == CompositingDirection::BackToFront;
     // The classified-colour point loop (levoy, shear-warp, voltx): one interpolated colour
     // per position, composited as it comes, without the general loop's bookkeeping.
@@ -128,6 +132,7 @@ class RayCaster {
   Sampler sampler_;
   VolumeSampler points_;
   IntervalRule rule_;
+  std::optional<PreIntegrator> preintegrator_;  // PREINT: both ends' scalars make the interval
   std::optional<EmptySpaceBounds> bounds_;
   bool mip_ = false, point_mode_ = false, with_ends_ = true, back_to_front_ = false;
   bool voxel_points_ = false;
@@ -232,8 +237,9 @@ RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Sc
       }
     }
     const PointSample& front = point(k);
-    const PointSample& back = rule_.averaging && k + 1 < n ? point(k + 1) : front;
-    Contribution c = rule_(front.m, back.m, t1 - t0);
+    const PointSample& back = (rule_.averaging || preintegrator_) && k + 1 < n ? point(k + 1) : front;
+    Contribution c = preintegrator_ ? (*preintegrator_)(front.scalar, back.scalar, t1 - t0)
+                                    : rule_(front.m, back.m, t1 - t0);
     if (absorption_only) c.r = c.g = c.b = 0;
     if (c.empty()) continue;
     ++stats.intervals_composited;

@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/accuracy.hpp"
 #include "cli/compare.hpp"
 #include "cli/studies.hpp"
 #include "core/atomic_file.hpp"
@@ -284,8 +285,9 @@ int run_study(const RunArgs& a) {
 }  // namespace
 
 void add_study_command(CLI::App& app, Command& chosen) {
-  CLI::App* study = app.add_subcommand("study", "the paper's experiments as studies: list, show, run");
+  CLI::App* study = app.add_subcommand("study", "the paper's experiments as studies: list, show, run, accuracy");
   study->require_subcommand(1);
+  add_study_accuracy_command(*study, chosen);  // cli/cmd_accuracy.cpp
 
   auto format = std::make_shared<std::string>("text");
   CLI::App* list = study->add_subcommand("list", "name every built-in study");

@@ -12,5 +12,7 @@ struct EmbeddedStudy {
 };
 
 const std::vector<EmbeddedStudy>& embedded_studies();
+// The accuracy studies of studies/accuracy/ (dvrdiff study accuracy NAME).
+const std::vector<EmbeddedStudy>& embedded_accuracy_studies();
 
 }  // namespace dvrdiff::cli

@@ -1,8 +1,12 @@
 # cmake -DOUT=file.cpp -DFILES="a.json;b.json" -P EmbedStudies.cmake: the study files of
 # studies/ as string literals, so the dvrdiff command carries them (dvrdiff study list).
+# -DFUNCTION=name names the function (default embedded_studies; studies/accuracy/ uses another).
+if(NOT DEFINED FUNCTION)
+  set(FUNCTION embedded_studies)
+endif()
 set(body "// Generated from studies/*.json by cmake/EmbedStudies.cmake; do not edit.\n")
 string(APPEND body "#include \"cli/studies.hpp\"\n\nnamespace dvrdiff::cli {\n\n")
-string(APPEND body "const std::vector<EmbeddedStudy>& embedded_studies() {\n")
+string(APPEND body "const std::vector<EmbeddedStudy>& ${FUNCTION}() {\n")
 string(APPEND body "  static const std::vector<EmbeddedStudy> studies = {\n")
 list(SORT FILES)
 foreach(f IN LISTS FILES)

@@ -158,7 +158,7 @@ std::optional<AccuracyPlan> study_plan(const std::string& name_or_file) {
       throw Error(ErrorKind::Spec, origin + ".reference: " + r.dump() +
                                        " (expected a spec patch over \"spec\", a preset, a spec file or an EXR)");
     }
-    p.reference.label = "reference";
+    p.reference.label = r.is_string() ? r.get<std::string>() : "the study's reference, " + r.dump();
   }
   return p;
 }
@@ -184,7 +184,8 @@ double ms(Clock::time_point a, Clock::time_point b) { return std::chrono::durati
 
 std::string number(double v, int digits = 4) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.*g", digits, v);
+  if (std::fabs(v) >= 1000 && std::fabs(v) < 1e9 && v == std::round(v)) std::snprintf(b, sizeof b, "%.0f", v);
+  else std::snprintf(b, sizeof b, "%.*g", digits, v);
   return b;
 }
 
@@ -204,8 +205,8 @@ struct Axis {
     log = std::isfinite(pos) && mx / pos > 20;
     if (log) {
       floor = pos / 3;
-      lo = std::log10(mn > 0 ? mn : floor) - 0.1;
-      hi = std::log10(mx) + 0.1;
+      lo = std::log10(mn > 0 ? mn : floor) - 0.15;
+      hi = std::log10(mx) + 0.15;
     } else {
       lo = std::min(0.0, mn);
       hi = mx > lo ? mx + 0.05 * (mx - lo) : lo + 1;
@@ -220,6 +221,7 @@ struct Axis {
     if (log) {
       for (int e = int(std::floor(lo)); e <= int(std::ceil(hi)); ++e)
         for (double m : {1.0, 2.0, 5.0}) {
+          if (m != 1.0 && hi - lo > 3) continue;  // many decades: powers of ten only
           const double x = m * std::pow(10.0, e);
           if (std::log10(x) >= lo && std::log10(x) <= hi) t.push_back(x);
         }
@@ -237,7 +239,7 @@ std::string xml(const std::string& s) {
 }
 
 std::string plot_svg(const std::vector<Row>& rows, const std::string& title, const std::string& error_name) {
-  const int W = 760, H = 480, L = 70, R = 20, T = 30, B = 50;
+  const int W = 760, H = 480, L = 70, R = 20, T = 42, B = 50;
   std::vector<double> xs, ys;
   for (const Row& r : rows) {
     xs.push_back(r.render_ms);
@@ -279,7 +281,7 @@ std::string plot_svg(const std::vector<Row>& rows, const std::string& title, con
       << (f ? "#d62728" : "#1f77b4") << "\"/><text x=\"" << X(xs[i]) + 5 << "\" y=\"" << Y(ys[i]) - 4
       << "\" font-size=\"8\" fill=\"" << (f ? "#800" : "#555") << "\">" << xml(rows[i].label) << "</text>\n";
   }
-  o << "<text x=\"" << W - R - 4 << "\" y=\"" << T + 12
+  o << "<text x=\"" << W - R << "\" y=\"" << T - 6
     << "\" text-anchor=\"end\" fill=\"#d62728\">red: Pareto front (not dominated in time and error)</text>\n</svg>\n";
   return o.str();
 }

@@ -128,7 +128,8 @@ TEST(StudyAccuracy, IntegErrorAgainstPreintFallsAsTheStepShrinks) {
   }
   EXPECT_LT(previous, 0.02);
   // PREINT against itself at every step: the ramp is exact at any step.
-  for (const auto& row : nlohmann::json::parse(r.out)["rows"]) EXPECT_LT(row["rmse"]["grey"].get<double>(), 1e-6);
+  const auto preint = nlohmann::json::parse(r.out);
+  for (const auto& row : preint["rows"]) EXPECT_LT(row["rmse"]["grey"].get<double>(), 1e-6);
 }
 
 TEST(StudyAccuracy, BadVaryKeysValuesAndSizesAreNamed) {

@@ -34,7 +34,10 @@ struct TempDir {
   }
   std::string file(const std::string& name, const std::string& text) const {
     std::ofstream(path / name) << text;
-    return "'" + (path / name).string() + "'";
+    std::string quoted = "'";  // appended, not "'" + ...: GCC 12's -Wrestrict false positive
+    quoted += (path / name).string();
+    quoted += "'";
+    return quoted;
   }
 };
 

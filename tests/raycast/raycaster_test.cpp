@@ -343,7 +343,9 @@ TEST(Raycast, BackToFrontAgreesWithFrontToBack) {
       EXPECT_NEAR(fb.image.pixels()[i].a, bf.image.pixels()[i].a, 1e-5) << int(model);
       brightest = std::max(brightest, double(fb.image.pixels()[i].r));
     }
-    if (model != OpticalModel::Absorption) EXPECT_GT(brightest, 0.01) << int(model);  // not vacuous
+    if (model != OpticalModel::Absorption) {
+      EXPECT_GT(brightest, 0.01) << int(model);  // not vacuous
+    }
   }
 }
 

@@ -1,5 +1,5 @@
 // dvrdiff study accuracy: every combination of the varied spec items, timed and compared
-// with a reference (issue 7: what accuracy costs in time). The reference is a spec (rendered
+// with a reference: what accuracy costs in time. The reference is a spec (rendered
 // once, with records, so the NS-based data-level difference is available) or a flat EXR
 // (image-level errors only).
 #include <algorithm>

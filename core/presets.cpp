@@ -161,7 +161,9 @@ Spec spec_from_layers(const Json& file_json, const std::string& origin,
     const auto a = file_json.find("algorithm");
     if (a != file_json.end() && a->is_object()) {
       const auto p = a->find("preset");
-      if (p != a->end() && p->is_string()) merged = merge_spec_patch(merged, preset_patch(p->get<std::string>()));
+      // "" (or null) names no preset: the spec starts from the defaults alone.
+      if (p != a->end() && p->is_string() && !p->get<std::string>().empty())
+        merged = merge_spec_patch(merged, preset_patch(p->get<std::string>()));
     }
     merged = merge_spec_patch(merged, file_json);
   } catch (const Error& e) {

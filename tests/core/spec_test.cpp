@@ -30,6 +30,22 @@ TEST(Spec, DefaultRoundTripsThroughJson) {
   EXPECT_EQ(to_json(back).dump(), j.dump());
 }
 
+// An empty (or null) preset names none: a study image can clear its base's preset.
+TEST(Spec, EmptyPresetNamesNone) {
+  for (const Json& preset : {Json(""), Json(nullptr)}) {
+    Json file = Json::object();
+    file["algorithm"]["preset"] = preset;
+    file["image"]["width"] = 17;
+    const Spec s = spec_from_layers(file, "test", {});
+    Spec expected = default_spec();
+    expected.image.width = 17;
+    EXPECT_EQ(to_json(s).dump(), to_json(expected).dump()) << preset.dump();
+  }
+  EXPECT_NE(error_of([] { spec_from_layers(Json::parse(R"({"algorithm": {"preset": "nope"}})"), "test", {}); })
+                .find("unknown preset"),
+            std::string::npos);
+}
+
 TEST(Spec, EveryPresetRoundTripsThroughJsonText) {
   for (const auto& info : preset_infos()) {
     const Spec s = preset_spec(info.name);

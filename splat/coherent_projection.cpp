@@ -159,16 +159,7 @@ class Projector {
       if (options_.progress) options_.progress(std::size_t((n1 + chunk - 1) / chunk), chunks);
     }
 
-    Frame frame;
-    std::vector<std::vector<Pixel>> pixels(tiles.size());
-    for (std::size_t t = 0; t < tiles.size(); ++t) {
-      totals.add_counters(tiles[t].stats);
-      pixels[t] = std::move(tiles[t].pixels);
-    }
-    write_tiles(grid_, compositor_, pixels, frame, options_.records);
-    totals.records = frame.stats.records;
-    totals.threads = threads;
-    totals.rays = std::uint64_t(grid_.width) * std::uint64_t(grid_.height);
+    Frame frame = gather_frame(grid_, compositor_, tiles, totals, threads, options_.records);
     if (color_) {
       totals.voxels_classified = std::uint64_t(volume_.sample_count());
       // COLOR pipelines take one gradient per grid point (VolumeSampler) when they need any.

@@ -268,4 +268,23 @@ std::unique_ptr<tbb::global_control> allow_threads(int threads);
 void write_tiles(const TileGrid& grid, const Compositor& compositor,
                  std::vector<std::vector<Pixel>>& tiles, Frame& frame, bool records);
 
+// The frame of both renderers: each tile's counters added to `totals` and its pixels written
+// (tile by tile, so the result does not depend on the threads), then the frame-wide counts
+// (records, threads, rays) set in `totals`. Tile is any type with `stats` and `pixels`.
+template <class Tile>
+Frame gather_frame(const TileGrid& grid, const Compositor& compositor, std::vector<Tile>& tiles,
+                   FrameStats& totals, int threads, bool records) {
+  Frame frame;
+  std::vector<std::vector<Pixel>> pixels(tiles.size());
+  for (std::size_t t = 0; t < tiles.size(); ++t) {
+    totals.add_counters(tiles[t].stats);
+    pixels[t] = std::move(tiles[t].pixels);
+  }
+  write_tiles(grid, compositor, pixels, frame, records);
+  totals.records = frame.stats.records;
+  totals.threads = threads;
+  totals.rays = std::uint64_t(grid.width) * std::uint64_t(grid.height);
+  return frame;
+}
+
 }  // namespace dvrdiff::splat::detail

@@ -139,16 +139,7 @@ class Splatter {
         if (!tiles[t].pixels.empty()) resolve_sheet(tiles[t]);
       });
 
-    Frame frame;
-    std::vector<std::vector<Pixel>> pixels(tiles.size());
-    for (std::size_t t = 0; t < tiles.size(); ++t) {
-      totals.add_counters(tiles[t].stats);
-      pixels[t] = std::move(tiles[t].pixels);
-    }
-    write_tiles(grid_, compositor_, pixels, frame, options_.records);
-    totals.records = frame.stats.records;
-    totals.threads = threads;
-    totals.rays = std::uint64_t(grid_.width) * std::uint64_t(grid_.height);
+    Frame frame = gather_frame(grid_, compositor_, tiles, totals, threads, options_.records);
     totals.voxels_classified = plan_.voxel_classification ? std::uint64_t(volume_.sample_count()) : 0;
     frame.stats = totals;
     frame.stats.render_ms =

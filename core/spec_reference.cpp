@@ -337,16 +337,6 @@ void algorithm_keys(KeyList& l) {
                 "which VolPack render call (docs/volpack.md)");
 }
 
-// "/a/b/0/c" from "a.b[].c".
-Json::json_pointer pointer_of(const std::string& path) {
-  std::string p = "/";
-  for (char ch : path) {
-    if (ch == '.') p += '/';
-    else if (ch == '[') p += "/0";
-    else if (ch != ']') p += ch;
-  }
-  return Json::json_pointer(p);
-}
 
 // JSON on one line with spaces: [1.0, 2.0], {"d": [1, 1, 1]}.
 std::string inline_json(const Json& j) {
@@ -380,7 +370,7 @@ std::vector<SpecKey> build_keys() {
       continue;
     }
     const Json full = to_json(spec_from_json(k.context));
-    auto ptr = pointer_of(k.path);
+    auto ptr = spec_key_pointer(k.path);
     // An object written as a string names its selector: "lighting": "none".
     if (!full.contains(ptr) && full.contains(ptr.parent_pointer()) &&
         full.at(ptr.parent_pointer()).is_string())
@@ -419,6 +409,16 @@ std::string default_cell(const SpecKey& k) {
 }
 
 }  // namespace
+
+Json::json_pointer spec_key_pointer(const std::string& path) {
+  std::string p = "/";
+  for (char ch : path) {
+    if (ch == '.') p += '/';
+    else if (ch == '[') p += "/0";
+    else if (ch != ']') p += ch;
+  }
+  return Json::json_pointer(p);
+}
 
 const std::vector<SpecKey>& spec_keys() {
   static const std::vector<SpecKey> keys = build_keys();

@@ -57,6 +57,10 @@ const std::vector<SpecKey>& spec_keys();
 // "number > 0", or the key's own range text.
 std::string spec_key_values(const SpecKey& key);
 
+// The JSON pointer of a key path inside a spec: "/a/b/0/c" from "a.b[].c" (an array's
+// elements are reached through its first).
+Json::json_pointer spec_key_pointer(const std::string& path);
+
 // The whole reference as Markdown (docs/spec-reference.md) or as JSON (one object per key:
 // path, type, when, values, min, max, required, default, meaning).
 std::string spec_reference_markdown();

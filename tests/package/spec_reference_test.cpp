@@ -30,17 +30,6 @@ std::string read_file(const std::string& path) {
   return s.str();
 }
 
-// "/a/b/0/c" from "a.b[].c".
-Json::json_pointer pointer_of(const std::string& path) {
-  std::string p = "/";
-  for (char ch : path) {
-    if (ch == '.') p += '/';
-    else if (ch == '[') p += "/0";
-    else if (ch != ']') p += ch;
-  }
-  return Json::json_pointer(p);
-}
-
 // "a.b[0].c" from "a.b[].c": the key path error messages use.
 std::string message_path(const std::string& path) {
   std::string out;
@@ -104,7 +93,7 @@ TEST(SpecReference, EveryKeyParsesInItsContextAndHasItsDefault) {
     EXPECT_EQ(spec_from_json(full), spec_from_json(k.context));
     EXPECT_FALSE(k.meaning.empty());
     EXPECT_FALSE(k.default_text.empty());
-    const auto ptr = pointer_of(k.path);
+    const auto ptr = spec_key_pointer(k.path);
     if (!k.required && full.contains(ptr)) {
       EXPECT_EQ(full.at(ptr), k.default_value);
     }
@@ -154,7 +143,7 @@ TEST(SpecReference, EveryEmittedKeyIsListed) {
 TEST(SpecReference, EveryEnumValueAndAliasIsAccepted) {
   for (const SpecKey& k : spec_keys()) {
     if (k.values.empty()) continue;
-    const auto ptr = pointer_of(k.path);
+    const auto ptr = spec_key_pointer(k.path);
     for (const auto& v : k.values) {
       for (const std::string& spelling : {v.name, v.alias}) {
         if (spelling.empty()) continue;
@@ -180,7 +169,7 @@ TEST(SpecReference, BoundsAreTheOnesValidateEnforces) {
     SCOPED_TRACE(k.path);
     const bool integer = k.type == "integer";
     ASSERT_TRUE(integer || k.type == "number");
-    const auto ptr = pointer_of(k.path);
+    const auto ptr = spec_key_pointer(k.path);
     auto error_at = [&](double v) {
       Json j = full_context(k);
       if (integer)

@@ -5,11 +5,9 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <iostream>
 #include <memory>
 #include <mutex>
-#include <vector>
 
 #include "cli/commands.hpp"
 #include "core/atomic_file.hpp"
@@ -52,31 +50,6 @@ std::function<void(std::size_t, std::size_t)> progress_bar() {
   };
 }
 
-// The outputs of one command, each written under its temporary name and renamed only when
-// all are written: a failing --records leaves neither -o nor --png behind. Errors name the
-// output, not its temporary.
-class StagedOutputs {
- public:
-  void write(const std::string& target, const std::function<void(const fs::path&)>& writer) {
-    files_.push_back(std::make_unique<AtomicFile>(target));
-    const std::string temporary = files_.back()->temporary().string();
-    try {
-      writer(files_.back()->temporary());
-    } catch (const Error& e) {
-      std::string message = e.what();
-      for (auto at = message.find(temporary); at != std::string::npos; at = message.find(temporary, at))
-        message.replace(at, temporary.size(), target);
-      throw Error(e.kind(), message);
-    }
-  }
-  void commit() {
-    for (auto& f : files_) f->commit();
-  }
-
- private:
-  std::vector<std::unique_ptr<AtomicFile>> files_;
-};
-
 int run_render(const RenderArgs& a) {
   const Spec spec = load_spec(a.source, a.sets);
   if (a.records_alpha <= 0 || a.records_alpha > 1)
@@ -90,16 +63,16 @@ int run_render(const RenderArgs& a) {
   options.progress = progress_bar();
   const Frame frame = render(spec, volume, options);
   const std::string json = dump_spec(spec);
-  StagedOutputs outputs;
-  outputs.write(a.output, [&](const fs::path& p) { io::write_exr(frame.image, p, json); });
+  AtomicFileSet outputs;  // all of -o, --png, --records, or none
+  outputs.add(a.output, [&](const fs::path& p) { io::write_exr(frame.image, p, json); });
   if (!a.png.empty()) {
     const auto& bg = spec.scene.background;
-    outputs.write(a.png, [&](const fs::path& p) {
+    outputs.add(a.png, [&](const fs::path& p) {
       io::write_png(frame.image, {float(bg[0]), float(bg[1]), float(bg[2])}, p, json);
     });
   }
   if (frame.records)
-    outputs.write(a.records, [&](const fs::path& p) { io::write_deep_exr(*frame.records, p, json); });
+    outputs.add(a.records, [&](const fs::path& p) { io::write_deep_exr(*frame.records, p, json); });
   outputs.commit();
   if (a.stats) std::cout << frame.stats.to_json().dump() << "\n";
   return 0;

@@ -90,6 +90,29 @@ void write_atomically(const std::filesystem::path& target,
   file.commit();
 }
 
+void AtomicFileSet::add(const std::filesystem::path& target,
+                        const std::function<void(const std::filesystem::path&)>& write) {
+  files_.push_back(std::make_unique<AtomicFile>(target));
+  const AtomicFile& file = *files_.back();
+  const std::string temporary = file.temporary().string();
+  auto named = [&](std::string message) {  // the target's name where a writer named the temporary
+    for (auto at = message.find(temporary); at != std::string::npos; at = message.find(temporary, at))
+      message.replace(at, temporary.size(), target.string());
+    return message;
+  };
+  try {
+    write(file.temporary());
+  } catch (const Error& e) {
+    throw Error(e.kind(), named(e.what()));
+  } catch (const std::exception& e) {
+    throw Error(ErrorKind::Output, target.string() + ": " + named(e.what()));
+  }
+}
+
+void AtomicFileSet::commit() {
+  for (auto& f : files_) f->commit();
+}
+
 void write_file_atomically(const std::filesystem::path& target, const std::string& bytes) {
   write_atomically(target, [&](const std::filesystem::path& tmp) {
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);

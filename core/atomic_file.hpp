@@ -6,7 +6,9 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <string>
+#include <vector>
 
 namespace dvrdiff {
 
@@ -41,6 +43,20 @@ class AtomicFile {
 // exception becomes an Output error naming the target. On failure nothing is left behind.
 void write_atomically(const std::filesystem::path& target,
                       const std::function<void(const std::filesystem::path&)>& write);
+
+// Several outputs of one command that appear together or not at all: each add() writes its
+// target's temporary (`write(temporary_path)`, as write_atomically), commit() renames them
+// all once every one is written, and a failure or interrupt before that leaves none of them.
+// Errors name the target, not its temporary.
+class AtomicFileSet {
+ public:
+  void add(const std::filesystem::path& target,
+           const std::function<void(const std::filesystem::path&)>& write);
+  void commit();
+
+ private:
+  std::vector<std::unique_ptr<AtomicFile>> files_;
+};
 
 // Writes bytes to `target` atomically (flushed and fsync'ed before the rename). Throws an
 // Output error naming the target when it cannot be created or written.

@@ -1,0 +1,69 @@
+// AtomicFileSet: outputs appear together or not at all, and errors name the target.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+
+namespace dvrdiff {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Folder {
+  fs::path path = fs::temp_directory_path() / ("dvrdiff-atomic-test-" + std::to_string(::getpid()));
+  Folder() {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~Folder() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  std::size_t entries() const {
+    return std::size_t(std::distance(fs::directory_iterator(path), fs::directory_iterator()));
+  }
+};
+
+void write_text(const fs::path& p, const std::string& text) { std::ofstream(p) << text; }
+
+TEST(AtomicFileSet, AllAppearOnlyAtCommit) {
+  Folder f;
+  AtomicFileSet set;
+  set.add(f.path / "a.txt", [](const fs::path& p) { write_text(p, "a"); });
+  set.add(f.path / "b.txt", [](const fs::path& p) { write_text(p, "b"); });
+  EXPECT_FALSE(fs::exists(f.path / "a.txt"));
+  EXPECT_FALSE(fs::exists(f.path / "b.txt"));
+  set.commit();
+  EXPECT_TRUE(fs::exists(f.path / "a.txt"));
+  EXPECT_TRUE(fs::exists(f.path / "b.txt"));
+  EXPECT_EQ(f.entries(), 2u);  // no temporary left
+}
+
+TEST(AtomicFileSet, AFailingWriteLeavesNothingAndNamesTheTarget) {
+  Folder f;
+  const fs::path b = f.path / "b.txt";
+  std::string message;
+  {
+    AtomicFileSet set;
+    set.add(f.path / "a.txt", [](const fs::path& p) { write_text(p, "a"); });
+    try {
+      set.add(b, [](const fs::path& p) {
+        write_text(p, "half");
+        throw Error(ErrorKind::Output, p.string() + ": write failed");
+      });
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Output);
+      message = e.what();
+    }
+  }
+  EXPECT_EQ(message, b.string() + ": write failed");
+  EXPECT_EQ(f.entries(), 0u) << "neither a.txt, b.txt nor a temporary may stay";
+}
+
+}  // namespace
+}  // namespace dvrdiff

@@ -48,7 +48,20 @@ extern "C" void on_interrupt(int) {
 
 AtomicFile::AtomicFile(std::filesystem::path target) : target_(std::move(target)) {
   const unsigned n = g_counter.fetch_add(1);
-  temporary_ = target_;
+  // A target that exists and is neither a regular file nor a directory (/dev/null, a FIFO,
+  // /dev/stdout) is written into, not replaced: a rename would put a regular file in its
+  // place. Its temporary then lives in the temporary directory, not beside it in /dev.
+  std::error_code ec;
+  const auto status = std::filesystem::status(target_, ec);
+  stream_ = !ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
+            !std::filesystem::is_directory(status);
+  if (stream_) {
+    temporary_ = std::filesystem::temp_directory_path(ec);
+    if (ec) temporary_ = "/tmp";
+    temporary_ /= "dvrdiff-" + target_.filename().string();
+  } else {
+    temporary_ = target_;
+  }
   temporary_ += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(n);
   slot_ = register_path(temporary_.string());
 }
@@ -67,6 +80,14 @@ void AtomicFile::commit() {
   if (fd < 0)
     throw Error(ErrorKind::Output, target_.string() + ": the temporary file " +
                                        temporary_.string() + " is missing");
+  if (stream_) {
+    copy_into_target(fd);
+    ::close(fd);
+    std::error_code ignored;
+    std::filesystem::remove(temporary_, ignored);
+    committed_ = true;
+    return;
+  }
   ::fsync(fd);
   ::close(fd);
   std::error_code ec;
@@ -75,6 +96,33 @@ void AtomicFile::commit() {
     throw Error(ErrorKind::Output, target_.string() + ": cannot rename " + temporary_.string() +
                                        " into place: " + ec.message());
   committed_ = true;
+}
+
+void AtomicFile::copy_into_target(int from) {
+  const int to = ::open(target_.c_str(), O_WRONLY);
+  if (to < 0) {
+    const std::string why = std::strerror(errno);
+    ::close(from);
+    throw Error(ErrorKind::Output, target_.string() + ": cannot open for writing: " + why);
+  }
+  char buffer[1 << 16];
+  for (;;) {
+    const ssize_t got = ::read(from, buffer, sizeof buffer);
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) break;
+    for (ssize_t done = 0; done < got;) {
+      const ssize_t n = ::write(to, buffer + done, std::size_t(got - done));
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        const std::string why = std::strerror(errno);
+        ::close(to);
+        ::close(from);
+        throw Error(ErrorKind::Output, target_.string() + ": write failed: " + why);
+      }
+      done += n;
+    }
+  }
+  ::close(to);
 }
 
 void write_atomically(const std::filesystem::path& target,

@@ -26,15 +26,19 @@ class AtomicFile {
   const std::filesystem::path& target() const noexcept { return target_; }
   const std::filesystem::path& temporary() const noexcept { return temporary_; }
 
-  // fsyncs the temporary and renames it over the target (replacing an existing file).
+  // fsyncs the temporary and renames it over the target (replacing an existing file). A
+  // target that exists and is not a regular file or a directory (/dev/null, a FIFO) is not
+  // replaced: the temporary (then made in the temporary directory) is copied into it.
   // Throws an Output error naming the target when the temporary is missing or the rename
   // fails; the temporary is then still removed by the destructor.
   void commit();
 
  private:
+  void copy_into_target(int from);  // closes `from` on failure
   std::filesystem::path target_;
   std::filesystem::path temporary_;
   bool committed_ = false;
+  bool stream_ = false;  // the target is a special file: copy into it instead of renaming
   int slot_ = -1;  // slot in the interrupt handler's table
 };
 

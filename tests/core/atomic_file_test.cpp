@@ -1,10 +1,13 @@
 // AtomicFileSet: outputs appear together or not at all, and errors name the target.
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
+#include <thread>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -63,6 +66,26 @@ TEST(AtomicFileSet, AFailingWriteLeavesNothingAndNamesTheTarget) {
   }
   EXPECT_EQ(message, b.string() + ": write failed");
   EXPECT_EQ(f.entries(), 0u) << "neither a.txt, b.txt nor a temporary may stay";
+}
+
+// A special file is written into, never replaced by a regular file: `-o /dev/null` must
+// leave /dev/null a character device, and a FIFO receives the bytes and stays a FIFO.
+TEST(AtomicFile, SpecialTargetsAreWrittenIntoNotReplaced) {
+  write_file_atomically("/dev/null", "discarded");
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  Folder f;
+  const fs::path fifo = f.path / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  std::string received;
+  std::thread reader([&] {
+    std::ifstream in(fifo);
+    received.assign(std::istreambuf_iterator<char>(in), {});
+  });
+  write_file_atomically(fifo, "through the pipe");
+  reader.join();
+  EXPECT_EQ(received, "through the pipe");
+  EXPECT_EQ(fs::status(fifo).type(), fs::file_type::fifo);
+  EXPECT_EQ(f.entries(), 1u);  // no temporary beside it
 }
 
 }  // namespace

@@ -3,7 +3,7 @@
 namespace dvrdiff {
 
 Json FrameStats::to_json() const {
-  return {{"render_ms", render_ms},
+  Json j = {{"render_ms", render_ms},
           {"setup_ms", setup_ms},
           {"embree_ms", embree_ms},
           {"threads", threads},
@@ -19,6 +19,8 @@ Json FrameStats::to_json() const {
           {"macrocells", macrocells},
           {"macrocells_empty", macrocells_empty},
           {"empty_space_queries", empty_space_queries}};
+  if (!kernel.empty()) j["kernel"] = kernel;
+  return j;
 }
 
 }  // namespace dvrdiff

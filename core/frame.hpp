@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <string>
 
 #include "core/image.hpp"
 #include "core/json_reader.hpp"
@@ -32,6 +33,10 @@ struct FrameStats {
   double setup_ms = 0;         // classification tables, empty-space scene (part of render_ms)
   double embree_ms = 0;        // building the Embree scene (part of setup_ms)
   int threads = 1;             // worker threads used
+  // The per-sample loop the frame ran: "general" (the reference loop), or the typed loop's
+  // stages, e.g. "lattice/voxels_u8/point_nas/fb_float32" (raycast/trace_stages.hpp); empty
+  // for engines without such a choice.
+  std::string kernel;
   std::uint64_t rays = 0;      // primary rays (image-order engine; supersampled rays count)
   std::uint64_t rays_hit = 0;            // rays that met the volume's domain
   std::uint64_t samples = 0;             // sample points reconstructed and classified

@@ -114,6 +114,28 @@ void VolumeSampler::classify_voxels() {
       if (weighted && !associated) m = {m.r * m.a, m.g * m.a, m.b * m.a, m.a};
       table_[i] = {m.r, m.g, m.b, m.a};
     }
+    table_nonzero_.resize(table_.size());
+    table_opaque_.resize(table_.size());
+    for (std::size_t i = 0; i < table_.size(); ++i) {
+      const auto& m = table_[i];
+      table_nonzero_[i] = m[0] != 0 || m[1] != 0 || m[2] != 0 || m[3] != 0;
+      table_opaque_[i] = m[3] != 0;
+    }
+    // One code per grid point for the typed loops (a byte or two instead of a float).
+    const float* values = volume_.values().data();
+    const auto count = static_cast<std::size_t>(volume_.sample_count());
+    auto encode = [&](auto& codes) {
+      using Code = typename std::decay_t<decltype(codes)>::value_type;
+      codes.resize(count);
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1 << 16), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i)
+          codes[i] = static_cast<Code>(std::int64_t(values[i]) - table_lo_);
+      });
+    };
+    if (table_.size() <= 256)
+      encode(codes8_);
+    else
+      encode(codes16_);
     return;
   }
   voxels_.resize(static_cast<std::size_t>(volume_.sample_count()));
@@ -197,6 +219,20 @@ PointSample VolumeSampler::evaluate(const Ray& ray, double t, FrameStats& stats)
   }
   s.m = classify_and_shade(s.scalar, g, depth);
   return s;
+}
+
+VolumeSampler::VoxelColors VolumeSampler::voxel_colors() const noexcept {
+  VoxelColors c;
+  if (table_.empty()) {
+    c.stored = voxels_.data();
+    return c;
+  }
+  c.table = table_.data();
+  c.table_nonzero = table_nonzero_.data();
+  c.table_opaque = table_opaque_.data();
+  if (!codes8_.empty()) c.codes8 = codes8_.data();
+  else c.codes16 = codes16_.data();
+  return c;
 }
 
 std::vector<float> VolumeSampler::voxel_visibility(bool with_color) const {

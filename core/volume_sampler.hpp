@@ -67,6 +67,29 @@ class VolumeSampler {
   bool classified_by_value() const noexcept { return !table_.empty(); }
   bool range_visible(float lo, float hi, bool with_color) const noexcept;
 
+  // COLOR pipelines: the classified grid points as the typed ray loops read them. Either a
+  // table of RGBA per data value with one code (value - lowest value) per grid point, one
+  // byte when there are at most 256 values, two otherwise; or one RGBA per grid point.
+  // Exactly one of codes8, codes16 and stored is set.
+  struct VoxelColors {
+    const std::array<float, 4>* table = nullptr;
+    const std::uint8_t* table_nonzero = nullptr;  // per table entry: any component != 0
+    const std::uint8_t* table_opaque = nullptr;   // per table entry: opacity != 0
+    const std::uint8_t* codes8 = nullptr;
+    const std::uint16_t* codes16 = nullptr;
+    const std::array<float, 4>* stored = nullptr;
+  };
+  VoxelColors voxel_colors() const noexcept;
+  // Whether the reconstruction filter is the tent (trilinear): then voxel_material() reads
+  // the eight corners of the cell whenever they lie inside the grid.
+  bool trilinear() const noexcept { return tent_; }
+  // voxel_material() at an index-space position, through the general filter loop (any
+  // filter; reads outside the grid by the boundary rule).
+  Material voxel_material_general(const Vec3& p) const noexcept {
+    const auto v = interpolate_voxels_generic(p);
+    return {v[0], v[1], v[2], std::clamp(v[3], 0.0f, 1.0f)};
+  }
+
  private:
   Vec3 rectilinear_position(const Ray& ray, double t) const noexcept;
   Vec3 gradient(const Vec3& p) const noexcept;
@@ -100,6 +123,9 @@ class VolumeSampler {
   }
   std::vector<std::array<float, 4>> voxels_;
   std::vector<std::array<float, 4>> table_;
+  std::vector<std::uint8_t> table_nonzero_, table_opaque_;
+  std::vector<std::uint8_t> codes8_;    // value - table_lo_ per grid point (table_ <= 256)
+  std::vector<std::uint16_t> codes16_;  // the same for larger tables
   std::int64_t table_lo_ = 0;
   std::array<float, 4> outside_voxel_{};  // a padded grid point under the zero boundary
 };

@@ -11,6 +11,8 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <string>
+#include <variant>
 
 #include "core/composite.hpp"
 #include "core/plan.hpp"
@@ -20,6 +22,7 @@
 #include "raycast/macrocells.hpp"
 #include "raycast/sampling.hpp"
 #include "core/volume_sampler.hpp"
+#include "raycast/trace_stages.hpp"
 
 namespace dvrdiff::raycast {
 namespace {
@@ -63,15 +66,18 @@ class RayCaster {
     point_mode_ = mip_ || (!integrated && spec.color_lighting.composite_color == CompositeColor::Single);
     with_ends_ = integrated;
     back_to_front_ = spec.color_lighting.direction == CompositingDirection::BackToFront;
-    // The classified-colour point loop (levoy, shear-warp, voltx): one interpolated colour
-    // per position, composited as it comes, without the general loop's bookkeeping.
-    voxel_points_ = specialise && point_mode_ && !mip_ && !back_to_front_ && points_.voxel_pipeline() &&
-                    spec.optical_model == OpticalModel::EmissionAbsorption &&
-                    rule_.integration != ColorIntegration::Integrated && !rule_.averaging;
+    for (int a = 0; a < 3; ++a) inverse_spacing_[a] = 1.0 / volume.spacing()[a];
     if (volume.grid() == GridKind::Rectilinear && plan_.empty_space) {
       plan_.empty_space = false;
       plan_.empty_space_reason = "rectilinear grids are not mapped into the Embree scene yet";
     }
+    choose_kernel(specialise);
+  }
+
+  // The loop this frame runs ("general", or the typed loop's stages) and its tile function.
+  const std::string& kernel() const noexcept { return kernel_; }
+  void run_tile(int tx, int ty, Image& image, TileOutput& out, Scratch& s) const {
+    tile_fn_(*this, tx, ty, image, out, s);
   }
 
   const Plan& plan() const noexcept { return plan_; }
@@ -111,18 +117,27 @@ class RayCaster {
     stats.embree_ms = ms_since(start);
   }
 
-  template <class T, bool Quantize>
-  void render_tile(int tx, int ty, Image& image, TileOutput& out, Scratch& s) const;
+  template <class Trace>
+  void render_tile(int tx, int ty, Image& image, TileOutput& out, Scratch& s, const Trace& trace) const;
 
  private:
+  using TileFn = void (*)(const RayCaster&, int, int, Image&, TileOutput&, Scratch&);
+  void choose_kernel(bool specialise);
+  template <class T, bool Quantize>
+  void choose_typed();
+  template <class T, bool Quantize, class Source>
+  void choose_rule(const Source& source, const char* source_name);
+  template <class Source, class Rule, class T, bool Quantize, bool Lattice>
+  void use_typed(const Source& source, const Rule& rule);
+
   struct Accumulated {
     double r = 0, g = 0, b = 0, a = 0;
   };
   template <class T, bool Quantize>
   Accumulated trace(const dvrdiff::Ray& ray, bool record, Scratch& s, FrameStats& stats) const;
-  template <class T, bool Quantize>
-  Accumulated trace_voxel_points(const dvrdiff::Ray& ray, bool record, bool skipping, Scratch& s,
-                                 FrameStats& stats) const;
+  template <class Source, class Rule, class T, bool Quantize, bool Lattice>
+  Accumulated trace_typed(const dvrdiff::Ray& ray, bool record, Scratch& s, FrameStats& stats,
+                          const Source& source, const Rule& rule) const;
   std::uint32_t source_of(const dvrdiff::Ray& ray, double t) const noexcept;
 
   const Spec& spec_;
@@ -135,7 +150,18 @@ class RayCaster {
   std::optional<PreIntegrator> preintegrator_;  // PREINT: both ends' scalars make the interval
   std::optional<EmptySpaceBounds> bounds_;
   bool mip_ = false, point_mode_ = false, with_ends_ = true, back_to_front_ = false;
-  bool voxel_points_ = false;
+  Vec3 inverse_spacing_{1, 1, 1};
+  TileFn tile_fn_ = nullptr;
+  std::string kernel_ = "general";
+  // The typed loop's stages, made once per frame (one of each is used).
+  std::variant<std::monostate, stages::VoxelSource<stages::CodedVoxels<std::uint8_t>, true>,
+               stages::VoxelSource<stages::CodedVoxels<std::uint16_t>, true>,
+               stages::VoxelSource<stages::StoredVoxels, true>, stages::GeneralSource>
+      source_;
+  std::variant<std::monostate, stages::PointRule<true>, stages::PointRule<false>,
+               stages::SegmentRule<true, false>, stages::SegmentRule<true, true>,
+               stages::SegmentRule<false, true>>
+      stage_rule_;
 };
 
 std::uint32_t RayCaster::source_of(const dvrdiff::Ray& ray, double t) const noexcept {
@@ -179,7 +205,6 @@ RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Sc
     sampler_.positions(ray, t_in, t_out, with_ends_, s.t);
   const std::size_t n = s.t.size();
   if (n == 0) return {};
-  if (voxel_points_) return trace_voxel_points<T, Quantize>(ray, record, skipping, s, stats);
   s.points.resize(n);
   s.evaluated.assign(n, 0);
   auto point = [&](std::size_t k) -> const PointSample& {
@@ -284,53 +309,105 @@ RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Sc
   return {double(acc.r), double(acc.g), double(acc.b), double(acc.a)};
 }
 
-// The general loop of trace() specialised to SINGLE DISC / CONST front-to-back compositing
-// of interpolated classified colours: the same positions, skipping, contributions, records
-// and termination, in the same order and arithmetic, so the image is bit-identical to it
-// (tested against the general loop).
-template <class T, bool Quantize>
-RayCaster::Accumulated RayCaster::trace_voxel_points(const dvrdiff::Ray& ray, bool record,
-                                                     bool skipping, Scratch& s,
-                                                     FrameStats& stats) const {
-  const std::size_t n = s.t.size();
-  const double* t = s.t.data();
+// The typed loop: the general loop of trace() with its frame-constant choices made types
+// (raycast/trace_stages.hpp): the same positions, skipping, contributions, records and
+// termination, in the same order and arithmetic, so the image and the records are
+// bit-identical to it (tested against the general loop for every preset and variant).
+template <class Source, class Rule, class T, bool Quantize, bool Lattice>
+RayCaster::Accumulated RayCaster::trace_typed(const dvrdiff::Ray& ray, bool record, Scratch& s,
+                                              FrameStats& stats, const Source& source,
+                                              const Rule& rule) const {
+  ++stats.rays;
+  s.ray_records.clear();
+  double t_in = 0, t_out = 0;
+  if (!sampler_.clip(ray, t_in, t_out)) return {};
+  ++stats.rays_hit;
+  bool skipping = false;
+  if (bounds_) {
+    ++stats.empty_space_queries;
+    const Vec3 o = points_.index_position(ray, 0.0);
+    const Vec3 d = points_.index_direction(ray);
+    bounds_->intervals({o, d}, t_in, t_out, s.intervals);
+    skipping = true;
+  }
   const Interval* intervals = s.intervals.data();
   const std::size_t interval_count = skipping ? s.intervals.size() : 0;
-  const double constant = rule_.integration == ColorIntegration::Constant ? rule_.constant : 1.0;
-  const bool associated = rule_.equation_associated;
+  // Index-space position of ray(t), VolumeSampler::index_position's arithmetic (regular grid).
+  const Vec3 origin = volume_.origin();
+  auto position = [&](double t) noexcept {
+    Vec3 p;
+    for (int a = 0; a < 3; ++a) p[a] = (ray.origin[a] + t * ray.direction[a] - origin[a]) * inverse_spacing_[a];
+    return p;
+  };
+  FrontToBack<T, Quantize> acc;
+  std::uint64_t samples = 0, composited = 0;
   const bool terminate = plan_.early_termination;
   const double termination = plan_.termination;
-  FrontToBack<T, Quantize> acc;
-  std::size_t next_interval = 0;
-  std::uint64_t samples = 0, composited = 0;
-  for (std::size_t k = 0; k < n; ++k) {
-    const double t0 = t[k];
-    const double t1 = k + 1 < n ? t[k + 1] : t0;
-    if (std::isnan(t0) || std::isnan(t1)) continue;  // between two runs of positions
-    if (skipping) {
-      while (next_interval < interval_count && intervals[next_interval].t1 < t0) ++next_interval;
-      if (!(next_interval < interval_count && intervals[next_interval].t0 <= t1)) {
-        ++stats.samples_skipped;
-        continue;
-      }
-    }
-    const Material m = points_.voxel_material(ray, t0);
-    ++samples;
-    // IntervalRule for SINGLE DISC / CONST.
-    const double a = std::clamp(double(m.a), 0.0, 1.0);
-    const double w = (associated ? 1.0 : a) * constant;
-    const Contribution c{m.r * w, m.g * w, m.b * w, a, a};
-    if (c.empty()) continue;
+  const double records_alpha = plan_.records_alpha;
+  // Composites one contribution; false when the ray terminates.
+  auto composite = [&](const Contribution& c, double t0, double t1, float scalar) noexcept {
+    if (c.empty()) return true;
     ++composited;
     const double before = double(acc.a);
     acc.add(c);
-    if (record && before < plan_.records_alpha)
-      s.ray_records.push_back({float(t0), float(t1), std::numeric_limits<float>::quiet_NaN(),
-                               float(c.r), float(c.g), float(c.b), float(c.alpha),
-                               float(c.alpha_raw), float(acc.a), source_of(ray, 0.5 * (t0 + t1))});
+    if (record && before < records_alpha)
+      s.ray_records.push_back({float(t0), float(t1), scalar, float(c.r), float(c.g), float(c.b),
+                               float(c.alpha), float(c.alpha_raw), float(acc.a),
+                               source_of(ray, 0.5 * (t0 + t1))});
     if (terminate && double(acc.a) >= termination) {
       ++stats.early_terminations;
-      break;
+      return false;
+    }
+    return true;
+  };
+
+  if constexpr (Lattice) {
+    static_assert(!Rule::kSegments, "the lattice walk is the point mode's");
+    stages::lattice_walk(t_in, t_out, sampler_.nominal_step(), intervals, interval_count, skipping,
+                         stats, [&](double t0, double t1) {
+                           const PointSample p = source.at(ray, t0, position(t0), stats);
+                           ++samples;
+                           return composite(rule(p.m, p.m, t1 - t0), t0, t1, p.scalar);
+                         });
+  } else {
+    if (skipping && sampler_.random_access())
+      stats.samples_skipped += sampler_.positions_near(t_in, t_out, with_ends_, s.intervals, s.t);
+    else
+      sampler_.positions(ray, t_in, t_out, with_ends_, s.t);
+    const std::size_t n = s.t.size();
+    const double* t = s.t.data();
+    const std::size_t segments = Rule::kSegments ? (n == 0 ? 0 : n - 1) : n;
+    // The last evaluated position: with AVERAGING a segment's back is the next one's front.
+    std::size_t cached = std::numeric_limits<std::size_t>::max();
+    PointSample cache;
+    auto point = [&](std::size_t k) noexcept -> const PointSample& {
+      if (k != cached) {
+        cache = source.at(ray, t[k], position(t[k]), stats);
+        cached = k;
+        ++samples;
+      }
+      return cache;
+    };
+    std::size_t next_interval = 0;
+    for (std::size_t k = 0; k < segments; ++k) {
+      const double t0 = t[k];
+      const double t1 = k + 1 < n ? t[k + 1] : t0;
+      if (std::isnan(t0) || std::isnan(t1)) continue;  // between two runs of positions
+      if (skipping && !stages::live(intervals, interval_count, next_interval, t0, t1)) {
+        ++stats.samples_skipped;
+        continue;
+      }
+      const PointSample front = point(k);
+      Contribution c;
+      float scalar = front.scalar;
+      if constexpr (Rule::kNeedsBack) {
+        const PointSample& back = point(k + 1);
+        c = rule(front.m, back.m, t1 - t0);
+        scalar = 0.5f * (front.scalar + back.scalar);
+      } else {
+        c = rule(front.m, front.m, t1 - t0);
+      }
+      if (!composite(c, t0, t1, scalar)) break;
     }
   }
   stats.samples += samples;
@@ -338,8 +415,9 @@ RayCaster::Accumulated RayCaster::trace_voxel_points(const dvrdiff::Ray& ray, bo
   return {double(acc.r), double(acc.g), double(acc.b), double(acc.a)};
 }
 
-template <class T, bool Quantize>
-void RayCaster::render_tile(int tx, int ty, Image& image, TileOutput& out, Scratch& s) const {
+template <class Trace>
+void RayCaster::render_tile(int tx, int ty, Image& image, TileOutput& out, Scratch& s,
+                            const Trace& trace) const {
   const int w = spec_.image.width, h = spec_.image.height;
   const int x0 = tx * kTile, y0 = ty * kTile;
   const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
@@ -353,7 +431,7 @@ void RayCaster::render_tile(int tx, int ty, Image& image, TileOutput& out, Scrat
       for (int sy = 0; sy < ss; ++sy)
         for (int sx = 0; sx < ss; ++sx) {
           const dvrdiff::Ray ray = camera_.ray(x, y, sx, sy, ss);
-          const Accumulated a = trace<T, Quantize>(ray, record, s, out.stats);
+          const Accumulated a = trace(ray, record, s, out.stats);
           sum.r += a.r;
           sum.g += a.g;
           sum.b += a.b;
@@ -367,6 +445,114 @@ void RayCaster::render_tile(int tx, int ty, Image& image, TileOutput& out, Scrat
       }
     }
   out.stats.records += out.records.size();
+}
+
+// One dispatch per frame: the typed loop when every stage of the frame has a type (front
+// to back emission-absorption on a regular grid, no pre-integration), the general loop
+// otherwise or when asked for (detail::render_general_loop).
+void RayCaster::choose_kernel(bool specialise) {
+  const OpacityPrecision precision = spec_.color_lighting.opacity_precision;
+  const bool typed = specialise && !mip_ && !back_to_front_ && !preintegrator_ &&
+                     spec_.optical_model == OpticalModel::EmissionAbsorption &&
+                     volume_.grid() == GridKind::Regular;
+  auto general = [&]<class T, bool Quantize>() {
+    tile_fn_ = [](const RayCaster& rc, int tx, int ty, Image& image, TileOutput& out, Scratch& s) {
+      rc.render_tile(tx, ty, image, out, s, [&rc](const dvrdiff::Ray& ray, bool record, Scratch& sc,
+                                                  FrameStats& stats) {
+        return rc.trace<T, Quantize>(ray, record, sc, stats);
+      });
+    };
+    kernel_ = "general";
+  };
+  switch (precision) {
+    case OpacityPrecision::Float32:
+      typed ? choose_typed<float, false>() : general.template operator()<float, false>();
+      break;
+    case OpacityPrecision::Float64:
+      typed ? choose_typed<double, false>() : general.template operator()<double, false>();
+      break;
+    case OpacityPrecision::Uint8:
+      typed ? choose_typed<float, true>() : general.template operator()<float, true>();
+      break;
+  }
+  if (kernel_ != "general") {
+    kernel_ += precision == OpacityPrecision::Float32   ? "/fb_float32"
+               : precision == OpacityPrecision::Float64 ? "/fb_float64"
+                                                        : "/fb_uint8";
+  }
+}
+
+template <class T, bool Quantize>
+void RayCaster::choose_typed() {
+  if (points_.voxel_pipeline() && points_.trilinear()) {
+    const Dims& n = volume_.dims();
+    const VolumeSampler::VoxelColors colors = points_.voxel_colors();
+    const std::uint8_t* flags =
+        point_mode_ && !rule_.equation_associated ? colors.table_opaque : colors.table_nonzero;
+    auto voxel_source = [&](auto voxels) {
+      return stages::VoxelSource<decltype(voxels), true>{voxels, &points_, n[0], n[1], n[2],
+                                                         std::size_t(n[0]), std::size_t(n[0] * n[1])};
+    };
+    if (colors.codes8)
+      choose_rule<T, Quantize>(voxel_source(stages::CodedVoxels<std::uint8_t>{colors.codes8, colors.table, flags}),
+                               "voxels_u8");
+    else if (colors.codes16)
+      choose_rule<T, Quantize>(voxel_source(stages::CodedVoxels<std::uint16_t>{colors.codes16, colors.table, flags}),
+                               "voxels_u16");
+    else
+      choose_rule<T, Quantize>(voxel_source(stages::StoredVoxels{colors.stored}), "voxels_rgba");
+  } else {
+    choose_rule<T, Quantize>(stages::GeneralSource{&points_}, "evaluate");
+  }
+}
+
+template <class T, bool Quantize, class Source>
+void RayCaster::choose_rule(const Source& source, const char* source_name) {
+  // The lattice walk: REG from the entry, whose positions are never closer than the
+  // position list's merge tolerance (a billionth of a voxel).
+  const bool lattice = sampler_.random_access() && sampler_.nominal_step() > 1e-6 * sampler_.voxel_unit();
+  const std::string walk = lattice ? "lattice" : "list";
+  if (point_mode_) {
+    const double constant = rule_.integration == ColorIntegration::Constant ? rule_.constant : 1.0;
+    auto point = [&](auto rule) {
+      if (lattice)
+        use_typed<Source, decltype(rule), T, Quantize, true>(source, rule);
+      else
+        use_typed<Source, decltype(rule), T, Quantize, false>(source, rule);
+      kernel_ = walk + "/" + source_name + "/" + decltype(rule)::name();
+    };
+    if (rule_.equation_associated)
+      point(stages::PointRule<true>{constant});
+    else
+      point(stages::PointRule<false>{constant});
+    return;
+  }
+  auto segment = [&](auto rule) {
+    use_typed<Source, decltype(rule), T, Quantize, false>(source, rule);
+    kernel_ = std::string("list/") + source_name + "/" + decltype(rule)::name();
+  };
+  if (rule_.integration == ColorIntegration::Integrated) {
+    if (rule_.averaging)
+      segment(stages::SegmentRule<true, true>{rule_});
+    else
+      segment(stages::SegmentRule<true, false>{rule_});
+  } else {
+    segment(stages::SegmentRule<false, true>{rule_});  // not SINGLE, so AVERAGING
+  }
+}
+
+template <class Source, class Rule, class T, bool Quantize, bool Lattice>
+void RayCaster::use_typed(const Source& source, const Rule& rule) {
+  source_ = source;
+  stage_rule_ = rule;
+  tile_fn_ = [](const RayCaster& rc, int tx, int ty, Image& image, TileOutput& out, Scratch& s) {
+    const Source& src = std::get<Source>(rc.source_);
+    const Rule& r = std::get<Rule>(rc.stage_rule_);
+    rc.render_tile(tx, ty, image, out, s, [&](const dvrdiff::Ray& ray, bool record, Scratch& sc,
+                                             FrameStats& stats) {
+      return rc.trace_typed<Source, Rule, T, Quantize, Lattice>(ray, record, sc, stats, src, r);
+    });
+  };
 }
 
 Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& options,
@@ -395,6 +581,7 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
   });
   frame.stats.voxels_classified = caster->plan().voxel_classification ? std::uint64_t(volume.sample_count()) : 0;
   frame.stats.setup_ms = ms_since(start);
+  frame.stats.kernel = caster->kernel();
 
   const int w = spec.image.width, h = spec.image.height;
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
@@ -402,23 +589,12 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
   frame.image = Image(w, h);
   std::vector<TileOutput> outputs(tiles);
   std::atomic<std::size_t> done{0};
-  const OpacityPrecision precision = spec.color_lighting.opacity_precision;
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles, 1), [&](const auto& range) {
       Scratch scratch;
       for (std::size_t t = range.begin(); t != range.end(); ++t) {
         const int tx = int(t % std::size_t(tiles_x)), ty = int(t / std::size_t(tiles_x));
-        switch (precision) {
-          case OpacityPrecision::Float32:
-            caster->render_tile<float, false>(tx, ty, frame.image, outputs[t], scratch);
-            break;
-          case OpacityPrecision::Float64:
-            caster->render_tile<double, false>(tx, ty, frame.image, outputs[t], scratch);
-            break;
-          case OpacityPrecision::Uint8:
-            caster->render_tile<float, true>(tx, ty, frame.image, outputs[t], scratch);
-            break;
-        }
+        caster->run_tile(tx, ty, frame.image, outputs[t], scratch);
         const std::size_t finished = ++done;
         if (options.progress) options.progress(finished, tiles);
       }

@@ -4,6 +4,7 @@
 // counters).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -222,50 +223,121 @@ TEST(Raycast, EmptySpaceSkippingChangesNoPixelAndNoRecord) {
   }
 }
 
-// The specialised classified-colour loop (levoy, shear-warp, voltx: SINGLE DISC / CONST
-// front to back) against the general per-sample loop: the same pixels and records, bit for
-// bit, with and without empty-space skipping, for every opacity precision, and for filters
-// other than the trilinear fast path.
-TEST(Raycast, SpecialisedLoopsMatchTheGeneralLoop) {
-  const Volume v = sparse_volume();
+// The sparse volume quantised to integers of a 1-byte (scale 255) or 2-byte (scale 1000)
+// type, so that COLOR pipelines classify through the value table (voxels_u8, voxels_u16);
+// and the transfer function's abscissae scaled to match.
+Volume quantised_volume(double scale, ScalarType type) {
+  const Volume f = sparse_volume();
+  std::vector<float> values(f.values().begin(), f.values().end());
+  for (float& v : values) v = float(std::round(double(v) * scale));
+  return Volume(f.dims(), std::move(values), f.spacing(), f.origin(), type);
+}
+void scale_transfer_function(Spec& s, double scale) {
+  for (auto& p : s.classification.opacity) p[0] *= scale;
+  for (auto& p : s.classification.color) p[0] *= scale;
+  for (auto& c : s.classification.surface.contours) c.value *= scale;
+  for (auto& r : s.classification.surface.range) r *= scale;
+  for (auto& b : s.classification.surface.boundaries) b.value *= scale;
+}
+
+// Every typed loop (raycast/trace_stages.hpp) against the general per-sample loop: the same
+// pixels and records bit for bit and the same counters, for every ray-caster preset and
+// the variants of variant_specs(), on float data (stored classified colours, or evaluate
+// for DATA and non-trilinear filters) and on 1- and 2-byte integer data (the value-table
+// sources), with and without empty-space bounds, for every opacity precision. The frame's
+// stats name the loop that ran, so the test also proves that the typed loops ran: every
+// front-to-back emission-absorption spec without pre-integration must take one, and the
+// set of loops seen must cover each stage.
+TEST(Raycast, TypedLoopsMatchTheGeneralLoop) {
   RenderOptions options;
   options.records = true;
-  std::vector<Spec> specs;
-  for (Spec s : variant_specs(40)) {
-    sparse_transfer_function(s);
-    specs.push_back(s);
-  }
+  std::vector<Spec> specs = variant_specs(24);
   Spec s = specs.front();  // levoy: COLOR, DISC, SINGLE
   s.color_lighting.integration = ColorIntegration::Constant;
   s.color_lighting.constant = 0.7;
   specs.push_back(s);
   s.color_lighting.opacity_precision = OpacityPrecision::Uint8;
   specs.push_back(s);
+  s.classification.surface.type = SurfaceType::None;  // no gradients: the value table
+  specs.push_back(s);
   s.color_lighting.opacity_precision = OpacityPrecision::Float64;
+  specs.push_back(s);
   s.reconstruction.interpolation = {};
   s.reconstruction.interpolation.kind = FilterKind::CatmullRom;
   s.reconstruction.termination = 0.6;
   specs.push_back(s);
   s.algorithm.empty_space_bounds = false;
   specs.push_back(s);
-  int specialised = 0;
-  for (const Spec& spec : specs) {
-    const Frame fast = render(spec, v, options);
-    const Frame general = detail::render_general_loop(spec, v, options);
-    EXPECT_TRUE(same_bits(fast.image, general.image)) << dump_spec(spec);
-    EXPECT_TRUE(bitwise_equal(*fast.records, *general.records)) << dump_spec(spec);
-    EXPECT_EQ(fast.stats.samples, general.stats.samples);
-    EXPECT_EQ(fast.stats.intervals_composited, general.stats.intervals_composited);
-    EXPECT_EQ(fast.stats.samples_skipped, general.stats.samples_skipped);
-    EXPECT_EQ(fast.stats.early_terminations, general.stats.early_terminations);
-    double alpha = 0;
-    for (const Rgba& p : fast.image.pixels()) alpha += p.a;
-    EXPECT_GT(alpha, 0.0) << "the sparse volume is visible";
-    if (spec.pipeline_order != PipelineOrder::Data &&
-        spec.color_lighting.composite_color == CompositeColor::Single)
-      ++specialised;
-  }
-  EXPECT_GE(specialised, 6);
+  s = specs.front();
+  s.classification.surface.type = SurfaceType::None;
+  s.reconstruction.termination = 0.3;  // rays stop inside the lattice walk's runs
+  specs.push_back(s);
+  s.algorithm.empty_space_bounds = false;
+  specs.push_back(s);
+  s = specs[3];  // opacity-weighting: COLOR_OW, AS
+  s.color_lighting.opacity_precision = OpacityPrecision::Uint8;
+  specs.push_back(s);
+  s.color_lighting.composite_color = CompositeColor::Averaging;  // DISC AVERAGING
+  specs.push_back(s);
+  // Loops without a typed form yet: they must run the general loop.
+  s = base_spec(24);
+  s.color_lighting.direction = CompositingDirection::BackToFront;
+  specs.push_back(s);
+  s = base_spec(24);
+  s.optical_model = OpticalModel::Mip;
+  specs.push_back(s);
+  s = base_spec(24);
+  s.optical_model = OpticalModel::Emission;
+  specs.push_back(s);
+  s = base_spec(24);
+  s.color_lighting.integration = ColorIntegration::PreIntegrated;
+  specs.push_back(s);
+
+  struct Data {
+    Volume volume;
+    double scale;
+  };
+  const Data volumes[] = {{sparse_volume(), 1.0},
+                          {quantised_volume(255, ScalarType::U8), 255.0},
+                          {quantised_volume(1000, ScalarType::U16), 1000.0}};
+  std::vector<std::string> kernels;
+  for (const Data& d : volumes)
+    for (Spec spec : specs) {
+      sparse_transfer_function(spec);
+      scale_transfer_function(spec, d.scale);
+      const Frame fast = render(spec, d.volume, options);
+      const Frame general = detail::render_general_loop(spec, d.volume, options);
+      const std::string what = fast.stats.kernel + " " + dump_spec(spec);
+      EXPECT_TRUE(same_bits(fast.image, general.image)) << what;
+      EXPECT_TRUE(bitwise_equal(*fast.records, *general.records)) << what;
+      EXPECT_EQ(fast.stats.samples, general.stats.samples) << what;
+      EXPECT_EQ(fast.stats.intervals_composited, general.stats.intervals_composited) << what;
+      EXPECT_EQ(fast.stats.samples_skipped, general.stats.samples_skipped) << what;
+      EXPECT_EQ(fast.stats.early_terminations, general.stats.early_terminations) << what;
+      EXPECT_EQ(fast.stats.gradient_evaluations, general.stats.gradient_evaluations) << what;
+      EXPECT_EQ(general.stats.kernel, "general");
+      const bool typed = spec.optical_model == OpticalModel::EmissionAbsorption &&
+                         spec.color_lighting.direction == CompositingDirection::FrontToBack &&
+                         spec.color_lighting.integration != ColorIntegration::PreIntegrated;
+      if (typed) {
+        EXPECT_NE(fast.stats.kernel, "general") << what;
+        kernels.push_back(fast.stats.kernel);
+      } else {
+        EXPECT_EQ(fast.stats.kernel, "general") << what;
+      }
+      double alpha = 0;
+      for (const Rgba& p : fast.image.pixels()) alpha += p.a;
+      EXPECT_GT(alpha, 0.0) << "the sparse volume is visible: " << what;
+    }
+  auto seen = [&](const std::string& part) {
+    return std::any_of(kernels.begin(), kernels.end(),
+                       [&](const std::string& k) { return k.find(part) != std::string::npos; });
+  };
+  for (const char* part :
+       {"lattice/voxels_u8/point_nas/", "lattice/voxels_u16/", "lattice/voxels_rgba/", "lattice/evaluate/",
+        "list/voxels_u8/", "list/voxels_rgba/", "list/evaluate/", "/point_as/", "/integ/", "/integ_avg/",
+        "/disc_avg/", "/fb_float32", "/fb_float64", "/fb_uint8"})
+    EXPECT_TRUE(seen(part)) << "no typed loop with " << part << " ran";
 }
 
 TEST(Raycast, BitIdenticalForAnyThreadCount) {

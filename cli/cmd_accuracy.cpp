@@ -23,6 +23,7 @@
 #include "metrics/metrics.hpp"
 #include "metrics/report.hpp"
 #include "render/render.hpp"
+#include "render/renderer.hpp"
 
 namespace dvrdiff::cli {
 namespace fs = std::filesystem;
@@ -363,6 +364,9 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
   }
 
   std::vector<Row> rows;
+  // For the untimed renders that give the data-level metrics: the combinations share the
+  // volume and often its classification. The timed repeats render fresh frames.
+  Renderer records_renderer;
   for (const auto& combo : combos) {
     Row row;
     std::vector<std::string> sets = a.sets;
@@ -410,7 +414,7 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
       RenderOptions ro = o;
       ro.records = true;
       ro.records_alpha = records_alpha;
-      const Frame f = render(spec, ro);
+      const Frame f = records_renderer.render(spec, ro);
       metrics::DataMetricsOptions dm;
       dm.alphas = a.alphas;
       dm.threads = a.threads;

@@ -18,6 +18,7 @@
 #include "io/exr.hpp"
 #include "io/png.hpp"
 #include "render/render.hpp"
+#include "render/renderer.hpp"
 
 namespace dvrdiff::cli {
 namespace {
@@ -32,6 +33,7 @@ struct RenderArgs {
   std::string records;
   double records_alpha = 1.0;
   int threads = 0;
+  int repeat = 1;
   bool stats = false;
   bool plan_records = false;  // dvrdiff plan --records
 };
@@ -61,7 +63,15 @@ int run_render(const RenderArgs& a) {
   options.records = !a.records.empty();
   options.records_alpha = a.records_alpha;
   options.progress = progress_bar();
-  const Frame frame = render(spec, volume, options);
+  // --repeat N: N frames in one process through one Renderer (from the second on, what
+  // depends only on the volume and the unchanged spec items is reused); the last is kept.
+  Renderer renderer;
+  Frame frame;
+  Json frame_ms = Json::array();
+  for (int i = 0; i < a.repeat; ++i) {
+    frame = renderer.render(spec, volume, options);
+    frame_ms.push_back(frame.stats.render_ms);
+  }
   const std::string json = dump_spec(spec);
   AtomicFileSet outputs;  // all of -o, --png, --records, or none
   outputs.add(a.output, [&](const fs::path& p) { io::write_exr(frame.image, p, json); });
@@ -74,7 +84,11 @@ int run_render(const RenderArgs& a) {
   if (frame.records)
     outputs.add(a.records, [&](const fs::path& p) { io::write_deep_exr(*frame.records, p, json); });
   outputs.commit();
-  if (a.stats) std::cout << frame.stats.to_json().dump() << "\n";
+  if (a.stats) {
+    Json j = frame.stats.to_json();
+    if (a.repeat > 1) j["repeat_render_ms"] = frame_ms;
+    std::cout << j.dump() << "\n";
+  }
   return 0;
 }
 
@@ -95,6 +109,11 @@ void add_render_command(CLI::App& app, Command& chosen) {
       ->default_val(0)
       ->check(CLI::Range(0, 1024));
   r->add_flag("--stats", a->stats, "print the frame stats as one JSON object on stdout");
+  r->add_option("--repeat", a->repeat,
+                "render N frames in one process, reusing what the first built; keep the last "
+                "(--stats adds each frame's render_ms as repeat_render_ms)")
+      ->default_val(1)
+      ->check(CLI::Range(1, 100000));
   r->callback([a, &chosen] {
     chosen.name = "render";
     chosen.run = [a] { return run_render(*a); };

@@ -29,6 +29,7 @@
 #include "metrics/metrics.hpp"
 #include "metrics/report.hpp"
 #include "render/render.hpp"
+#include "render/renderer.hpp"
 
 namespace dvrdiff::cli {
 namespace {
@@ -282,6 +283,7 @@ std::string run_maps(const StudyMaps& m, const Study& study, const std::map<std:
   Json report = {{"study", study.name}, {"name", m.name}, {"title", m.title}, {"alphas", m.alphas},
                  {"images", Json::array()}};
   Image channels;
+  Renderer renderer;  // the map's images share their volume and usually its classification
   for (const auto& id : m.images) {
     const Spec spec = load_spec(spec_files.at(id).string());
     if (spec.image.supersampling != 1)
@@ -292,7 +294,7 @@ std::string run_maps(const StudyMaps& m, const Study& study, const std::map<std:
     o.threads = threads;
     o.records = true;
     o.records_alpha = alpha_max;
-    const Frame f = render(spec, o);
+    const Frame f = renderer.render(spec, o);
     const std::string spec_json = dump_spec(spec);
     const std::array<float, 3> background{float(spec.scene.background[0]), float(spec.scene.background[1]),
                                           float(spec.scene.background[2])};

@@ -71,15 +71,20 @@ SampleRecords SampleRecords::from_tiles(int width, int height, int tile,
   std::vector<std::uint32_t> pixel_counts(std::size_t(width) * std::size_t(height));
   std::vector<SampleRecord> all;
   all.reserve(total);
+  // A tile's pixels of one image row are consecutive in its list: one copy per tile row.
   for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) {
-      const std::size_t t = std::size_t(y / tile) * std::size_t(tiles_x) + std::size_t(x / tile);
-      const int tile_width = std::min(tile, width - (x / tile) * tile);
-      const std::size_t p = std::size_t(y % tile) * std::size_t(tile_width) + std::size_t(x % tile);
-      const std::uint32_t c = counts[t][p];
-      pixel_counts[std::size_t(y) * std::size_t(width) + std::size_t(x)] = c;
-      const auto first = records[t].begin() + std::ptrdiff_t(starts[t][p]);
-      all.insert(all.end(), first, first + c);
+    for (int x0 = 0; x0 < width; x0 += tile) {
+      const std::size_t t = std::size_t(y / tile) * std::size_t(tiles_x) + std::size_t(x0 / tile);
+      const int tile_width = std::min(tile, width - x0);
+      const std::size_t p0 = std::size_t(y % tile) * std::size_t(tile_width);
+      std::size_t n = 0;
+      for (int i = 0; i < tile_width; ++i) {
+        const std::uint32_t c = counts[t][p0 + std::size_t(i)];
+        pixel_counts[std::size_t(y) * std::size_t(width) + std::size_t(x0 + i)] = c;
+        n += c;
+      }
+      const auto first = records[t].begin() + std::ptrdiff_t(starts[t][p0]);
+      all.insert(all.end(), first, first + std::ptrdiff_t(n));
     }
   return from_counts(width, height, pixel_counts, std::move(all));
 }

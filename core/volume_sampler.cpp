@@ -32,7 +32,7 @@ bool visible(const Material& m, bool with_color) noexcept {
 }  // namespace
 
 VolumeSampler::VolumeSampler(const Spec& spec, const Volume& volume, const Camera& camera,
-                             const Plan& plan)
+                             const Plan& plan, VoxelCache* cache)
     : spec_(spec), volume_(volume), plan_(plan), classifier_(spec),
       shader_(spec, camera.forward()), kernel_(reconstruction_kernel(spec.reconstruction.interpolation)),
       gradient_method_(spec.gradient.method), boundary_(spec.reconstruction.boundary),
@@ -49,14 +49,54 @@ VolumeSampler::VolumeSampler(const Spec& spec, const Volume& volume, const Camer
   colors_associated_ = spec.pipeline_order == PipelineOrder::ColorOpacityWeighted ||
                        classifier_.output_associated();
   if (voxel_pipeline_) {
-    classify_voxels();
+    if (cache) {
+      if (cache->volume != &volume) {  // another volume: nothing of the old one applies
+        const std::uint64_t built = cache->built, reused = cache->reused;
+        *cache = VoxelCache{};
+        cache->volume = &volume;
+        cache->built = built;
+        cache->reused = reused;
+      }
+      cv_ = &cache->voxels;
+      VoxelKey key = voxel_key(camera);
+      if (cache->key && *cache->key == key) {
+        ++cache->reused;
+        return;
+      }
+      cache->key.reset();  // until the new classification is complete
+      classify_voxels();
+      cache->key = std::move(key);
+      ++cache->built;
+    } else {
+      classify_voxels();
+    }
+    classified_ = true;
     // A padded grid point (zero boundary) holds the value 0, classified like any other.
     const Material m = classify_and_shade(0.0f, {0, 0, 0}, 0.0);
     const bool weight = spec.pipeline_order == PipelineOrder::ColorOpacityWeighted &&
                         !classifier_.output_associated();
-    outside_voxel_ = weight ? std::array<float, 4>{m.r * m.a, m.g * m.a, m.b * m.a, m.a}
-                            : std::array<float, 4>{m.r, m.g, m.b, m.a};
+    cv_->outside = weight ? std::array<float, 4>{m.r * m.a, m.g * m.a, m.b * m.a, m.a}
+                          : std::array<float, 4>{m.r, m.g, m.b, m.a};
   }
+}
+
+VoxelKey VolumeSampler::voxel_key(const Camera& camera) const {
+  VoxelKey k;
+  k.classification = spec_.classification;
+  k.pipeline_order = spec_.pipeline_order;
+  k.gradients = plan_.gradients;
+  k.shading = plan_.shading;
+  if (k.gradients) {
+    k.gradient = spec_.gradient;
+    k.interpolation = spec_.reconstruction.interpolation;
+  }
+  if (k.shading) {
+    k.color_lighting = spec_.color_lighting;
+    k.lights = spec_.scene.lights;
+    k.eye = camera.eye();
+    k.forward = camera.forward();
+  }
+  return k;
 }
 
 Vec3 VolumeSampler::rectilinear_position(const Ray& ray, double t) const noexcept {
@@ -107,38 +147,43 @@ void VolumeSampler::classify_voxels() {
   const ValueRange range = volume_.range();
   if (!plan_.gradients && volume_.source_type() != ScalarType::F32 && range.max - range.min <= 65535.0f) {
     // Grid points are then looked up through the table instead of being stored.
-    table_lo_ = static_cast<std::int64_t>(range.min);
-    table_.resize(static_cast<std::size_t>(range.max - range.min) + 1);
-    for (std::size_t i = 0; i < table_.size(); ++i) {
-      Material m = classify_and_shade(float(table_lo_ + std::int64_t(i)), {0, 0, 0}, 0.0);
+    ClassifiedVoxels& cv = *cv_;
+    cv.voxels.clear();
+    cv.table_lo = static_cast<std::int64_t>(range.min);
+    cv.table.resize(static_cast<std::size_t>(range.max - range.min) + 1);
+    for (std::size_t i = 0; i < cv.table.size(); ++i) {
+      Material m = classify_and_shade(float(cv.table_lo + std::int64_t(i)), {0, 0, 0}, 0.0);
       if (weighted && !associated) m = {m.r * m.a, m.g * m.a, m.b * m.a, m.a};
-      table_[i] = {m.r, m.g, m.b, m.a};
+      cv.table[i] = {m.r, m.g, m.b, m.a};
     }
-    table_nonzero_.resize(table_.size());
-    table_opaque_.resize(table_.size());
-    for (std::size_t i = 0; i < table_.size(); ++i) {
-      const auto& m = table_[i];
-      table_nonzero_[i] = m[0] != 0 || m[1] != 0 || m[2] != 0 || m[3] != 0;
-      table_opaque_[i] = m[3] != 0;
+    cv.table_nonzero.resize(cv.table.size());
+    cv.table_opaque.resize(cv.table.size());
+    for (std::size_t i = 0; i < cv.table.size(); ++i) {
+      const auto& m = cv.table[i];
+      cv.table_nonzero[i] = m[0] != 0 || m[1] != 0 || m[2] != 0 || m[3] != 0;
+      cv.table_opaque[i] = m[3] != 0;
     }
-    // One code per grid point for the typed loops (a byte or two instead of a float).
+    // One code per grid point for the typed loops (a byte or two instead of a float); they
+    // depend on the volume alone, so a cache keeps them across classifications.
     const float* values = volume_.values().data();
     const auto count = static_cast<std::size_t>(volume_.sample_count());
     auto encode = [&](auto& codes) {
+      if (codes.size() == count) return;
       using Code = typename std::decay_t<decltype(codes)>::value_type;
       codes.resize(count);
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1 << 16), [&](const auto& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i)
-          codes[i] = static_cast<Code>(std::int64_t(values[i]) - table_lo_);
+          codes[i] = static_cast<Code>(std::int64_t(values[i]) - cv.table_lo);
       });
     };
-    if (table_.size() <= 256)
-      encode(codes8_);
+    if (cv.table.size() <= 256)
+      encode(cv.codes8);
     else
-      encode(codes16_);
+      encode(cv.codes16);
     return;
   }
-  voxels_.resize(static_cast<std::size_t>(volume_.sample_count()));
+  cv_->table.clear();
+  cv_->voxels.resize(static_cast<std::size_t>(volume_.sample_count()));
   tbb::parallel_for(tbb::blocked_range<std::int64_t>(0, n[2]), [&](const auto& range) {
     for (std::int64_t k = range.begin(); k != range.end(); ++k)
       for (std::int64_t j = 0; j < n[1]; ++j)
@@ -162,7 +207,7 @@ void VolumeSampler::classify_voxels() {
           const double depth = dot({w[0] - eye_[0], w[1] - eye_[1], w[2] - eye_[2]}, forward_);
           Material m = classify_and_shade(volume_.at(i, j, k), g, depth);
           if (weighted && !associated) m = {m.r * m.a, m.g * m.a, m.b * m.a, m.a};
-          voxels_[volume_.index(i, j, k)] = {m.r, m.g, m.b, m.a};
+          cv_->voxels[volume_.index(i, j, k)] = {m.r, m.g, m.b, m.a};
         }
   });
 }
@@ -172,7 +217,7 @@ std::array<float, 4> VolumeSampler::interpolate_voxels_generic(const Vec3& p) co
   // A read outside the grid: clamp repeats the edge; zero padding classifies the value 0.
   auto at = [&](std::int64_t i, std::int64_t j, std::int64_t k) -> std::array<float, 4> {
     if (i < 0 || j < 0 || k < 0 || i >= n[0] || j >= n[1] || k >= n[2]) {
-      if (boundary_ == Boundary::Zero) return outside_voxel_;
+      if (boundary_ == Boundary::Zero) return cv_->outside;
       i = std::clamp<std::int64_t>(i, 0, n[0] - 1);
       j = std::clamp<std::int64_t>(j, 0, n[1] - 1);
       k = std::clamp<std::int64_t>(k, 0, n[2] - 1);
@@ -223,15 +268,15 @@ PointSample VolumeSampler::evaluate(const Ray& ray, double t, FrameStats& stats)
 
 VolumeSampler::VoxelColors VolumeSampler::voxel_colors() const noexcept {
   VoxelColors c;
-  if (table_.empty()) {
-    c.stored = voxels_.data();
+  if (cv_->table.empty()) {
+    c.stored = cv_->voxels.data();
     return c;
   }
-  c.table = table_.data();
-  c.table_nonzero = table_nonzero_.data();
-  c.table_opaque = table_opaque_.data();
-  if (!codes8_.empty()) c.codes8 = codes8_.data();
-  else c.codes16 = codes16_.data();
+  c.table = cv_->table.data();
+  c.table_nonzero = cv_->table_nonzero.data();
+  c.table_opaque = cv_->table_opaque.data();
+  if (cv_->table.size() <= 256) c.codes8 = cv_->codes8.data();
+  else c.codes16 = cv_->codes16.data();
   return c;
 }
 
@@ -245,11 +290,13 @@ std::vector<float> VolumeSampler::voxel_visibility(bool with_color) const {
 }
 
 bool VolumeSampler::range_visible(float lo, float hi, bool with_color) const noexcept {
-  const std::int64_t first = std::max<std::int64_t>(table_lo_, std::int64_t(std::ceil(lo)));
-  const std::int64_t last = std::min<std::int64_t>(table_lo_ + std::int64_t(table_.size()) - 1,
+  const std::vector<std::array<float, 4>>& table = cv_->table;
+  const std::int64_t table_lo = cv_->table_lo;
+  const std::int64_t first = std::max<std::int64_t>(table_lo, std::int64_t(std::ceil(lo)));
+  const std::int64_t last = std::min<std::int64_t>(table_lo + std::int64_t(table.size()) - 1,
                                                    std::int64_t(std::floor(hi)));
   for (std::int64_t v = first; v <= last; ++v) {
-    const auto& m = table_[std::size_t(v - table_lo_)];
+    const auto& m = table[std::size_t(v - table_lo)];
     if (visible({m[0], m[1], m[2], m[3]}, with_color)) return true;
   }
   // A padded read (zero boundary) outside the table's values.

@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -26,10 +27,57 @@ struct PointSample {
   float scalar = 0.0f;         // the reconstructed value; NaN when the pipeline has none
 };
 
+// COLOR pipelines: the classified grid points of a frame. Either a table of RGBA per data
+// value (integer data without gradients) with one code (value - table_lo) per grid point,
+// or one RGBA per grid point.
+struct ClassifiedVoxels {
+  std::vector<std::array<float, 4>> voxels;  // per grid point (empty with a table)
+  std::vector<std::array<float, 4>> table;   // per value table_lo, table_lo + 1, ...
+  std::vector<std::uint8_t> table_nonzero;   // per table entry: any component != 0
+  std::vector<std::uint8_t> table_opaque;    // per table entry: opacity != 0
+  std::vector<std::uint8_t> codes8;          // per grid point, when the table has <= 256 entries
+  std::vector<std::uint16_t> codes16;        // per grid point, for larger tables
+  std::int64_t table_lo = 0;
+  std::array<float, 4> outside{};  // a padded grid point under the zero boundary
+};
+
+// The spec items the classified grid points are made from: a frame whose items equal the
+// cached ones reuses them (view, image, sampling, compositing and termination do not
+// enter unless shading makes the colours depend on the view).
+struct VoxelKey {
+  ClassificationSpec classification;
+  PipelineOrder pipeline_order = PipelineOrder::Color;
+  bool gradients = false, shading = false;
+  GradientSpec gradient;         // when gradients
+  FilterSpec interpolation;      // when gradients (FILTER derivatives use it)
+  ColorLightingSpec color_lighting;  // when shading
+  std::vector<Light> lights;         // when shading
+  Vec3d eye{}, forward{};            // when shading
+  friend bool operator==(const VoxelKey&, const VoxelKey&) = default;
+};
+
+// What a VolumeSampler keeps from one frame to the next for one volume (a Renderer's): the
+// classified grid points and the key they were made for; the value codes depend on the
+// volume alone and survive a change of key. Not thread-safe: one frame at a time.
+struct VoxelCache {
+  const Volume* volume = nullptr;  // the volume the contents belong to
+  std::optional<VoxelKey> key;     // what `voxels` was classified for
+  ClassifiedVoxels voxels;
+  std::uint64_t built = 0, reused = 0;  // frames that classified, frames that reused
+};
+
 class VolumeSampler {
  public:
-  // Classifies the grid points up front when the pipeline is COLOR or COLOR_OW.
-  VolumeSampler(const Spec& spec, const Volume& volume, const Camera& camera, const Plan& plan);
+  // Classifies the grid points up front when the pipeline is COLOR or COLOR_OW; with a
+  // cache, only when the cache holds no classification for this spec's VoxelKey (the cache
+  // then owns the classified points and must outlive the sampler).
+  VolumeSampler(const Spec& spec, const Volume& volume, const Camera& camera, const Plan& plan,
+                VoxelCache* cache = nullptr);
+  VolumeSampler(const VolumeSampler&) = delete;
+  VolumeSampler& operator=(const VolumeSampler&) = delete;
+  // Whether this frame classified its grid points (false: reused from the cache, or not a
+  // COLOR pipeline).
+  bool classified_voxels() const noexcept { return classified_; }
 
   // The sample at ray parameter t (world distance along the unit-length ray).
   PointSample evaluate(const Ray& ray, double t, FrameStats& stats) const noexcept;
@@ -64,7 +112,7 @@ class VolumeSampler {
   float outside_visibility(bool with_color) const noexcept;
   // Whether grid points are classified by value through a table (integer data, no
   // gradients); then range_visible() answers for the grid values in [lo, hi].
-  bool classified_by_value() const noexcept { return !table_.empty(); }
+  bool classified_by_value() const noexcept { return !cv_->table.empty(); }
   bool range_visible(float lo, float hi, bool with_color) const noexcept;
 
   // COLOR pipelines: the classified grid points as the typed ray loops read them. Either a
@@ -114,20 +162,17 @@ class VolumeSampler {
   bool world_gradient_units_ = false;
   Vec3 inverse_spacing_{1, 1, 1};
   Vec3 eye_{}, forward_{};
-  // COLOR pipelines: the classified grid points, stored, or looked up by value in `table_`
+  // COLOR pipelines: the classified grid points, stored, or looked up by value in a table (ClassifiedVoxels)
   // (integer data without gradients).
   std::array<float, 4> voxel(std::size_t index) const noexcept {
-    if (!table_.empty())
-      return table_[static_cast<std::size_t>(std::int64_t(volume_.values()[index]) - table_lo_)];
-    return voxels_[index];
+    if (!cv_->table.empty())
+      return cv_->table[static_cast<std::size_t>(std::int64_t(volume_.values()[index]) - cv_->table_lo)];
+    return cv_->voxels[index];
   }
-  std::vector<std::array<float, 4>> voxels_;
-  std::vector<std::array<float, 4>> table_;
-  std::vector<std::uint8_t> table_nonzero_, table_opaque_;
-  std::vector<std::uint8_t> codes8_;    // value - table_lo_ per grid point (table_ <= 256)
-  std::vector<std::uint16_t> codes16_;  // the same for larger tables
-  std::int64_t table_lo_ = 0;
-  std::array<float, 4> outside_voxel_{};  // a padded grid point under the zero boundary
+  VoxelKey voxel_key(const Camera& camera) const;
+  ClassifiedVoxels own_;
+  ClassifiedVoxels* cv_ = &own_;  // own_, or the cache's
+  bool classified_ = false;
 };
 
 namespace detail {
@@ -170,12 +215,12 @@ inline std::array<float, 4> VolumeSampler::interpolate_voxels(const Vec3& p) con
                                  base + sz, base + sz + 1, base + sz + sy, base + sz + sy + 1};
       const float u = float(p[0] - fx), v = float(p[1] - fy), w = float(p[2] - fz);
       const std::array<float, 4>* c[8];
-      if (table_.empty()) {
-        for (int m = 0; m < 8; ++m) c[m] = &voxels_[at[m]];
+      if (cv_->table.empty()) {
+        for (int m = 0; m < 8; ++m) c[m] = &cv_->voxels[at[m]];
       } else {
         const float* values = volume_.values().data();
         for (int m = 0; m < 8; ++m)
-          c[m] = &table_[static_cast<std::size_t>(std::int64_t(values[at[m]]) - table_lo_)];
+          c[m] = &cv_->table[static_cast<std::size_t>(std::int64_t(values[at[m]]) - cv_->table_lo)];
       }
       return detail::trilinear4(c, u, v, w);
     }

@@ -43,6 +43,7 @@ struct MacrocellOptions {
                            // 0 for non-negative kernels, kernel_overshoot() otherwise
   DataLocation data_location = DataLocation::Cell;  // CELL [0,n-1]^3, VOXEL [-1/2,n-1/2]^3
   Boundary boundary = Boundary::Clamp;              // reads outside the grid
+  friend bool operator==(const MacrocellOptions&, const MacrocellOptions&) = default;
 };
 
 // Relative padding added to every range so that float rounding in the renderer's

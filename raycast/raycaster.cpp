@@ -1,6 +1,7 @@
 #include "raycast/raycaster.hpp"
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -48,15 +49,33 @@ struct Scratch {
   std::vector<PointSample> points;
   std::vector<std::uint8_t> evaluated;
   std::vector<Contribution> contributions;
+  // The tile's records so far (warm from tile to tile); the current ray's start at ray_first.
   std::vector<SampleRecord> ray_records;
+  std::size_t ray_first = 0;
 };
+
+// The cache, emptied first when it holds another volume's contents.
+RaycastCache* prepared(RaycastCache* cache, const Volume& volume) {
+  if (cache && cache->volume != &volume) {  // the counters go on
+    RaycastCache fresh;
+    fresh.volume = &volume;
+    fresh.voxels.built = cache->voxels.built;
+    fresh.voxels.reused = cache->voxels.reused;
+    fresh.macrocell_count = cache->macrocell_count;
+    fresh.scene_count = cache->scene_count;
+    *cache = std::move(fresh);
+  }
+  return cache;
+}
 
 class RayCaster {
  public:
-  RayCaster(const Spec& spec, const Volume& volume, const RenderOptions& options, bool specialise)
+  RayCaster(const Spec& spec, const Volume& volume, const RenderOptions& options, bool specialise,
+            RaycastCache* cache)
       : spec_(spec), volume_(volume), plan_(make_plan(spec, options)),
         camera_(spec.view, grid_box(volume), spec.image.width, spec.image.height),
-        sampler_(spec, volume, camera_), points_(spec, volume, camera_, plan_) {
+        sampler_(spec, volume, camera_), cache_(prepared(cache, volume)),
+        points_(spec, volume, camera_, plan_, cache_ ? &cache_->voxels : nullptr) {
     rule_ = IntervalRule::from(spec, points_.colors_associated(), sampler_.voxel_unit());
     mip_ = spec.optical_model == OpticalModel::Mip;
     const ColorIntegration integration = spec.color_lighting.integration;
@@ -94,17 +113,32 @@ class RayCaster {
     mo.overshoot = points_.kernel_has_negative_lobes()
                        ? kernel_overshoot([&k](double x) { return k.eval(x); }, k.radius())
                        : 0.0;
-    const MacrocellGrid grid = build_macrocells(volume_, mo);
+    const MacrocellGrid* grid = nullptr;
+    std::optional<MacrocellGrid> own_grid;
+    if (cache_) {
+      if (cache_->macrocells && cache_->macrocells->options == mo) {
+        ++cache_->macrocell_count.reused;
+      } else {
+        cache_->bounds.reset();  // its boxes came from the old ranges
+        cache_->macrocells.reset();
+        cache_->macrocells.emplace(build_macrocells(volume_, mo));
+        ++cache_->macrocell_count.built;
+      }
+      grid = &*cache_->macrocells;
+    } else {
+      own_grid.emplace(build_macrocells(volume_, mo));
+      grid = &*own_grid;
+    }
     std::vector<std::uint8_t> occupied;
     if (plan_.voxel_classification && points_.classified_by_value()) {
       const bool with_color = plan_.empty_space_needs_zero_color;
-      occupied = occupancy(grid, [&](float lo, float hi) { return points_.range_visible(lo, hi, with_color); });
+      occupied = occupancy(*grid, [&](float lo, float hi) { return points_.range_visible(lo, hi, with_color); });
     } else if (plan_.voxel_classification) {
-      occupied = occupancy_from_opacity(grid, points_.voxel_visibility(plan_.empty_space_needs_zero_color),
+      occupied = occupancy_from_opacity(*grid, points_.voxel_visibility(plan_.empty_space_needs_zero_color),
                                         points_.outside_visibility(plan_.empty_space_needs_zero_color));
     } else {
       const bool need_zero_color = plan_.empty_space_needs_zero_color;
-      occupied = occupancy(grid, [&](float lo, float hi) {
+      occupied = occupancy(*grid, [&](float lo, float hi) {
         return !points_.classifier().transparent_on(lo, hi) ||
                (need_zero_color && !points_.classifier().colorless_on(lo, hi));
       });
@@ -112,10 +146,26 @@ class RayCaster {
     stats.macrocells = occupied.size();
     stats.macrocells_empty = std::size_t(std::count(occupied.begin(), occupied.end(), 0));
     if (stats.macrocells_empty == 0) return;  // nothing to skip: no scene, no queries
+    if (cache_ && cache_->bounds && cache_->occupied == occupied) {
+      ++cache_->scene_count.reused;
+      bounds_ = &*cache_->bounds;
+      return;
+    }
     const auto start = Clock::now();
-    bounds_.emplace(grid, occupied);
+    if (cache_) {
+      cache_->bounds.reset();
+      cache_->bounds.emplace(*grid, occupied);
+      cache_->occupied = std::move(occupied);
+      ++cache_->scene_count.built;
+      bounds_ = &*cache_->bounds;
+    } else {
+      own_bounds_.emplace(*grid, occupied);
+      bounds_ = &*own_bounds_;
+    }
     stats.embree_ms = ms_since(start);
   }
+
+  bool classified_voxels() const noexcept { return points_.classified_voxels(); }
 
   template <class Trace>
   void render_tile(int tx, int ty, Image& image, TileOutput& out, Scratch& s, const Trace& trace) const;
@@ -145,10 +195,12 @@ class RayCaster {
   Plan plan_;
   Camera camera_;
   Sampler sampler_;
+  RaycastCache* cache_ = nullptr;
   VolumeSampler points_;
   IntervalRule rule_;
   std::optional<PreIntegrator> preintegrator_;  // PREINT: both ends' scalars make the interval
-  std::optional<EmptySpaceBounds> bounds_;
+  std::optional<EmptySpaceBounds> own_bounds_;
+  const EmptySpaceBounds* bounds_ = nullptr;  // own_bounds_ or the cache's; null: no skipping
   bool mip_ = false, point_mode_ = false, with_ends_ = true, back_to_front_ = false;
   Vec3 inverse_spacing_{1, 1, 1};
   TileFn tile_fn_ = nullptr;
@@ -184,7 +236,7 @@ template <class T, bool Quantize>
 RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Scratch& s,
                                         FrameStats& stats) const {
   ++stats.rays;
-  s.ray_records.clear();
+  s.ray_first = s.ray_records.size();
   double t_in = 0, t_out = 0;
   if (!sampler_.clip(ray, t_in, t_out)) return {};
   ++stats.rays_hit;
@@ -318,7 +370,7 @@ RayCaster::Accumulated RayCaster::trace_typed(const dvrdiff::Ray& ray, bool reco
                                               FrameStats& stats, const Source& source,
                                               const Rule& rule) const {
   ++stats.rays;
-  s.ray_records.clear();
+  s.ray_first = s.ray_records.size();
   double t_in = 0, t_out = 0;
   if (!sampler_.clip(ray, t_in, t_out)) return {};
   ++stats.rays_hit;
@@ -424,6 +476,8 @@ void RayCaster::render_tile(int tx, int ty, Image& image, TileOutput& out, Scrat
   const int ss = spec_.image.supersampling;
   const bool record = plan_.records;
   out.counts.assign(std::size_t(x1 - x0) * std::size_t(y1 - y0), 0);
+  s.ray_records.clear();
+  s.ray_first = 0;
   std::size_t p = 0;
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x, ++p) {
@@ -440,10 +494,10 @@ void RayCaster::render_tile(int tx, int ty, Image& image, TileOutput& out, Scrat
       const double inv = 1.0 / double(ss * ss);
       image.at(x, y) = {float(sum.r * inv), float(sum.g * inv), float(sum.b * inv), float(sum.a * inv)};
       if (record) {
-        out.records.insert(out.records.end(), s.ray_records.begin(), s.ray_records.end());
-        out.counts[p] = static_cast<std::uint32_t>(s.ray_records.size());
+        out.counts[p] = static_cast<std::uint32_t>(s.ray_records.size() - s.ray_first);
       }
     }
+  if (record) out.records.assign(s.ray_records.begin(), s.ray_records.end());  // one exact allocation
   out.stats.records += out.records.size();
 }
 
@@ -556,7 +610,7 @@ void RayCaster::use_typed(const Source& source, const Rule& rule) {
 }
 
 Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& options,
-                  bool specialise) {
+                  bool specialise, RaycastCache* cache) {
   if (spec.algorithm.engine != Engine::Raycast)
     throw Error(ErrorKind::Spec, "algorithm.engine: splat (expected raycast for the ray caster)");
   if (options.records && spec.image.supersampling != 1)
@@ -576,10 +630,10 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
   frame.stats.threads = threads;
   std::optional<RayCaster> caster;
   arena.execute([&] {
-    caster.emplace(spec, volume, options, specialise);
+    caster.emplace(spec, volume, options, specialise, cache);
     caster->build_empty_space(frame.stats);
   });
-  frame.stats.voxels_classified = caster->plan().voxel_classification ? std::uint64_t(volume.sample_count()) : 0;
+  frame.stats.voxels_classified = caster->classified_voxels() ? std::uint64_t(volume.sample_count()) : 0;
   frame.stats.setup_ms = ms_since(start);
   frame.stats.kernel = caster->kernel();
 
@@ -590,8 +644,10 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
   std::vector<TileOutput> outputs(tiles);
   std::atomic<std::size_t> done{0};
   arena.execute([&] {
+    // Scratch buffers per worker thread, warm from tile to tile (a range may be one tile).
+    tbb::enumerable_thread_specific<Scratch> scratches;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles, 1), [&](const auto& range) {
-      Scratch scratch;
+      Scratch& scratch = scratches.local();
       for (std::size_t t = range.begin(); t != range.end(); ++t) {
         const int tx = int(t % std::size_t(tiles_x)), ty = int(t / std::size_t(tiles_x));
         caster->run_tile(tx, ty, frame.image, outputs[t], scratch);
@@ -618,13 +674,14 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
 
 }  // namespace
 
-Frame render(const Spec& spec, const Volume& volume, const RenderOptions& options) {
-  return render_with(spec, volume, options, true);
+Frame render(const Spec& spec, const Volume& volume, const RenderOptions& options,
+             RaycastCache* cache) {
+  return render_with(spec, volume, options, true, cache);
 }
 
 Frame detail::render_general_loop(const Spec& spec, const Volume& volume,
                                   const RenderOptions& options) {
-  return render_with(spec, volume, options, false);
+  return render_with(spec, volume, options, false, nullptr);
 }
 
 }  // namespace dvrdiff::raycast

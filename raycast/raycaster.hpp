@@ -5,14 +5,42 @@
 // is bit-identical for any thread count.
 #pragma once
 
+#include <cstdint>
+#include <optional>
+#include <vector>
+
 #include "core/frame.hpp"
 #include "core/spec.hpp"
 #include "core/volume.hpp"
+#include "core/volume_sampler.hpp"
+#include "raycast/empty_space.hpp"
+#include "raycast/macrocells.hpp"
 
 namespace dvrdiff::raycast {
 
-// Renders a spec whose algorithm.engine is raycast. Throws a Spec error otherwise.
-Frame render(const Spec& spec, const Volume& volume, const RenderOptions& options = {});
+// What the ray caster keeps from one frame to the next for one volume (dvrdiff::Renderer
+// holds one): the classified grid points (VoxelCache: kept while the classification's spec
+// items stay the same), the macrocell value ranges (kept while the filter support, data
+// location, boundary and macrocell size stay the same) and the Embree scene of the
+// non-empty macrocells (kept while, in addition, the same macrocells are non-empty). What a
+// spec change invalidates is rebuilt; nothing else is. One frame at a time.
+struct RaycastCache {
+  struct Counter {
+    std::uint64_t built = 0, reused = 0;
+  };
+  const Volume* volume = nullptr;  // the volume the contents belong to
+  VoxelCache voxels;
+  std::optional<MacrocellGrid> macrocells;
+  std::vector<std::uint8_t> occupied;     // of the scene in `bounds`
+  std::optional<EmptySpaceBounds> bounds;
+  Counter macrocell_count, scene_count;
+};
+
+// Renders a spec whose algorithm.engine is raycast. Throws a Spec error otherwise. With a
+// cache, reuses what the cache holds for this volume and spec, and leaves in it what the
+// next frame may reuse; the frame is bit-identical to one rendered without a cache.
+Frame render(const Spec& spec, const Volume& volume, const RenderOptions& options = {},
+             RaycastCache* cache = nullptr);
 
 namespace detail {
 // The same render through the general per-sample loop only, never a specialised one: the

@@ -443,7 +443,7 @@ TEST(RaycastStability, EyeInsideTheVolume) {
   const Camera camera(s.view, grid_box(v), 9, 9);
   for (int y = 0; y < 9; ++y)
     for (int x = 0; x < 9; ++x) {
-      const Ray r = camera.ray(x + 0.5, y + 0.5);
+      const dvrdiff::Ray r = camera.ray(x + 0.5, y + 0.5);
       double exit = INFINITY;  // distance from the eye to the box [0, 8]^3
       for (int a = 0; a < 3; ++a) {
         if (r.direction[a] > 0) exit = std::min(exit, (8.0 - r.origin[a]) / r.direction[a]);

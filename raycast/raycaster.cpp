@@ -417,8 +417,10 @@ RayCaster::Accumulated RayCaster::trace_typed(const dvrdiff::Ray& ray, bool reco
     static_assert(!Rule::kSegments, "the lattice walk is the point mode's");
     stages::lattice_walk(t_in, t_out, sampler_.nominal_step(), intervals, interval_count, skipping,
                          stats, [&](double t0, double t1) {
-                           const PointSample p = source.at(ray, t0, position(t0), stats);
+                           bool skippable;
+                           const PointSample p = source.at(ray, t0, position(t0), stats, skippable);
                            ++samples;
+                           if (skippable) return true;  // an empty contribution
                            return composite(rule(p.m, p.m, t1 - t0), t0, t1, p.scalar);
                          });
   } else {
@@ -434,7 +436,8 @@ RayCaster::Accumulated RayCaster::trace_typed(const dvrdiff::Ray& ray, bool reco
     PointSample cache;
     auto point = [&](std::size_t k) noexcept -> const PointSample& {
       if (k != cached) {
-        cache = source.at(ray, t[k], position(t[k]), stats);
+        bool skippable;  // a segment's rule reads more than this sample: composite it anyway
+        cache = source.at(ray, t[k], position(t[k]), stats, skippable);
         cached = k;
         ++samples;
       }

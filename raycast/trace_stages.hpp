@@ -76,23 +76,33 @@ struct VoxelSource {
   std::int64_t nx, ny, nz;
   std::size_t sy, sz;
 
-  PointSample at(const dvrdiff::Ray&, double, const Vec3& p, FrameStats&) const noexcept {
+  // `skippable` is set when the sample is {0, 0, 0, 0} because no corner can contribute:
+  // a point rule's contribution is then empty, and the loop may go straight on.
+  PointSample at(const dvrdiff::Ray&, double, const Vec3& p, FrameStats&, bool& skippable) const noexcept {
     PointSample s;
+    skippable = false;
     s.scalar = std::numeric_limits<float>::quiet_NaN();
-    if constexpr (Trilinear) {
-      const double fx = std::floor(p[0]), fy = std::floor(p[1]), fz = std::floor(p[2]);
-      const auto i = std::int64_t(fx), j = std::int64_t(fy), k = std::int64_t(fz);
-      if (i >= 0 && j >= 0 && k >= 0 && i + 1 < nx && j + 1 < ny && k + 1 < nz) {
+    // Inside the grid the position is >= 0, where floor is truncation: the integer
+    // conversion gives floor(p) without the floor sequence (the same values).
+    if (Trilinear && p[0] >= 0 && p[1] >= 0 && p[2] >= 0) {
+      const auto i = std::int64_t(p[0]), j = std::int64_t(p[1]), k = std::int64_t(p[2]);
+      const double fx = double(i), fy = double(j), fz = double(k);
+      if (i + 1 < nx && j + 1 < ny && k + 1 < nz) {
         const std::size_t base = std::size_t(i + nx * (j + ny * k));
         if constexpr (Voxels::kCoded) {
-          if (!voxels.any_nonzero(base, sy, sz)) return s;  // m = {0, 0, 0, 0}, as interpolated
+          if (!voxels.any_nonzero(base, sy, sz)) {  // m = {0, 0, 0, 0}, as interpolated
+            skippable = true;
+            return s;
+          }
         }
         const std::array<float, 4>* c[8] = {
             voxels.corner(base),           voxels.corner(base + 1),
             voxels.corner(base + sy),      voxels.corner(base + sy + 1),
             voxels.corner(base + sz),      voxels.corner(base + sz + 1),
             voxels.corner(base + sz + sy), voxels.corner(base + sz + sy + 1)};
-        const auto v = dvrdiff::detail::trilinear4(c, float(p[0] - fx), float(p[1] - fy), float(p[2] - fz));
+        // (p + 0.0 makes a -0.0 position +0.0, as p - floor(p) = -0 - -0 = +0 does.)
+        const auto v = dvrdiff::detail::trilinear4(c, float((p[0] + 0.0) - fx), float((p[1] + 0.0) - fy),
+                                                   float((p[2] + 0.0) - fz));
         s.m = {v[0], v[1], v[2], std::clamp(v[3], 0.0f, 1.0f)};
         return s;
       }
@@ -107,7 +117,8 @@ struct VoxelSource {
 struct GeneralSource {
   static constexpr bool kVoxels = false;
   const VolumeSampler* sampler;
-  PointSample at(const dvrdiff::Ray& ray, double t, const Vec3&, FrameStats& stats) const noexcept {
+  PointSample at(const dvrdiff::Ray& ray, double t, const Vec3&, FrameStats& stats, bool& skippable) const noexcept {
+    skippable = false;
     return sampler->evaluate(ray, t, stats);
   }
   static constexpr const char* name() noexcept { return "evaluate"; }

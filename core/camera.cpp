@@ -4,19 +4,9 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/vec_math.hpp"
+
 namespace dvrdiff {
-namespace {
-
-Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-Vec3d cross(const Vec3d& a, const Vec3d& b) {
-  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-}
-Vec3d unit(const Vec3d& a) {
-  const double n = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-  return {a[0] / n, a[1] / n, a[2] / n};
-}
-
-}  // namespace
 
 Box grid_box(const Volume& v) {
   Box b;
@@ -44,7 +34,7 @@ Camera::Camera(const ViewSpec& view, const Box& box, int width, int height)
                  centre[2] + (p[2] - 0.5) * scale};
   };
   eye_ = place(view.eye);
-  forward_ = unit(sub(place(view.look_at), eye_));
+  forward_ = unit(difference(place(view.look_at), eye_));
   right_ = unit(cross(forward_, view.up));
   up_ = cross(right_, forward_);
   const double aspect = double(width) / double(height);

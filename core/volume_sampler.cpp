@@ -8,11 +8,11 @@
 #include <limits>
 
 #include "core/reconstruct.hpp"
+#include "core/vec_math.hpp"
 
 namespace dvrdiff {
 namespace {
 
-double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 // Fractional index of world coordinate w on a rectilinear axis (linear between lines,
 // extrapolated with the end spacings beyond them).

@@ -1,4 +1,5 @@
 #include "footprints/cell_projection.hpp"
+#include "core/vec_math.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +13,6 @@ constexpr double kMinArea = 1e-11;  // polygons below this fraction of the silho
 constexpr double kSamePoint = 1e-12;  // fraction of the silhouette size: merged vertices
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 Vec3d sub(const Vec3d& a, const Vec3d& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
 Vec3d scaled(const Vec3d& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
 

@@ -1,4 +1,5 @@
 #include "footprints/splat_footprint.hpp"
+#include "core/vec_math.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +7,6 @@
 namespace dvrdiff::footprints {
 namespace {
 
-double dot(const Vec3& a, const Vec3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 }  // namespace
 

@@ -1,4 +1,5 @@
 #include "raycast/sampling.hpp"
+#include "core/vec_math.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +8,6 @@
 namespace dvrdiff::raycast {
 namespace {
 
-double dot(const Vec3d& a, const Vec3d& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 
 // World coordinate of fractional index x on an axis (linear between grid lines).
 double world_at(const Volume& v, int axis, double x) {

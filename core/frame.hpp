@@ -34,7 +34,7 @@ struct FrameStats {
   double embree_ms = 0;        // building the Embree scene (part of setup_ms)
   int threads = 1;             // worker threads used
   // The per-sample loop the frame ran: "general" (the reference loop), or the typed loop's
-  // stages, e.g. "lattice/voxels_u8/point_nas/fb_float32" (raycast/trace_stages.hpp); empty
+  // stages, e.g. "lattice/voxels_u8/point_nas/fb_float32" (raycast/trace_stages_impl.hpp); empty
   // for engines without such a choice.
   std::string kernel;
   std::uint64_t rays = 0;      // primary rays (image-order engine; supersampled rays count)

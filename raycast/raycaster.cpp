@@ -23,7 +23,7 @@
 #include "raycast/macrocells.hpp"
 #include "raycast/sampling.hpp"
 #include "core/volume_sampler.hpp"
-#include "raycast/trace_stages.hpp"
+#include "raycast/trace_stages_impl.hpp"
 
 namespace dvrdiff::raycast {
 namespace {
@@ -362,7 +362,7 @@ RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Sc
 }
 
 // The typed loop: the general loop of trace() with its frame-constant choices made types
-// (raycast/trace_stages.hpp): the same positions, skipping, contributions, records and
+// (raycast/trace_stages_impl.hpp): the same positions, skipping, contributions, records and
 // termination, in the same order and arithmetic, so the image and the records are
 // bit-identical to it (tested against the general loop for every preset and variant).
 template <class Source, class Rule, class T, bool Quantize, bool Lattice>

@@ -240,7 +240,7 @@ void scale_transfer_function(Spec& s, double scale) {
   for (auto& b : s.classification.surface.boundaries) b.value *= scale;
 }
 
-// Every typed loop (raycast/trace_stages.hpp) against the general per-sample loop: the same
+// Every typed loop (raycast/trace_stages_impl.hpp) against the general per-sample loop: the same
 // pixels and records bit for bit and the same counters, for every ray-caster preset and
 // the variants of variant_specs(), on float data (stored classified colours, or evaluate
 // for DATA and non-trilinear filters) and on 1- and 2-byte integer data (the value-table

@@ -188,7 +188,7 @@ inline Float4 load4(const std::array<float, 4>& a) noexcept {
 }
 
 // Trilinear interpolation of eight RGBA corners (x fastest), lerp by lerp.
-inline std::array<float, 4> trilinear4(const std::array<float, 4>* const (&c)[8], float u, float v,
+[[gnu::always_inline]] inline std::array<float, 4> trilinear4(const std::array<float, 4>* const (&c)[8], float u, float v,
                                        float w) noexcept {
   const Float4 c0 = load4(*c[0]), c1 = load4(*c[1]), c2 = load4(*c[2]), c3 = load4(*c[3]);
   const Float4 c4 = load4(*c[4]), c5 = load4(*c[5]), c6 = load4(*c[6]), c7 = load4(*c[7]);

@@ -13,6 +13,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <variant>
 
 #include "core/composite.hpp"
@@ -210,7 +211,8 @@ class RayCaster {
                stages::VoxelSource<stages::CodedVoxels<std::uint16_t>, true>,
                stages::VoxelSource<stages::StoredVoxels, true>, stages::GeneralSource>
       source_;
-  std::variant<std::monostate, stages::PointRule<true>, stages::PointRule<false>,
+  std::variant<std::monostate, stages::PointRule<true, true>, stages::PointRule<false, true>,
+               stages::PointRule<true, false>, stages::PointRule<false, false>,
                stages::SegmentRule<true, false>, stages::SegmentRule<true, true>,
                stages::SegmentRule<false, true>>
       stage_rule_;
@@ -386,7 +388,7 @@ RayCaster::Accumulated RayCaster::trace_typed(const dvrdiff::Ray& ray, bool reco
   const std::size_t interval_count = skipping ? s.intervals.size() : 0;
   // Index-space position of ray(t), VolumeSampler::index_position's arithmetic (regular grid).
   const Vec3 origin = volume_.origin();
-  auto position = [&](double t) noexcept {
+  auto position = [&](double t) noexcept __attribute__((always_inline)) {
     Vec3 p;
     for (int a = 0; a < 3; ++a) p[a] = (ray.origin[a] + t * ray.direction[a] - origin[a]) * inverse_spacing_[a];
     return p;
@@ -397,7 +399,8 @@ RayCaster::Accumulated RayCaster::trace_typed(const dvrdiff::Ray& ray, bool reco
   const double termination = plan_.termination;
   const double records_alpha = plan_.records_alpha;
   // Composites one contribution; false when the ray terminates.
-  auto composite = [&](const Contribution& c, double t0, double t1, float scalar) noexcept {
+  auto composite = [&](const Contribution& c, double t0, double t1, float scalar) noexcept
+      __attribute__((always_inline)) {
     if (c.empty()) return true;
     ++composited;
     const double before = double(acc.a);
@@ -416,12 +419,33 @@ RayCaster::Accumulated RayCaster::trace_typed(const dvrdiff::Ray& ray, bool reco
   if constexpr (Lattice) {
     static_assert(!Rule::kSegments, "the lattice walk is the point mode's");
     stages::lattice_walk(t_in, t_out, sampler_.nominal_step(), intervals, interval_count, skipping,
-                         stats, [&](double t0, double t1) {
+                         stats, [&](double t0, double t1) __attribute__((always_inline)) {
                            bool skippable;
                            const PointSample p = source.at(ray, t0, position(t0), stats, skippable);
                            ++samples;
                            if (skippable) return true;  // an empty contribution
-                           return composite(rule(p.m, p.m, t1 - t0), t0, t1, p.scalar);
+                           if constexpr (Rule::kUnit && std::is_same_v<T, float> && !Quantize) {
+                             // FrontToBack<float, false>::add on the float contribution
+                             const auto c = rule.in_float(p.m);
+                             if (c.empty()) return true;
+                             ++composited;
+                             const float before = acc.a;
+                             const float w = 1.0f - acc.a;
+                             acc.r += w * c.r;
+                             acc.g += w * c.g;
+                             acc.b += w * c.b;
+                             acc.a += w * c.a;
+                             if (record && double(before) < records_alpha)
+                               s.ray_records.push_back({float(t0), float(t1), p.scalar, c.r, c.g, c.b, c.a, c.a,
+                                                        acc.a, source_of(ray, 0.5 * (t0 + t1))});
+                             if (terminate && double(acc.a) >= termination) {
+                               ++stats.early_terminations;
+                               return false;
+                             }
+                             return true;
+                           } else {
+                             return composite(rule(p.m, p.m, t1 - t0), t0, t1, p.scalar);
+                           }
                          });
   } else {
     if (skipping && sampler_.random_access())
@@ -578,10 +602,17 @@ void RayCaster::choose_rule(const Source& source, const char* source_name) {
         use_typed<Source, decltype(rule), T, Quantize, false>(source, rule);
       kernel_ = walk + "/" + source_name + "/" + decltype(rule)::name();
     };
-    if (rule_.equation_associated)
-      point(stages::PointRule<true>{constant});
-    else
-      point(stages::PointRule<false>{constant});
+    if (constant == 1.0) {
+      if (rule_.equation_associated)
+        point(stages::PointRule<true, true>{constant});
+      else
+        point(stages::PointRule<false, true>{constant});
+    } else {
+      if (rule_.equation_associated)
+        point(stages::PointRule<true, false>{constant});
+      else
+        point(stages::PointRule<false, false>{constant});
+    }
     return;
   }
   auto segment = [&](auto rule) {

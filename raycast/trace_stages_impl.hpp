@@ -8,7 +8,7 @@
 //            through a code table (CodedVoxels<uint8_t|uint16_t>), stored per grid point
 //            (StoredVoxels), or the general VolumeSampler::evaluate (GeneralSource);
 //   rule     how a sample or an interval becomes a contribution: PointRule (SINGLE DISC /
-//            CONST, one position each) or SegmentRule (the interval between two positions:
+//            CONST, one position each; in float when the constant is 1) or SegmentRule (the interval between two positions:
 //            INTEG, or DISC / CONST with AVERAGING);
 //   compositor  front to back at float32, float64 or uint8 opacity (FrontToBack<T, Q>).
 //
@@ -42,12 +42,12 @@ struct CodedVoxels {
   // for every rule; the opacity alone for PointRule<false> (NAS: colour times opacity),
   // whose contribution is exactly empty whenever the interpolated opacity is 0.
   const std::uint8_t* nonzero;
-  const std::array<float, 4>* corner(std::size_t i) const noexcept { return &table[codes[i]]; }
+  [[gnu::always_inline]] const std::array<float, 4>* corner(std::size_t i) const noexcept { return &table[codes[i]]; }
   // False when none of the eight corners of the cell at `base` can contribute: the sample
   // is then taken as {0, 0, 0, 0} (exactly the interpolated value, or, under the opacity
   // flags, a value the rule turns into the same empty contribution) without the eight
   // RGBA reads.
-  bool any_nonzero(std::size_t base, std::size_t sy, std::size_t sz) const noexcept {
+  [[gnu::always_inline]] bool any_nonzero(std::size_t base, std::size_t sy, std::size_t sz) const noexcept {
     const Code* c = codes + base;
     return (nonzero[c[0]] | nonzero[c[1]] | nonzero[c[sy]] | nonzero[c[sy + 1]] | nonzero[c[sz]] |
             nonzero[c[sz + 1]] | nonzero[c[sz + sy]] | nonzero[c[sz + sy + 1]]) != 0;
@@ -61,7 +61,7 @@ struct CodedVoxels {
 struct StoredVoxels {
   static constexpr bool kCoded = false;
   const std::array<float, 4>* rgba;
-  const std::array<float, 4>* corner(std::size_t i) const noexcept { return &rgba[i]; }
+  [[gnu::always_inline]] const std::array<float, 4>* corner(std::size_t i) const noexcept { return &rgba[i]; }
   static constexpr const char* name() noexcept { return "voxels_rgba"; }
 };
 
@@ -78,7 +78,8 @@ struct VoxelSource {
 
   // `skippable` is set when the sample is {0, 0, 0, 0} because no corner can contribute:
   // a point rule's contribution is then empty, and the loop may go straight on.
-  PointSample at(const dvrdiff::Ray&, double, const Vec3& p, FrameStats&, bool& skippable) const noexcept {
+  [[gnu::always_inline]] PointSample at(const dvrdiff::Ray&, double, const Vec3& p, FrameStats&,
+                                        bool& skippable) const noexcept {
     PointSample s;
     skippable = false;
     s.scalar = std::numeric_limits<float>::quiet_NaN();
@@ -128,17 +129,36 @@ struct GeneralSource {
 
 // SINGLE DISC / CONST: one position, one contribution, IntervalRule's arithmetic for it.
 // Associated: Eq. 3 (AS) takes the colour as associated; otherwise Eq. 4 multiplies by alpha.
-template <bool Associated>
+// Unit: the constant is 1 (DISC, or CONST 1).
+template <bool Associated, bool Unit>
 struct PointRule {
   static constexpr bool kSegments = false;
   static constexpr bool kNeedsBack = false;
+  static constexpr bool kUnit = Unit;
   double constant = 1.0;  // CONST's constant, 1 for DISC (x * 1.0 is x)
   Contribution operator()(const Material& m, const Material&, double) const noexcept {
     const double a = std::clamp(double(m.a), 0.0, 1.0);
     const double w = (Associated ? 1.0 : a) * constant;
     return {m.r * w, m.g * w, m.b * w, a, a};
   }
-  static constexpr const char* name() noexcept { return Associated ? "point_as" : "point_nas"; }
+  // With a unit constant, the contribution in float: operator() multiplies two floats in
+  // double, which is exact, so rounding its channels to float gives the float products,
+  // and the clamp of a float to [0, 1] is a float. The same bits without the round trip
+  // through double, for float32 opacity.
+  struct Float {
+    float r, g, b, a;
+    bool empty() const noexcept { return a == 0 && r == 0 && g == 0 && b == 0; }
+  };
+  [[gnu::always_inline]] Float in_float(const Material& m) const noexcept {
+    static_assert(Unit);
+    const float a = std::clamp(m.a, 0.0f, 1.0f);
+    const float k = Associated ? 1.0f : a;
+    return {m.r * k, m.g * k, m.b * k, a};
+  }
+  static constexpr const char* name() noexcept {
+    if constexpr (Unit) return Associated ? "point_as" : "point_nas";
+    return Associated ? "point_as_const" : "point_nas_const";
+  }
 };
 
 // The interval between two positions: IntervalRule with its integration and averaging fixed.
@@ -146,6 +166,7 @@ template <bool Integrated, bool Averaging>
 struct SegmentRule {
   static constexpr bool kSegments = true;
   static constexpr bool kNeedsBack = Averaging;
+  static constexpr bool kUnit = false;
   IntervalRule rule;
   Contribution operator()(const Material& front, const Material& back, double length) const noexcept {
     Material m = front;
@@ -183,7 +204,7 @@ inline bool live(const Interval* intervals, std::size_t count, std::size_t& next
 // same order, stepped in place instead of written to a list. visit(t0, t1) returns false to
 // stop (early termination). Counts what the general loop counts as skipped.
 template <class Visit>
-void lattice_walk(double t_in, double t_out, double step, const Interval* intervals,
+[[gnu::always_inline]] inline void lattice_walk(double t_in, double t_out, double step, const Interval* intervals,
                   std::size_t interval_count, bool skipping, FrameStats& stats, Visit&& visit) {
   // The last lattice index K with t_in + K step <= t_out (Sampler::positions_near).
   double last = std::floor((t_out - t_in) / step);
@@ -193,7 +214,7 @@ void lattice_walk(double t_in, double t_out, double step, const Interval* interv
   // One run of consecutive lattice indices [k0, k1]; `closed` when a gap follows it (its
   // last position then has no successor and is left out, as the general loop leaves out a
   // position followed by the NaN that separates runs).
-  auto run = [&](double k0, double k1, bool closed) -> bool {
+  auto run = [&](double k0, double k1, bool closed) __attribute__((always_inline)) -> bool {
     for (double k = k0; k <= k1; k += 1.0) {
       const double t0 = t_in + k * step;
       double t1;

@@ -335,7 +335,8 @@ TEST(Raycast, TypedLoopsMatchTheGeneralLoop) {
   };
   for (const char* part :
        {"lattice/voxels_u8/point_nas/", "lattice/voxels_u16/", "lattice/voxels_rgba/", "lattice/evaluate/",
-        "list/voxels_u8/", "list/voxels_rgba/", "list/evaluate/", "/point_as/", "/integ/", "/integ_avg/",
+        "list/voxels_u8/", "list/voxels_rgba/", "list/evaluate/", "/point_as/", "/point_nas_const/",
+        "/integ/", "/integ_avg/",
         "/disc_avg/", "/fb_float32", "/fb_float64", "/fb_uint8"})
     EXPECT_TRUE(seen(part)) << "no typed loop with " << part << " ran";
 }

@@ -190,6 +190,8 @@ class RayCaster {
   Accumulated trace_typed(const dvrdiff::Ray& ray, bool record, Scratch& s, FrameStats& stats,
                           const Source& source, const Rule& rule) const;
   std::uint32_t source_of(const dvrdiff::Ray& ray, double t) const noexcept;
+  bool begin_ray(const dvrdiff::Ray& ray, Scratch& s, FrameStats& stats, double& t_in, double& t_out,
+                 bool& skipping) const;
 
   const Spec& spec_;
   const Volume& volume_;
@@ -234,16 +236,16 @@ std::uint32_t RayCaster::source_of(const dvrdiff::Ray& ray, double t) const noex
   return id < std::int64_t(kNoSource) ? static_cast<std::uint32_t>(id) : kNoSource;
 }
 
-template <class T, bool Quantize>
-RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Scratch& s,
-                                        FrameStats& stats) const {
+// What every loop does first: counts the ray, clips it to the domain (false: it misses),
+// and asks the empty-space bounds for its non-empty intervals (everything outside them is
+// exactly transparent); `skipping` tells whether s.intervals holds them.
+bool RayCaster::begin_ray(const dvrdiff::Ray& ray, Scratch& s, FrameStats& stats, double& t_in,
+                          double& t_out, bool& skipping) const {
   ++stats.rays;
   s.ray_first = s.ray_records.size();
-  double t_in = 0, t_out = 0;
-  if (!sampler_.clip(ray, t_in, t_out)) return {};
+  if (!sampler_.clip(ray, t_in, t_out)) return false;
   ++stats.rays_hit;
-  // Non-empty intervals of the ray; everything outside them is exactly transparent.
-  bool skipping = false;
+  skipping = false;
   if (bounds_) {
     ++stats.empty_space_queries;
     const Vec3 o = points_.index_position(ray, 0.0);
@@ -251,6 +253,15 @@ RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Sc
     bounds_->intervals({o, d}, t_in, t_out, s.intervals);
     skipping = true;
   }
+  return true;
+}
+
+template <class T, bool Quantize>
+RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Scratch& s,
+                                        FrameStats& stats) const {
+  double t_in = 0, t_out = 0;
+  bool skipping = false;
+  if (!begin_ray(ray, s, stats, t_in, t_out, skipping)) return {};
   // With a REG lattice from the entry only the positions near the intervals are made (the
   // same values; runs separated by NaN); otherwise all of them.
   if (skipping && !mip_ && sampler_.random_access())
@@ -371,19 +382,9 @@ template <class Source, class Rule, class T, bool Quantize, bool Lattice>
 RayCaster::Accumulated RayCaster::trace_typed(const dvrdiff::Ray& ray, bool record, Scratch& s,
                                               FrameStats& stats, const Source& source,
                                               const Rule& rule) const {
-  ++stats.rays;
-  s.ray_first = s.ray_records.size();
   double t_in = 0, t_out = 0;
-  if (!sampler_.clip(ray, t_in, t_out)) return {};
-  ++stats.rays_hit;
   bool skipping = false;
-  if (bounds_) {
-    ++stats.empty_space_queries;
-    const Vec3 o = points_.index_position(ray, 0.0);
-    const Vec3 d = points_.index_direction(ray);
-    bounds_->intervals({o, d}, t_in, t_out, s.intervals);
-    skipping = true;
-  }
+  if (!begin_ray(ray, s, stats, t_in, t_out, skipping)) return {};
   const Interval* intervals = s.intervals.data();
   const std::size_t interval_count = skipping ? s.intervals.size() : 0;
   // Index-space position of ray(t), VolumeSampler::index_position's arithmetic (regular grid).

@@ -143,24 +143,29 @@ std::array<float, 6> float_bounds(const Box& b, double pad) {
   return f;
 }
 
-// Per-ray state handed to the callbacks: Embree passes the context pointer through, so
-// the callbacks read the exact (double) ray and append to the caller's buffer.
-struct QueryContext {
-  RTCIntersectContext base;  // first member: Embree's pointer is also a QueryContext*
-  const Box* boxes;
-  unsigned primitives_per_box;
+// One ray of a query: the exact (double) ray and where its intervals go.
+struct Lane {
   Vec3 origin, direction;
   double t_min, t_max;
   std::vector<Interval>* out;
 };
 
-inline void record(QueryContext& c, unsigned primitive) {
+// State handed to the callbacks: Embree passes the context pointer through, so the
+// callbacks find the lane of each ray (its RTCRay::id) and append to the caller's buffer.
+struct QueryContext {
+  RTCIntersectContext base;  // first member: Embree's pointer is also a QueryContext*
+  const Box* boxes;
+  unsigned primitives_per_box;
+  const Lane* lanes;
+};
+
+inline void record(const QueryContext& c, const Lane& lane, unsigned primitive) {
   double t0, t1;
-  if (!slab_interval(c.boxes[primitive / c.primitives_per_box], c.origin, c.direction, t0, t1))
+  if (!slab_interval(c.boxes[primitive / c.primitives_per_box], lane.origin, lane.direction, t0, t1))
     return;
-  t0 = std::max(t0, c.t_min);
-  t1 = std::min(t1, c.t_max);
-  if (t0 <= t1) c.out->push_back({t0, t1});
+  t0 = std::max(t0, lane.t_min);
+  t1 = std::min(t1, lane.t_max);
+  if (t0 <= t1) lane.out->push_back({t0, t1});
 }
 
 void box_bounds(const RTCBoundsFunctionArguments* args) {
@@ -178,17 +183,18 @@ void box_bounds(const RTCBoundsFunctionArguments* args) {
 // User geometry: record the box's exact interval and report no hit, so that traversal
 // goes on to every box along the ray.
 void box_intersect(const RTCIntersectFunctionNArguments* args) {
-  DVRDIFF_DCHECK(args->N == 1);
-  if (!args->valid[0]) return;
-  record(*reinterpret_cast<QueryContext*>(args->context), args->primID);
+  const auto& c = *reinterpret_cast<const QueryContext*>(args->context);
+  RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, args->N);
+  for (unsigned i = 0; i < args->N; ++i)
+    if (args->valid[i]) record(c, c.lanes[RTCRayN_id(rays, args->N, i)], args->primID);
 }
 
 // Triangles: every hit names its box (primID / 12); reject it so that traversal goes on.
 void triangle_filter(const RTCFilterFunctionNArguments* args) {
-  auto& c = *reinterpret_cast<QueryContext*>(args->context);
+  const auto& c = *reinterpret_cast<const QueryContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (!args->valid[i]) continue;
-    record(c, RTCHitN_primID(args->hit, args->N, i));
+    record(c, c.lanes[RTCRayN_id(args->ray, args->N, i)], RTCHitN_primID(args->hit, args->N, i));
     args->valid[i] = 0;
   }
 }
@@ -366,72 +372,85 @@ std::span<const Box> EmptySpaceBounds::boxes() const noexcept { return impl_->bo
 
 void EmptySpaceBounds::intervals(const Ray& ray, double t_min, double t_max,
                                  std::vector<Interval>& out) const {
-  out.clear();
+  const Query q{ray, t_min, t_max, &out};
+  intervals(std::span<const Query>(&q, 1));
+}
+
+void EmptySpaceBounds::intervals(std::span<const Query> queries) const {
   const Impl& m = *impl_;
-  if (m.all_empty || !(t_min <= t_max)) return;
-  const Vec3& o = ray.origin;
-  const Vec3& d = ray.direction;
-
-  if (m.none_empty && m.options.fast_paths) {
-    double t0, t1;
-    if (slab_interval(m.inner_domain, o, d, t0, t1)) {
-      t0 = std::max(t0, t_min);
-      t1 = std::min(t1, t_max);
-      if (t0 <= t1) out.push_back({t0, t1});
-    }
-    return;
-  }
-
-  const double dmax = std::max({std::abs(d[0]), std::abs(d[1]), std::abs(d[2])});
   QueryContext c;
   rtcInitIntersectContext(&c.base);
+  // The rays of one call are neighbours (a row of a tile): let Embree trace them together.
+  c.base.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
   c.boxes = m.boxes.data();
   c.primitives_per_box = m.options.method == EmptySpaceMethod::UserBoxes ? 1 : 12;
-  c.origin = o;
-  c.direction = d;
-  c.t_min = t_min;
-  c.t_max = t_max;
-  c.out = &out;
-  if (dmax == 0.0) {  // a point: inside a box for every t, or never
-    for (unsigned b = 0; b < m.boxes.size(); ++b) record(c, b * c.primitives_per_box);
-    merge_intervals(out);
-    return;
+  // Lanes and Embree rays of the queries that need the scene (thread-local, reused).
+  thread_local std::vector<Lane> lanes;
+  thread_local std::vector<RTCRayHit> rays;
+  lanes.clear();
+  rays.clear();
+  for (const Query& q : queries) {
+    std::vector<Interval>& out = *q.out;
+    out.clear();
+    if (m.all_empty || !(q.t_min <= q.t_max)) continue;
+    const Vec3& o = q.ray.origin;
+    const Vec3& d = q.ray.direction;
+    if (m.none_empty && m.options.fast_paths) {
+      double t0, t1;
+      if (slab_interval(m.inner_domain, o, d, t0, t1)) {
+        t0 = std::max(t0, q.t_min);
+        t1 = std::min(t1, q.t_max);
+        if (t0 <= t1) out.push_back({t0, t1});
+      }
+      continue;
+    }
+    const Lane lane{o, d, q.t_min, q.t_max, &out};
+    const double dmax = std::max({std::abs(d[0]), std::abs(d[1]), std::abs(d[2])});
+    if (dmax == 0.0) {  // a point: inside a box for every t, or never
+      for (unsigned b = 0; b < m.boxes.size(); ++b) record(c, lane, b * c.primitives_per_box);
+      continue;
+    }
+    // The traversal segment: the chord of the outer domain, whose ends lie outside every
+    // BVH bound. User boxes clip it to [t_min, t_max]; triangles keep the whole chord, so
+    // that a box holding a clipped end still shows its faces.
+    double lo, hi;
+    if (!slab_interval(m.outer_domain, o, d, lo, hi) || lo > q.t_max || hi < q.t_min) continue;
+    if (m.options.method == EmptySpaceMethod::UserBoxes) {
+      lo = std::max(lo, q.t_min);
+      hi = std::min(hi, q.t_max);
+    }
+    // Start half a pad early, so that rounding the origin to float cannot skip a bound.
+    // Embree gets the direction scaled to a largest component of 1 (its t is then
+    // (t - ts) * dmax), so that tiny or huge directions stay in float range.
+    const double back = 0.5 * kTraversalPad / dmax;
+    const double ts = lo - back;
+    const double length = ((hi - lo) + 2.0 * back) * dmax;
+    RTCRayHit rh;
+    rh.ray.org_x = static_cast<float>(o[0] + ts * d[0]);
+    rh.ray.org_y = static_cast<float>(o[1] + ts * d[1]);
+    rh.ray.org_z = static_cast<float>(o[2] + ts * d[2]);
+    rh.ray.dir_x = static_cast<float>(d[0] / dmax);
+    rh.ray.dir_y = static_cast<float>(d[1] / dmax);
+    rh.ray.dir_z = static_cast<float>(d[2] / dmax);
+    rh.ray.tnear = 0.0f;
+    rh.ray.tfar = static_cast<float>(length * (1.0 + 1e-6));
+    rh.ray.time = 0.0f;
+    rh.ray.mask = 0xFFFFFFFFu;
+    rh.ray.id = static_cast<unsigned>(lanes.size());
+    rh.ray.flags = 0;
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    lanes.push_back(lane);
+    rays.push_back(rh);
   }
-
-  // The traversal segment: the chord of the outer domain, whose ends lie outside every
-  // BVH bound. User boxes clip it to [t_min, t_max]; triangles keep the whole chord, so
-  // that a box holding a clipped end still shows its faces.
-  double lo, hi;
-  if (!slab_interval(m.outer_domain, o, d, lo, hi) || lo > t_max || hi < t_min) return;
-  if (m.options.method == EmptySpaceMethod::UserBoxes) {
-    lo = std::max(lo, t_min);
-    hi = std::min(hi, t_max);
-  }
-  // Start half a pad early, so that rounding the origin to float cannot skip a bound.
-  // Embree gets the direction scaled to a largest component of 1 (its t is then
-  // (t - ts) * dmax), so that tiny or huge directions stay in float range.
-  const double back = 0.5 * kTraversalPad / dmax;
-  const double ts = lo - back;
-  const double length = ((hi - lo) + 2.0 * back) * dmax;
-
-  RTCRayHit rh;
-  rh.ray.org_x = static_cast<float>(o[0] + ts * d[0]);
-  rh.ray.org_y = static_cast<float>(o[1] + ts * d[1]);
-  rh.ray.org_z = static_cast<float>(o[2] + ts * d[2]);
-  rh.ray.dir_x = static_cast<float>(d[0] / dmax);
-  rh.ray.dir_y = static_cast<float>(d[1] / dmax);
-  rh.ray.dir_z = static_cast<float>(d[2] / dmax);
-  rh.ray.tnear = 0.0f;
-  rh.ray.tfar = static_cast<float>(length * (1.0 + 1e-6));
-  rh.ray.time = 0.0f;
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
-  rtcIntersect1(m.scene, &c.base, &rh);
-  merge_intervals(out);
+  c.lanes = lanes.data();
+  // One stream query for all of them (rtcIntersect1 for a single ray).
+  if (rays.size() == 1)
+    rtcIntersect1(m.scene, &c.base, &rays[0]);
+  else if (!rays.empty())
+    rtcIntersect1M(m.scene, &c.base, rays.data(), static_cast<unsigned>(rays.size()), sizeof(RTCRayHit));
+  for (const Query& q : queries) merge_intervals(*q.out);
 }
 
 }  // namespace dvrdiff::raycast

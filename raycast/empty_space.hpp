@@ -86,6 +86,15 @@ class EmptySpaceBounds {
   // Thread-safe; each thread passes its own `out` (its capacity is reused, so a warm
   // buffer does not allocate). t_min may be -inf and t_max +inf.
   void intervals(const Ray& ray, double t_min, double t_max, std::vector<Interval>& out) const;
+  // The same for several rays at once, in one Embree stream query (rtcIntersect1M) for
+  // those that need the scene: each query's `out` gets exactly what intervals() gives for
+  // it alone (tested). Rays that are neighbours (a tile's row) share Embree's traversal.
+  struct Query {
+    Ray ray;
+    double t_min, t_max;
+    std::vector<Interval>* out;
+  };
+  void intervals(std::span<const Query> queries) const;
 
  private:
   struct Impl;

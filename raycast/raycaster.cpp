@@ -43,10 +43,21 @@ struct TileOutput {
   FrameStats stats;
 };
 
+// A ray ready to be traced: clipped to the domain, with its non-empty intervals when the
+// frame has empty-space bounds (everything outside them is exactly transparent).
+struct RayStart {
+  dvrdiff::Ray ray;
+  double t_in = 0, t_out = 0;
+  bool hit = false;       // the ray meets the domain
+  bool skipping = false;  // `intervals` holds the ray's non-empty intervals
+  std::vector<Interval> intervals;
+};
+
 // Per-thread scratch buffers (reused from ray to ray).
 struct Scratch {
+  std::vector<RayStart> row;  // the rays of one pixel row of a tile
+  std::vector<EmptySpaceBounds::Query> queries;
   std::vector<double> t;
-  std::vector<Interval> intervals;
   std::vector<PointSample> points;
   std::vector<std::uint8_t> evaluated;
   std::vector<Contribution> contributions;
@@ -185,13 +196,12 @@ class RayCaster {
     double r = 0, g = 0, b = 0, a = 0;
   };
   template <class T, bool Quantize>
-  Accumulated trace(const dvrdiff::Ray& ray, bool record, Scratch& s, FrameStats& stats) const;
+  Accumulated trace(const RayStart& start, bool record, Scratch& s, FrameStats& stats) const;
   template <class Source, class Rule, class T, bool Quantize, bool Lattice>
-  Accumulated trace_typed(const dvrdiff::Ray& ray, bool record, Scratch& s, FrameStats& stats,
+  Accumulated trace_typed(const RayStart& start, bool record, Scratch& s, FrameStats& stats,
                           const Source& source, const Rule& rule) const;
   std::uint32_t source_of(const dvrdiff::Ray& ray, double t) const noexcept;
-  bool begin_ray(const dvrdiff::Ray& ray, Scratch& s, FrameStats& stats, double& t_in, double& t_out,
-                 bool& skipping) const;
+  void begin_rays(std::size_t n, Scratch& s, FrameStats& stats) const;
 
   const Spec& spec_;
   const Volume& volume_;
@@ -236,36 +246,42 @@ std::uint32_t RayCaster::source_of(const dvrdiff::Ray& ray, double t) const noex
   return id < std::int64_t(kNoSource) ? static_cast<std::uint32_t>(id) : kNoSource;
 }
 
-// What every loop does first: counts the ray, clips it to the domain (false: it misses),
-// and asks the empty-space bounds for its non-empty intervals (everything outside them is
-// exactly transparent); `skipping` tells whether s.intervals holds them.
-bool RayCaster::begin_ray(const dvrdiff::Ray& ray, Scratch& s, FrameStats& stats, double& t_in,
-                          double& t_out, bool& skipping) const {
-  ++stats.rays;
-  s.ray_first = s.ray_records.size();
-  if (!sampler_.clip(ray, t_in, t_out)) return false;
-  ++stats.rays_hit;
-  skipping = false;
-  if (bounds_) {
-    ++stats.empty_space_queries;
-    const Vec3 o = points_.index_position(ray, 0.0);
-    const Vec3 d = points_.index_direction(ray);
-    bounds_->intervals({o, d}, t_in, t_out, s.intervals);
-    skipping = true;
+// What every loop needs first, for the first n rays of s.row: counts them, clips each to
+// the domain, and asks the empty-space bounds for the non-empty intervals of those that
+// meet it, in one Embree stream query for the row.
+void RayCaster::begin_rays(std::size_t n, Scratch& s, FrameStats& stats) const {
+  s.queries.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    RayStart& r = s.row[i];
+    ++stats.rays;
+    r.skipping = false;
+    r.intervals.clear();
+    r.hit = sampler_.clip(r.ray, r.t_in, r.t_out);
+    if (!r.hit) continue;
+    ++stats.rays_hit;
+    if (bounds_) {
+      ++stats.empty_space_queries;
+      r.skipping = true;
+      s.queries.push_back({{points_.index_position(r.ray, 0.0), points_.index_direction(r.ray)},
+                           r.t_in, r.t_out, &r.intervals});
+    }
   }
-  return true;
+  if (!s.queries.empty()) bounds_->intervals(s.queries);
 }
 
 template <class T, bool Quantize>
-RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Scratch& s,
+RayCaster::Accumulated RayCaster::trace(const RayStart& start, bool record, Scratch& s,
                                         FrameStats& stats) const {
-  double t_in = 0, t_out = 0;
-  bool skipping = false;
-  if (!begin_ray(ray, s, stats, t_in, t_out, skipping)) return {};
+  s.ray_first = s.ray_records.size();
+  if (!start.hit) return {};
+  const dvrdiff::Ray& ray = start.ray;
+  const double t_in = start.t_in, t_out = start.t_out;
+  const bool skipping = start.skipping;
+  const std::vector<Interval>& ray_intervals = start.intervals;
   // With a REG lattice from the entry only the positions near the intervals are made (the
   // same values; runs separated by NaN); otherwise all of them.
   if (skipping && !mip_ && sampler_.random_access())
-    stats.samples_skipped += sampler_.positions_near(t_in, t_out, with_ends_, s.intervals, s.t);
+    stats.samples_skipped += sampler_.positions_near(t_in, t_out, with_ends_, ray_intervals, s.t);
   else
     sampler_.positions(ray, t_in, t_out, with_ends_, s.t);
   const std::size_t n = s.t.size();
@@ -319,8 +335,8 @@ RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Sc
     if (std::isnan(t0) || std::isnan(t1)) continue;  // between two runs of positions
     if (skipping) {
       // Intervals are sorted and disjoint: advance past those ending before this segment.
-      while (next_interval < s.intervals.size() && s.intervals[next_interval].t1 < t0) ++next_interval;
-      const bool live = next_interval < s.intervals.size() && s.intervals[next_interval].t0 <= t1;
+      while (next_interval < ray_intervals.size() && ray_intervals[next_interval].t1 < t0) ++next_interval;
+      const bool live = next_interval < ray_intervals.size() && ray_intervals[next_interval].t0 <= t1;
       if (!live) {
         ++stats.samples_skipped;
         continue;
@@ -379,14 +395,17 @@ RayCaster::Accumulated RayCaster::trace(const dvrdiff::Ray& ray, bool record, Sc
 // termination, in the same order and arithmetic, so the image and the records are
 // bit-identical to it (tested against the general loop for every preset and variant).
 template <class Source, class Rule, class T, bool Quantize, bool Lattice>
-RayCaster::Accumulated RayCaster::trace_typed(const dvrdiff::Ray& ray, bool record, Scratch& s,
+RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record, Scratch& s,
                                               FrameStats& stats, const Source& source,
                                               const Rule& rule) const {
-  double t_in = 0, t_out = 0;
-  bool skipping = false;
-  if (!begin_ray(ray, s, stats, t_in, t_out, skipping)) return {};
-  const Interval* intervals = s.intervals.data();
-  const std::size_t interval_count = skipping ? s.intervals.size() : 0;
+  s.ray_first = s.ray_records.size();
+  if (!start.hit) return {};
+  const dvrdiff::Ray& ray = start.ray;
+  const double t_in = start.t_in, t_out = start.t_out;
+  const bool skipping = start.skipping;
+  const std::vector<Interval>& ray_intervals = start.intervals;
+  const Interval* intervals = ray_intervals.data();
+  const std::size_t interval_count = skipping ? ray_intervals.size() : 0;
   // Index-space position of ray(t), VolumeSampler::index_position's arithmetic (regular grid).
   const Vec3 origin = volume_.origin();
   auto position = [&](double t) noexcept __attribute__((always_inline)) {
@@ -450,7 +469,7 @@ RayCaster::Accumulated RayCaster::trace_typed(const dvrdiff::Ray& ray, bool reco
                          });
   } else {
     if (skipping && sampler_.random_access())
-      stats.samples_skipped += sampler_.positions_near(t_in, t_out, with_ends_, s.intervals, s.t);
+      stats.samples_skipped += sampler_.positions_near(t_in, t_out, with_ends_, ray_intervals, s.t);
     else
       sampler_.positions(ray, t_in, t_out, with_ends_, s.t);
     const std::size_t n = s.t.size();
@@ -506,25 +525,32 @@ void RayCaster::render_tile(int tx, int ty, Image& image, TileOutput& out, Scrat
   out.counts.assign(std::size_t(x1 - x0) * std::size_t(y1 - y0), 0);
   s.ray_records.clear();
   s.ray_first = 0;
+  const std::size_t per_pixel = std::size_t(ss) * std::size_t(ss);
+  const std::size_t row_rays = std::size_t(x1 - x0) * per_pixel;
+  if (s.row.size() < row_rays) s.row.resize(row_rays);
   std::size_t p = 0;
-  for (int y = y0; y < y1; ++y)
+  for (int y = y0; y < y1; ++y) {
+    // The row's rays first, so that Embree answers their intervals in one query.
+    for (int x = x0, i = 0; x < x1; ++x)
+      for (int sy = 0; sy < ss; ++sy)
+        for (int sx = 0; sx < ss; ++sx, ++i) s.row[std::size_t(i)].ray = camera_.ray(x, y, sx, sy, ss);
+    begin_rays(row_rays, s, out.stats);
     for (int x = x0; x < x1; ++x, ++p) {
       Accumulated sum;
-      for (int sy = 0; sy < ss; ++sy)
-        for (int sx = 0; sx < ss; ++sx) {
-          const dvrdiff::Ray ray = camera_.ray(x, y, sx, sy, ss);
-          const Accumulated a = trace(ray, record, s, out.stats);
-          sum.r += a.r;
-          sum.g += a.g;
-          sum.b += a.b;
-          sum.a += a.a;
-        }
+      for (std::size_t k = 0; k < per_pixel; ++k) {
+        const Accumulated a = trace(s.row[std::size_t(x - x0) * per_pixel + k], record, s, out.stats);
+        sum.r += a.r;
+        sum.g += a.g;
+        sum.b += a.b;
+        sum.a += a.a;
+      }
       const double inv = 1.0 / double(ss * ss);
       image.at(x, y) = {float(sum.r * inv), float(sum.g * inv), float(sum.b * inv), float(sum.a * inv)};
       if (record) {
         out.counts[p] = static_cast<std::uint32_t>(s.ray_records.size() - s.ray_first);
       }
     }
+  }
   if (record) out.records.assign(s.ray_records.begin(), s.ray_records.end());  // one exact allocation
   out.stats.records += out.records.size();
 }
@@ -539,7 +565,7 @@ void RayCaster::choose_kernel(bool specialise) {
                      volume_.grid() == GridKind::Regular;
   auto general = [&]<class T, bool Quantize>() {
     tile_fn_ = [](const RayCaster& rc, int tx, int ty, Image& image, TileOutput& out, Scratch& s) {
-      rc.render_tile(tx, ty, image, out, s, [&rc](const dvrdiff::Ray& ray, bool record, Scratch& sc,
+      rc.render_tile(tx, ty, image, out, s, [&rc](const RayStart& ray, bool record, Scratch& sc,
                                                   FrameStats& stats) {
         return rc.trace<T, Quantize>(ray, record, sc, stats);
       });
@@ -637,7 +663,7 @@ void RayCaster::use_typed(const Source& source, const Rule& rule) {
   tile_fn_ = [](const RayCaster& rc, int tx, int ty, Image& image, TileOutput& out, Scratch& s) {
     const Source& src = std::get<Source>(rc.source_);
     const Rule& r = std::get<Rule>(rc.stage_rule_);
-    rc.render_tile(tx, ty, image, out, s, [&](const dvrdiff::Ray& ray, bool record, Scratch& sc,
+    rc.render_tile(tx, ty, image, out, s, [&](const RayStart& ray, bool record, Scratch& sc,
                                              FrameStats& stats) {
       return rc.trace_typed<Source, Rule, T, Quantize, Lattice>(ray, record, sc, stats, src, r);
     });

@@ -388,6 +388,45 @@ TEST(EmptySpace, ConcurrentQueriesMatchSerial) {
   }
 }
 
+// The stream query (one rtcIntersect1M for a batch, as the ray caster asks for a tile's
+// row) gives every ray exactly the intervals of its own single query: random scenes, the
+// hard rays (grazing, corner, degenerate, unbounded), batches of several sizes, and rows of
+// parallel neighbouring rays as a tile makes them.
+TEST(EmptySpace, StreamQueriesMatchSingleQueries) {
+  std::mt19937_64 rng(21);
+  for (int trial = 0; trial < 6; ++trial) {
+    const Case c = random_case(rng, trial % 2 ? 0.3 : 0.8);
+    auto rays = hard_rays(rng, c.grid, 300);
+    // A row of 16 parallel rays, a quarter cell apart, through the middle of the grid.
+    const Box d = c.grid.domain();
+    for (int i = 0; i < 16; ++i) {
+      RayCase rc;
+      rc.ray = {{d.lo[0] + 0.25 * i, 0.5 * (d.lo[1] + d.hi[1]), d.lo[2] - 5.0}, {0.1, 0.05, 1.0}};
+      rc.t_min = 0.0;
+      rc.t_max = kInf;
+      rays.push_back(rc);
+    }
+    for (const auto method : kMethods)
+      for (const bool fast : {false, true}) {
+        const EmptySpaceBounds esb(c.grid, c.occupied, {.method = method, .fast_paths = fast});
+        std::vector<std::vector<Interval>> single(rays.size());
+        for (std::size_t r = 0; r < rays.size(); ++r)
+          esb.intervals(rays[r].ray, rays[r].t_min, rays[r].t_max, single[r]);
+        for (const std::size_t batch : {std::size_t(1), std::size_t(7), std::size_t(16), std::size_t(64)}) {
+          std::vector<std::vector<Interval>> streamed(rays.size(), std::vector<Interval>{{-1, -1}});
+          for (std::size_t first = 0; first < rays.size(); first += batch) {
+            std::vector<EmptySpaceBounds::Query> queries;
+            for (std::size_t r = first; r < std::min(rays.size(), first + batch); ++r)
+              queries.push_back({rays[r].ray, rays[r].t_min, rays[r].t_max, &streamed[r]});
+            esb.intervals(queries);
+          }
+          for (std::size_t r = 0; r < rays.size(); ++r)
+            ASSERT_EQ(streamed[r], single[r]) << "trial " << trial << " ray " << r << " batch " << batch;
+        }
+      }
+  }
+}
+
 TEST(EmptySpace, Errors) {
   std::mt19937_64 rng(15);
   const Case c = random_case(rng, 0.5);

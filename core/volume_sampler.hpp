@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -30,8 +31,32 @@ struct PointSample {
 // COLOR pipelines: the classified grid points of a frame. Either a table of RGBA per data
 // value (integer data without gradients) with one code (value - table_lo) per grid point,
 // or one RGBA per grid point.
+// An array whose elements start uninitialised: resizing to n grid points does not write
+// them (a std::vector would zero every element first, a pass over memory that the
+// classification then writes again). Keeps its storage when resized to the same size.
+template <class T>
+class UninitialisedArray {
+ public:
+  void resize(std::size_t n) {
+    if (n == size_) return;
+    data_.reset(n ? new T[n] : nullptr);  // default-initialised: not written
+    size_ = n;
+  }
+  void clear() noexcept { resize(0); }
+  std::size_t size() const noexcept { return size_; }
+  bool empty() const noexcept { return size_ == 0; }
+  T* data() noexcept { return data_.get(); }
+  const T* data() const noexcept { return data_.get(); }
+  T& operator[](std::size_t i) noexcept { return data_[i]; }
+  const T& operator[](std::size_t i) const noexcept { return data_[i]; }
+
+ private:
+  std::unique_ptr<T[]> data_;
+  std::size_t size_ = 0;
+};
+
 struct ClassifiedVoxels {
-  std::vector<std::array<float, 4>> voxels;  // per grid point (empty with a table)
+  UninitialisedArray<std::array<float, 4>> voxels;  // per grid point (empty with a table)
   std::vector<std::array<float, 4>> table;   // per value table_lo, table_lo + 1, ...
   std::vector<std::uint8_t> table_nonzero;   // per table entry: any component != 0
   std::vector<std::uint8_t> table_opaque;    // per table entry: opacity != 0

@@ -127,11 +127,14 @@ class RayCaster {
                        : 0.0;
     const MacrocellGrid* grid = nullptr;
     std::optional<MacrocellGrid> own_grid;
+    bool ranges_kept = false;
     if (cache_) {
       if (cache_->macrocells && cache_->macrocells->options == mo) {
         ++cache_->macrocell_count.reused;
+        ranges_kept = true;
       } else {
         cache_->bounds.reset();  // its boxes came from the old ranges
+        cache_->occupancy_valid = false;
         cache_->macrocells.reset();
         cache_->macrocells.emplace(build_macrocells(volume_, mo));
         ++cache_->macrocell_count.built;
@@ -142,7 +145,13 @@ class RayCaster {
       grid = &*own_grid;
     }
     std::vector<std::uint8_t> occupied;
-    if (plan_.voxel_classification && points_.classified_by_value()) {
+    // The occupancy of kept classified grid points over kept ranges is the one kept.
+    const bool occupancy_kept = cache_ && ranges_kept && plan_.voxel_classification &&
+                                !points_.classified_voxels() && cache_->occupancy_valid &&
+                                cache_->occupancy_with_color == plan_.empty_space_needs_zero_color;
+    if (occupancy_kept) {
+      occupied = cache_->occupancy;
+    } else if (plan_.voxel_classification && points_.classified_by_value()) {
       const bool with_color = plan_.empty_space_needs_zero_color;
       occupied = occupancy(*grid, [&](float lo, float hi) { return points_.range_visible(lo, hi, with_color); });
     } else if (plan_.voxel_classification) {
@@ -154,6 +163,13 @@ class RayCaster {
         return !points_.classifier().transparent_on(lo, hi) ||
                (need_zero_color && !points_.classifier().colorless_on(lo, hi));
       });
+    }
+    if (cache_ && !occupancy_kept) {
+      cache_->occupancy_valid = plan_.voxel_classification;
+      if (plan_.voxel_classification) {
+        cache_->occupancy = occupied;
+        cache_->occupancy_with_color = plan_.empty_space_needs_zero_color;
+      }
     }
     stats.macrocells = occupied.size();
     stats.macrocells_empty = std::size_t(std::count(occupied.begin(), occupied.end(), 0));

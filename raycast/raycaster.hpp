@@ -33,6 +33,10 @@ struct RaycastCache {
   std::optional<MacrocellGrid> macrocells;
   std::vector<std::uint8_t> occupied;     // of the scene in `bounds`
   std::optional<EmptySpaceBounds> bounds;
+  // COLOR pipelines: the macrocell occupancy of the kept classification and ranges (a
+  // visibility pass over every grid point), and whether zero-opacity colour counted.
+  std::vector<std::uint8_t> occupancy;
+  bool occupancy_valid = false, occupancy_with_color = false;
   Counter macrocell_count, scene_count;
 };
 

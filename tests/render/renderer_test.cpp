@@ -76,6 +76,22 @@ TEST(Renderer, RebuildsExactlyWhatASpecChangeInvalidates) {
   s.reconstruction.termination = 0.9;
   s.reconstruction.sampling.step = 0.5;
   expect(frame(r, s, v), 0, 1, 0, 1, 0, 1, "image, termination, step: everything reused");
+  // Compositing items that decide whether zero-opacity colour counts for the bounds (Eq. 3
+  // DISC adds the colour of transparent points): the classification stays, the occupancy
+  // is made again when that changes, or the AS frames would lose the colour of the air.
+  const auto colour = s.classification.color;
+  s.classification.color = {{0, 0.3, 0.2, 0.1}, {0.55, 0.3, 0.2, 0.1}, {0.56, 1, 0.5, 0}, {1, 1, 1, 1}};
+  frame(r, s, v);
+  for (const CompositingEquation e : {CompositingEquation::Associated, CompositingEquation::NonAssociated,
+                                      CompositingEquation::Associated}) {
+    s.color_lighting.equation = e;
+    const Renderer::Counters d = frame(r, s, v);
+    EXPECT_EQ(d.voxels_reused, 1u);
+    EXPECT_EQ(d.macrocells_reused, 1u);
+  }
+  s.color_lighting.equation = CompositingEquation::NonAssociated;
+  s.classification.color = colour;
+  frame(r, s, v);
   s.classification.opacity = {{0, 0}, {0.55, 0}, {1, 0.4}};
   expect(frame(r, s, v), 1, 0, 0, 1, 0, 1, "another opacity, the same empty range: the scene stays");
   s.classification.opacity = {{0, 0}, {0.75, 0}, {1, 0.4}};

@@ -18,7 +18,8 @@ Json FrameStats::to_json() const {
           {"records", records},
           {"macrocells", macrocells},
           {"macrocells_empty", macrocells_empty},
-          {"empty_space_queries", empty_space_queries}};
+          {"empty_space_queries", empty_space_queries},
+          {"items_skipped", items_skipped}};
   if (!kernel.empty()) j["kernel"] = kernel;
   return j;
 }

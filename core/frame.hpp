@@ -49,6 +49,9 @@ struct FrameStats {
   std::uint64_t macrocells = 0;          // macrocells of the empty-space bounds
   std::uint64_t macrocells_empty = 0;    // of which empty for this classification
   std::uint64_t empty_space_queries = 0;  // Embree queries for non-empty intervals
+  // The object-order engine: voxels (Gaussian splatting) or cells (coherent projection)
+  // never projected because they add nothing for this frame's classification (docs/splat.md).
+  std::uint64_t items_skipped = 0;
 
   // Adds o's per-ray and per-sample counters (rays ... empty_space_queries, except the
   // per-frame voxels_classified, macrocells and macrocells_empty) to these: merging the

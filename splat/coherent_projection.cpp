@@ -51,6 +51,7 @@ struct CellItem {
   double x0 = 0, x1 = 0, y0 = 0, y1 = 0;  // screen box, pixels
   double t_lo = 0, t_hi = 0;              // perspective: bounds of any depth in the cell
   Kind kind = Kind::Empty;
+  bool skipped = false;  // found empty and not projected
   std::uint32_t gradients = 0;
   std::vector<Vtx> vertices;  // Polygons
   std::vector<Poly> polys;
@@ -90,7 +91,7 @@ struct TileState {
 
 class Projector {
  public:
-  Projector(const Spec& spec, const Volume& volume, const RenderOptions& options)
+  Projector(const Spec& spec, const Volume& volume, const RenderOptions& options, bool skip)
       : spec_(spec), volume_(volume), options_(options), plan_(make_plan(spec, options)),
         camera_(spec.view, grid_box(volume), spec.image.width, spec.image.height),
         model_(spec, volume, camera_, plan_), compositor_(spec, plan_), grid_(spec.image.width, spec.image.height) {
@@ -101,11 +102,12 @@ class Projector {
     const bool associated = color_ ? sampler_->colors_associated() : model_.classifier().output_associated();
     rule_ = IntervalRule::from(spec, associated, voxel_unit(volume));
     perspective_ = camera_.perspective();
-    if (color_) {
-      // Cells are skipped by their corners only where the interpolation stays inside the
-      // cell (the tent); a wider filter reads neighbours.
+    skip_ = skip;
+    if (color_ && skip_) {
+      // Cells are skipped by their grid points only where the interpolation stays near the
+      // cell (the tent); a wider filter reads further.
       const Kernel& k = sampler_->kernel();
-      if (k.pieces == 2 && k.start == -1.0 && k.degree == 1) visible_ = sampler_->voxel_visibility(model_.needs_zero_color());
+      if (k.pieces == 2 && k.start == -1.0 && k.degree == 1) build_visibility();
     }
     build_tables();
     if (!perspective_ && volume.grid() == GridKind::Regular) build_template();
@@ -138,6 +140,7 @@ class Projector {
       for (std::size_t q = 0; q < items.size(); ++q) {
         const CellItem& it = items[q];
         totals.gradient_evaluations += it.gradients;
+        totals.items_skipped += it.skipped;
         if (it.kind == Kind::Empty) continue;
         ++local.cells;
         local.polygons += it.kind == Kind::Template ? template_polys_.size() : it.polys.size();
@@ -334,19 +337,15 @@ class Projector {
 
   void prepare(const std::array<std::int64_t, 3>& ijk, CellItem& it) const {
     it.kind = Kind::Empty;
+    it.skipped = false;
     it.gradients = 0;
     it.i = ijk[0], it.j = ijk[1], it.k = ijk[2];
     const std::int64_t i = it.i, j = it.j, k = it.k;
     for (int m = 0; m < 8; ++m)
       it.corner[std::size_t(m)] = volume_.at(i + (m & 1), j + ((m >> 1) & 1), k + ((m >> 2) & 1));
-    if (!visible_.empty()) {
-      bool any = false;
-      for (int m = 0; m < 8 && !any; ++m)
-        any = visible_[volume_.index(i + (m & 1), j + ((m >> 1) & 1), k + ((m >> 2) & 1))] != 0;
-      if (!any) return;
-    } else if (!color_) {
-      const auto [lo, hi] = std::minmax_element(it.corner.begin(), it.corner.end());
-      if (model_.empty_on(*lo, *hi)) return;  // empty over its whole corner range
+    if (skip_ && (!color_ || !near_.empty()) && cells_empty({i, j, k}, {i, j, k})) {
+      it.skipped = true;
+      return;
     }
     const Dims& n = volume_.dims();
     const std::int64_t id = i + (n[0] - 1) * (j + (n[1] - 1) * k);
@@ -406,6 +405,67 @@ class Projector {
     }
     snap_vertices(it);
     it.kind = Kind::Polygons;
+  }
+
+  // The skipping rule for cells (docs/splat.md). DATA: every value interpolated anywhere in
+  // the cells [lo, hi] (per axis, inclusive) lies in their grid points' range, widened by
+  // kInterpolationPad; the cells add nothing when MaterialModel::empty_on() says so for it
+  // (all of its values transparent, and colourless where that counts, at every gradient
+  // magnitude, shaded or not). A NaN grid point leaves the decision to rendering. COLOR
+  // pipelines with the tent: when no grid point the cells' interpolation can read is
+  // visible (near_, below).
+  bool cells_empty(const std::array<std::int64_t, 3>& lo, const std::array<std::int64_t, 3>& hi) const noexcept {
+    if (color_) {
+      for (std::int64_t k = lo[2]; k <= hi[2] + 1; ++k)
+        for (std::int64_t j = lo[1]; j <= hi[1] + 1; ++j)
+          for (std::int64_t i = lo[0]; i <= hi[0] + 1; ++i)
+            if (near_[volume_.index(i, j, k)]) return false;
+      return true;
+    }
+    double a = INFINITY, b = -INFINITY;
+    for (std::int64_t k = lo[2]; k <= hi[2] + 1; ++k)
+      for (std::int64_t j = lo[1]; j <= hi[1] + 1; ++j)
+        for (std::int64_t i = lo[0]; i <= hi[0] + 1; ++i) {
+          const double f = volume_.at(i, j, k);
+          if (std::isnan(f)) return false;
+          a = std::min(a, f), b = std::max(b, f);
+        }
+    const double pad = kInterpolationPad * std::max(std::fabs(a), std::fabs(b));
+    return model_.empty_on(a - pad, b + pad);
+  }
+
+  // COLOR pipelines with the tent: per grid point, whether it or a neighbour (3 x 3 x 3,
+  // and the outside of the grid under the zero boundary for points on its border) is
+  // visible. The interpolation of a cell's points reads its 8 corners, but a point on a
+  // face is mapped to world coordinates and back (VolumeSampler::evaluate), which may land
+  // an ulp into the neighbouring cell and read the grid points beyond the face with a
+  // weight of about 1e-16. Visible: opacity, or colour where it counts without opacity
+  // (needs_zero_color) or where classified colours may be unbounded (colour times 0 must
+  // stay 0).
+  void build_visibility() {
+    const bool with_color = model_.needs_zero_color() || !model_.colours_bounded();
+    const std::vector<float> visible = sampler_->voxel_visibility(with_color);
+    const bool outside = sampler_->outside_visibility(with_color) != 0.0f;
+    const Dims& n = volume_.dims();
+    near_.assign(visible.size(), 0);
+    for (std::size_t p = 0; p < visible.size(); ++p) near_[p] = visible[p] != 0.0f;
+    // Three passes of a 3-wide maximum, one per axis.
+    std::vector<std::uint8_t> next(near_.size());
+    for (int a = 0; a < 3; ++a) {
+      const std::int64_t stride = a == 0 ? 1 : a == 1 ? n[0] : n[0] * n[1];
+      for (std::int64_t k = 0; k < n[2]; ++k)
+        for (std::int64_t j = 0; j < n[1]; ++j)
+          for (std::int64_t i = 0; i < n[0]; ++i) {
+            const std::int64_t c = a == 0 ? i : a == 1 ? j : k;
+            const std::size_t p = volume_.index(i, j, k);
+            std::uint8_t v = near_[p];
+            if (c > 0) v |= near_[p - std::size_t(stride)];
+            if (c + 1 < n[a]) v |= near_[p + std::size_t(stride)];
+            if (outside && (c == 0 || c + 1 == n[a])) v = 1;
+            next[p] = v;
+          }
+      near_.swap(next);
+    }
   }
 
   // Polygons of one cell meet at vertices that the clipping computed separately: vertices
@@ -722,9 +782,10 @@ class Projector {
   Compositor compositor_;
   TileGrid grid_;
   std::optional<VolumeSampler> sampler_;
-  std::vector<float> visible_;  // COLOR pipelines with the tent: grid points that can contribute
+  std::vector<std::uint8_t> near_;  // COLOR pipelines with the tent: see build_visibility()
   IntervalRule rule_;
   bool color_ = false, gradients_ = false, perspective_ = false, template_ready_ = false;
+  bool skip_ = true;  // skip the cells that add nothing
   int values_ = 1;
   std::array<std::vector<double>, 3> tx_, ty_, td_;
   struct TemplatePoly {
@@ -737,8 +798,8 @@ class Projector {
 
 }  // namespace
 
-Frame render_coherent_projection(const Spec& spec, const Volume& volume, const RenderOptions& options,
-                                 ProjectionCounts* counts) {
+Frame detail::render_coherent_projection(const Spec& spec, const Volume& volume, const RenderOptions& options,
+                                         ProjectionCounts* counts, bool skip) {
   for (int a = 0; a < 3; ++a)
     if (volume.dims()[a] < 2)
       throw Error(ErrorKind::Input, "coherent projection needs at least 2 samples per axis (dims " +
@@ -746,8 +807,13 @@ Frame render_coherent_projection(const Spec& spec, const Volume& volume, const R
                                         "x" + std::to_string(volume.dims()[2]) + ")");
   if (spec.optical_model == OpticalModel::Mip)
     throw Error(ErrorKind::Spec, "optical_model: mip (expected a compositing model for coherent projection)");
-  Projector projector(spec, volume, options);
+  Projector projector(spec, volume, options, skip);
   return projector.render(counts);
+}
+
+Frame render_coherent_projection(const Spec& spec, const Volume& volume, const RenderOptions& options,
+                                 ProjectionCounts* counts) {
+  return detail::render_coherent_projection(spec, volume, options, counts, true);
 }
 
 }  // namespace dvrdiff::splat

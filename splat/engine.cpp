@@ -62,6 +62,41 @@ MaterialModel::MaterialModel(const Spec& spec, const Volume& volume, const Camer
   world_units_ = spec.gradient.units == GradientUnits::World;
   weighted_ = spec.pipeline_order == PipelineOrder::ColorOpacityWeighted && !classifier_.output_associated();
   colors_associated_ = spec.pipeline_order == PipelineOrder::ColorOpacityWeighted || classifier_.output_associated();
+
+  // The skipping rule's facts about this frame (see empty()): whether a zero-opacity colour
+  // reaches a pixel, as IntervalRule and Compositor treat it.
+  const ColorLightingSpec& cl = spec.color_lighting;
+  colour_counts_ = spec.optical_model != OpticalModel::Absorption &&
+                   (cl.integration == ColorIntegration::Integrated ? colors_associated_
+                                                                   : cl.equation == CompositingEquation::Associated);
+  // Classified colours: the transfer function's and the surfaces' are in [0, 1] (spec
+  // validation), a gradient scaling table of colours multiplies them by at most its largest
+  // value; an AS transfer function times a surface divides by the opacity (unbounded).
+  const ClassificationSpec& c = spec.classification;
+  double scale = 1.0;
+  if (c.surface.type != SurfaceType::None && c.gradient_scaling_target == ScalingTarget::OpacityAndColor)
+    for (const auto& point : c.gradient_scaling) scale = std::max(scale, point[1]);
+  colours_bounded_ = scale <= kColourBound && !(c.color_domain == ColorDomain::Associative &&
+                                                c.surface.type != SurfaceType::None &&
+                                                c.combine != SurfaceCombine::Replace);
+  // Shading: c ka + sum over lights of cue (c kd (N.L) + ks (N.H)^n) light, with the depth
+  // cue over the lowest depth any point of the volume is shaded at (coherent projection
+  // clamps depths at 0, so 0 bounds them too).
+  if (plan.shading) {
+    const LightingSpec& l = cl.lighting;
+    double lowest = 0.0;
+    for (int m = 0; m < 8; ++m) {
+      Vec3d w;
+      for (int a = 0; a < 3; ++a) w[a] = volume.coordinate(a, (m >> a) & 1 ? volume.dims()[a] - 1 : 0);
+      lowest = std::min(lowest, depth(w));
+    }
+    const double denominator = l.depth_cue[0] + l.depth_cue[1] * lowest;
+    double lights = 0.0;
+    for (const Light& light : spec.scene.lights)
+      lights += std::max({light.color[0], light.color[1], light.color[2]});
+    shading_bounded_ = denominator > 0 && 1.0 / denominator <= kColourBound && l.ambient <= kColourBound &&
+                       l.diffuse <= kColourBound && l.specular <= kColourBound && lights <= kColourBound;
+  }
 }
 
 Vec3 MaterialModel::gradient(const Vec3& p) const noexcept {
@@ -106,9 +141,18 @@ Material MaterialModel::material(double f, const Vec3& g, double depth) const no
 }
 
 bool MaterialModel::grid_material(std::int64_t i, std::int64_t j, std::int64_t k, Material& out,
-                                  std::uint64_t& gradients) const noexcept {
+                                  std::uint64_t& gradients, bool skip) const noexcept {
   const double f = volume_.at(i, j, k);
   const Vec3d w{volume_.coordinate(0, i), volume_.coordinate(1, j), volume_.coordinate(2, k)};
+  if (!skip) {  // everything, as if every voxel could be seen
+    Vec3 g{0, 0, 0};
+    if (plan_.gradients) {
+      g = grid_gradient(i, j, k);
+      ++gradients;
+    }
+    out = material(f, g, depth(w));
+    return true;
+  }
   if (plan_.gradient_magnitude) {
     if (empty_on(f, f)) return false;  // whatever the gradient
     const Vec3 g = grid_gradient(i, j, k);
@@ -116,7 +160,7 @@ bool MaterialModel::grid_material(std::int64_t i, std::int64_t j, std::int64_t k
     out = material(f, g, depth(w));
   } else {
     const Material m = classifier_.classify(f, 0.0);
-    if (empty(m)) return false;
+    if (empty_before_shading(m)) return false;
     Vec3 g{0, 0, 0};
     if (plan_.shading) {
       g = grid_gradient(i, j, k);

@@ -33,7 +33,17 @@
 #include "core/volume.hpp"
 #include "splat/visibility.hpp"
 
+namespace dvrdiff::splat {
+struct ProjectionCounts;
+}
+
 namespace dvrdiff::splat::detail {
+
+// The renderers with the skipping of what adds nothing (empty voxels and cells) on or off: off is the reference the skipping is tested
+// against (images and records bit-identical; splat.hpp's render_without_skipping).
+Frame render_gaussian_splatting(const Spec& spec, const Volume& volume, const RenderOptions& options, bool skip);
+Frame render_coherent_projection(const Spec& spec, const Volume& volume, const RenderOptions& options,
+                                 ProjectionCounts* counts, bool skip);
 
 inline constexpr int kTile = 16;
 
@@ -202,15 +212,46 @@ class MaterialModel {
   const Plan& plan() const noexcept { return plan_; }
   // Whether the contributions' colours are associated (an AS transfer function or COLOR_OW).
   bool colors_associated() const noexcept { return colors_associated_; }
-  // Whether colour counts where opacity is 0 (then empty means transparent and colourless).
+  // The plan's rule: whether colour counts where opacity is 0 (empty-space bounds).
   bool needs_zero_color() const noexcept { return plan_.empty_space_needs_zero_color; }
+
+  // The skipping rule (docs/splat.md, "Skipping what adds nothing"). A voxel or an interval
+  // whose material (classified, shaded, COLOR_OW-weighted) is m contributes exactly nothing
+  // to any pixel (no colour, no opacity, no record) when m.a == 0 and either its colour is 0
+  // or the compositing multiplies a zero-opacity colour by 0 (INTEG with unassociated
+  // colours: C alpha(l) = 0; DISC/CONST with Eq. 4: C alpha = 0; the absorption model drops
+  // colour) and the colour is finite (0 times infinity is NaN, which would show).
   bool empty(const Material& m) const noexcept {
-    return m.a == 0 && (!needs_zero_color() || (m.r == 0 && m.g == 0 && m.b == 0));
+    if (m.a != 0) return false;  // also NaN
+    if (m.r == 0 && m.g == 0 && m.b == 0) return true;
+    return !colour_counts_ && std::isfinite(m.r) && std::isfinite(m.g) && std::isfinite(m.b);
   }
-  // Whether every value in [lo, hi] is empty for every gradient magnitude.
+  // Whether a grid point classified as m (before shading and COLOR_OW weighting) is empty
+  // after them, decided without its gradient. Shading keeps the opacity; a transparent
+  // point's shaded colour is 0 when colours are associated (S = shaded C times alpha = 0) or
+  // COLOR_OW weighs them (C alpha = 0), and otherwise Phong's specular term (the light's
+  // colour, not the material's) can make it non-zero: then it only adds nothing when the
+  // compositing drops a zero-opacity colour. Every such product is of finite values because
+  // the frame's shading is bounded (shading_bounded_) and the classified colour is at most
+  // kColourBound.
+  bool empty_before_shading(const Material& m) const noexcept {
+    if (!plan_.shading) return empty(weighted_ ? Material{m.r * m.a, m.g * m.a, m.b * m.a, m.a} : m);
+    if (m.a != 0 || !shading_bounded_ || !bounded(m)) return false;
+    return classifier_.output_associated() || weighted_ || !colour_counts_;
+  }
+  // Whether every value in [lo, hi] gives an empty material at every gradient magnitude,
+  // after shading and weighting (the same argument as empty_before_shading(), for a range:
+  // transparent_on, colorless_on and the frame's bounds on classified colours).
   bool empty_on(double lo, double hi) const noexcept {
-    return classifier_.transparent_on(lo, hi) && (!needs_zero_color() || classifier_.colorless_on(lo, hi));
+    if (!classifier_.transparent_on(lo, hi) || !colours_bounded_ || (plan_.shading && !shading_bounded_)) return false;
+    if (!colour_counts_ || weighted_) return true;
+    return plan_.shading ? classifier_.output_associated() : classifier_.colorless_on(lo, hi);
   }
+  // Whether a zero-opacity colour can reach a pixel (see empty()).
+  bool colour_counts() const noexcept { return colour_counts_; }
+  // Whether every classified colour is at most kColourBound, and shaded colours stay finite
+  // (then empty_on() can decide on value ranges; COLOR pipelines count colour otherwise).
+  bool colours_bounded() const noexcept { return colours_bounded_ && (!plan_.shading || shading_bounded_); }
 
   // The gradient (index units) at an index-space point, by the spec's method.
   Vec3 gradient(const Vec3& p) const noexcept;
@@ -220,11 +261,11 @@ class MaterialModel {
   // Classifies value f with index-space gradient g (read only when the plan has
   // gradients) and shades it at `depth`; COLOR_OW colours come out premultiplied.
   Material material(double f, const Vec3& g, double depth) const noexcept;
-  // The material of grid point (i, j, k), or false when it is empty; computes the gradient
+  // The material of grid point (i, j, k), or false when it is empty(); computes the gradient
   // only when shading or the classification needs it, and only for points that can be
-  // visible (counted in `gradients`).
+  // visible (counted in `gradients`). Without `skip`, every point's material (true).
   bool grid_material(std::int64_t i, std::int64_t j, std::int64_t k, Material& out,
-                     std::uint64_t& gradients) const noexcept;
+                     std::uint64_t& gradients, bool skip = true) const noexcept;
   // Distance of a world point from the image plane.
   double depth(const Vec3d& world) const noexcept {
     return (world[0] - eye_[0]) * forward_[0] + (world[1] - eye_[1]) * forward_[1] +
@@ -233,6 +274,14 @@ class MaterialModel {
 
  private:
   Material shade(Material m, const Vec3& g, double depth) const noexcept;
+  static bool bounded(const Material& m) noexcept {
+    return std::fabs(m.r) <= kColourBound && std::fabs(m.g) <= kColourBound && std::fabs(m.b) <= kColourBound;
+  }
+
+  // Bounds that keep every product of the skipping argument finite: classified colours,
+  // the Phong coefficients, the depth cue 1 / (k1 + k2 d) over the volume's depths and the
+  // lights' summed colour, each at most 1e6, keep a shaded colour below 1e30 (float: 3.4e38).
+  static constexpr double kColourBound = 1e6;
 
   const Volume& volume_;
   const Spec& spec_;
@@ -243,7 +292,15 @@ class MaterialModel {
   Vec3 inverse_spacing_{1, 1, 1};
   Vec3d eye_{}, forward_{};
   bool world_units_ = false, weighted_ = false, colors_associated_ = false;
+  bool colour_counts_ = true, colours_bounded_ = false, shading_bounded_ = false;
 };
+
+// Coherent projection interpolates a cell's scalars in double from its corners: trilinear
+// weights of points clamped to the cell and convex (barycentric) combinations across the
+// polygons, so every value lies in the corners' range up to a few rounding errors of
+// 2^-53 times the largest corner magnitude. Ranges widen by this much relative to that
+// magnitude (10^6 times more) before they are asked whether they are empty.
+inline constexpr double kInterpolationPad = 1e-9;
 
 // The smallest distance between neighbouring grid lines (world units): the voxel unit of
 // lengths and of the opacity correction.

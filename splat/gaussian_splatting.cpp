@@ -33,6 +33,8 @@ struct VoxelItem {
   std::int64_t sheet = 0;
   bool visible = false;
   bool gradient = false;
+  bool skipped = false;  // found empty and not projected
+  bool empty = false;    // without skipping: projected although empty
 };
 
 // A pixel's sheet buffer: the splats of one sheet added (Westover). Optical depth W (finite
@@ -58,7 +60,7 @@ struct TileState {
 
 class Splatter {
  public:
-  Splatter(const Spec& spec, const Volume& volume, const RenderOptions& options)
+  Splatter(const Spec& spec, const Volume& volume, const RenderOptions& options, bool skip)
       : spec_(spec), volume_(volume), options_(options), plan_(make_plan(spec, options)),
         camera_(spec.view, grid_box(volume), spec.image.width, spec.image.height),
         model_(spec, volume, camera_, plan_), compositor_(spec, plan_),
@@ -81,6 +83,7 @@ class Splatter {
               geometry_.inverse_ray_norm(camera_.ray(x + 0.5, y + 0.5).direction);
     }
     scalar_ = spec.pipeline_order == PipelineOrder::Data;
+    skip_ = skip;
   }
 
   Frame render() {
@@ -114,6 +117,7 @@ class Splatter {
       for (std::size_t q = 0; q < items.size(); ++q) {
         const VoxelItem& it = items[q];
         totals.gradient_evaluations += it.gradient;
+        totals.items_skipped += it.skipped;
         if (!it.visible) continue;
         ++totals.samples;
         Span tx, ty;
@@ -149,12 +153,16 @@ class Splatter {
 
  private:
   void prepare(const Traversal& order, std::int64_t n, VoxelItem& it) const {
-    it.visible = it.gradient = false;
+    it.visible = it.gradient = it.skipped = it.empty = false;
     const auto ijk = order.at(n, &it.sheet);
     std::uint64_t gradients = 0;
-    const bool live = model_.grid_material(ijk[0], ijk[1], ijk[2], it.m, gradients);
+    const bool live = model_.grid_material(ijk[0], ijk[1], ijk[2], it.m, gradients, skip_);
     it.gradient = gradients != 0;
-    if (!live) return;
+    if (!live) {
+      it.skipped = true;
+      return;
+    }
+    it.empty = !skip_ && model_.empty(it.m);
     it.world = {volume_.coordinate(0, ijk[0]), volume_.coordinate(1, ijk[1]), volume_.coordinate(2, ijk[2])};
     it.shape = geometry_.shape(it.world);
     if (!it.shape.visible) return;
@@ -203,7 +211,9 @@ class Splatter {
             length *= s.ray_norm * inverse_ray_norm_[std::size_t(y) * std::size_t(grid_.width) + std::size_t(x)];
           if (!(length > 0)) continue;
           if (sheets_) {
-            add_to_sheet(tile, p, it, terms, length, x, y, r2);
+            // A sheet holds the splats of its non-empty voxels: an empty one would add 0 to
+            // W and to the colour, and only blur the sheet's record.
+            if (!it.empty) add_to_sheet(tile, p, it, terms, length, x, y, r2);
             continue;
           }
           const Contribution c = rule(length);
@@ -317,11 +327,13 @@ class Splatter {
   double unit_ = 1, radius2_ = 4;
   std::vector<double> inverse_ray_norm_;  // perspective: 1 / |S^-1 r| per pixel
   bool sheets_ = false, power_ = true, scalar_ = true;
+  bool skip_ = true;  // skip the voxels that add nothing
 };
 
 }  // namespace
 
-Frame render_gaussian_splatting(const Spec& spec, const Volume& volume, const RenderOptions& options) {
+Frame detail::render_gaussian_splatting(const Spec& spec, const Volume& volume, const RenderOptions& options,
+                                        bool skip) {
   const FootprintSpec& fp = spec.reconstruction.footprint;
   if (spec.optical_model == OpticalModel::Mip)
     throw Error(ErrorKind::Spec, "optical_model: mip (expected a compositing model for Gaussian splatting)");
@@ -337,8 +349,12 @@ Frame render_gaussian_splatting(const Spec& spec, const Volume& volume, const Re
       throw Error(ErrorKind::Spec, "color_lighting.opacity_correction: none (sheet buffers add optical depths: "
                                    "expected power or exponential with reconstruction.footprint.sheet_buffer)");
   }
-  Splatter splatter(spec, volume, options);
+  Splatter splatter(spec, volume, options, skip);
   return splatter.render();
+}
+
+Frame render_gaussian_splatting(const Spec& spec, const Volume& volume, const RenderOptions& options) {
+  return detail::render_gaussian_splatting(spec, volume, options, true);
 }
 
 }  // namespace dvrdiff::splat

@@ -1,11 +1,14 @@
 #include "splat/splat.hpp"
 
 #include "splat/coherent_projection.hpp"
+#include "splat/engine_impl.hpp"
 #include "splat/gaussian_splatting.hpp"
 
 namespace dvrdiff::splat {
 
-Frame render(const Spec& spec, const Volume& volume, const RenderOptions& options) {
+namespace {
+
+Frame render_engine(const Spec& spec, const Volume& volume, const RenderOptions& options, bool skip) {
   if (spec.algorithm.engine != Engine::Splat)
     throw Error(ErrorKind::Spec, "algorithm.engine: raycast (expected splat for the object-order engine)");
   if (options.records && spec.image.supersampling != 1)
@@ -15,11 +18,22 @@ Frame render(const Spec& spec, const Volume& volume, const RenderOptions& option
     throw Error(ErrorKind::Spec, "image.supersampling: " + std::to_string(spec.image.supersampling) +
                                      " (expected 1: the object-order engine samples pixel centres)");
   switch (spec.reconstruction.footprint.profile) {
-    case FootprintProfile::CellProjection: return render_coherent_projection(spec, volume, options);
-    case FootprintProfile::Gaussian: return render_gaussian_splatting(spec, volume, options);
+    case FootprintProfile::CellProjection:
+      return detail::render_coherent_projection(spec, volume, options, nullptr, skip);
+    case FootprintProfile::Gaussian: return detail::render_gaussian_splatting(spec, volume, options, skip);
     case FootprintProfile::None: break;
   }
   throw Error(ErrorKind::Spec, "reconstruction.footprint.profile: NONE (expected GAUSSIAN or CELL_PROJECTION)");
+}
+
+}  // namespace
+
+Frame render(const Spec& spec, const Volume& volume, const RenderOptions& options) {
+  return render_engine(spec, volume, options, true);
+}
+
+Frame detail::render_without_skipping(const Spec& spec, const Volume& volume, const RenderOptions& options) {
+  return render_engine(spec, volume, options, false);
 }
 
 }  // namespace dvrdiff::splat

@@ -13,4 +13,11 @@ namespace dvrdiff::splat {
 // CELL_PROJECTION: coherent projection. GAUSSIAN: Gaussian splatting.
 Frame render(const Spec& spec, const Volume& volume, const RenderOptions& options = {});
 
+namespace detail {
+// The same render without skipping anything: every voxel or cell classified, shaded and
+// projected. The reference the skipping is tested against (images and records must be
+// bit-identical).
+Frame render_without_skipping(const Spec& spec, const Volume& volume, const RenderOptions& options = {});
+}  // namespace detail
+
 }  // namespace dvrdiff::splat

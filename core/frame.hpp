@@ -46,11 +46,12 @@ struct FrameStats {
   std::uint64_t voxels_classified = 0;   // COLOR pipelines: grid points classified per frame
   std::uint64_t early_terminations = 0;  // rays stopped by reconstruction.termination
   std::uint64_t records = 0;             // sample records kept
-  std::uint64_t macrocells = 0;          // macrocells of the empty-space bounds
+  std::uint64_t macrocells = 0;          // macrocells of the empty-space bounds (splat engine: of voxels or cells)
   std::uint64_t macrocells_empty = 0;    // of which empty for this classification
   std::uint64_t empty_space_queries = 0;  // Embree queries for non-empty intervals
   // The object-order engine: voxels (Gaussian splatting) or cells (coherent projection)
-  // never projected because they add nothing for this frame's classification (docs/splat.md).
+  // never projected because they add nothing for this frame's classification, found per
+  // macrocell or one by one (docs/splat.md).
   std::uint64_t items_skipped = 0;
 
   // Adds o's per-ray and per-sample counters (rays ... empty_space_queries, except the

@@ -28,7 +28,7 @@ Plan make_plan(const Spec& spec, const RenderOptions& options) {
   if (!spec.algorithm.empty_space_bounds) {
     p.empty_space_reason = "turned off by algorithm.empty_space_bounds";
   } else if (p.engine == Engine::Splat) {
-    p.empty_space_reason = "the splat engine skips transparent voxels itself";
+    p.empty_space_reason = "the splat engine skips empty macrocells, voxels and cells itself";
   } else if (p.engine == Engine::Volpack) {
     p.empty_space_reason = "VolPack skips transparent voxels with its own run-length encoding";
   } else if (model == OpticalModel::Mip) {

@@ -125,16 +125,32 @@ class Projector {
     std::vector<std::size_t> busy;
     FrameStats totals;
     ProjectionCounts local;
+    // Macrocells of cells that cannot contribute are never visited (see cells_empty()).
+    MacrocellMask mask;
+    const bool masked = skip_ && (!color_ || !near_.empty());
+    if (masked) {
+      const Dims& n = volume_.dims();
+      mask.build(arena, {n[0] - 1, n[1] - 1, n[2] - 1},
+                 [&](const std::array<std::int64_t, 3>& lo, const std::array<std::int64_t, 3>& hi) {
+                   return cells_empty(lo, hi);
+                 });
+      totals.macrocells = mask.empty.size();
+      totals.macrocells_empty = mask.empty_count;
+    }
+    PositionStream stream(order, masked ? &mask : nullptr);
+    totals.items_skipped = std::uint64_t(order.size() - stream.total());
+    std::vector<std::int64_t> positions;
     const std::int64_t chunk = template_ready_ ? (std::int64_t(1) << 16) : (std::int64_t(1) << 13);
     const std::int64_t block = 1024;
-    const std::size_t chunks = std::size_t((order.size() + chunk - 1) / chunk);
-    for (std::int64_t n0 = 0; n0 < order.size(); n0 += chunk) {
-      const std::int64_t n1 = std::min(order.size(), n0 + chunk);
-      items.resize(std::size_t(n1 - n0));
-      const std::size_t blocks = std::size_t((n1 - n0 + block - 1) / block);
+    const std::size_t chunks = std::size_t((stream.total() + chunk - 1) / chunk);
+    std::size_t done = 0;
+    while (stream.next(positions, std::size_t(chunk))) {
+      const std::int64_t count = std::int64_t(positions.size());
+      items.resize(positions.size());
+      const std::size_t blocks = std::size_t((count + block - 1) / block);
       parallel(arena, blocks, [&](std::size_t b) {
-        const std::int64_t b0 = n0 + std::int64_t(b) * block, b1 = std::min(n1, b0 + block);
-        for (std::int64_t m = b0; m < b1; ++m) prepare(order.at(m), items[std::size_t(m - n0)]);
+        const std::int64_t b0 = std::int64_t(b) * block, b1 = std::min(count, b0 + block);
+        for (std::int64_t m = b0; m < b1; ++m) prepare(order.at(positions[std::size_t(m)]), items[std::size_t(m)]);
       });
       busy.clear();
       for (std::size_t q = 0; q < items.size(); ++q) {
@@ -159,7 +175,7 @@ class Projector {
         render_tile(t, tiles[t], items, bins[t]);
         bins[t].clear();
       });
-      if (options_.progress) options_.progress(std::size_t((n1 + chunk - 1) / chunk), chunks);
+      if (options_.progress) options_.progress(++done, chunks);
     }
 
     Frame frame = gather_frame(grid_, compositor_, tiles, totals, threads, options_.records);
@@ -785,7 +801,7 @@ class Projector {
   std::vector<std::uint8_t> near_;  // COLOR pipelines with the tent: see build_visibility()
   IntervalRule rule_;
   bool color_ = false, gradients_ = false, perspective_ = false, template_ready_ = false;
-  bool skip_ = true;  // skip the cells that add nothing
+  bool skip_ = true;  // skip what adds nothing (empty cells and macrocells)
   int values_ = 1;
   std::array<std::vector<double>, 3> tx_, ty_, td_;
   struct TemplatePoly {

@@ -15,6 +15,74 @@ Traversal::Traversal(const AxisOrder& order, std::array<int, 3> nesting, bool re
   }
 }
 
+PositionStream::PositionStream(const Traversal& order, const MacrocellMask* mask) : order_(order), mask_(mask) {
+  const auto& nest = order.nesting();
+  const auto& inner = order.order()[std::size_t(nest[2])];
+  inner_ = std::int64_t(inner.size());
+  rows_ = inner_ > 0 ? order.size() / inner_ : 0;
+  if (!mask_) {
+    runs_.push_back({0, inner_, 0});
+    total_ = order.size();
+    return;
+  }
+  for (std::int64_t p = 0; p < inner_; ++p) {
+    const std::int64_t block = inner[std::size_t(p)] / MacrocellMask::kSize;
+    if (runs_.empty() || runs_.back().block != block) runs_.push_back({p, p, block});
+    runs_.back().last = p + 1;
+  }
+  for (std::int64_t r = 0; r < rows_; ++r)
+    for (const Run& run : runs_)
+      if (visible(r, run)) total_ += run.last - run.first;
+}
+
+bool PositionStream::visible(std::int64_t row, const Run& run) const noexcept {
+  if (!mask_) return true;
+  const auto& nest = order_.nesting();
+  const auto& mid = order_.order()[std::size_t(nest[1])];
+  const std::int64_t mids = std::int64_t(mid.size());
+  std::array<std::int64_t, 3> block{};
+  block[std::size_t(nest[0])] = order_.order()[std::size_t(nest[0])][std::size_t(row / mids)] / MacrocellMask::kSize;
+  block[std::size_t(nest[1])] = mid[std::size_t(row % mids)] / MacrocellMask::kSize;
+  block[std::size_t(nest[2])] = run.block;
+  return mask_->empty[mask_->index(block[0], block[1], block[2])] == 0;
+}
+
+bool PositionStream::advance(std::int64_t& first, std::int64_t& last) {
+  const bool reversed = order_.reversed();
+  const std::int64_t runs = std::int64_t(runs_.size());
+  while (row_ < rows_) {
+    const std::int64_t r = reversed ? rows_ - 1 - row_ : row_;
+    while (run_ < runs) {
+      const Run& run = runs_[std::size_t(reversed ? runs - 1 - run_ : run_)];
+      ++run_;
+      if (visible(r, run)) {
+        first = r * inner_ + run.first, last = r * inner_ + run.last;
+        return true;
+      }
+    }
+    run_ = 0;
+    ++row_;
+  }
+  return false;
+}
+
+bool PositionStream::next(std::vector<std::int64_t>& out, std::size_t max) {
+  out.clear();
+  while (out.size() < max) {
+    if (at_ == end_) {
+      std::int64_t first = 0, last = 0;
+      if (!advance(first, last)) break;
+      // Traversal positions: a reversed traversal runs the forward positions backwards.
+      if (order_.reversed()) at_ = order_.size() - last, end_ = order_.size() - first;
+      else at_ = first, end_ = last;
+    }
+    const std::int64_t take = std::min<std::int64_t>(end_ - at_, std::int64_t(max - out.size()));
+    for (std::int64_t q = 0; q < take; ++q) out.push_back(at_ + q);
+    at_ += take;
+  }
+  return !out.empty();
+}
+
 int principal_axis(const Camera& camera, const Volume& volume) noexcept {
   int best = 2;
   double m = -1;

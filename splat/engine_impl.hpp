@@ -39,7 +39,8 @@ struct ProjectionCounts;
 
 namespace dvrdiff::splat::detail {
 
-// The renderers with the skipping of what adds nothing (empty voxels and cells) on or off: off is the reference the skipping is tested
+// The renderers with the skipping of what adds nothing (empty voxels and cells, empty
+// macrocells) on or off: off is the reference the skipping is tested
 // against (images and records bit-identical; splat.hpp's render_without_skipping).
 Frame render_gaussian_splatting(const Spec& spec, const Volume& volume, const RenderOptions& options, bool skip);
 Frame render_coherent_projection(const Spec& spec, const Volume& volume, const RenderOptions& options,
@@ -95,6 +96,8 @@ class Traversal {
     return ijk;
   }
   const std::array<int, 3>& nesting() const noexcept { return nesting_; }
+  const AxisOrder& order() const noexcept { return order_; }
+  bool reversed() const noexcept { return reversed_; }
 
  private:
   AxisOrder order_;
@@ -102,6 +105,53 @@ class Traversal {
   std::array<std::int64_t, 3> count_{};
   std::int64_t size_ = 0;
   bool reversed_ = false;
+};
+
+// Macrocells over the items of a traversal (voxels or cells): blocks of kSize items per
+// axis, the last one per axis thinner, each empty for this frame or not. Built in parallel,
+// one block per task, so the mask does not depend on the threads.
+struct MacrocellMask {
+  static constexpr std::int64_t kSize = 8;
+  std::array<std::int64_t, 3> count{0, 0, 0};  // macrocells per axis
+  std::vector<std::uint8_t> empty;              // per macrocell, x fastest
+  std::uint64_t empty_count = 0;
+
+  std::size_t index(std::int64_t bi, std::int64_t bj, std::int64_t bk) const noexcept {
+    return std::size_t(bi + count[0] * (bj + count[1] * bk));
+  }
+  // Marks every macrocell of a grid of `items` per axis with is_empty(lo, hi): the first
+  // and last item index per axis (inclusive).
+  template <class Fn>
+  void build(tbb::task_arena& arena, const std::array<std::int64_t, 3>& items, const Fn& is_empty);
+};
+
+// The traversal positions to visit, in traversal order, handed out in chunks: every
+// position, or with a mask only those of items in non-empty macrocells. The inner loop of
+// the traversal crosses the macrocells of its axis in runs of consecutive positions; a run
+// of an empty macrocell is passed over whole.
+class PositionStream {
+ public:
+  PositionStream(const Traversal& order, const MacrocellMask* mask);
+  // The number of positions the stream hands out in all.
+  std::int64_t total() const noexcept { return total_; }
+  // Fills `out` with the next positions, at most `max` of them; false when none are left.
+  bool next(std::vector<std::int64_t>& out, std::size_t max);
+
+ private:
+  struct Run {
+    std::int64_t first = 0, last = 0;  // inner-loop positions [first, last)
+    std::int64_t block = 0;            // the macrocell index on the inner axis
+  };
+  // The forward range [first, last) of the next row's run in stream order; false at the end.
+  bool advance(std::int64_t& first, std::int64_t& last);
+  bool visible(std::int64_t row, const Run& run) const noexcept;
+
+  const Traversal& order_;
+  const MacrocellMask* mask_;
+  std::vector<Run> runs_;
+  std::int64_t rows_ = 0, inner_ = 0, total_ = 0;
+  std::int64_t row_ = 0, run_ = 0;  // the cursor, in stream order
+  std::int64_t at_ = 0, end_ = 0;   // the current range, in traversal positions
 };
 
 // The axis of the largest view-direction component in index units (|forward_a| / s_a).
@@ -342,6 +392,24 @@ Frame gather_frame(const TileGrid& grid, const Compositor& compositor, std::vect
   totals.threads = threads;
   totals.rays = std::uint64_t(grid.width) * std::uint64_t(grid.height);
   return frame;
+}
+
+template <class Fn>
+void MacrocellMask::build(tbb::task_arena& arena, const std::array<std::int64_t, 3>& items, const Fn& is_empty) {
+  for (int a = 0; a < 3; ++a) count[std::size_t(a)] = (items[std::size_t(a)] + kSize - 1) / kSize;
+  empty.assign(std::size_t(count[0] * count[1] * count[2]), 0);
+  parallel(arena, empty.size(), [&](std::size_t b) {
+    const std::int64_t bi = std::int64_t(b) % count[0], rest = std::int64_t(b) / count[0];
+    const std::int64_t bj = rest % count[1], bk = rest / count[1];
+    const std::array<std::int64_t, 3> block{bi, bj, bk};
+    std::array<std::int64_t, 3> lo{}, hi{};
+    for (std::size_t a = 0; a < 3; ++a) {
+      lo[a] = block[a] * kSize;
+      hi[a] = std::min(items[a], lo[a] + kSize) - 1;
+    }
+    empty[b] = is_empty(lo, hi) ? 1 : 0;
+  });
+  empty_count = std::uint64_t(std::count(empty.begin(), empty.end(), std::uint8_t(1)));
 }
 
 }  // namespace dvrdiff::splat::detail

@@ -104,14 +104,37 @@ class Splatter {
     std::vector<std::vector<std::uint32_t>> bins(grid_.count());
     std::vector<std::size_t> busy;
     FrameStats totals;
-    const std::size_t chunks = std::size_t((order.size() + kChunk - 1) / kChunk);
-    for (std::int64_t n0 = 0; n0 < order.size(); n0 += kChunk) {
-      const std::int64_t n1 = std::min(order.size(), n0 + kChunk);
-      items.resize(std::size_t(n1 - n0));
-      const std::size_t blocks = std::size_t((n1 - n0 + kBlock - 1) / kBlock);
+    // Macrocells of voxels whose value range is empty (MaterialModel::empty_on) are never
+    // visited; a NaN voxel (transparent and colourless) leaves its macrocell to the voxels.
+    MacrocellMask mask;
+    if (skip_) {
+      mask.build(arena, {volume_.dims()[0], volume_.dims()[1], volume_.dims()[2]},
+                 [&](const std::array<std::int64_t, 3>& lo, const std::array<std::int64_t, 3>& hi) {
+                   float a = INFINITY, b = -INFINITY;
+                   for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
+                     for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+                       for (std::int64_t i = lo[0]; i <= hi[0]; ++i) {
+                         const float f = volume_.at(i, j, k);
+                         if (std::isnan(f)) return false;
+                         a = std::min(a, f), b = std::max(b, f);
+                       }
+                   return model_.empty_on(a, b);
+                 });
+      totals.macrocells = mask.empty.size();
+      totals.macrocells_empty = mask.empty_count;
+    }
+    PositionStream stream(order, skip_ ? &mask : nullptr);
+    totals.items_skipped = std::uint64_t(order.size() - stream.total());
+    std::vector<std::int64_t> positions;
+    const std::size_t chunks = std::size_t((stream.total() + kChunk - 1) / kChunk);
+    std::size_t chunk = 0;
+    while (stream.next(positions, std::size_t(kChunk))) {
+      const std::int64_t count = std::int64_t(positions.size());
+      items.resize(positions.size());
+      const std::size_t blocks = std::size_t((count + kBlock - 1) / kBlock);
       parallel(arena, blocks, [&](std::size_t b) {
-        const std::int64_t b0 = n0 + std::int64_t(b) * kBlock, b1 = std::min(n1, b0 + kBlock);
-        for (std::int64_t m = b0; m < b1; ++m) prepare(order, m, items[std::size_t(m - n0)]);
+        const std::int64_t b0 = std::int64_t(b) * kBlock, b1 = std::min(count, b0 + kBlock);
+        for (std::int64_t m = b0; m < b1; ++m) prepare(order, positions[std::size_t(m)], items[std::size_t(m)]);
       });
       busy.clear();
       for (std::size_t q = 0; q < items.size(); ++q) {
@@ -136,7 +159,7 @@ class Splatter {
         splat_tile(t, tiles[t], items, bins[t]);
         bins[t].clear();
       });
-      if (options_.progress) options_.progress(std::size_t(n1 + kChunk - 1) / std::size_t(kChunk), chunks);
+      if (options_.progress) options_.progress(++chunk, chunks);
     }
     if (sheets_)
       parallel(arena, tiles.size(), [&](std::size_t t) {
@@ -327,7 +350,7 @@ class Splatter {
   double unit_ = 1, radius2_ = 4;
   std::vector<double> inverse_ray_norm_;  // perspective: 1 / |S^-1 r| per pixel
   bool sheets_ = false, power_ = true, scalar_ = true;
-  bool skip_ = true;  // skip the voxels that add nothing
+  bool skip_ = true;  // skip what adds nothing (empty voxels and macrocells)
 };
 
 }  // namespace

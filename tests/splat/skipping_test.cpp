@@ -1,7 +1,8 @@
 // Skipping what adds nothing in the object-order engine (docs/splat.md): voxels and cells
-// that are empty for the frame's classification. Every rendering is compared with the same
-// rendering without any skipping (detail::render_without_skipping): the same image and
-// sample records bit for bit, and the counters show that the skipping ran.
+// that are empty for the frame's classification, and whole macrocells of them. Every
+// rendering is compared with the same rendering without any skipping
+// (detail::render_without_skipping): the same image and sample records bit for bit, and
+// the counters show that the skipping ran.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -194,8 +195,12 @@ int compare_with_and_without_skipping(const std::string& preset) {
       EXPECT_LE(with.stats.samples, without.stats.samples) << what;
       EXPECT_LE(with.stats.gradient_evaluations, without.stats.gradient_evaluations) << what;
       EXPECT_EQ(without.stats.items_skipped, 0u) << what;
+      EXPECT_EQ(without.stats.macrocells, 0u) << what;
       if (v.skips) {
         EXPECT_GT(with.stats.items_skipped, 0u) << what;
+        EXPECT_GT(with.stats.macrocells_empty, 0u) << what;
+      } else {
+        EXPECT_EQ(with.stats.macrocells_empty, 0u) << what;
       }
       ++rendered;
     }
@@ -314,6 +319,7 @@ TEST(SplatSkipping, SkippingIsTheSameForAnyThreadCount) {
       EXPECT_TRUE(same_bits(one.image, many.image)) << preset << threads;
       EXPECT_TRUE(bitwise_equal(*one.records, *many.records)) << preset << threads;
       EXPECT_EQ(one.stats.items_skipped, many.stats.items_skipped) << preset << threads;
+      EXPECT_EQ(one.stats.macrocells_empty, many.stats.macrocells_empty) << preset << threads;
       EXPECT_EQ(one.stats.samples, many.stats.samples) << preset << threads;
       EXPECT_EQ(one.stats.intervals_composited, many.stats.intervals_composited) << preset << threads;
     }

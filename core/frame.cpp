@@ -19,7 +19,8 @@ Json FrameStats::to_json() const {
           {"macrocells", macrocells},
           {"macrocells_empty", macrocells_empty},
           {"empty_space_queries", empty_space_queries},
-          {"items_skipped", items_skipped}};
+          {"items_skipped", items_skipped},
+          {"tiles_terminated", tiles_terminated}};
   if (!kernel.empty()) j["kernel"] = kernel;
   return j;
 }

@@ -51,8 +51,10 @@ struct FrameStats {
   std::uint64_t empty_space_queries = 0;  // Embree queries for non-empty intervals
   // The object-order engine: voxels (Gaussian splatting) or cells (coherent projection)
   // never projected because they add nothing for this frame's classification, found per
-  // macrocell or one by one (docs/splat.md).
+  // macrocell or one by one (docs/splat.md); and the 16 x 16 tiles all of whose pixels
+  // passed reconstruction.termination (from then on they take no splats or cells).
   std::uint64_t items_skipped = 0;
+  std::uint64_t tiles_terminated = 0;
 
   // Adds o's per-ray and per-sample counters (rays ... empty_space_queries, except the
   // per-frame voxels_classified, macrocells and macrocells_empty) to these: merging the

@@ -86,6 +86,8 @@ bool owns_tie(double dx, double dy) noexcept { return dy > 0 || (dy == 0 && dx <
 struct TileState {
   std::vector<Pixel> pixels;
   std::vector<Vtx> scratch;
+  std::size_t culled = 0;  // pixels past the termination threshold
+  bool done = false;       // all of them: the tile takes no more cells
   FrameStats stats;
 };
 
@@ -166,6 +168,7 @@ class Projector {
         for (int y = ty.lo; y <= ty.hi; ++y)
           for (int x = tx.lo; x <= tx.hi; ++x) {
             const std::size_t t = std::size_t(y) * std::size_t(grid_.tiles_x) + std::size_t(x);
+            if (tiles[t].done) continue;  // every pixel past the termination threshold
             if (bins[t].empty()) busy.push_back(t);
             bins[t].push_back(std::uint32_t(q));
           }
@@ -178,6 +181,7 @@ class Projector {
       if (options_.progress) options_.progress(++done, chunks);
     }
 
+    for (const TileState& tile : tiles) totals.tiles_terminated += tile.done;
     Frame frame = gather_frame(grid_, compositor_, tiles, totals, threads, options_.records);
     if (color_) {
       totals.voxels_classified = std::uint64_t(volume_.sample_count());
@@ -575,6 +579,7 @@ class Projector {
     const Window win{x0, y0, x1, y1, x1 - x0};
     if (tile.pixels.empty()) tile.pixels.resize(std::size_t(win.x1 - win.x0) * std::size_t(win.y1 - win.y0));
     for (std::uint32_t q : bin) {
+      if (tile.done) break;  // no pixel takes more
       const CellItem& it = items[q];
       switch (it.kind) {
         case Kind::Template: {
@@ -697,7 +702,7 @@ class Projector {
         if (compositor_.culled(px)) continue;  // the pixel is already opaque enough
         double cosine = 1.0;
         if (perspective_ && poly) per_pixel_depths(item, *poly, cx, cy, s, cosine);
-        composite(px, s, cosine, item.source, tile.stats);
+        composite(px, s, cosine, item.source, tile);
       }
   }
 
@@ -759,11 +764,12 @@ class Projector {
         }
         const double cosine = r.direction[0] * camera_.forward()[0] + r.direction[1] * camera_.forward()[1] +
                               r.direction[2] * camera_.forward()[2];
-        composite(px, s, cosine, it.source, tile.stats);
+        composite(px, s, cosine, it.source, tile);
       }
   }
 
-  void composite(Pixel& px, const Sample& s, double cosine, std::uint32_t source, FrameStats& stats) const {
+  void composite(Pixel& px, const Sample& s, double cosine, std::uint32_t source, TileState& tile) const {
+    FrameStats& stats = tile.stats;
     const double t0 = std::max(s.tf, 0.0), t1 = std::max(s.tb, t0);
     Material front, back;
     if (color_) {
@@ -786,7 +792,18 @@ class Projector {
                           : float(rule_.averaging ? 0.5 * (s.f[0] + s.b[0]) : s.f[0]);
       rec.source = source;
     }
-    if (compositor_.add(px, c, rec)) ++stats.intervals_composited;
+    if (compositor_.add(px, c, rec)) {
+      ++stats.intervals_composited;
+      count_culled(px, tile);
+    }
+  }
+
+  // Front to back with termination < 1: a pixel that has just passed the threshold (it was
+  // not past it, or it would have been culled); when all of a tile's pixels have, the tile
+  // takes no more cells: they would all be culled, so the output is the same bits.
+  void count_culled(const Pixel& px, TileState& tile) const noexcept {
+    if (!skip_ || !compositor_.culled(px)) return;
+    tile.done = ++tile.culled == tile.pixels.size();
   }
 
   const Spec& spec_;
@@ -801,7 +818,7 @@ class Projector {
   std::vector<std::uint8_t> near_;  // COLOR pipelines with the tent: see build_visibility()
   IntervalRule rule_;
   bool color_ = false, gradients_ = false, perspective_ = false, template_ready_ = false;
-  bool skip_ = true;  // skip what adds nothing (empty cells and macrocells)
+  bool skip_ = true;  // skip what adds nothing (empty cells, macrocells, finished tiles)
   int values_ = 1;
   std::array<std::vector<double>, 3> tx_, ty_, td_;
   struct TemplatePoly {

@@ -40,8 +40,8 @@ struct ProjectionCounts;
 namespace dvrdiff::splat::detail {
 
 // The renderers with the skipping of what adds nothing (empty voxels and cells, empty
-// macrocells) on or off: off is the reference the skipping is tested
-// against (images and records bit-identical; splat.hpp's render_without_skipping).
+// macrocells, finished tiles) on or off: off is the reference the skipping is tested against
+// (images and records bit-identical; splat.hpp's render_without_skipping).
 Frame render_gaussian_splatting(const Spec& spec, const Volume& volume, const RenderOptions& options, bool skip);
 Frame render_coherent_projection(const Spec& spec, const Volume& volume, const RenderOptions& options,
                                  ProjectionCounts* counts, bool skip);

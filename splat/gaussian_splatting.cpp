@@ -55,6 +55,8 @@ struct TileState {
   std::vector<SheetPixel> sheet;
   std::vector<std::uint32_t> touched;
   std::int64_t current_sheet = -1;
+  std::size_t culled = 0;  // pixels past the termination threshold
+  bool done = false;       // all of them: the tile takes no more splats
   FrameStats stats;
 };
 
@@ -149,8 +151,10 @@ class Splatter {
           continue;
         for (int y = ty.lo; y <= ty.hi; ++y)
           for (int x = tx.lo; x <= tx.hi; ++x) {
-            auto& bin = bins[std::size_t(y) * std::size_t(grid_.tiles_x) + std::size_t(x)];
-            if (bin.empty()) busy.push_back(std::size_t(y) * std::size_t(grid_.tiles_x) + std::size_t(x));
+            const std::size_t t = std::size_t(y) * std::size_t(grid_.tiles_x) + std::size_t(x);
+            if (tiles[t].done) continue;  // every pixel past the termination threshold
+            auto& bin = bins[t];
+            if (bin.empty()) busy.push_back(t);
             bin.push_back(std::uint32_t(q));
           }
       }
@@ -166,6 +170,7 @@ class Splatter {
         if (!tiles[t].pixels.empty()) resolve_sheet(tiles[t]);
       });
 
+    for (const TileState& tile : tiles) totals.tiles_terminated += tile.done;
     Frame frame = gather_frame(grid_, compositor_, tiles, totals, threads, options_.records);
     totals.voxels_classified = plan_.voxel_classification ? std::uint64_t(volume_.sample_count()) : 0;
     frame.stats = totals;
@@ -204,6 +209,7 @@ class Splatter {
       if (sheets_) tile.sheet.resize(tile.pixels.size());
     }
     for (std::uint32_t q : bin) {
+      if (tile.done) break;  // no pixel takes more (the sheet buffer is resolved: see below)
       const VoxelItem& it = items[q];
       if (sheets_ && it.sheet != tile.current_sheet) {
         resolve_sheet(tile);
@@ -241,8 +247,10 @@ class Splatter {
           }
           const Contribution c = rule(length);
           Pixel& px = tile.pixels[p];
-          if (compositor_.add(px, c, compositor_.wants_record(px) ? record(it, x, y, r2) : SampleRecord{}))
+          if (compositor_.add(px, c, compositor_.wants_record(px) ? record(it, x, y, r2) : SampleRecord{})) {
             ++tile.stats.intervals_composited;
+            count_culled(tile, px);
+          }
         }
       }
     }
@@ -308,6 +316,16 @@ class Splatter {
     }
   }
 
+  // Front to back with termination < 1: a pixel that has just passed the threshold (it was
+  // not past it, or it would have been culled); when all of a tile's pixels have, the tile
+  // takes no more splats. Its pixels would cull every later splat, so the output is the
+  // same bits; in a sheet buffer a pixel's opacity changes only when the sheet is resolved,
+  // so a tile is only done right after a resolve, with nothing of the sheet pending.
+  void count_culled(TileState& tile, const Pixel& px) const noexcept {
+    if (!skip_ || !compositor_.culled(px)) return;
+    tile.done = ++tile.culled == tile.pixels.size();
+  }
+
   // The sheet's contribution: alpha = 1 - exp(-W), colour = (sum C tau l) alpha / W.
   void resolve_sheet(TileState& tile) const {
     for (std::uint32_t p : tile.touched) {
@@ -329,7 +347,10 @@ class Splatter {
         rec.scalar = float(sp.scalar / sp.length);
         rec.source = sp.source;
       }
-      if (compositor_.add(tile.pixels[p], c, rec)) ++tile.stats.intervals_composited;
+      if (compositor_.add(tile.pixels[p], c, rec)) {
+        ++tile.stats.intervals_composited;
+        count_culled(tile, tile.pixels[p]);
+      }
       sp = SheetPixel{};
     }
     tile.touched.clear();
@@ -350,7 +371,7 @@ class Splatter {
   double unit_ = 1, radius2_ = 4;
   std::vector<double> inverse_ray_norm_;  // perspective: 1 / |S^-1 r| per pixel
   bool sheets_ = false, power_ = true, scalar_ = true;
-  bool skip_ = true;  // skip what adds nothing (empty voxels and macrocells)
+  bool skip_ = true;  // skip what adds nothing (empty voxels, macrocells, finished tiles)
 };
 
 }  // namespace

@@ -15,8 +15,8 @@ Frame render(const Spec& spec, const Volume& volume, const RenderOptions& option
 
 namespace detail {
 // The same render without skipping anything: every voxel or cell classified, shaded and
-// projected, no macrocell passed over. The reference the skipping is tested against
-// (images and records must be bit-identical).
+// projected, no macrocell passed over, no tile closed at the termination threshold. The
+// reference the skipping is tested against (images and records must be bit-identical).
 Frame render_without_skipping(const Spec& spec, const Volume& volume, const RenderOptions& options = {});
 }  // namespace detail
 

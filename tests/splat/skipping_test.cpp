@@ -1,8 +1,8 @@
 // Skipping what adds nothing in the object-order engine (docs/splat.md): voxels and cells
-// that are empty for the frame's classification, and whole macrocells of them. Every
-// rendering is compared with the same rendering without any skipping
-// (detail::render_without_skipping): the same image and sample records bit for bit, and
-// the counters show that the skipping ran.
+// that are empty for the frame's classification, whole macrocells of them, and tiles whose
+// pixels have all passed the termination threshold. Every rendering is compared with the
+// same rendering without any skipping (detail::render_without_skipping): the same image and
+// sample records bit for bit, and the counters show that the skipping ran.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -196,6 +196,7 @@ int compare_with_and_without_skipping(const std::string& preset) {
       EXPECT_LE(with.stats.gradient_evaluations, without.stats.gradient_evaluations) << what;
       EXPECT_EQ(without.stats.items_skipped, 0u) << what;
       EXPECT_EQ(without.stats.macrocells, 0u) << what;
+      EXPECT_EQ(without.stats.tiles_terminated, 0u) << what;
       if (v.skips) {
         EXPECT_GT(with.stats.items_skipped, 0u) << what;
         EXPECT_GT(with.stats.macrocells_empty, 0u) << what;
@@ -320,10 +321,47 @@ TEST(SplatSkipping, SkippingIsTheSameForAnyThreadCount) {
       EXPECT_TRUE(bitwise_equal(*one.records, *many.records)) << preset << threads;
       EXPECT_EQ(one.stats.items_skipped, many.stats.items_skipped) << preset << threads;
       EXPECT_EQ(one.stats.macrocells_empty, many.stats.macrocells_empty) << preset << threads;
+      EXPECT_EQ(one.stats.tiles_terminated, many.stats.tiles_terminated) << preset << threads;
       EXPECT_EQ(one.stats.samples, many.stats.samples) << preset << threads;
       EXPECT_EQ(one.stats.intervals_composited, many.stats.intervals_composited) << preset << threads;
     }
   }
+}
+
+// Front to back with termination < 1 on a dense, nearly opaque field: tiles whose pixels
+// have all passed the threshold take no more splats or cells, with the same output bits.
+// Lit coherent projection computes gradients per cell and tile: fewer of them show it.
+TEST(SplatSkipping, FinishedTilesTakeNoMoreWork) {
+  const int n = 12;
+  const Volume v({n, n, n}, std::vector<float>(std::size_t(n) * n * n, 100.0f));
+  RenderOptions options;
+  options.records = true;
+  for (const char* preset : {"splatting", "coherent-projection"})
+    for (bool sheets : {false, true}) {
+      if (sheets && std::string(preset) != "splatting") continue;
+      Spec s = base(preset);
+      s.image.width = s.image.height = 48;
+      s.view.eye = {0.5, 0.5, 2.5};
+      s.view.parallel_extent = 0.6;  // the volume fills the image
+      s.reconstruction.footprint.sheet_buffer = sheets;
+      s.color_lighting.direction = CompositingDirection::FrontToBack;
+      s.reconstruction.termination = 0.9;
+      s.classification.opacity = {{0, 0.6}, {255, 0.6}};
+      s.classification.color = {{0, 0.6, 0.3, 0.1}};
+      const bool cells = std::string(preset) == "coherent-projection";
+      if (cells) s.color_lighting.lighting.model = LightingModel::Phong;
+      const Frame with = render(s, v, options);
+      const Frame without = detail::render_without_skipping(s, v, options);
+      const std::string what = std::string(preset) + (sheets ? " sheets" : "");
+      EXPECT_TRUE(same_bits(with.image, without.image)) << what;
+      EXPECT_TRUE(bitwise_equal(*with.records, *without.records)) << what;
+      EXPECT_EQ(with.stats.intervals_composited, without.stats.intervals_composited) << what;
+      EXPECT_EQ(with.stats.tiles_terminated, 9u) << what;  // all 3 x 3 tiles
+      if (cells) {
+        EXPECT_LT(with.stats.gradient_evaluations, without.stats.gradient_evaluations / 2) << what;
+      }
+      for (const Rgba& p : with.image.pixels()) EXPECT_GE(p.a, 0.9f) << what;
+    }
 }
 
 }  // namespace

@@ -240,8 +240,8 @@ TEST(SplatSkipping, SpecularColourOfTransparentPointsIsKept) {
 }
 
 // Coherent projection interpolates in double: a cell whose corners all sit at the last
-// transparent value (40) gets values that round to just above it (40 + 7e-15: opacity about
-// 1e-17), so its corner range alone does not prove it empty. A constant 40 field, in three
+// transparent value (40) gets values that round to just above it (one ulp, 7e-15: an
+// opacity of 6e-18), so its corner range alone does not prove it empty. A constant 40 field, in three
 // views, with and without perspective: nothing may be skipped by the range [40, 40].
 TEST(SplatSkipping, InterpolationRoundingAboveTheCornerRangeIsKept) {
   const int n = 10;

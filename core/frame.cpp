@@ -18,7 +18,9 @@ Json FrameStats::to_json() const {
           {"records", records},
           {"macrocells", macrocells},
           {"macrocells_empty", macrocells_empty},
-          {"empty_space_queries", empty_space_queries}};
+          {"empty_space_queries", empty_space_queries},
+          {"items_skipped", items_skipped},
+          {"tiles_terminated", tiles_terminated}};
   if (!kernel.empty()) j["kernel"] = kernel;
   return j;
 }

@@ -33,7 +33,18 @@
 #include "core/volume.hpp"
 #include "splat/visibility.hpp"
 
+namespace dvrdiff::splat {
+struct ProjectionCounts;
+}
+
 namespace dvrdiff::splat::detail {
+
+// The renderers with the skipping of what adds nothing (empty voxels and cells, empty
+// macrocells, finished tiles) on or off: off is the reference the skipping is tested against
+// (images and records bit-identical; splat.hpp's render_without_skipping).
+Frame render_gaussian_splatting(const Spec& spec, const Volume& volume, const RenderOptions& options, bool skip);
+Frame render_coherent_projection(const Spec& spec, const Volume& volume, const RenderOptions& options,
+                                 ProjectionCounts* counts, bool skip);
 
 inline constexpr int kTile = 16;
 
@@ -85,6 +96,8 @@ class Traversal {
     return ijk;
   }
   const std::array<int, 3>& nesting() const noexcept { return nesting_; }
+  const AxisOrder& order() const noexcept { return order_; }
+  bool reversed() const noexcept { return reversed_; }
 
  private:
   AxisOrder order_;
@@ -92,6 +105,53 @@ class Traversal {
   std::array<std::int64_t, 3> count_{};
   std::int64_t size_ = 0;
   bool reversed_ = false;
+};
+
+// Macrocells over the items of a traversal (voxels or cells): blocks of kSize items per
+// axis, the last one per axis thinner, each empty for this frame or not. Built in parallel,
+// one block per task, so the mask does not depend on the threads.
+struct MacrocellMask {
+  static constexpr std::int64_t kSize = 8;
+  std::array<std::int64_t, 3> count{0, 0, 0};  // macrocells per axis
+  std::vector<std::uint8_t> empty;              // per macrocell, x fastest
+  std::uint64_t empty_count = 0;
+
+  std::size_t index(std::int64_t bi, std::int64_t bj, std::int64_t bk) const noexcept {
+    return std::size_t(bi + count[0] * (bj + count[1] * bk));
+  }
+  // Marks every macrocell of a grid of `items` per axis with is_empty(lo, hi): the first
+  // and last item index per axis (inclusive).
+  template <class Fn>
+  void build(tbb::task_arena& arena, const std::array<std::int64_t, 3>& items, const Fn& is_empty);
+};
+
+// The traversal positions to visit, in traversal order, handed out in chunks: every
+// position, or with a mask only those of items in non-empty macrocells. The inner loop of
+// the traversal crosses the macrocells of its axis in runs of consecutive positions; a run
+// of an empty macrocell is passed over whole.
+class PositionStream {
+ public:
+  PositionStream(const Traversal& order, const MacrocellMask* mask);
+  // The number of positions the stream hands out in all.
+  std::int64_t total() const noexcept { return total_; }
+  // Fills `out` with the next positions, at most `max` of them; false when none are left.
+  bool next(std::vector<std::int64_t>& out, std::size_t max);
+
+ private:
+  struct Run {
+    std::int64_t first = 0, last = 0;  // inner-loop positions [first, last)
+    std::int64_t block = 0;            // the macrocell index on the inner axis
+  };
+  // The forward range [first, last) of the next row's run in stream order; false at the end.
+  bool advance(std::int64_t& first, std::int64_t& last);
+  bool visible(std::int64_t row, const Run& run) const noexcept;
+
+  const Traversal& order_;
+  const MacrocellMask* mask_;
+  std::vector<Run> runs_;
+  std::int64_t rows_ = 0, inner_ = 0, total_ = 0;
+  std::int64_t row_ = 0, run_ = 0;  // the cursor, in stream order
+  std::int64_t at_ = 0, end_ = 0;   // the current range, in traversal positions
 };
 
 // The axis of the largest view-direction component in index units (|forward_a| / s_a).
@@ -202,15 +262,46 @@ class MaterialModel {
   const Plan& plan() const noexcept { return plan_; }
   // Whether the contributions' colours are associated (an AS transfer function or COLOR_OW).
   bool colors_associated() const noexcept { return colors_associated_; }
-  // Whether colour counts where opacity is 0 (then empty means transparent and colourless).
+  // The plan's rule: whether colour counts where opacity is 0 (empty-space bounds).
   bool needs_zero_color() const noexcept { return plan_.empty_space_needs_zero_color; }
+
+  // The skipping rule (docs/splat.md, "Skipping what adds nothing"). A voxel or an interval
+  // whose material (classified, shaded, COLOR_OW-weighted) is m contributes exactly nothing
+  // to any pixel (no colour, no opacity, no record) when m.a == 0 and either its colour is 0
+  // or the compositing multiplies a zero-opacity colour by 0 (INTEG with unassociated
+  // colours: C alpha(l) = 0; DISC/CONST with Eq. 4: C alpha = 0; the absorption model drops
+  // colour) and the colour is finite (0 times infinity is NaN, which would show).
   bool empty(const Material& m) const noexcept {
-    return m.a == 0 && (!needs_zero_color() || (m.r == 0 && m.g == 0 && m.b == 0));
+    if (m.a != 0) return false;  // also NaN
+    if (m.r == 0 && m.g == 0 && m.b == 0) return true;
+    return !colour_counts_ && std::isfinite(m.r) && std::isfinite(m.g) && std::isfinite(m.b);
   }
-  // Whether every value in [lo, hi] is empty for every gradient magnitude.
+  // Whether a grid point classified as m (before shading and COLOR_OW weighting) is empty
+  // after them, decided without its gradient. Shading keeps the opacity; a transparent
+  // point's shaded colour is 0 when colours are associated (S = shaded C times alpha = 0) or
+  // COLOR_OW weighs them (C alpha = 0), and otherwise Phong's specular term (the light's
+  // colour, not the material's) can make it non-zero: then it only adds nothing when the
+  // compositing drops a zero-opacity colour. Every such product is of finite values because
+  // the frame's shading is bounded (shading_bounded_) and the classified colour is at most
+  // kColourBound.
+  bool empty_before_shading(const Material& m) const noexcept {
+    if (!plan_.shading) return empty(weighted_ ? Material{m.r * m.a, m.g * m.a, m.b * m.a, m.a} : m);
+    if (m.a != 0 || !shading_bounded_ || !bounded(m)) return false;
+    return classifier_.output_associated() || weighted_ || !colour_counts_;
+  }
+  // Whether every value in [lo, hi] gives an empty material at every gradient magnitude,
+  // after shading and weighting (the same argument as empty_before_shading(), for a range:
+  // transparent_on, colorless_on and the frame's bounds on classified colours).
   bool empty_on(double lo, double hi) const noexcept {
-    return classifier_.transparent_on(lo, hi) && (!needs_zero_color() || classifier_.colorless_on(lo, hi));
+    if (!classifier_.transparent_on(lo, hi) || !colours_bounded_ || (plan_.shading && !shading_bounded_)) return false;
+    if (!colour_counts_ || weighted_) return true;
+    return plan_.shading ? classifier_.output_associated() : classifier_.colorless_on(lo, hi);
   }
+  // Whether a zero-opacity colour can reach a pixel (see empty()).
+  bool colour_counts() const noexcept { return colour_counts_; }
+  // Whether every classified colour is at most kColourBound, and shaded colours stay finite
+  // (then empty_on() can decide on value ranges; COLOR pipelines count colour otherwise).
+  bool colours_bounded() const noexcept { return colours_bounded_ && (!plan_.shading || shading_bounded_); }
 
   // The gradient (index units) at an index-space point, by the spec's method.
   Vec3 gradient(const Vec3& p) const noexcept;
@@ -220,11 +311,11 @@ class MaterialModel {
   // Classifies value f with index-space gradient g (read only when the plan has
   // gradients) and shades it at `depth`; COLOR_OW colours come out premultiplied.
   Material material(double f, const Vec3& g, double depth) const noexcept;
-  // The material of grid point (i, j, k), or false when it is empty; computes the gradient
+  // The material of grid point (i, j, k), or false when it is empty(); computes the gradient
   // only when shading or the classification needs it, and only for points that can be
-  // visible (counted in `gradients`).
+  // visible (counted in `gradients`). Without `skip`, every point's material (true).
   bool grid_material(std::int64_t i, std::int64_t j, std::int64_t k, Material& out,
-                     std::uint64_t& gradients) const noexcept;
+                     std::uint64_t& gradients, bool skip = true) const noexcept;
   // Distance of a world point from the image plane.
   double depth(const Vec3d& world) const noexcept {
     return (world[0] - eye_[0]) * forward_[0] + (world[1] - eye_[1]) * forward_[1] +
@@ -233,6 +324,14 @@ class MaterialModel {
 
  private:
   Material shade(Material m, const Vec3& g, double depth) const noexcept;
+  static bool bounded(const Material& m) noexcept {
+    return std::fabs(m.r) <= kColourBound && std::fabs(m.g) <= kColourBound && std::fabs(m.b) <= kColourBound;
+  }
+
+  // Bounds that keep every product of the skipping argument finite: classified colours,
+  // the Phong coefficients, the depth cue 1 / (k1 + k2 d) over the volume's depths and the
+  // lights' summed colour, each at most 1e6, keep a shaded colour below 1e30 (float: 3.4e38).
+  static constexpr double kColourBound = 1e6;
 
   const Volume& volume_;
   const Spec& spec_;
@@ -243,7 +342,15 @@ class MaterialModel {
   Vec3 inverse_spacing_{1, 1, 1};
   Vec3d eye_{}, forward_{};
   bool world_units_ = false, weighted_ = false, colors_associated_ = false;
+  bool colour_counts_ = true, colours_bounded_ = false, shading_bounded_ = false;
 };
+
+// Coherent projection interpolates a cell's scalars in double from its corners: trilinear
+// weights of points clamped to the cell and convex (barycentric) combinations across the
+// polygons, so every value lies in the corners' range up to a few rounding errors of
+// 2^-53 times the largest corner magnitude. Ranges widen by this much relative to that
+// magnitude (10^6 times more) before they are asked whether they are empty.
+inline constexpr double kInterpolationPad = 1e-9;
 
 // The smallest distance between neighbouring grid lines (world units): the voxel unit of
 // lengths and of the opacity correction.
@@ -285,6 +392,24 @@ Frame gather_frame(const TileGrid& grid, const Compositor& compositor, std::vect
   totals.threads = threads;
   totals.rays = std::uint64_t(grid.width) * std::uint64_t(grid.height);
   return frame;
+}
+
+template <class Fn>
+void MacrocellMask::build(tbb::task_arena& arena, const std::array<std::int64_t, 3>& items, const Fn& is_empty) {
+  for (int a = 0; a < 3; ++a) count[std::size_t(a)] = (items[std::size_t(a)] + kSize - 1) / kSize;
+  empty.assign(std::size_t(count[0] * count[1] * count[2]), 0);
+  parallel(arena, empty.size(), [&](std::size_t b) {
+    const std::int64_t bi = std::int64_t(b) % count[0], rest = std::int64_t(b) / count[0];
+    const std::int64_t bj = rest % count[1], bk = rest / count[1];
+    const std::array<std::int64_t, 3> block{bi, bj, bk};
+    std::array<std::int64_t, 3> lo{}, hi{};
+    for (std::size_t a = 0; a < 3; ++a) {
+      lo[a] = block[a] * kSize;
+      hi[a] = std::min(items[a], lo[a] + kSize) - 1;
+    }
+    empty[b] = is_empty(lo, hi) ? 1 : 0;
+  });
+  empty_count = std::uint64_t(std::count(empty.begin(), empty.end(), std::uint8_t(1)));
 }
 
 }  // namespace dvrdiff::splat::detail

@@ -33,6 +33,8 @@ struct VoxelItem {
   std::int64_t sheet = 0;
   bool visible = false;
   bool gradient = false;
+  bool skipped = false;  // found empty and not projected
+  bool empty = false;    // without skipping: projected although empty
 };
 
 // A pixel's sheet buffer: the splats of one sheet added (Westover). Optical depth W (finite
@@ -53,12 +55,14 @@ struct TileState {
   std::vector<SheetPixel> sheet;
   std::vector<std::uint32_t> touched;
   std::int64_t current_sheet = -1;
+  std::size_t culled = 0;  // pixels past the termination threshold
+  bool done = false;       // all of them: the tile takes no more splats
   FrameStats stats;
 };
 
 class Splatter {
  public:
-  Splatter(const Spec& spec, const Volume& volume, const RenderOptions& options)
+  Splatter(const Spec& spec, const Volume& volume, const RenderOptions& options, bool skip)
       : spec_(spec), volume_(volume), options_(options), plan_(make_plan(spec, options)),
         camera_(spec.view, grid_box(volume), spec.image.width, spec.image.height),
         model_(spec, volume, camera_, plan_), compositor_(spec, plan_),
@@ -81,6 +85,7 @@ class Splatter {
               geometry_.inverse_ray_norm(camera_.ray(x + 0.5, y + 0.5).direction);
     }
     scalar_ = spec.pipeline_order == PipelineOrder::Data;
+    skip_ = skip;
   }
 
   Frame render() {
@@ -101,19 +106,43 @@ class Splatter {
     std::vector<std::vector<std::uint32_t>> bins(grid_.count());
     std::vector<std::size_t> busy;
     FrameStats totals;
-    const std::size_t chunks = std::size_t((order.size() + kChunk - 1) / kChunk);
-    for (std::int64_t n0 = 0; n0 < order.size(); n0 += kChunk) {
-      const std::int64_t n1 = std::min(order.size(), n0 + kChunk);
-      items.resize(std::size_t(n1 - n0));
-      const std::size_t blocks = std::size_t((n1 - n0 + kBlock - 1) / kBlock);
+    // Macrocells of voxels whose value range is empty (MaterialModel::empty_on) are never
+    // visited; a NaN voxel (transparent and colourless) leaves its macrocell to the voxels.
+    MacrocellMask mask;
+    if (skip_) {
+      mask.build(arena, {volume_.dims()[0], volume_.dims()[1], volume_.dims()[2]},
+                 [&](const std::array<std::int64_t, 3>& lo, const std::array<std::int64_t, 3>& hi) {
+                   float a = INFINITY, b = -INFINITY;
+                   for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
+                     for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+                       for (std::int64_t i = lo[0]; i <= hi[0]; ++i) {
+                         const float f = volume_.at(i, j, k);
+                         if (std::isnan(f)) return false;
+                         a = std::min(a, f), b = std::max(b, f);
+                       }
+                   return model_.empty_on(a, b);
+                 });
+      totals.macrocells = mask.empty.size();
+      totals.macrocells_empty = mask.empty_count;
+    }
+    PositionStream stream(order, skip_ ? &mask : nullptr);
+    totals.items_skipped = std::uint64_t(order.size() - stream.total());
+    std::vector<std::int64_t> positions;
+    const std::size_t chunks = std::size_t((stream.total() + kChunk - 1) / kChunk);
+    std::size_t chunk = 0;
+    while (stream.next(positions, std::size_t(kChunk))) {
+      const std::int64_t count = std::int64_t(positions.size());
+      items.resize(positions.size());
+      const std::size_t blocks = std::size_t((count + kBlock - 1) / kBlock);
       parallel(arena, blocks, [&](std::size_t b) {
-        const std::int64_t b0 = n0 + std::int64_t(b) * kBlock, b1 = std::min(n1, b0 + kBlock);
-        for (std::int64_t m = b0; m < b1; ++m) prepare(order, m, items[std::size_t(m - n0)]);
+        const std::int64_t b0 = std::int64_t(b) * kBlock, b1 = std::min(count, b0 + kBlock);
+        for (std::int64_t m = b0; m < b1; ++m) prepare(order, positions[std::size_t(m)], items[std::size_t(m)]);
       });
       busy.clear();
       for (std::size_t q = 0; q < items.size(); ++q) {
         const VoxelItem& it = items[q];
         totals.gradient_evaluations += it.gradient;
+        totals.items_skipped += it.skipped;
         if (!it.visible) continue;
         ++totals.samples;
         Span tx, ty;
@@ -122,8 +151,10 @@ class Splatter {
           continue;
         for (int y = ty.lo; y <= ty.hi; ++y)
           for (int x = tx.lo; x <= tx.hi; ++x) {
-            auto& bin = bins[std::size_t(y) * std::size_t(grid_.tiles_x) + std::size_t(x)];
-            if (bin.empty()) busy.push_back(std::size_t(y) * std::size_t(grid_.tiles_x) + std::size_t(x));
+            const std::size_t t = std::size_t(y) * std::size_t(grid_.tiles_x) + std::size_t(x);
+            if (tiles[t].done) continue;  // every pixel past the termination threshold
+            auto& bin = bins[t];
+            if (bin.empty()) busy.push_back(t);
             bin.push_back(std::uint32_t(q));
           }
       }
@@ -132,13 +163,14 @@ class Splatter {
         splat_tile(t, tiles[t], items, bins[t]);
         bins[t].clear();
       });
-      if (options_.progress) options_.progress(std::size_t(n1 + kChunk - 1) / std::size_t(kChunk), chunks);
+      if (options_.progress) options_.progress(++chunk, chunks);
     }
     if (sheets_)
       parallel(arena, tiles.size(), [&](std::size_t t) {
         if (!tiles[t].pixels.empty()) resolve_sheet(tiles[t]);
       });
 
+    for (const TileState& tile : tiles) totals.tiles_terminated += tile.done;
     Frame frame = gather_frame(grid_, compositor_, tiles, totals, threads, options_.records);
     totals.voxels_classified = plan_.voxel_classification ? std::uint64_t(volume_.sample_count()) : 0;
     frame.stats = totals;
@@ -149,12 +181,16 @@ class Splatter {
 
  private:
   void prepare(const Traversal& order, std::int64_t n, VoxelItem& it) const {
-    it.visible = it.gradient = false;
+    it.visible = it.gradient = it.skipped = it.empty = false;
     const auto ijk = order.at(n, &it.sheet);
     std::uint64_t gradients = 0;
-    const bool live = model_.grid_material(ijk[0], ijk[1], ijk[2], it.m, gradients);
+    const bool live = model_.grid_material(ijk[0], ijk[1], ijk[2], it.m, gradients, skip_);
     it.gradient = gradients != 0;
-    if (!live) return;
+    if (!live) {
+      it.skipped = true;
+      return;
+    }
+    it.empty = !skip_ && model_.empty(it.m);
     it.world = {volume_.coordinate(0, ijk[0]), volume_.coordinate(1, ijk[1]), volume_.coordinate(2, ijk[2])};
     it.shape = geometry_.shape(it.world);
     if (!it.shape.visible) return;
@@ -173,6 +209,7 @@ class Splatter {
       if (sheets_) tile.sheet.resize(tile.pixels.size());
     }
     for (std::uint32_t q : bin) {
+      if (tile.done) break;  // no pixel takes more (the sheet buffer is resolved: see below)
       const VoxelItem& it = items[q];
       if (sheets_ && it.sheet != tile.current_sheet) {
         resolve_sheet(tile);
@@ -203,13 +240,17 @@ class Splatter {
             length *= s.ray_norm * inverse_ray_norm_[std::size_t(y) * std::size_t(grid_.width) + std::size_t(x)];
           if (!(length > 0)) continue;
           if (sheets_) {
-            add_to_sheet(tile, p, it, terms, length, x, y, r2);
+            // A sheet holds the splats of its non-empty voxels: an empty one would add 0 to
+            // W and to the colour, and only blur the sheet's record.
+            if (!it.empty) add_to_sheet(tile, p, it, terms, length, x, y, r2);
             continue;
           }
           const Contribution c = rule(length);
           Pixel& px = tile.pixels[p];
-          if (compositor_.add(px, c, compositor_.wants_record(px) ? record(it, x, y, r2) : SampleRecord{}))
+          if (compositor_.add(px, c, compositor_.wants_record(px) ? record(it, x, y, r2) : SampleRecord{})) {
             ++tile.stats.intervals_composited;
+            count_culled(tile, px);
+          }
         }
       }
     }
@@ -275,6 +316,16 @@ class Splatter {
     }
   }
 
+  // Front to back with termination < 1: a pixel that has just passed the threshold (it was
+  // not past it, or it would have been culled); when all of a tile's pixels have, the tile
+  // takes no more splats. Its pixels would cull every later splat, so the output is the
+  // same bits; in a sheet buffer a pixel's opacity changes only when the sheet is resolved,
+  // so a tile is only done right after a resolve, with nothing of the sheet pending.
+  void count_culled(TileState& tile, const Pixel& px) const noexcept {
+    if (!skip_ || !compositor_.culled(px)) return;
+    tile.done = ++tile.culled == tile.pixels.size();
+  }
+
   // The sheet's contribution: alpha = 1 - exp(-W), colour = (sum C tau l) alpha / W.
   void resolve_sheet(TileState& tile) const {
     for (std::uint32_t p : tile.touched) {
@@ -296,7 +347,10 @@ class Splatter {
         rec.scalar = float(sp.scalar / sp.length);
         rec.source = sp.source;
       }
-      if (compositor_.add(tile.pixels[p], c, rec)) ++tile.stats.intervals_composited;
+      if (compositor_.add(tile.pixels[p], c, rec)) {
+        ++tile.stats.intervals_composited;
+        count_culled(tile, tile.pixels[p]);
+      }
       sp = SheetPixel{};
     }
     tile.touched.clear();
@@ -317,11 +371,13 @@ class Splatter {
   double unit_ = 1, radius2_ = 4;
   std::vector<double> inverse_ray_norm_;  // perspective: 1 / |S^-1 r| per pixel
   bool sheets_ = false, power_ = true, scalar_ = true;
+  bool skip_ = true;  // skip what adds nothing (empty voxels, macrocells, finished tiles)
 };
 
 }  // namespace
 
-Frame render_gaussian_splatting(const Spec& spec, const Volume& volume, const RenderOptions& options) {
+Frame detail::render_gaussian_splatting(const Spec& spec, const Volume& volume, const RenderOptions& options,
+                                        bool skip) {
   const FootprintSpec& fp = spec.reconstruction.footprint;
   if (spec.optical_model == OpticalModel::Mip)
     throw Error(ErrorKind::Spec, "optical_model: mip (expected a compositing model for Gaussian splatting)");
@@ -337,8 +393,12 @@ Frame render_gaussian_splatting(const Spec& spec, const Volume& volume, const Re
       throw Error(ErrorKind::Spec, "color_lighting.opacity_correction: none (sheet buffers add optical depths: "
                                    "expected power or exponential with reconstruction.footprint.sheet_buffer)");
   }
-  Splatter splatter(spec, volume, options);
+  Splatter splatter(spec, volume, options, skip);
   return splatter.render();
+}
+
+Frame render_gaussian_splatting(const Spec& spec, const Volume& volume, const RenderOptions& options) {
+  return detail::render_gaussian_splatting(spec, volume, options, true);
 }
 
 }  // namespace dvrdiff::splat

@@ -50,8 +50,12 @@ Renderer::Counters frame(Renderer& r, const Spec& s, const Volume& v) {
   d.scenes_built = after.scenes_built - before.scenes_built;
   d.scenes_reused = after.scenes_reused - before.scenes_reused;
   // A frame that reused its classified grid points classified none.
-  if (d.voxels_reused) EXPECT_EQ(kept.stats.voxels_classified, 0u);
-  if (d.voxels_built) EXPECT_EQ(kept.stats.voxels_classified, std::uint64_t(v.sample_count()));
+  if (d.voxels_reused) {
+    EXPECT_EQ(kept.stats.voxels_classified, 0u);
+  }
+  if (d.voxels_built) {
+    EXPECT_EQ(kept.stats.voxels_classified, std::uint64_t(v.sample_count()));
+  }
   return d;
 }
 

@@ -431,9 +431,11 @@ RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record
   };
   FrontToBack<T, Quantize> acc;
   std::uint64_t samples = 0, composited = 0;
-  const bool terminate = plan_.early_termination;
-  const double termination = plan_.termination;
-  const double records_alpha = plan_.records_alpha;
+  // The frame's termination and recording as thresholds, so that no flag is tested per
+  // sample: +inf never terminates (opacities are at most 1, a NaN compares false), and
+  // -inf records nothing (as `record && before < records_alpha` with record false).
+  const double termination = plan_.early_termination ? plan_.termination : INFINITY;
+  const double records_alpha = record ? plan_.records_alpha : -INFINITY;
   // Composites one contribution; false when the ray terminates.
   auto composite = [&](const Contribution& c, double t0, double t1, float scalar) noexcept
       __attribute__((always_inline)) {
@@ -441,11 +443,11 @@ RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record
     ++composited;
     const double before = double(acc.a);
     acc.add(c);
-    if (record && before < records_alpha)
+    if (before < records_alpha)
       s.ray_records.push_back({float(t0), float(t1), scalar, float(c.r), float(c.g), float(c.b),
                                float(c.alpha), float(c.alpha_raw), float(acc.a),
                                source_of(ray, 0.5 * (t0 + t1))});
-    if (terminate && double(acc.a) >= termination) {
+    if (double(acc.a) >= termination) {
       ++stats.early_terminations;
       return false;
     }
@@ -471,10 +473,10 @@ RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record
                              acc.g += w * c.g;
                              acc.b += w * c.b;
                              acc.a += w * c.a;
-                             if (record && double(before) < records_alpha)
+                             if (double(before) < records_alpha)
                                s.ray_records.push_back({float(t0), float(t1), p.scalar, c.r, c.g, c.b, c.a, c.a,
                                                         acc.a, source_of(ray, 0.5 * (t0 + t1))});
-                             if (terminate && double(acc.a) >= termination) {
+                             if (double(acc.a) >= termination) {
                                ++stats.early_terminations;
                                return false;
                              }

@@ -61,24 +61,32 @@ struct IntervalRule {
 
   // The contribution of [front, back] of `length`; `back` is read only when averaging.
   Contribution operator()(const Material& front, const Material& back, double length) const noexcept {
+    if (integration == ColorIntegration::Integrated)
+      return averaging ? apply<true, true>(front, back, length) : apply<true, false>(front, back, length);
+    return averaging ? apply<false, true>(front, back, length) : apply<false, false>(front, back, length);
+  }
+
+  // The same with the integration (INTEG or not) and the averaging fixed by the caller
+  // (the ray caster's typed loops): Integrated must be integration == Integrated and
+  // Averaging must be `averaging`.
+  template <bool Integrated, bool Averaging>
+  Contribution apply(const Material& front, const Material& back, double length) const noexcept {
     Material m = front;
-    if (averaging)
+    if constexpr (Averaging)
       m = {0.5f * (front.r + back.r), 0.5f * (front.g + back.g), 0.5f * (front.b + back.b),
            0.5f * (front.a + back.a)};
     const double a = std::clamp(double(m.a), 0.0, 1.0);
-    Contribution c;
-    c.alpha_raw = a;
-    if (integration == ColorIntegration::Integrated) {
+    if constexpr (Integrated) {
       const double ratio = length / unit;
       const double ac = corrected_opacity(a, ratio, correction);
       // C~ = C * alpha(len); for associated S, C = S / alpha, so C~ = S * alpha(len)/alpha.
       const double k = colors_associated ? opacity_ratio(a, ratio, correction) : ac;
-      c = {m.r * k, m.g * k, m.b * k, ac, a};
-      return c;
+      return {m.r * k, m.g * k, m.b * k, ac, a};
+    } else {
+      const double k = (equation_associated ? 1.0 : a) *
+                       (integration == ColorIntegration::Constant ? constant : 1.0);
+      return {m.r * k, m.g * k, m.b * k, a, a};
     }
-    const double k = (equation_associated ? 1.0 : a) *
-                     (integration == ColorIntegration::Constant ? constant : 1.0);
-    return {m.r * k, m.g * k, m.b * k, a, a};
   }
 };
 

@@ -169,21 +169,7 @@ struct SegmentRule {
   static constexpr bool kUnit = false;
   IntervalRule rule;
   Contribution operator()(const Material& front, const Material& back, double length) const noexcept {
-    Material m = front;
-    if constexpr (Averaging)
-      m = {0.5f * (front.r + back.r), 0.5f * (front.g + back.g), 0.5f * (front.b + back.b),
-           0.5f * (front.a + back.a)};
-    const double a = std::clamp(double(m.a), 0.0, 1.0);
-    if constexpr (Integrated) {
-      const double ratio = length / rule.unit;
-      const double ac = corrected_opacity(a, ratio, rule.correction);
-      const double k = rule.colors_associated ? opacity_ratio(a, ratio, rule.correction) : ac;
-      return {m.r * k, m.g * k, m.b * k, ac, a};
-    } else {
-      const double k = (rule.equation_associated ? 1.0 : a) *
-                       (rule.integration == ColorIntegration::Constant ? rule.constant : 1.0);
-      return {m.r * k, m.g * k, m.b * k, a, a};
-    }
+    return rule.apply<Integrated, Averaging>(front, back, length);
   }
   static constexpr const char* name() noexcept {
     return Integrated ? (Averaging ? "integ_avg" : "integ") : "disc_avg";

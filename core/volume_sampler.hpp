@@ -118,6 +118,10 @@ class VolumeSampler {
   // Index-space position of ray(t) and direction per unit t (regular grids: affine).
   Vec3 index_position(const Ray& ray, double t) const noexcept {
     if (volume_.grid() == GridKind::Rectilinear) return rectilinear_position(ray, t);
+    return regular_index_position(ray, t);
+  }
+  // The same on a regular grid, without the grid test (the typed ray loops).
+  Vec3 regular_index_position(const Ray& ray, double t) const noexcept {
     Vec3 p;
     for (int a = 0; a < 3; ++a)
       p[a] = (ray.origin[a] + t * ray.direction[a] - volume_.origin()[a]) * inverse_spacing_[a];

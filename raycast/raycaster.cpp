@@ -97,7 +97,6 @@ class RayCaster {
     point_mode_ = mip_ || (!integrated && spec.color_lighting.composite_color == CompositeColor::Single);
     with_ends_ = integrated;
     back_to_front_ = spec.color_lighting.direction == CompositingDirection::BackToFront;
-    for (int a = 0; a < 3; ++a) inverse_spacing_[a] = 1.0 / volume.spacing()[a];
     if (volume.grid() == GridKind::Rectilinear && plan_.empty_space) {
       plan_.empty_space = false;
       plan_.empty_space_reason = "rectilinear grids are not mapped into the Embree scene yet";
@@ -231,7 +230,6 @@ class RayCaster {
   std::optional<EmptySpaceBounds> own_bounds_;
   const EmptySpaceBounds* bounds_ = nullptr;  // own_bounds_ or the cache's; null: no skipping
   bool mip_ = false, point_mode_ = false, with_ends_ = true, back_to_front_ = false;
-  Vec3 inverse_spacing_{1, 1, 1};
   TileFn tile_fn_ = nullptr;
   std::string kernel_ = "general";
   // The typed loop's stages, made once per frame (one of each is used).
@@ -422,12 +420,9 @@ RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record
   const std::vector<Interval>& ray_intervals = start.intervals;
   const Interval* intervals = ray_intervals.data();
   const std::size_t interval_count = skipping ? ray_intervals.size() : 0;
-  // Index-space position of ray(t), VolumeSampler::index_position's arithmetic (regular grid).
-  const Vec3 origin = volume_.origin();
+  // Index-space position of ray(t) (the typed loops run on regular grids only).
   auto position = [&](double t) noexcept __attribute__((always_inline)) {
-    Vec3 p;
-    for (int a = 0; a < 3; ++a) p[a] = (ray.origin[a] + t * ray.direction[a] - origin[a]) * inverse_spacing_[a];
-    return p;
+    return points_.regular_index_position(ray, t);
   };
   FrontToBack<T, Quantize> acc;
   std::uint64_t samples = 0, composited = 0;

@@ -1,5 +1,7 @@
 // End-to-end tests of the dvrdiff command: exit codes, messages, files written.
 #include <gtest/gtest.h>
+
+#include <iterator>
 #include <sys/wait.h>
 
 #include <array>
@@ -190,7 +192,28 @@ TEST_F(Cli, RenderFlagsAreChecked) {
   const Result threads = run("render levoy --threads -2 -o " + path("t.exr"));
   EXPECT_EQ(threads.code, 2) << threads.out;
   EXPECT_NE(threads.out.find("--threads"), std::string::npos) << threads.out;
+  for (const char* n : {"0", "-1", "x"}) {
+    const Result repeat = run(std::string("render levoy --repeat ") + n + " -o " + path("r.exr"));
+    EXPECT_EQ(repeat.code, 2) << repeat.out;
+    EXPECT_NE(repeat.out.find("--repeat"), std::string::npos) << repeat.out;
+  }
   EXPECT_TRUE(fs::is_empty(dir_));
+}
+
+// --repeat N renders N frames through one Renderer: one time per frame in the stats, and
+// the kept (last) frame is the image a single render writes, byte for byte.
+TEST_F(Cli, RenderRepeatKeepsTheLastOfIdenticalFrames) {
+  const std::string sets = " --set image.width=24 --set image.height=24";
+  const Result r = run("render levoy" + sets + " --repeat 3 --stats -o " + path("rep.exr"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto stats = dvrdiff::Json::parse(r.out);
+  ASSERT_EQ(stats["repeat_render_ms"].size(), 3u);
+  EXPECT_EQ(stats["voxels_classified"], 0) << "the last frame reuses the first one's classification";
+  ASSERT_EQ(run("render levoy" + sets + " -o " + path("one.exr")).code, 0);
+  std::ifstream a(path("rep.exr"), std::ios::binary), b(path("one.exr"), std::ios::binary);
+  const std::string da((std::istreambuf_iterator<char>(a)), {}), db((std::istreambuf_iterator<char>(b)), {});
+  EXPECT_FALSE(da.empty());
+  EXPECT_EQ(da, db);
 }
 
 TEST_F(Cli, RenderErrorsLeaveNoFiles) {

@@ -308,6 +308,7 @@ void HeaderParser::resolve(NrrdHeader& h) const {
   h.detached = true;
   h.data_start = 0;
   const std::vector<std::string> w = words(file->value);
+  if (w.empty()) fail(file->line, "data file: names no file (expected a file name or LIST)");
   if (w.front() == "LIST") {
     std::int64_t subdim = 2;
     if (w.size() > 2) fail(file->line, "data file: LIST takes at most one subdimension");

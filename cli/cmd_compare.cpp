@@ -383,6 +383,16 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
       if (l.get() != ref) pair_ptrs.emplace_back(l.get(), ref);
   }
 
+  // Sizes first, naming both inputs: the metrics' own message knows no file names.
+  for (const auto& [t, r] : pair_ptrs) {
+    auto size = [](const Loaded& l) {
+      return std::to_string(l.image.width()) + "x" + std::to_string(l.image.height());
+    };
+    if (t->image.width() != r->image.width() || t->image.height() != r->image.height())
+      throw Error(ErrorKind::Input, "the images differ in size: " + t->label + " (" + t->source + ") is " +
+                                        size(*t) + ", " + r->label + " (" + r->source + ") is " + size(*r));
+  }
+
   // Metrics, with records re-rendered complete where Corr needs them past alpha_max.
   std::vector<PairResult> pairs(pair_ptrs.size());
   std::vector<ReportInput> report_inputs;

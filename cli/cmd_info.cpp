@@ -114,6 +114,14 @@ int run_info(const InfoOptions& o) {
     params.endian = parse_enum<Endian>(kEndians, o.endian, "--endian");
     params.header_bytes = o.header_bytes;
   }
+  if (o.type.empty() && resolve_volume_format(params) == VolumeFormat::Raw) {
+    const std::string unread = unread_volume_format(o.path);
+    if (!unread.empty())
+      throw Error(ErrorKind::Input, o.path + ": " + unread + " files are not read (dvrdiff reads " +
+                                        kReadVolumeFormats + " given --type and --dims, and EXR and PNG images)");
+    throw Error(ErrorKind::Usage, o.path + ": not a NRRD (.nrrd, .nhdr), VolPack (.den), EXR or PNG file by its " +
+                                      "name; as raw data it needs --type and --dims (--endian and --header-bytes are optional)");
+  }
   const auto info = data::inspect_volume_file(params);
   const Volume v = data::read_volume(params);
   std::cout << o.path << "\n"

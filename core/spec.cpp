@@ -1,6 +1,7 @@
 // The default spec and the validation of value ranges and item combinations.
 #include "core/spec.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <charconv>
 
@@ -94,6 +95,11 @@ void validate_volume(const VolumeSpec& v) {
     const FileParams& f = v.file;
     if (f.path.empty()) bad(p + ".file", "\"\"", "a file path");
     if (resolve_volume_format(f) == VolumeFormat::Raw) {
+      const std::string unread = unread_volume_format(f.path);
+      if (f.format == VolumeFormat::Auto && !unread.empty() && f.dims == Dims{0, 0, 0})
+        bad(p + ".file", "\"" + f.path + "\", a " + unread + " file",
+            std::string("a format dvrdiff reads: ") + kReadVolumeFormats +
+                " with scene.volume.type and scene.volume.dims");
       for (int a = 0; a < 3; ++a)
         if (f.dims[a] < 1)
           bad(p + ".dims[" + std::to_string(a) + "]", std::to_string(f.dims[a]),
@@ -240,16 +246,41 @@ void validate(const Spec& s) {
   }
   const ViewSpec& v = s.view;
   const Vec3 dir{v.look_at[0] - v.eye[0], v.look_at[1] - v.eye[1], v.look_at[2] - v.eye[2]};
-  if (!(norm(dir) > 0)) bad("view.look_at", "the eye position", "a point other than view.eye");
+  // The view direction is look_at - eye: when the two points are closer than 1e-9 of their
+  // magnitude, rounding decides the direction's digits (and below 1e-150 its square
+  // underflows). The distance is the largest coordinate difference, which cannot underflow.
+  const double apart = std::max({std::abs(dir[0]), std::abs(dir[1]), std::abs(dir[2])});
+  if (!(apart > 0)) bad("view.look_at", "the eye position", "a point other than view.eye");
+  const double place = std::max(norm(v.eye), norm(v.look_at));
+  if (!(apart >= 1e-9 * place) || !(apart >= 1e-150))
+    bad("view.look_at", num(apart) + " from view.eye",
+        "a point at least 1e-9 of their magnitude (" + num(1e-9 * place) + ") and 1e-150 away");
   const Vec3 cross{dir[1] * v.up[2] - dir[2] * v.up[1], dir[2] * v.up[0] - dir[0] * v.up[2],
                    dir[0] * v.up[1] - dir[1] * v.up[0]};
   if (!(norm(cross) > 1e-12 * norm(dir) * norm(v.up)))
     bad("view.up", "a vector parallel to the view direction", "a vector not parallel to it");
   positive("view.parallel_extent", v.parallel_extent);
+  if (v.projection == Projection::Parallel) {
+    // Pixels closer than about 1e-9 of the coordinates' magnitude collapse onto the same
+    // rays (a double has 16 digits; a 16384-pixel window keeps 4 digits per pixel at this
+    // bound). The magnitude is 1 in bbox units (the volume's size) or |eye|, |look_at|.
+    const bool bbox = v.units == ViewUnits::Bbox;
+    const double smallest = std::max(1e-9 * std::max(bbox ? 1.0 : 0.0, place), 1e-150);
+    if (!(v.parallel_extent >= smallest))
+      bad("view.parallel_extent", num(v.parallel_extent),
+          "at least " + num(smallest) + ": 1e-9 of the larger of |view.eye|, |view.look_at|" +
+              (bbox ? " and 1, the volume's size in bbox units" : "") + ", and 1e-150");
+  }
   if (!(v.fov > 0 && v.fov < 180)) bad("view.fov", num(v.fov), "degrees in (0, 180)");
   int_range("image.width", s.image.width, 1, 16384);
   int_range("image.height", s.image.height, 1, 16384);
   int_range("image.supersampling", s.image.supersampling, 1, 16);
+  // Rays per frame, as many as the largest image without supersampling: 16384² = 2^28.
+  const double rays = double(s.image.width) * s.image.height * s.image.supersampling * s.image.supersampling;
+  if (rays > double(1 << 14) * double(1 << 14))
+    bad("image.supersampling", std::to_string(s.image.supersampling) + " at " + std::to_string(s.image.width) + "x" +
+                                   std::to_string(s.image.height) + " (" + num(rays) + " rays)",
+        "at most 268435456 rays per frame (16384x16384): a smaller image or supersampling");
 
   const ReconstructionSpec& r = s.reconstruction;
   if (r.interpolation.kind == FilterKind::Tmf) {

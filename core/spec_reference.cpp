@@ -155,13 +155,14 @@ void view_keys(KeyList& l) {
   l.enumeration("view.units", kViewUnits,
                 "units of view.eye, view.look_at and view.parallel_extent");
   l.other("view.eye", "[x, y, z]", "≠ view.look_at", "the eye position, in view.units");
-  l.other("view.look_at", "[x, y, z]", "≠ view.eye",
+  l.other("view.look_at", "[x, y, z]", "at least 1e-9 · max(|eye|, |look_at|) and 1e-150 from view.eye",
           "the point at the centre of the image, in view.units");
   l.other("view.up", "[x, y, z]", "not parallel to look_at − eye",
           "the direction that is up in the image (made orthogonal to the view direction)");
   l.variant("projection parallel", "{}");
   l.number("view.parallel_extent", above(0), kNone,
-           "height of the view window, in view.units (its width follows the image's aspect)");
+           "height of the view window, in view.units (its width follows the image's aspect); at "
+           "least 1e-9 · max(|eye|, |look_at|, 1 in bbox units) and 1e-150, so that pixels are distinct rays");
   l.variant("projection perspective", R"({"view": {"projection": "perspective"}})");
   l.number("view.fov", above(0), below(180), "vertical field of view, degrees");
 }
@@ -172,7 +173,8 @@ void image_keys(KeyList& l) {
   l.integer("image.width", at_least(1), at_most(16384), "image width, pixels");
   l.integer("image.height", at_least(1), at_most(16384), "image height, pixels");
   l.integer("image.supersampling", at_least(1), at_most(16),
-            "N: N×N rays per pixel on a regular pattern, averaged");
+            "N: N×N rays per pixel on a regular pattern, averaged; width × height × N² at most "
+            "16384² rays");
 }
 
 void reconstruction_keys(KeyList& l) {

@@ -138,4 +138,13 @@ namespace dvrdiff {
 // NRRD; .den: VolPack; anything else: raw; case-insensitive). Never returns Auto; does
 // not open the file.
 VolumeFormat resolve_volume_format(const FileParams& file);
+
+// The name of a volume format dvrdiff does not read, known by the extension of `path`
+// (".nii" and ".nii.gz": "NIfTI"; ".mha", ".mhd": "MetaImage"; ".vti": "VTK image data";
+// ".vtk": "legacy VTK"; ".dcm": "DICOM"; ".tif", ".tiff": "TIFF"; ".h5", ".hdf5": "HDF5";
+// ".mrc": "MRC"), or empty. Such a file would otherwise be taken for raw data.
+std::string unread_volume_format(const std::string& path);
+
+// What the readers accept, for messages: "NRRD (.nrrd, .nhdr), VolPack (.den), or raw data".
+inline constexpr const char* kReadVolumeFormats = "NRRD (.nrrd, .nhdr), VolPack (.den), or raw data";
 }  // namespace dvrdiff

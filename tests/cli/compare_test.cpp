@@ -130,8 +130,11 @@ TEST(Compare, UsageErrors) {
   EXPECT_NE(three.out.find("--reference"), std::string::npos);
   EXPECT_EQ(run_command(kCli + " compare levoy 2>&1").code, 2);
   // Repeatable options take one value each, so inputs may follow them.
-  EXPECT_EQ(run_command(kCli + " compare --set-b image.width=16 --fail-above mae=1000 levoy levoy 2>&1").code, 3)
-      << "two sizes: the images differ in size";
+  const auto sizes = run_command(kCli + " compare --set-b image.width=16 --fail-above mae=1000 levoy levoy 2>&1");
+  EXPECT_EQ(sizes.code, 3) << "two sizes: the images differ in size";
+  EXPECT_NE(sizes.out.find("the images differ in size: A (levoy) is 256x256, B (levoy) is 16x256"),
+            std::string::npos)
+      << sizes.out;
   // As dvrdiff render: neither a file nor a preset is an unreadable input.
   const auto unknown_preset = run_command(kCli + " compare levoy nosuchpreset 2>&1");
   EXPECT_EQ(unknown_preset.code, 3);

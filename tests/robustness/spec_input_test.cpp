@@ -121,6 +121,20 @@ TEST(SpecInput, ContradictoryItems) {
        "splats model voxels)"},
       {"look_at at the eye", R"({"view": {"eye": [1, 1, 1], "look_at": [1, 1, 1]}})",
        "view.look_at: the eye position (expected a point other than view.eye)"},
+      {"look_at a rounding error from the eye", R"({"view": {"eye": [1, 1, 1], "look_at": [1, 1, 1.0000000000000002]}})",
+       "view.look_at: 2.220446049250313e-16 from view.eye (expected a point at least 1e-9 of their magnitude "
+       "(1.7320508075688774e-09) and 1e-150 away)"},
+      {"look_at 1e-200 from an eye at the origin", R"({"view": {"eye": [0, 0, 0], "look_at": [0, 0, 1e-200]}})",
+       "view.look_at: 1e-200 from view.eye (expected a point at least 1e-9 of their magnitude (0) and "
+       "1e-150 away)"},
+      {"a parallel extent of a denormal", R"({"view": {"parallel_extent": 1e-320}})",
+       "view.parallel_extent: 1e-320 (expected at least 2.5980762113533163e-09: 1e-9 of the larger of "
+       "|view.eye|, |view.look_at| and 1, the volume's size in bbox units, and 1e-150)"},
+      {"a parallel extent below the world scale", R"({"view": {"units": "world", "eye": [0, 0, 1000], "look_at": [0, 0, 0], "parallel_extent": 1e-7}})",
+       "view.parallel_extent: 1e-07 (expected at least 1.0000000000000002e-06: 1e-9 of the larger of |view.eye|, |view.look_at|, and 1e-150)"},
+      {"supersampling past the ray limit", R"({"image": {"width": 16384, "height": 16384, "supersampling": 16}})",
+       "image.supersampling: 16 at 16384x16384 (68719476736 rays) (expected at most 268435456 rays per frame "
+       "(16384x16384): a smaller image or supersampling)"},
       {"up along the view direction", R"({"view": {"up": [0, 0, 1]}})",
        "view.up: a vector parallel to the view direction (expected a vector not parallel to it)"},
       {"one region boundary",

@@ -126,6 +126,37 @@ TEST(VolumeInput, OversizedOverflowingAndZeroDims) {
   });
 }
 
+// Files whose name says neither a format dvrdiff reads nor raw data: info names its own
+// flags (not spec keys), and a format by name that is not read is said to be not read.
+TEST(VolumeInput, FilesOfNoFormatRead) {
+  const std::string raw_needs =
+      "not a NRRD (.nrrd, .nhdr), VolPack (.den), EXR or PNG file by its name; as raw data it needs "
+      "--type and --dims (--endian and --header-bytes are optional)";
+  const std::string not_read = " files are not read (dvrdiff reads NRRD (.nrrd, .nhdr), VolPack (.den), or "
+                               "raw data given --type and --dims, and EXR and PNG images)";
+  run_cases({
+      {"empty file without an extension", "empty", "", "info {f}", 2, raw_needs},
+      {"1-byte file", "one.bin", "x", "info {f}", 2, raw_needs},
+      {"NIfTI", "sphere.nii", kEight, "info {f}", 3, "NIfTI" + not_read},
+      {"gzipped NIfTI", "sphere.nii.gz", kEight, "info {f}", 3, "NIfTI" + not_read},
+      {"MetaImage", "sphere.mha", kEight, "info {f}", 3, "MetaImage" + not_read},
+      {"MetaImage header", "sphere.MHD", kEight, "info {f}", 3, "MetaImage" + not_read},
+      {"VTK image data", "sphere.vti", kEight, "info {f}", 3, "VTK image data" + not_read},
+      {"NIfTI read as raw when asked", "sphere.nii", kEight, "info {f} --type uint8 --dims 2 2 2", 0,
+       "range: 1 .. 8"},
+  });
+  // In a spec, the same file is a spec error naming the key.
+  Scratch s;
+  const std::string f = s.in("sphere.nii");
+  write_file(f, kEight);
+  const CliResult r = dvrdiff_cli(s, "render levoy --set scene.volume.file=" + quoted(f) + " -o " + quoted(s.out("x.exr")));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("scene.volume.file: \"" + f + "\", a NIfTI file (expected a format dvrdiff reads: NRRD"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(s.left_in_out().empty());
+}
+
 TEST(VolumeInput, ZeroNegativeAndNonFiniteSpacing) {
   run_cases({
       {"zero spacing", "s0.nrrd", nrrd_header(kU8 + "spacings: 1 0 1\n") + kEight, "info {f}", 3,

@@ -327,6 +327,9 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
                     "--vary " + v.key + "=" + value_text(value) + ": " + e.what());
       }
     }
+  // The output folder is checked, and its temporary made, before anything is rendered.
+  std::optional<AtomicFolder> folder;
+  if (!a.output.empty()) folder.emplace(a.output, "study accuracy");
   // The combinations, first variation slowest.
   std::vector<std::vector<std::size_t>> combos{{}};
   for (const Variation& v : plan.vary) {
@@ -470,12 +473,12 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
     csv << "," << (r.front ? 1 : 0) << "\n";
   }
 
-  if (!a.output.empty()) {
-    std::error_code ec;
-    fs::create_directories(a.output, ec);
-    if (ec) throw Error(ErrorKind::Output, a.output + ": cannot create the folder (" + ec.message() + ")");
-    write_file_atomically(fs::path(a.output) / "accuracy.csv", csv.str());
-    write_file_atomically(fs::path(a.output) / "accuracy.svg", plot_svg(rows, plan.title, "RMSE of grey against the reference (0-1)"));
+  if (folder) {
+    folder->build([&](const fs::path& dir) {
+      write_file_atomically(dir / "accuracy.csv", csv.str());
+      write_file_atomically(dir / "accuracy.svg", plot_svg(rows, plan.title, "RMSE of grey against the reference (0-1)"));
+    });
+    folder->commit();
   }
 
   if (a.format == "json") {

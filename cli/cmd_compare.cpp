@@ -202,11 +202,13 @@ void render_loaded(Loaded& l, double records_alpha, int threads) {
 
 // `sets` apply to every spec input; `own_sets` (--set-a, --set-b) only to this one, which
 // must then be a spec or a preset.
-Loaded load_input(const std::string& label, const std::string& source, std::vector<std::string> sets,
-                  const std::vector<std::string>& own_sets, double records_alpha, int threads) {
+// `shown` is how the source is named in messages and outputs.
+Loaded load_input(const std::string& label, const std::string& source, const std::string& shown,
+                  std::vector<std::string> sets, const std::vector<std::string>& own_sets, double records_alpha,
+                  int threads) {
   Loaded l;
   l.label = label;
-  l.source = source;
+  l.source = shown;
   const bool exists = fs::exists(source);
   const std::string ext = lower(fs::path(source).extension().string());
   if ((exists && (is_exr(source) || ext == ".exr")) || (!exists && source.find('+') != std::string::npos)) {
@@ -355,6 +357,10 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
   if (!args.reference.empty() && args.inputs.empty())
     throw Error(ErrorKind::Usage, "give at least one input to compare against --reference");
   const double alpha_max = *std::max_element(alphas.begin(), alphas.end());
+  // The output folder is checked, and its temporary made, before anything is rendered.
+  std::optional<AtomicFolder> folder;
+  if (!args.output.empty() && !args.within) folder.emplace(args.output, "compare");
+  auto shown = [&](const std::string& path) { return args.within ? args.within->shown(path) : path; };
 
   // Labels: A, B, C, ... for the inputs; the reference, when not one of them, is R.
   std::vector<std::unique_ptr<Loaded>> loaded;
@@ -364,8 +370,8 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
                               : i < 26                ? std::string(1, char('A' + i))
                                                       : "I" + std::to_string(i + 1);
     const auto& own = i == 0 ? args.sets_a : i == 1 ? args.sets_b : none;
-    loaded.push_back(
-        std::make_unique<Loaded>(load_input(label, args.inputs[i], args.sets, own, alpha_max, args.threads)));
+    loaded.push_back(std::make_unique<Loaded>(
+        load_input(label, args.inputs[i], shown(args.inputs[i]), args.sets, own, alpha_max, args.threads)));
   }
   std::vector<std::pair<Loaded*, Loaded*>> pair_ptrs;  // (test, reference)
   if (args.reference.empty()) {
@@ -373,10 +379,11 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
   } else {
     Loaded* ref = nullptr;
     for (auto& l : loaded)
-      if (l->source == args.reference) ref = l.get();
+      if (l->source == shown(args.reference)) ref = l.get();
     if (!ref) {
       const std::string label = args.reference_label.empty() ? "R" : args.reference_label;
-      loaded.push_back(std::make_unique<Loaded>(load_input(label, args.reference, args.sets, none, alpha_max, args.threads)));
+      loaded.push_back(std::make_unique<Loaded>(
+          load_input(label, args.reference, shown(args.reference), args.sets, none, alpha_max, args.threads)));
       ref = loaded.back().get();
     }
     for (auto& l : loaded)
@@ -475,12 +482,7 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
   timing["metrics_ms"] = metrics_ms;
   j["timing"] = timing;
 
-  if (!args.output.empty()) {
-    const fs::path dir = args.output;
-    std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir))
-      throw Error(ErrorKind::Output, dir.string() + ": cannot create the output folder (" + ec.message() + ")");
+  auto write_outputs = [&](const fs::path& dir) {
     for (const auto& l : loaded)
       io::write_png(l->image, l->background, dir / (safe(l->label) + ".png"), l->spec_json);
     for (std::size_t k = 0; k < pairs.size(); ++k) {
@@ -493,13 +495,23 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
     ro.alphas = alphas;
     ro.failed = failed;
     write_report(dir / "report.html", report_inputs, pairs, ro);
+  };
+  if (folder) {
+    folder->build(write_outputs);
+    folder->commit();
+  } else if (!args.output.empty()) {  // inside a study's folder
+    std::error_code ec;
+    fs::create_directories(args.output, ec);
+    if (ec || !fs::is_directory(args.output))
+      throw Error(ErrorKind::Output, args.output + ": cannot create the output folder (" + ec.message() + ")");
+    write_outputs(args.output);
   }
 
   if (args.format == "json") {
     out << json_dump(j, 2) << "\n";
   } else {
     out << format_text(pairs, alphas);
-    if (!args.output.empty()) out << "\nwrote " << (fs::path(args.output) / "report.html").string() << "\n";
+    if (!args.output.empty()) out << "\nwrote " << shown((fs::path(args.output) / "report.html").string()) << "\n";
   }
   for (const auto& f : failed) std::cerr << "dvrdiff compare: bound exceeded: " << f << "\n";
   return failed.empty() ? 0 : static_cast<int>(ExitCode::BoundExceeded);

@@ -341,32 +341,28 @@ std::string run_maps(const StudyMaps& m, const Study& study, const std::map<std:
   return table.str();
 }
 
-int run_study(const RunArgs& a) {
-  const Study study = find_study(a.study);
-  if (!(a.scale > 0 && a.scale <= 4))
-    throw Error(ErrorKind::Usage, "--scale " + std::to_string(a.scale) + " (expected a factor in (0, 4])");
-  for (const auto& name : a.only) {
-    bool known = false;
-    for (const auto& c : study.comparisons) known = known || c.name == name;
-    for (const auto& m : study.maps) known = known || m.name == name;
-    if (!known) throw Error(ErrorKind::Usage, "--only " + name + ": no such comparison or map set in " + study.name);
-  }
-  auto wanted = [&](const std::string& name) {
-    return a.only.empty() || std::find(a.only.begin(), a.only.end(), name) != a.only.end();
-  };
-  // The images the chosen comparisons and map sets need: only these are resolved, so that
-  // --only can leave out a rendering whose volume file is missing.
+bool wanted(const RunArgs& a, const std::string& name) {
+  return a.only.empty() || std::find(a.only.begin(), a.only.end(), name) != a.only.end();
+}
+
+// The images the chosen comparisons and map sets need: only these are resolved, so that
+// --only can leave out a rendering whose volume file is missing.
+std::set<std::string> needed_images(const Study& study, const RunArgs& a) {
   std::set<std::string> needed;
   for (const auto& c : study.comparisons)
-    if (wanted(c.name)) {
+    if (wanted(a, c.name)) {
       needed.insert(c.inputs.begin(), c.inputs.end());
       if (!c.reference.empty()) needed.insert(c.reference);
     }
   for (const auto& m : study.maps)
-    if (wanted(m.name)) needed.insert(m.images.begin(), m.images.end());
-  for (const StudyImage& im : study.images)
-    if (needed.count(im.id)) check_volume_file(merge_spec_patch(study.base, im.spec), study.source + ": image " + im.id);
-  const fs::path dir = a.output;
+    if (wanted(a, m.name)) needed.insert(m.images.begin(), m.images.end());
+  return needed;
+}
+
+// Writes the whole study into `dir`, the temporary of `folder`: the resolved specs, one
+// folder per comparison and map set, tables.txt and index.html.
+void write_study(const Study& study, const RunArgs& a, const std::set<std::string>& needed,
+                 const AtomicFolder& folder, const fs::path& dir) {
   std::error_code ec;
   fs::create_directories(dir / "specs", ec);
   if (ec) throw Error(ErrorKind::Output, (dir / "specs").string() + ": cannot create the folder (" + ec.message() + ")");
@@ -417,7 +413,7 @@ int run_study(const RunArgs& a) {
   index << "</ul><h2>Comparisons</h2>\n";
 
   for (const StudyComparison& c : study.comparisons) {
-    if (!wanted(c.name)) continue;
+    if (!wanted(a, c.name)) continue;
     CompareArgs args;
     for (const auto& id : c.inputs) {
       args.inputs.push_back(spec_files[id].string());
@@ -435,6 +431,7 @@ int run_study(const RunArgs& a) {
     args.threads = a.threads;
     args.output = (dir / c.name).string();
     args.command_line = "dvrdiff study run " + study.name + " (comparison " + c.name + ")";
+    args.within = &folder;
     std::ostringstream out;
     run_compare(args, out);
     const std::string heading = c.name + (c.title.empty() ? "" : ": " + c.title);
@@ -445,7 +442,7 @@ int run_study(const RunArgs& a) {
   }
   if (!study.maps.empty()) index << "<h2>Threshold maps</h2>\n";
   for (const StudyMaps& m : study.maps) {
-    if (!wanted(m.name)) continue;
+    if (!wanted(a, m.name)) continue;
     const std::string out = run_maps(m, study, spec_files, dir / m.name, a.threads);
     const std::string heading = m.name + (m.title.empty() ? "" : ": " + m.title);
     std::cout << "== " << heading << "\n" << out << "\n";
@@ -461,7 +458,27 @@ int run_study(const RunArgs& a) {
   index << "</body></html>\n";
   write_file_atomically(dir / "tables.txt", tables.str());
   write_file_atomically(dir / "index.html", index.str());
-  std::cout << "wrote " << (dir / "index.html").string() << "\n";
+}
+
+int run_study(const RunArgs& a) {
+  const Study study = find_study(a.study);
+  if (!(a.scale > 0 && a.scale <= 4))
+    throw Error(ErrorKind::Usage, "--scale " + std::to_string(a.scale) + " (expected a factor in (0, 4])");
+  for (const auto& name : a.only) {
+    bool known = false;
+    for (const auto& c : study.comparisons) known = known || c.name == name;
+    for (const auto& m : study.maps) known = known || m.name == name;
+    if (!known) throw Error(ErrorKind::Usage, "--only " + name + ": no such comparison or map set in " + study.name);
+  }
+  const std::set<std::string> needed = needed_images(study, a);
+  for (const StudyImage& im : study.images)
+    if (needed.count(im.id)) check_volume_file(merge_spec_patch(study.base, im.spec), study.source + ": image " + im.id);
+  // The whole study is built in a temporary folder, put into place when it is complete; an
+  // output folder that may not be replaced is refused before anything is rendered.
+  AtomicFolder folder(a.output, "study run");
+  folder.build([&](const fs::path& dir) { write_study(study, a, needed, folder, dir); });
+  folder.commit();
+  std::cout << "wrote " << (fs::path(a.output) / "index.html").string() << "\n";
   return 0;
 }
 

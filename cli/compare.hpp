@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "core/atomic_file.hpp"
+
 namespace dvrdiff::cli {
 
 struct CompareArgs {
@@ -21,10 +23,16 @@ struct CompareArgs {
   int threads = 0;
   bool no_maps = false;
   std::string command_line;
+  // Set by a study, whose comparisons write inside the folder it is building: `output` is
+  // then written in place (the study puts its whole folder into place at the end), and the
+  // paths in that folder (spec inputs, the report) are shown as they will be once it is.
+  const AtomicFolder* within = nullptr;
 };
 
 // Runs the comparison, printing the tables (or JSON) to `out`; returns the exit code (0, or
-// 1 when a --fail-above bound is exceeded). Throws dvrdiff::Error for bad input.
+// 1 when a --fail-above bound is exceeded). Throws dvrdiff::Error for bad input. The output
+// folder is built through an AtomicFolder (unless `within` is set): one that may not be
+// replaced is refused before anything is rendered, and it appears whole or not at all.
 int run_compare(const CompareArgs& args, std::ostream& out = std::cout);
 
 }  // namespace dvrdiff::cli

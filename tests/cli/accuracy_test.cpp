@@ -73,9 +73,9 @@ TEST(StudyAccuracy, OneRowPerCombinationZeroAgainstItselfAndThePlot) {
   const std::string spec = d.file("spec.json", kSpec);
   const auto r = run_command(kCli + " study accuracy " + spec + " --vary reconstruction.sampling.step=0.5,1,2" +
                              " --vary color_lighting.integration=INTEG,DISC --reference " + spec +
-                             " --repeats 1 -o '" + d.path.string() + "'");
+                             " --repeats 1 -o '" + (d.path / "out").string() + "'");
   ASSERT_EQ(r.code, 0) << r.out;
-  const auto rows = read_csv(d.path / "accuracy.csv");
+  const auto rows = read_csv(d.path / "out" / "accuracy.csv");
   ASSERT_EQ(rows.size(), 1u + 3 * 2);
   const auto& h = rows[0];
   const std::size_t step = column(h, "reconstruction.sampling.step"), rmse = column(h, "rmse_grey"),
@@ -96,7 +96,7 @@ TEST(StudyAccuracy, OneRowPerCombinationZeroAgainstItselfAndThePlot) {
     }
   }
   EXPECT_GE(on_front, 1);
-  std::ifstream svg(d.path / "accuracy.svg");
+  std::ifstream svg(d.path / "out" / "accuracy.svg");
   std::stringstream text;
   text << svg.rdbuf();
   EXPECT_NE(text.str().find("<polyline"), std::string::npos);
@@ -160,10 +160,10 @@ TEST(StudyAccuracy, AnImageReferenceHasNoDataLevelColumns) {
   const fs::path exr = d.path / "ref.exr";
   ASSERT_EQ(run_command(kCli + " render " + spec + " -o '" + exr.string() + "'").code, 0);
   const auto r = run_command(kCli + " study accuracy " + spec + " --vary reconstruction.sampling.step=0.5,1 --reference '" +
-                             exr.string() + "' --repeats 1 -o '" + d.path.string() + "'");
+                             exr.string() + "' --repeats 1 -o '" + (d.path / "out").string() + "'");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("no NSD"), std::string::npos) << r.out;
-  const auto rows = read_csv(d.path / "accuracy.csv");
+  const auto rows = read_csv(d.path / "out" / "accuracy.csv");
   ASSERT_EQ(rows.size(), 3u);
   for (const auto& c : rows[0]) EXPECT_EQ(c.find("nsd"), std::string::npos) << c;
   EXPECT_EQ(std::stod(rows[1][column(rows[0], "rmse_grey")]), 0.0);

@@ -1,8 +1,9 @@
 # Bad input and hard cases at the boundary (docs/robustness.md): bad volume files, bad
-# specs, unwritable outputs, a full disk and interrupted renders through the dvrdiff command
-# (e2e); the fuzzers' findings and non-finite voxels as tests of the libraries (unit).
+# specs, unwritable outputs and output folders, a full disk and interrupted renders,
+# comparisons and studies through the dvrdiff command (e2e); the fuzzers' findings and
+# non-finite voxels as tests of the libraries (unit).
 dvrdiff_test(robustness LABEL e2e
-  SOURCES volume_input_test.cpp spec_input_test.cpp output_test.cpp
+  SOURCES volume_input_test.cpp spec_input_test.cpp output_test.cpp output_folder_test.cpp
   DEPS ZLIB::ZLIB)
 add_dependencies(robustness_test dvrdiff)
 dvrdiff_test(robustness_unit LABEL unit

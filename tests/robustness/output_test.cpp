@@ -54,36 +54,6 @@ TEST(Output, UnwritablePaths) {
   EXPECT_EQ(read_file(s.out("file")), "a regular file");
 }
 
-// A tmpfs mounted over out/ (root only). Unmounted when the test ends.
-class Mounted {
- public:
-  Mounted(const std::string& dir, const std::string& options) : dir_(dir) {
-    if (::geteuid() != 0) {
-      reason_ = "mounting a tmpfs needs root (running as uid " + std::to_string(::geteuid()) + ")";
-      return;
-    }
-    if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, options.c_str()) != 0) {
-      reason_ = "mount -t tmpfs -o " + options + " failed: " + std::strerror(errno);
-      return;
-    }
-    mounted_ = true;
-  }
-  ~Mounted() {
-    if (mounted_) ::umount2(dir_.c_str(), MNT_DETACH);
-  }
-  bool ok() const { return mounted_; }
-  const std::string& reason() const { return reason_; }
-  void remount(const std::string& options) {
-    ASSERT_EQ(::mount("tmpfs", dir_.c_str(), "tmpfs", MS_REMOUNT | (options == "ro" ? MS_RDONLY : 0),
-                      options.c_str()), 0)
-        << std::strerror(errno);
-  }
-
- private:
-  std::string dir_, reason_;
-  bool mounted_ = false;
-};
-
 TEST(Output, ReadOnlyFileSystem) {
   Scratch s;
   Mounted m(s.out(), "size=1m,mode=0755");
@@ -181,60 +151,6 @@ TEST(Output, FailingRenderLeavesNothing) {
 }
 
 // --- interrupted renders -----------------------------------------------------------------
-
-class Child {
- public:
-  // Runs dvrdiff with `args` (no shell), stdout and stderr to log files.
-  Child(const Scratch& s, const std::vector<std::string>& args) {
-    std::vector<std::string> argv = {DVRDIFF_CLI_PATH};
-    argv.insert(argv.end(), args.begin(), args.end());
-    err_ = s.log("child-stderr");
-    const std::string out = s.log("child-stdout");
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      std::freopen(out.c_str(), "w", stdout);
-      std::freopen(err_.c_str(), "w", stderr);
-      std::vector<char*> c;
-      for (auto& a : argv) c.push_back(a.data());
-      c.push_back(nullptr);
-      ::execv(c[0], c.data());
-      ::_exit(127);
-    }
-  }
-  ~Child() {
-    if (pid_ > 0 && !reaped_) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  bool running() {
-    if (reaped_) return false;
-    int status = 0;
-    const pid_t r = ::waitpid(pid_, &status, WNOHANG);
-    if (r == pid_) {
-      reaped_ = true;
-      status_ = status;
-      return false;
-    }
-    return true;
-  }
-  void signal(int sig) { ::kill(pid_, sig); }
-  // The exit code, or 128 + the signal that killed it.
-  int wait() {
-    if (!reaped_) {
-      ::waitpid(pid_, &status_, 0);
-      reaped_ = true;
-    }
-    return WIFEXITED(status_) ? WEXITSTATUS(status_) : 128 + WTERMSIG(status_);
-  }
-  std::string stderr_text() const { return read_file(err_); }
-
- private:
-  pid_t pid_ = -1;
-  int status_ = 0;
-  bool reaped_ = false;
-  std::string err_;
-};
 
 // A render that takes a while (minutes): Marschner-Lobb 41^3, 1024 x 1024, a step of 0.01.
 std::vector<std::string> long_render(const Scratch& s) {

@@ -1,15 +1,19 @@
 // Helpers of the robustness tests: a scratch folder per test (the folder outputs go to is
 // kept apart from the one the command's own stdout and stderr are captured in, so "nothing
 // left behind" is a plain emptiness check), running the dvrdiff command with its stderr
-// captured, and writing the bad input files the tests make.
+// captured (or in a child process to signal), and writing the bad input files the tests make.
 #pragma once
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/mount.h>
 #include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 #include <zlib.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -101,6 +105,98 @@ inline CliResult dvrdiff_cli(const Scratch& s, const std::string& args) {
                                             quoted(out) + " 2>" + quoted(err));
   return {r.code, read_file(out), read_file(err)};
 }
+
+// A tmpfs mounted over a folder (root only). Unmounted when the test ends.
+class Mounted {
+ public:
+  Mounted(const std::string& dir, const std::string& options) : dir_(dir) {
+    if (::geteuid() != 0) {
+      reason_ = "mounting a tmpfs needs root (running as uid " + std::to_string(::geteuid()) + ")";
+      return;
+    }
+    if (::mount("tmpfs", dir.c_str(), "tmpfs", 0, options.c_str()) != 0) {
+      reason_ = "mount -t tmpfs -o " + options + " failed: " + std::strerror(errno);
+      return;
+    }
+    mounted_ = true;
+  }
+  ~Mounted() {
+    if (mounted_) ::umount2(dir_.c_str(), MNT_DETACH);
+  }
+  bool ok() const { return mounted_; }
+  const std::string& reason() const { return reason_; }
+  void remount(const std::string& options) {
+    ASSERT_EQ(::mount("tmpfs", dir_.c_str(), "tmpfs", MS_REMOUNT | (options == "ro" ? MS_RDONLY : 0),
+                      options.c_str()), 0)
+        << std::strerror(errno);
+  }
+
+ private:
+  std::string dir_, reason_;
+  bool mounted_ = false;
+};
+
+// dvrdiff running in a child process, to be signalled or waited for.
+class Child {
+ public:
+  // Runs dvrdiff with `args` (no shell), stdout and stderr to log files. A `file_size_limit`
+  // >= 0 is set as RLIMIT_FSIZE with SIGXFSZ ignored, so that a write past it fails with
+  // EFBIG as on a full disk.
+  Child(const Scratch& s, const std::vector<std::string>& args, long file_size_limit = -1) {
+    std::vector<std::string> argv = {DVRDIFF_CLI_PATH};
+    argv.insert(argv.end(), args.begin(), args.end());
+    err_ = s.log("child-stderr");
+    const std::string out = s.log("child-stdout");
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      std::freopen(out.c_str(), "w", stdout);
+      std::freopen(err_.c_str(), "w", stderr);
+      if (file_size_limit >= 0) {
+        const rlimit limit{rlim_t(file_size_limit), rlim_t(file_size_limit)};
+        ::setrlimit(RLIMIT_FSIZE, &limit);
+        ::signal(SIGXFSZ, SIG_IGN);  // an ignored signal stays ignored across exec
+      }
+      std::vector<char*> c;
+      for (auto& a : argv) c.push_back(a.data());
+      c.push_back(nullptr);
+      ::execv(c[0], c.data());
+      ::_exit(127);
+    }
+  }
+  ~Child() {
+    if (pid_ > 0 && !reaped_) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  bool running() {
+    if (reaped_) return false;
+    int status = 0;
+    const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+    if (r == pid_) {
+      reaped_ = true;
+      status_ = status;
+      return false;
+    }
+    return true;
+  }
+  void signal(int sig) { ::kill(pid_, sig); }
+  // The exit code, or 128 + the signal that killed it.
+  int wait() {
+    if (!reaped_) {
+      ::waitpid(pid_, &status_, 0);
+      reaped_ = true;
+    }
+    return WIFEXITED(status_) ? WEXITSTATUS(status_) : 128 + WTERMSIG(status_);
+  }
+  std::string stderr_text() const { return read_file(err_); }
+
+ private:
+  pid_t pid_ = -1;
+  int status_ = 0;
+  bool reaped_ = false;
+  std::string err_;
+};
 
 inline std::string gzip_bytes(const std::string& data, int level = 9) {
   z_stream zs{};

@@ -7,9 +7,10 @@ std::string exit_code_help() {
          "  0    success\n"
          "  1    dvrdiff compare: a --fail-above bound was exceeded\n"
          "  2    usage error or invalid spec (message names the key path)\n"
-         "  3    input or data error: unreadable or invalid file, unwritable output\n"
+         "  3    input or data error: unreadable or invalid file, unwritable output,\n"
+         "       an output folder that dvrdiff did not write\n"
          "  4    internal error\n"
-         "  130  interrupted (SIGINT/SIGTERM); no partial output file is left\n"
+         "  130  interrupted (SIGINT/SIGTERM); no partial output file or folder is left\n"
          "Errors go to stderr as one line, \"dvrdiff COMMAND: FILE-OR-KEY: problem\".";
 }
 

@@ -105,7 +105,9 @@ extern "C" void on_interrupt(int) {
     if (g_used[i].load()) ::unlink(g_paths[i]);
   for (FolderSlot& f : g_folders) {
     const int phase = f.phase.load();
-    if (phase == kAside && ::rename(f.aside, f.place) != 0) remove_tree(f.aside);
+    // Aside: the old folder goes back, unless the new one is already in its place.
+    if (phase == kAside && ::rename(f.aside, f.place) != 0 && (errno == ENOTEMPTY || errno == EEXIST))
+      remove_tree(f.aside);
     if (phase == kReplaced) remove_tree(f.aside);
     if (phase >= kStaging) remove_tree(f.temporary);
   }

@@ -545,7 +545,8 @@ void add_study_accuracy_command(CLI::App& study, Command& chosen) {
   c->add_option("spec", a->spec, "a preset, a spec file, or an accuracy study name or file")->required();
   c->add_option("--vary", *vary, "KEY=V1,V2,...: a spec item and its values (repeatable; values read as --set reads them)");
   c->add_option("--reference", a->reference, "a preset, spec file or flat EXR (a study names its own)");
-  c->add_option("-o,--output", a->output, "folder for accuracy.csv and accuracy.svg");
+  c->add_option("-o,--output", a->output,
+                "folder for accuracy.csv and accuracy.svg (new, empty, or written by dvrdiff before: replaced whole)");
   c->add_option("--repeats", a->repeats, "renders per combination; times are their median")->default_val(3);
   c->add_option("--set", a->sets, "override an item of the spec and of a spec reference (repeatable)");
   c->add_option("--threads", a->threads, "worker threads (0: all)")->default_val(0)->check(CLI::Range(0, 1024));

@@ -527,7 +527,9 @@ void add_compare_command(CLI::App& app, Command& chosen) {
   c->add_option("--reference", a->reference, "compare every input against this one (the paper's Fig. 8)");
   c->add_option("--alpha", a->alphas, "opacity thresholds for NS, NSD and Corr, comma-separated, each in (0, 1]")
       ->default_val("0.75,0.95");
-  c->add_option("-o,--output", a->output, "folder for difference images, metric maps, metrics.exr/json, report.html");
+  c->add_option("-o,--output", a->output,
+                "folder for difference images, metric maps, metrics.exr/json, report.html (new, empty, or "
+                "written by dvrdiff before: replaced whole)");
   c->add_option("--format", a->format, "what goes to stdout")->check(CLI::IsMember({"text", "json"}))->default_val("text");
   c->add_option("--fail-above", a->fail_above,
                 "exit 1 when a metric exceeds its bound: metric=value,... (e.g. rmse=2,nsd_abs_0.95=3)")

@@ -528,7 +528,8 @@ void add_study_command(CLI::App& app, Command& chosen) {
   auto run = std::make_shared<RunArgs>();
   CLI::App* r = study->add_subcommand("run", "render a study's specs, run its comparisons, write its report");
   r->add_option("study", run->study, "a built-in study name or a study file")->required();
-  r->add_option("-o,--output", run->output, "output folder")->required();
+  r->add_option("-o,--output", run->output, "output folder (new, empty, or written by dvrdiff before: replaced whole)")
+      ->required();
   r->add_option("--scale", run->scale, "scale every image size by this factor (quick runs: 0.25)")->default_val(1.0);
   r->add_option("--threads", run->threads, "worker threads (0: all)")->default_val(0)->check(CLI::Range(0, 1024));
   r->add_option("--only", run->only, "run only these comparisons (repeatable)");

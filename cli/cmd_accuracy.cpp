@@ -327,6 +327,9 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
                     "--vary " + v.key + "=" + value_text(value) + ": " + e.what());
       }
     }
+  // The output folder is checked, and its temporary made, before anything is rendered.
+  std::optional<AtomicFolder> folder;
+  if (!a.output.empty()) folder.emplace(a.output, "study accuracy");
   // The combinations, first variation slowest.
   std::vector<std::vector<std::size_t>> combos{{}};
   for (const Variation& v : plan.vary) {
@@ -470,12 +473,12 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
     csv << "," << (r.front ? 1 : 0) << "\n";
   }
 
-  if (!a.output.empty()) {
-    std::error_code ec;
-    fs::create_directories(a.output, ec);
-    if (ec) throw Error(ErrorKind::Output, a.output + ": cannot create the folder (" + ec.message() + ")");
-    write_file_atomically(fs::path(a.output) / "accuracy.csv", csv.str());
-    write_file_atomically(fs::path(a.output) / "accuracy.svg", plot_svg(rows, plan.title, "RMSE of grey against the reference (0-1)"));
+  if (folder) {
+    folder->build([&](const fs::path& dir) {
+      write_file_atomically(dir / "accuracy.csv", csv.str());
+      write_file_atomically(dir / "accuracy.svg", plot_svg(rows, plan.title, "RMSE of grey against the reference (0-1)"));
+    });
+    folder->commit();
   }
 
   if (a.format == "json") {
@@ -542,7 +545,8 @@ void add_study_accuracy_command(CLI::App& study, Command& chosen) {
   c->add_option("spec", a->spec, "a preset, a spec file, or an accuracy study name or file")->required();
   c->add_option("--vary", *vary, "KEY=V1,V2,...: a spec item and its values (repeatable; values read as --set reads them)");
   c->add_option("--reference", a->reference, "a preset, spec file or flat EXR (a study names its own)");
-  c->add_option("-o,--output", a->output, "folder for accuracy.csv and accuracy.svg");
+  c->add_option("-o,--output", a->output,
+                "folder for accuracy.csv and accuracy.svg (new, empty, or written by dvrdiff before: replaced whole)");
   c->add_option("--repeats", a->repeats, "renders per combination; times are their median")->default_val(3);
   c->add_option("--set", a->sets, "override an item of the spec and of a spec reference (repeatable)");
   c->add_option("--threads", a->threads, "worker threads (0: all)")->default_val(0)->check(CLI::Range(0, 1024));

@@ -68,6 +68,7 @@ struct AccuracyArgs {
   std::string output;                  // folder; empty: no files
   int repeats = 3;
   int threads = 0;
+  std::string max_memory;              // --max-memory as given (parse_record_limit)
   std::string format = "text";         // text | json
   std::vector<double> alphas{0.75, 0.95};
 };

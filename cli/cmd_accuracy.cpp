@@ -14,6 +14,7 @@
 
 #include "cli/accuracy.hpp"
 #include "cli/commands.hpp"
+#include "cli/memory_limit.hpp"
 #include "cli/studies.hpp"
 #include "core/atomic_file.hpp"
 #include "core/presets.hpp"
@@ -312,6 +313,7 @@ AccuracyPlan make_accuracy_plan(const AccuracyArgs& a) {
 int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
   if (a.repeats < 1 || a.repeats > 100)
     throw Error(ErrorKind::Usage, "--repeats " + std::to_string(a.repeats) + " (expected 1 to 100)");
+  const std::uint64_t record_limit = parse_record_limit(a.max_memory);
   const AccuracyPlan plan = make_accuracy_plan(a);
 
   (void)plan.base.resolve(a.sets);  // the spec itself, before blaming a varied value
@@ -354,7 +356,13 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
     o.threads = a.threads;
     o.records = rs.image.supersampling == 1;
     o.records_alpha = records_alpha;
-    Frame f = render(rs, o);
+    o.max_record_bytes = record_limit;
+    Frame f;
+    try {
+      f = render(rs, o);
+    } catch (const RecordLimitError& e) {
+      throw record_limit_error(e, "reference " + plan.reference.label, record_limit, "the largest --alpha");
+    }
     reference = std::move(f.image);
     reference_records = std::move(f.records);
     reference_cut = std::min(records_alpha, rs.reconstruction.termination);
@@ -417,7 +425,13 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
       RenderOptions ro = o;
       ro.records = true;
       ro.records_alpha = records_alpha;
-      const Frame f = records_renderer.render(spec, ro);
+      ro.max_record_bytes = record_limit;
+      Frame f;
+      try {
+        f = records_renderer.render(spec, ro);
+      } catch (const RecordLimitError& e) {
+        throw record_limit_error(e, "combination " + row.label, record_limit, "the largest --alpha");
+      }
       metrics::DataMetricsOptions dm;
       dm.alphas = a.alphas;
       dm.threads = a.threads;
@@ -550,6 +564,7 @@ void add_study_accuracy_command(CLI::App& study, Command& chosen) {
   c->add_option("--repeats", a->repeats, "renders per combination; times are their median")->default_val(3);
   c->add_option("--set", a->sets, "override an item of the spec and of a spec reference (repeatable)");
   c->add_option("--threads", a->threads, "worker threads (0: all)")->default_val(0)->check(CLI::Range(0, 1024));
+  add_max_memory_option(c, a->max_memory);
   c->add_option("--alphas", *alphas, "thresholds for the NS-based difference")->default_val("0.75,0.95");
   c->add_option("--format", a->format, "text or json")->check(CLI::IsMember({"text", "json"}));
   c->callback([a, vary, alphas, &chosen] {

@@ -15,6 +15,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/compare.hpp"
+#include "cli/memory_limit.hpp"
 #include "core/atomic_file.hpp"
 #include "core/presets.hpp"
 #include "io/deep_exr.hpp"
@@ -183,16 +184,29 @@ bool looks_like_file(const std::string& s) {
   return ext == ".exr" || ext == ".json" || ext == ".EXR";
 }
 
-void render_loaded(Loaded& l, double records_alpha, int threads) {
+// How the inputs are rendered: --threads and --max-memory.
+struct RenderSettings {
+  int threads = 0;
+  std::uint64_t record_limit = 0;
+};
+
+void render_loaded(Loaded& l, double records_alpha, const RenderSettings& settings) {
   RenderOptions o;
-  o.threads = threads;
+  o.threads = settings.threads;
   o.records = l.spec->image.supersampling == 1;
   o.records_alpha = records_alpha;
+  o.max_record_bytes = settings.record_limit;
   if (!o.records)
     std::cerr << "dvrdiff compare: " << l.label << " (" << l.source
               << "): image.supersampling > 1, so no sample records: image-level metrics only\n";
   const auto t0 = std::chrono::steady_clock::now();
-  Frame f = render(*l.spec, o);
+  Frame f;
+  try {
+    f = render(*l.spec, o);
+  } catch (const RecordLimitError& e) {
+    throw record_limit_error(e, l.label + " (" + l.source + ")", settings.record_limit,
+                             records_alpha < 1 ? "the largest --alpha" : "");
+  }
   l.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   l.image = std::move(f.image);
   l.records = std::move(f.records);
@@ -205,7 +219,7 @@ void render_loaded(Loaded& l, double records_alpha, int threads) {
 // `shown` is how the source is named in messages and outputs.
 Loaded load_input(const std::string& label, const std::string& source, const std::string& shown,
                   std::vector<std::string> sets, const std::vector<std::string>& own_sets, double records_alpha,
-                  int threads) {
+                  const RenderSettings& settings) {
   Loaded l;
   l.label = label;
   l.source = shown;
@@ -225,7 +239,7 @@ Loaded load_input(const std::string& label, const std::string& source, const std
                   float(l.spec->scene.background[2])};
   l.optical = l.spec->optical_model;
   l.rendered = true;
-  render_loaded(l, records_alpha, threads);
+  render_loaded(l, records_alpha, settings);
   return l;
 }
 
@@ -357,6 +371,7 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
   if (!args.reference.empty() && args.inputs.empty())
     throw Error(ErrorKind::Usage, "give at least one input to compare against --reference");
   const double alpha_max = *std::max_element(alphas.begin(), alphas.end());
+  const RenderSettings settings{args.threads, parse_record_limit(args.max_memory)};
   // The output folder is checked, and its temporary made, before anything is rendered.
   std::optional<AtomicFolder> folder;
   if (!args.output.empty() && !args.within) folder.emplace(args.output, "compare");
@@ -371,7 +386,7 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
                                                       : "I" + std::to_string(i + 1);
     const auto& own = i == 0 ? args.sets_a : i == 1 ? args.sets_b : none;
     loaded.push_back(std::make_unique<Loaded>(
-        load_input(label, args.inputs[i], shown(args.inputs[i]), args.sets, own, alpha_max, args.threads)));
+        load_input(label, args.inputs[i], shown(args.inputs[i]), args.sets, own, alpha_max, settings)));
   }
   std::vector<std::pair<Loaded*, Loaded*>> pair_ptrs;  // (test, reference)
   if (args.reference.empty()) {
@@ -383,7 +398,7 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
     if (!ref) {
       const std::string label = args.reference_label.empty() ? "R" : args.reference_label;
       loaded.push_back(std::make_unique<Loaded>(
-          load_input(label, args.reference, shown(args.reference), args.sets, none, alpha_max, args.threads)));
+          load_input(label, args.reference, shown(args.reference), args.sets, none, alpha_max, settings)));
       ref = loaded.back().get();
     }
     for (auto& l : loaded)
@@ -434,7 +449,7 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
         std::cerr << "dvrdiff compare: " << side->label << ": Corr needs records past alpha " << alpha_max
                   << " at " << cut << " pixel comparisons; rendering " << side->label
                   << " again with complete records\n";
-        render_loaded(*side, 1.0, args.threads);
+        render_loaded(*side, 1.0, settings);
         again = true;
       }
     if (again)
@@ -554,6 +569,7 @@ void add_compare_command(CLI::App& app, Command& chosen) {
       ->check(CLI::IsMember({"auto", "index", "registered"}))
       ->default_val("auto");
   c->add_option("--threads", a->threads, "worker threads (0: all)")->default_val(0)->check(CLI::Range(0, 1024));
+  add_max_memory_option(c, a->max_memory);
   c->callback([a, &chosen] {
     chosen.name = "compare";
     std::string line = "dvrdiff compare";

@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "cli/commands.hpp"
+#include "cli/memory_limit.hpp"
 #include "core/atomic_file.hpp"
 #include "core/plan.hpp"
 #include "core/presets.hpp"
@@ -32,6 +33,7 @@ struct RenderArgs {
   std::string png;
   std::string records;
   double records_alpha = 1.0;
+  std::string max_memory;  // --max-memory, as given
   int threads = 0;
   int repeat = 1;
   bool stats = false;
@@ -57,20 +59,26 @@ int run_render(const RenderArgs& a) {
   if (a.records_alpha <= 0 || a.records_alpha > 1)
     throw Error(ErrorKind::Usage, "--records-alpha " + std::to_string(a.records_alpha) +
                                       " (expected an opacity in (0, 1])");
+  const std::uint64_t record_limit = parse_record_limit(a.max_memory);
   const Volume volume = data::make_volume(spec.scene.volume);
   RenderOptions options;
   options.threads = a.threads;
   options.records = !a.records.empty();
   options.records_alpha = a.records_alpha;
+  options.max_record_bytes = record_limit;
   options.progress = progress_bar();
   // --repeat N: N frames in one process through one Renderer (from the second on, what
   // depends only on the volume and the unchanged spec items is reused); the last is kept.
   Renderer renderer;
   Frame frame;
   Json frame_ms = Json::array();
-  for (int i = 0; i < a.repeat; ++i) {
-    frame = renderer.render(spec, volume, options);
-    frame_ms.push_back(frame.stats.render_ms);
+  try {
+    for (int i = 0; i < a.repeat; ++i) {
+      frame = renderer.render(spec, volume, options);
+      frame_ms.push_back(frame.stats.render_ms);
+    }
+  } catch (const RecordLimitError& e) {
+    throw record_limit_error(e, a.source + " with --records " + a.records, record_limit, "--records-alpha");
   }
   const std::string json = dump_spec(spec);
   AtomicFileSet outputs;  // all of -o, --png, --records, or none
@@ -105,6 +113,7 @@ void add_render_command(CLI::App& app, Command& chosen) {
   r->add_option("--records-alpha", a->records_alpha,
                 "stop recording a pixel once its accumulated opacity reaches this, in (0, 1]")
       ->default_val(1.0);
+  add_max_memory_option(r, a->max_memory);
   r->add_option("--threads", a->threads, "worker threads (0: all)")
       ->default_val(0)
       ->check(CLI::Range(0, 1024));

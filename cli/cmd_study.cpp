@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/memory_limit.hpp"
 #include "cli/accuracy.hpp"
 #include "cli/compare.hpp"
 #include "cli/studies.hpp"
@@ -231,6 +232,7 @@ struct RunArgs {
   std::string output;
   double scale = 1.0;
   int threads = 0;
+  std::string max_memory;  // --max-memory as given (parse_record_limit)
   std::vector<std::string> only;
 };
 
@@ -269,7 +271,8 @@ void check_volume_file(const Json& spec, const std::string& where) {
 // not reached), every map as a float channel NS_ID_ALPHA of ns.exr (NaN where not
 // reached), the renderings as ID.png and the summaries as maps.json. Returns the table.
 std::string run_maps(const StudyMaps& m, const Study& study, const std::map<std::string, fs::path>& spec_files,
-                     const fs::path& dir, int threads) {
+                     const fs::path& dir, int threads, const std::string& max_memory) {
+  const std::uint64_t record_limit = parse_record_limit(max_memory);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw Error(ErrorKind::Output, dir.string() + ": cannot create the folder (" + ec.message() + ")");
@@ -294,7 +297,13 @@ std::string run_maps(const StudyMaps& m, const Study& study, const std::map<std:
     o.threads = threads;
     o.records = true;
     o.records_alpha = alpha_max;
-    const Frame f = renderer.render(spec, o);
+    o.max_record_bytes = record_limit;
+    Frame f;
+    try {
+      f = renderer.render(spec, o);
+    } catch (const RecordLimitError& e) {
+      throw record_limit_error(e, study.source + ": maps " + m.name + ": image " + id, record_limit, "");
+    }
     const std::string spec_json = dump_spec(spec);
     const std::array<float, 3> background{float(spec.scene.background[0]), float(spec.scene.background[1]),
                                           float(spec.scene.background[2])};
@@ -429,6 +438,7 @@ void write_study(const Study& study, const RunArgs& a, const std::set<std::strin
     args.alphas = c.alphas;
     args.pairing = c.pairing;
     args.threads = a.threads;
+    args.max_memory = a.max_memory;
     args.output = (dir / c.name).string();
     args.command_line = "dvrdiff study run " + study.name + " (comparison " + c.name + ")";
     args.within = &folder;
@@ -443,7 +453,7 @@ void write_study(const Study& study, const RunArgs& a, const std::set<std::strin
   if (!study.maps.empty()) index << "<h2>Threshold maps</h2>\n";
   for (const StudyMaps& m : study.maps) {
     if (!wanted(a, m.name)) continue;
-    const std::string out = run_maps(m, study, spec_files, dir / m.name, a.threads);
+    const std::string out = run_maps(m, study, spec_files, dir / m.name, a.threads, a.max_memory);
     const std::string heading = m.name + (m.title.empty() ? "" : ": " + m.title);
     std::cout << "== " << heading << "\n" << out << "\n";
     tables << "\n== " << heading << "\n" << out;
@@ -464,6 +474,7 @@ int run_study(const RunArgs& a) {
   const Study study = find_study(a.study);
   if (!(a.scale > 0 && a.scale <= 4))
     throw Error(ErrorKind::Usage, "--scale " + std::to_string(a.scale) + " (expected a factor in (0, 4])");
+  parse_record_limit(a.max_memory);  // a bad --max-memory is refused before anything is rendered
   for (const auto& name : a.only) {
     bool known = false;
     for (const auto& c : study.comparisons) known = known || c.name == name;
@@ -532,6 +543,7 @@ void add_study_command(CLI::App& app, Command& chosen) {
       ->required();
   r->add_option("--scale", run->scale, "scale every image size by this factor (quick runs: 0.25)")->default_val(1.0);
   r->add_option("--threads", run->threads, "worker threads (0: all)")->default_val(0)->check(CLI::Range(0, 1024));
+  add_max_memory_option(r, run->max_memory);
   r->add_option("--only", run->only, "run only these comparisons (repeatable)");
   r->callback([run, &chosen] {
     chosen.name = "study run";

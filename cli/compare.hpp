@@ -21,6 +21,7 @@ struct CompareArgs {
   std::vector<std::string> sets, sets_a, sets_b;
   std::string pairing = "auto";
   int threads = 0;
+  std::string max_memory;           // --max-memory as given (parse_record_limit); empty: default
   bool no_maps = false;
   std::string command_line;
   // Set by a study, whose comparisons write inside the folder it is building: `output` is

@@ -21,6 +21,9 @@ struct RenderOptions {
   // In (0, 1]: stop recording a pixel once its accumulated opacity reaches this (the
   // record that reaches it is kept); 1 records every contribution.
   double records_alpha = 1.0;
+  // The memory the records may take, in bytes (RecordBudget): a frame whose records would
+  // need more stops with an Input error as soon as they pass it. 0: no limit.
+  std::uint64_t max_record_bytes = 0;
   // Called after each finished tile with (tiles done, tiles in all), from worker threads,
   // so it must be thread-safe and quick; may be empty.
   std::function<void(std::size_t, std::size_t)> progress;

@@ -1,6 +1,8 @@
 #include "core/sample_records.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -87,6 +89,34 @@ SampleRecords SampleRecords::from_tiles(int width, int height, int tile,
       all.insert(all.end(), first, first + std::ptrdiff_t(n));
     }
   return from_counts(width, height, pixel_counts, std::move(all));
+}
+
+std::string format_bytes(std::uint64_t bytes) {
+  static const char* const kUnits[] = {"B", "KiB", "MiB", "GiB", "TiB", "PiB", "EiB"};
+  double v = double(bytes);
+  int u = 0;
+  while (v >= 1024 && u < 6) v /= 1024, ++u;
+  char text[32];
+  if (u == 0) {
+    std::snprintf(text, sizeof text, "%llu B", static_cast<unsigned long long>(bytes));
+  } else {
+    const int decimals = v < 10 ? 2 : v < 100 ? 1 : 0;
+    const double scale = decimals == 2 ? 100 : decimals == 1 ? 10 : 1;
+    std::snprintf(text, sizeof text, "%.*f %s", decimals, std::floor(v * scale) / scale, kUnits[u]);
+  }
+  return text;
+}
+
+void RecordBudget::exceeded(std::uint64_t now) const {
+  const std::size_t done = done_.load(std::memory_order_relaxed);
+  std::string message = "sample records need more than the limit of " + format_bytes(limit_);
+  if (done > 0 && done < units_)
+    message += ": " + format_bytes(now) + " after " + std::to_string(done) + " of " + std::to_string(units_) + " " +
+               unit_name_ + " (about " + format_bytes(std::uint64_t(double(now) * double(units_) / double(done))) +
+               " for the whole frame at that rate)";
+  else
+    message += " (passed before the first of " + std::to_string(units_) + " " + unit_name_ + " was done)";
+  throw RecordLimitError(ErrorKind::Input, message);
 }
 
 bool bitwise_equal(const SampleRecords& a, const SampleRecords& b) noexcept {

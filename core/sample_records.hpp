@@ -4,10 +4,14 @@
 // Stored compactly: offsets per pixel plus one flat array (written as an OpenEXR deep image).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <limits>
 #include <span>
+#include <string>
 #include <vector>
+
+#include "core/error.hpp"
 
 namespace dvrdiff {
 
@@ -86,6 +90,49 @@ class SampleRecords {
   std::vector<std::uint64_t> offsets_{0};  // pixel_count + 1 entries
   std::vector<SampleRecord> records_;
 };
+
+// The Input error RecordBudget throws when a frame's records pass their limit: callers that
+// own the limit (the CLI's --max-memory) catch it to say how to change it.
+class RecordLimitError : public Error {
+ public:
+  using Error::Error;
+};
+
+// The memory one frame's sample records may take (RenderOptions::max_record_bytes), shared
+// by the threads of the render. An engine charges each allocation of records before (or, for
+// the growth of one pixel's list, as) it makes it; the charge that takes the total past the
+// limit throws an Input error with the bytes charged, the limit and how much of the frame
+// was done (so the caller can say which flag to change). Thread-safe.
+class RecordBudget {
+ public:
+  // `limit` in bytes; 0: no limit. `units`: the frame's work units and `unit_name` what they
+  // are ("tiles"), for messages; unit_done() counts them.
+  RecordBudget(std::uint64_t limit, std::size_t units, const char* unit_name = "tiles") noexcept
+      : limit_(limit), units_(units), unit_name_(unit_name) {}
+
+  void charge(std::uint64_t bytes) {
+    const std::uint64_t now = charged_.fetch_add(bytes, std::memory_order_relaxed) + bytes;
+    if (limit_ != 0 && now > limit_) exceeded(now);
+  }
+  void charge_records(std::size_t n) { charge(std::uint64_t(n) * sizeof(SampleRecord)); }
+  void release(std::uint64_t bytes) noexcept { charged_.fetch_sub(bytes, std::memory_order_relaxed); }
+  void unit_done() noexcept { done_.fetch_add(1, std::memory_order_relaxed); }
+  std::uint64_t charged() const noexcept { return charged_.load(std::memory_order_relaxed); }
+  std::uint64_t limit() const noexcept { return limit_; }
+
+ private:
+  [[noreturn]] void exceeded(std::uint64_t now) const;
+
+  std::uint64_t limit_;
+  std::size_t units_;
+  const char* unit_name_;
+  std::atomic<std::uint64_t> charged_{0};
+  std::atomic<std::size_t> done_{0};
+};
+
+// "12.0 GiB", "512 MiB", "1.00 MiB", "800 B": a byte count for messages (binary units, three
+// significant digits, rounded down so that a count just above a limit never reads as below it).
+std::string format_bytes(std::uint64_t bytes);
 
 // Bitwise equality of size, offsets and every field of every record (so NaN scalars compare
 // equal to NaN, and -0 differs from +0): what a file round trip must keep.

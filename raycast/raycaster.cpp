@@ -111,6 +111,8 @@ class RayCaster {
   }
 
   const Plan& plan() const noexcept { return plan_; }
+  // Where the tiles charge their records (kept for the frame; null: not charged).
+  void set_budget(RecordBudget* budget) noexcept { budget_ = budget; }
 
   void build_empty_space(FrameStats& stats) {
     if (!plan_.empty_space) return;
@@ -231,6 +233,7 @@ class RayCaster {
   const EmptySpaceBounds* bounds_ = nullptr;  // own_bounds_ or the cache's; null: no skipping
   bool mip_ = false, point_mode_ = false, with_ends_ = true, back_to_front_ = false;
   TileFn tile_fn_ = nullptr;
+  RecordBudget* budget_ = nullptr;
   std::string kernel_ = "general";
   // The typed loop's stages, made once per frame (one of each is used).
   std::variant<std::monostate, stages::VoxelSource<stages::CodedVoxels<std::uint8_t>, true>,
@@ -564,7 +567,10 @@ void RayCaster::render_tile(int tx, int ty, Image& image, TileOutput& out, Scrat
       }
     }
   }
-  if (record) out.records.assign(s.ray_records.begin(), s.ray_records.end());  // one exact allocation
+  if (record) {
+    if (budget_) budget_->charge_records(s.ray_records.size());
+    out.records.assign(s.ray_records.begin(), s.ray_records.end());  // one exact allocation
+  }
   out.stats.records += out.records.size();
 }
 
@@ -716,6 +722,8 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
   const std::size_t tiles = std::size_t(tiles_x) * std::size_t(tiles_y);
   frame.image = Image(w, h);
   std::vector<TileOutput> outputs(tiles);
+  RecordBudget budget(options.max_record_bytes, tiles);
+  caster->set_budget(&budget);
   std::atomic<std::size_t> done{0};
   arena.execute([&] {
     // Scratch buffers per worker thread, warm from tile to tile (a range may be one tile).
@@ -725,6 +733,7 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
       for (std::size_t t = range.begin(); t != range.end(); ++t) {
         const int tx = int(t % std::size_t(tiles_x)), ty = int(t / std::size_t(tiles_x));
         caster->run_tile(tx, ty, frame.image, outputs[t], scratch);
+        budget.unit_done();
         const std::size_t finished = ++done;
         if (options.progress) options.progress(finished, tiles);
       }
@@ -736,6 +745,9 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
   if (options.records) {
     std::vector<std::vector<SampleRecord>> records(tiles);
     std::vector<std::vector<std::uint32_t>> counts(tiles);
+    std::size_t total = 0;
+    for (const TileOutput& o : outputs) total += o.records.size();
+    budget.charge_records(total);  // the frame's list, beside the tiles' until it is made
     for (std::size_t t = 0; t < tiles; ++t) {
       records[t] = std::move(outputs[t].records);
       counts[t] = std::move(outputs[t].counts);

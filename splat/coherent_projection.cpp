@@ -145,6 +145,8 @@ class Projector {
     const std::int64_t chunk = template_ready_ ? (std::int64_t(1) << 16) : (std::int64_t(1) << 13);
     const std::int64_t block = 1024;
     const std::size_t chunks = std::size_t((stream.total() + chunk - 1) / chunk);
+    RecordBudget budget(options_.max_record_bytes, chunks, "batches of cells");
+    compositor_.set_budget(options_.records ? &budget : nullptr);
     std::size_t done = 0;
     while (stream.next(positions, std::size_t(chunk))) {
       const std::int64_t count = std::int64_t(positions.size());
@@ -178,11 +180,13 @@ class Projector {
         render_tile(t, tiles[t], items, bins[t]);
         bins[t].clear();
       });
+      budget.unit_done();
       if (options_.progress) options_.progress(++done, chunks);
     }
 
     for (const TileState& tile : tiles) totals.tiles_terminated += tile.done;
     Frame frame = gather_frame(grid_, compositor_, tiles, totals, threads, options_.records);
+    compositor_.set_budget(nullptr);  // the budget lives in this function
     if (color_) {
       totals.voxels_classified = std::uint64_t(volume_.sample_count());
       // COLOR pipelines take one gradient per grid point (VolumeSampler) when they need any.

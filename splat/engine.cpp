@@ -104,7 +104,10 @@ void Compositor::push_record(Pixel& p, const Contribution& c, SampleRecord recor
   record.r = float(c.r), record.g = float(c.g), record.b = float(c.b);
   record.alpha = float(c.alpha), record.alpha_raw = float(c.alpha_raw);
   record.accumulated_alpha = float(p.a);
+  const std::size_t capacity = p.records.capacity();
   p.records.push_back(record);
+  // The list's growth (rare: its capacity doubles) is what the records take.
+  if (budget_ && p.records.capacity() != capacity) budget_->charge_records(p.records.capacity() - capacity);
 }
 
 void Compositor::finish(Pixel& p) const {
@@ -281,6 +284,7 @@ void write_tiles(const TileGrid& grid, const Compositor& compositor, std::vector
     // One copy of every record, straight to its place in image pixel order.
     std::vector<std::uint64_t> offset(counts.size() + 1, 0);
     for (std::size_t p = 0; p < counts.size(); ++p) offset[p + 1] = offset[p] + counts[p];
+    if (compositor.budget()) compositor.budget()->charge_records(offset.back());  // beside the pixels' lists
     std::vector<SampleRecord> all(offset.back());
     each_pixel([&](int x, int y, Pixel& p) {
       std::copy(p.records.begin(), p.records.end(), all.begin() + std::ptrdiff_t(offset[frame.image.index(x, y)]));

@@ -204,9 +204,13 @@ class Compositor {
   }
   // BF: puts the records front to back and computes their accumulated opacity.
   void finish(Pixel& p) const;
+  // Where the growth of the pixels' record lists is charged (the frame's; null: nowhere).
+  void set_budget(RecordBudget* budget) noexcept { budget_ = budget; }
+  RecordBudget* budget() const noexcept { return budget_; }
 
  private:
   void push_record(Pixel& p, const Contribution& c, SampleRecord record) const;
+  RecordBudget* budget_ = nullptr;
 
   bool back_to_front_ = false, emission_ = false, absorption_ = false;
   bool early_termination_ = false, records_ = false;

@@ -129,6 +129,8 @@ class Splatter {
     totals.items_skipped = std::uint64_t(order.size() - stream.total());
     std::vector<std::int64_t> positions;
     const std::size_t chunks = std::size_t((stream.total() + kChunk - 1) / kChunk);
+    RecordBudget budget(options_.max_record_bytes, chunks, "batches of splats");
+    compositor_.set_budget(options_.records ? &budget : nullptr);
     std::size_t chunk = 0;
     while (stream.next(positions, std::size_t(kChunk))) {
       const std::int64_t count = std::int64_t(positions.size());
@@ -163,6 +165,7 @@ class Splatter {
         splat_tile(t, tiles[t], items, bins[t]);
         bins[t].clear();
       });
+      budget.unit_done();
       if (options_.progress) options_.progress(++chunk, chunks);
     }
     if (sheets_)
@@ -172,6 +175,7 @@ class Splatter {
 
     for (const TileState& tile : tiles) totals.tiles_terminated += tile.done;
     Frame frame = gather_frame(grid_, compositor_, tiles, totals, threads, options_.records);
+    compositor_.set_budget(nullptr);  // the budget lives in this function
     totals.voxels_classified = plan_.voxel_classification ? std::uint64_t(volume_.sample_count()) : 0;
     frame.stats = totals;
     frame.stats.render_ms =

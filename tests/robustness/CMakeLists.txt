@@ -7,5 +7,5 @@ dvrdiff_test(robustness LABEL e2e
   DEPS ZLIB::ZLIB)
 add_dependencies(robustness_test dvrdiff)
 dvrdiff_test(robustness_unit LABEL unit
-  SOURCES fuzz_regressions_test.cpp nonfinite_render_test.cpp
+  SOURCES fuzz_regressions_test.cpp nonfinite_render_test.cpp record_limit_test.cpp
   DEPS dvrdiff::dvrdiff)

@@ -150,6 +150,55 @@ TEST(Output, FailingRenderLeavesNothing) {
   EXPECT_TRUE(s.left_in_out().empty()) << "left behind: " << joined(s.left_in_out());
 }
 
+// --- records beyond --max-memory ---------------------------------------------------------
+
+// The sample records of a frame may take --max-memory: past it the command stops with exit
+// 3, names the spec, the limit and the flags that change it, and leaves the earlier outputs
+// as they were. A bad value is a usage error (exit 2); "none" lifts the limit.
+TEST(Output, RecordsBeyondTheMemoryLimit) {
+  Scratch s;
+  write_file(s.out("x.exr"), "earlier");
+  const CliResult r = dvrdiff_cli(s, "render levoy --set image.width=64 --set image.height=64 -o " +
+                                         quoted(s.out("x.exr")) + " --records " + quoted(s.out("r.exr")) +
+                                         " --max-memory 64K");
+  EXPECT_EQ(r.code, 3) << r.err;
+  const std::string head = "dvrdiff render: levoy with --records " + s.out("r.exr") +
+                           ": sample records need more than the limit of 64.0 KiB";
+  EXPECT_EQ(r.err.substr(0, head.size()), head) << r.err;
+  EXPECT_NE(r.err.find("; raise --max-memory (now 64.0 KiB), lower --records-alpha, or render fewer pixels\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(s.left_in_out(), std::vector<std::string>{"x.exr"});
+  EXPECT_EQ(read_file(s.out("x.exr")), "earlier");
+  // Without --records the limit is not consulted.
+  EXPECT_EQ(dvrdiff_cli(s, render_args(s.out("y.exr"), " --max-memory 1")).code, 0);
+  // Lifted, and generous: the render goes through.
+  for (const std::string limit : {"none", "0", "1.5G", "4096M"}) {
+    const CliResult ok = dvrdiff_cli(s, render_args(s.out("z.exr"), " --records " + quoted(s.out("r.exr")) +
+                                                                    " --max-memory " + limit));
+    EXPECT_EQ(ok.code, 0) << limit << ": " << ok.err;
+  }
+  for (const std::string bad : {"12X", "-5M", "1e400", "M", "0.5", "' 5M'", "99999999T"}) {
+    const CliResult b = dvrdiff_cli(s, render_args(s.out("w.exr"), " --records " + quoted(s.out("w-r.exr")) +
+                                                                   " --max-memory " + bad));
+    EXPECT_EQ(b.code, 2) << bad << ": " << b.err;
+    EXPECT_NE(b.err.find("--max-memory '"), std::string::npos) << bad << ": " << b.err;
+    EXPECT_NE(b.err.find("(expected a byte count with an optional suffix K, M, G or T"), std::string::npos) << b.err;
+  }
+  EXPECT_FALSE(fs::exists(s.out("w.exr")));
+}
+
+// compare holds the records of its inputs: past the limit nothing of its folder is made.
+TEST(Output, CompareBeyondTheMemoryLimitMakesNoFolder) {
+  Scratch s;
+  const CliResult r = dvrdiff_cli(s, "compare levoy splatting --set image.width=64 --set image.height=64 -o " +
+                                         quoted(s.out("cmp")) + " --max-memory 64K");
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_EQ(r.err.rfind("dvrdiff compare: A (levoy): sample records need more than the limit of 64.0 KiB", 0), 0u)
+      << r.err;
+  EXPECT_TRUE(s.left_in_out().empty()) << "left behind: " << joined(s.left_in_out());
+}
+
 // --- interrupted renders -----------------------------------------------------------------
 
 // A render that takes a while (minutes): Marschner-Lobb 41^3, 1024 x 1024, a step of 0.01.

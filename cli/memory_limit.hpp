@@ -1,0 +1,33 @@
+// --max-memory: how much memory one frame's sample records may take (RenderOptions::
+// max_record_bytes), for the commands that render with records (render --records, compare,
+// study run, study accuracy).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "core/sample_records.hpp"
+
+namespace dvrdiff::cli {
+
+// The limit when --max-memory is not given: half of the physical memory, or half of the
+// address-space limit (ulimit -v) when that is lower.
+std::uint64_t default_record_limit();
+
+// "--max-memory TEXT" in bytes: a number with an optional binary suffix K, M, G or T (KiB,
+// MiB, ...; "1.5G" too), "0" or "none" for no limit, empty for default_record_limit().
+// Anything else is a Usage error naming the value and what is expected.
+std::uint64_t parse_record_limit(const std::string& text);
+
+// Registers --max-memory on `command`, into `text`.
+void add_max_memory_option(CLI::App* command, std::string& text);
+
+// The error to report for `e`, thrown while rendering `what` (a spec or preset as the user
+// named it) under `limit`: `what`, the engine's account and the flags that change it
+// (`alpha_flag`: the flag that sets the opacity at which recording stops; empty: none).
+Error record_limit_error(const RecordLimitError& e, const std::string& what, std::uint64_t limit,
+                         const std::string& alpha_flag);
+
+}  // namespace dvrdiff::cli

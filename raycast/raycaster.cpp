@@ -689,6 +689,37 @@ void RayCaster::use_typed(const Source& source, const Rule& rule) {
   };
 }
 
+// A frame whose records may pass their limit first renders a sample of its tiles, spread
+// evenly over the image (1 in 64, at least 16), and estimates the frame's records from them,
+// so that a frame needing far more than the limit is refused at once instead of after it
+// has filled the limit. The sample's tiles are not rendered again: every tile's output is
+// the same whenever it runs. Empty when there is no limit or too few tiles to sample.
+std::vector<std::size_t> pilot_tiles(const RenderOptions& options, std::size_t tiles) {
+  if (!options.records || options.max_record_bytes == 0 || tiles < 256) return {};
+  const std::size_t count = std::max<std::size_t>(16, tiles / 64);
+  std::vector<std::size_t> pilot;
+  for (std::size_t i = 0; i < count; ++i) pilot.push_back((2 * i + 1) * tiles / (2 * count));
+  return pilot;
+}
+
+// Refuses the frame when the sample's estimate of its records is over the limit: since the
+// budget charges the tiles' lists and the gathered frame together, twice the records, the
+// frame would pass its limit at half that, so the estimate may be off by a factor of two
+// before a frame that fits is refused. Otherwise the render goes on, and the budget stops it
+// if it does pass the limit.
+void check_pilot_estimate(const RecordBudget& budget, const std::vector<std::size_t>& pilot,
+                          const std::vector<TileOutput>& outputs, std::size_t tiles) {
+  std::uint64_t records = 0;
+  for (std::size_t t : pilot) records += outputs[t].records.size();
+  const double estimate = double(records) * double(sizeof(SampleRecord)) * double(tiles) / double(pilot.size());
+  if (estimate <= double(budget.limit())) return;
+  throw RecordLimitError(ErrorKind::Input,
+                         "sample records need more than the limit of " + format_bytes(budget.limit()) + ": about " +
+                             format_bytes(std::uint64_t(std::min(estimate, 1.8e19))) + " for the whole frame, estimated from " +
+                             std::to_string(pilot.size()) + " of " + std::to_string(tiles) +
+                             " tiles spread over the image");
+}
+
 Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& options,
                   bool specialise, RaycastCache* cache) {
   if (spec.algorithm.engine != Engine::Raycast)
@@ -725,18 +756,30 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
   RecordBudget budget(options.max_record_bytes, tiles);
   caster->set_budget(&budget);
   std::atomic<std::size_t> done{0};
+  // The tiles to render: `pilot` (ascending) first, then the others.
+  std::vector<std::size_t> pilot = pilot_tiles(options, tiles);
+  tbb::enumerable_thread_specific<Scratch> scratches;  // warm from tile to tile
+  const auto run = [&](std::size_t t, Scratch& scratch) {
+    const int tx = int(t % std::size_t(tiles_x)), ty = int(t / std::size_t(tiles_x));
+    caster->run_tile(tx, ty, frame.image, outputs[t], scratch);
+    budget.unit_done();
+    const std::size_t finished = ++done;
+    if (options.progress) options.progress(finished, tiles);
+  };
+  if (!pilot.empty()) {
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pilot.size(), 1), [&](const auto& range) {
+        Scratch& scratch = scratches.local();
+        for (std::size_t i = range.begin(); i != range.end(); ++i) run(pilot[i], scratch);
+      });
+    });
+    check_pilot_estimate(budget, pilot, outputs, tiles);
+  }
   arena.execute([&] {
-    // Scratch buffers per worker thread, warm from tile to tile (a range may be one tile).
-    tbb::enumerable_thread_specific<Scratch> scratches;
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles, 1), [&](const auto& range) {
       Scratch& scratch = scratches.local();
-      for (std::size_t t = range.begin(); t != range.end(); ++t) {
-        const int tx = int(t % std::size_t(tiles_x)), ty = int(t / std::size_t(tiles_x));
-        caster->run_tile(tx, ty, frame.image, outputs[t], scratch);
-        budget.unit_done();
-        const std::size_t finished = ++done;
-        if (options.progress) options.progress(finished, tiles);
-      }
+      for (std::size_t t = range.begin(); t != range.end(); ++t)
+        if (!std::binary_search(pilot.begin(), pilot.end(), t)) run(t, scratch);
     });
   });
 

@@ -95,6 +95,43 @@ TEST(RecordLimit, OverTheLimitTheRenderStopsWithAnInputError) {
   }
 }
 
+// With 256 tiles or more under a limit, the ray caster first renders 1 in 64 of its tiles
+// (at least 16) to estimate the frame's records: a frame estimated at over twice the limit
+// is refused before the rest is rendered, and a frame that goes on is still the same bits.
+TEST(RecordLimit, RayCasterEstimatesFromASampleOfTiles) {
+  const Volume volume = ball();
+  for (std::string_view preset : {"levoy", "shear-warp", "voltx", "opacity-weighting"}) {
+    Spec spec = preset_spec(preset);
+    spec.image.width = spec.image.height = 256;  // 256 tiles of 16x16
+    RenderOptions free;
+    free.records = true;
+    const Frame reference = render(spec, volume, free);
+    const std::uint64_t bytes = reference.records->records().size() * sizeof(SampleRecord);
+    RenderOptions o = free;
+    o.max_record_bytes = bytes / 8;
+    try {
+      (void)render(spec, volume, o);
+      ADD_FAILURE() << preset << ": rendered under a limit of an eighth of its records";
+    } catch (const RecordLimitError& e) {
+      EXPECT_NE(std::string(e.what()).find(" for the whole frame, estimated from 16 of 256 tiles spread over the image"),
+                std::string::npos)
+          << preset << ": " << e.what();
+    }
+    for (int threads : {1, 2}) {
+      o.threads = threads;
+      o.max_record_bytes = 4 * bytes;
+      const Frame f = render(spec, volume, o);
+      EXPECT_TRUE(bitwise_equal(*f.records, *reference.records)) << preset << ", " << threads << " threads";
+      EXPECT_TRUE(same_image(f.image, reference.image)) << preset << ", " << threads << " threads";
+      FrameStats expected = reference.stats;  // the counters; the times and threads are this run's
+      expected.threads = f.stats.threads;
+      expected.render_ms = f.stats.render_ms, expected.setup_ms = f.stats.setup_ms;
+      expected.embree_ms = f.stats.embree_ms;
+      EXPECT_EQ(f.stats.to_json().dump(), expected.to_json().dump()) << preset << ": the counters differ";
+    }
+  }
+}
+
 TEST(RecordLimit, BudgetCountsAndReports) {
   RecordBudget budget(1000, 4);
   budget.charge(600);

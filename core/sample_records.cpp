@@ -1,5 +1,7 @@
 #include "core/sample_records.hpp"
 
+#include <sys/mman.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -54,6 +56,17 @@ SampleRecords SampleRecords::from_counts(int width, int height,
   return out;
 }
 
+// Asks the kernel to back the untouched memory at [data, data + bytes) with transparent huge
+// pages: a frame's records are tens of megabytes, written once in order, and faulting them
+// in 4 KiB pages costs more than the copy. A hint: ignored where it is not supported.
+void advise_huge_pages(void* data, std::size_t bytes) noexcept {
+  constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
+  if (bytes < 2 * kHuge) return;
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+}
+
 SampleRecords SampleRecords::from_tiles(int width, int height, int tile,
                                         const std::vector<std::vector<SampleRecord>>& records,
                                         const std::vector<std::vector<std::uint32_t>>& counts) {
@@ -73,6 +86,7 @@ SampleRecords SampleRecords::from_tiles(int width, int height, int tile,
   std::vector<std::uint32_t> pixel_counts(std::size_t(width) * std::size_t(height));
   std::vector<SampleRecord> all;
   all.reserve(total);
+  advise_huge_pages(all.data(), total * sizeof(SampleRecord));
   // A tile's pixels of one image row are consecutive in its list: one copy per tile row.
   for (int y = 0; y < height; ++y)
     for (int x0 = 0; x0 < width; x0 += tile) {

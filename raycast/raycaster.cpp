@@ -87,7 +87,8 @@ class RayCaster {
       : spec_(spec), volume_(volume), plan_(make_plan(spec, options)),
         camera_(spec.view, grid_box(volume), spec.image.width, spec.image.height),
         sampler_(spec, volume, camera_), cache_(prepared(cache, volume)),
-        points_(spec, volume, camera_, plan_, cache_ ? &cache_->voxels : nullptr) {
+        points_(spec, volume, camera_, plan_, cache_ ? &cache_->voxels : nullptr),
+        source_index_(spec, volume) {
     rule_ = IntervalRule::from(spec, points_.colors_associated(), sampler_.voxel_unit());
     mip_ = spec.optical_model == OpticalModel::Mip;
     const ColorIntegration integration = spec.color_lighting.integration;
@@ -217,7 +218,24 @@ class RayCaster {
   template <class Source, class Rule, class T, bool Quantize, bool Lattice>
   Accumulated trace_typed(const RayStart& start, bool record, Scratch& s, FrameStats& stats,
                           const Source& source, const Rule& rule) const;
-  std::uint32_t source_of(const dvrdiff::Ray& ray, double t) const noexcept;
+  // The record's source: the cell (CELL) or nearest voxel (VOXEL) at t, numbered as
+  // SampleRecord::source says. The frame's constants are made once (SourceIndex).
+  struct SourceIndex {
+    SourceIndex(const Spec& spec, const Volume& volume) noexcept;
+    bool voxel = false;
+    std::int64_t top[3] = {0, 0, 0};  // the largest cell or voxel index per axis
+    std::int64_t nx = 1, ny = 1;      // cells or voxels per row and per column
+  };
+  [[gnu::always_inline]] std::uint32_t source_of(const dvrdiff::Ray& ray, double t) const noexcept {
+    const Vec3 p = points_.index_position(ray, t);
+    std::int64_t c[3];
+    for (int a = 0; a < 3; ++a) {
+      const double x = source_index_.voxel ? std::floor(p[a] + 0.5) : std::floor(p[a]);
+      c[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(x), 0, source_index_.top[a]);
+    }
+    const std::int64_t id = c[0] + source_index_.nx * (c[1] + source_index_.ny * c[2]);
+    return id < std::int64_t(kNoSource) ? static_cast<std::uint32_t>(id) : kNoSource;
+  }
   void begin_rays(std::size_t n, Scratch& s, FrameStats& stats) const;
 
   const Spec& spec_;
@@ -234,6 +252,7 @@ class RayCaster {
   bool mip_ = false, point_mode_ = false, with_ends_ = true, back_to_front_ = false;
   TileFn tile_fn_ = nullptr;
   RecordBudget* budget_ = nullptr;
+  SourceIndex source_index_;
   std::string kernel_ = "general";
   // The typed loop's stages, made once per frame (one of each is used).
   std::variant<std::monostate, stages::VoxelSource<stages::CodedVoxels<std::uint8_t>, true>,
@@ -247,20 +266,14 @@ class RayCaster {
       stage_rule_;
 };
 
-std::uint32_t RayCaster::source_of(const dvrdiff::Ray& ray, double t) const noexcept {
-  const Vec3 p = points_.index_position(ray, t);
-  const bool voxel = spec_.reconstruction.data_location == DataLocation::Voxel;
-  std::int64_t c[3];
+RayCaster::SourceIndex::SourceIndex(const Spec& spec, const Volume& volume) noexcept {
+  voxel = spec.reconstruction.data_location == DataLocation::Voxel;
   for (int a = 0; a < 3; ++a) {
-    const std::int64_t n = volume_.dims()[a];
-    const std::int64_t top = voxel ? n - 1 : std::max<std::int64_t>(n - 2, 0);
-    const double x = voxel ? std::floor(p[a] + 0.5) : std::floor(p[a]);
-    c[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(x), 0, top);
+    const std::int64_t n = volume.dims()[a];
+    top[a] = voxel ? n - 1 : std::max<std::int64_t>(n - 2, 0);
   }
-  const std::int64_t nx = voxel ? volume_.dims()[0] : std::max<std::int64_t>(volume_.dims()[0] - 1, 1);
-  const std::int64_t ny = voxel ? volume_.dims()[1] : std::max<std::int64_t>(volume_.dims()[1] - 1, 1);
-  const std::int64_t id = c[0] + nx * (c[1] + ny * c[2]);
-  return id < std::int64_t(kNoSource) ? static_cast<std::uint32_t>(id) : kNoSource;
+  nx = voxel ? volume.dims()[0] : std::max<std::int64_t>(volume.dims()[0] - 1, 1);
+  ny = voxel ? volume.dims()[1] : std::max<std::int64_t>(volume.dims()[1] - 1, 1);
 }
 
 // What every loop needs first, for the first n rays of s.row: counts them, clips each to

@@ -554,7 +554,11 @@ void add_study_accuracy_command(CLI::App& study, Command& chosen) {
   CLI::App* c = study.add_subcommand(
       "accuracy", "time and error of every combination of varied spec items against a reference");
   c->footer("Built-in accuracy studies (studies/accuracy/): " + names +
-            ".\nError is against the reference, 0-1 scale; the Pareto front is in (render time, RMSE grey).\n" +
+            ".\nError is against the reference, 0-1 scale; the Pareto front is in (render time, RMSE grey).\n\n"
+            "Examples:\n"
+            "  dvrdiff study accuracy raycast-step -o out/raycast-step\n"
+            "  dvrdiff study accuracy levoy --vary reconstruction.sampling.step=2,1,0.5 "
+            "--reference levoy --set reconstruction.sampling.step=0.125 --repeats 1\n\n" +
             exit_code_help());
   c->add_option("spec", a->spec, "a preset, a spec file, or an accuracy study name or file")->required();
   c->add_option("--vary", *vary, "KEY=V1,V2,...: a spec item and its values (repeatable; values read as --set reads them)");

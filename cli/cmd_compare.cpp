@@ -108,6 +108,14 @@ bool is_exr(const fs::path& p) {
   return in.gcount() == 4 && magic[0] == 0x76 && magic[1] == 0x2f && magic[2] == 0x31 && magic[3] == 0x01;
 }
 
+bool is_png(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  unsigned char magic[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  in.read(reinterpret_cast<char*>(magic), 8);
+  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  return in.gcount() == 8 && std::equal(magic, magic + 8, kPng);
+}
+
 // Composites records front to back into the image they make (docs/file-formats.md).
 Image flatten(const SampleRecords& r, OpticalModel model) {
   Image img(std::max(1, r.width()), std::max(1, r.height()));
@@ -232,6 +240,10 @@ Loaded load_input(const std::string& label, const std::string& source, const std
     return l;
   }
   if (!exists && looks_like_file(source)) throw Error(ErrorKind::Input, source + ": no such file");
+  if (exists && is_png(source))
+    throw Error(ErrorKind::Input, source +
+                                      ": a PNG image (8 bits, composited over the background) is not compared: its "
+                                      "opacity is gone (expected the OpenEXR image or the spec it was rendered from)");
   sets.insert(sets.end(), own_sets.begin(), own_sets.end());
   l.spec = load_spec(source, sets);
   l.spec_json = dump_spec(*l.spec);
@@ -546,6 +558,9 @@ void add_compare_command(CLI::App& app, Command& chosen) {
   auto a = std::make_shared<CompareArgs>();
   CLI::App* c = app.add_subcommand(
       "compare", "compare renderings at the image and the data level (the paper's Tables 8-9, maps, report)");
+  set_examples(c, {
+               "dvrdiff compare levoy splatting -o levoy-vs-splatting",
+               "dvrdiff compare a.exr b.exr c.exr --reference a.exr --fail-above rmse=2 --format json"});
   c->add_option("inputs", a->inputs,
                 "A B: presets, spec files, or EXR files (flat, deep, or FLAT.exr+DEEP.exr); more with --reference")
       ->required();

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "cli/output_names.hpp"
 #include "core/volume_spec.hpp"
 #include "data/generators.hpp"
 #include "data/nrrd.hpp"
@@ -10,11 +11,31 @@
 namespace dvrdiff::cli {
 namespace {
 
+// One of a table's names, given by name only: "--type {float32,int16,uint16,uint8}" in the
+// help, and a message naming the value and the names for anything else. The name is turned
+// into the enum's number, which CLI11 reads into the option's enum.
 template <class E>
-std::map<std::string, E> choices(std::span<const EnumEntry<E>> table) {
-  std::map<std::string, E> out;
-  for (const auto& e : table) out.emplace(std::string(e.name), e.value);
-  return out;
+CLI::Validator one_of(std::span<const EnumEntry<E>> table) {
+  std::string names;
+  for (const auto& e : table) names += (names.empty() ? "" : ", ") + std::string(e.name);
+  CLI::Validator v(
+      [table, names](std::string& value) -> std::string {
+        for (const auto& e : table)
+          if (e.name == value) {
+            value = std::to_string(static_cast<long long>(e.value));
+            return "";
+          }
+        return "'" + value + "' (expected one of " + names + ")";
+      },
+      "");
+  return v;
+}
+
+template <class E>
+std::string names_in_braces(std::span<const EnumEntry<E>> table) {
+  std::string out;
+  for (const auto& e : table) out += (out.empty() ? "{" : ",") + std::string(e.name);
+  return out + "}";
 }
 
 struct DataOptions {
@@ -29,16 +50,19 @@ CLI::App* add_generator(CLI::App& data, const std::string& name, const std::stri
                         std::shared_ptr<DataOptions> o, Command& chosen, Generator generator) {
   o->params.generator = generator;
   CLI::App* sub = data.add_subcommand(name, help);
+  set_examples(sub, {"dvrdiff data " + name + " -o " + name + ".nrrd",
+                     "dvrdiff data " + name + " --encoding gzip -o " + name + ".nrrd"});
   sub->add_option("-o,--output", o->output, "output NRRD file")->required();
   sub->add_option("--type", o->type, "sample type of the file")
-      ->transform(CLI::CheckedTransformer(choices<ScalarType>(kScalarTypes)))
+      ->transform(one_of<ScalarType>(kScalarTypes))->type_name(names_in_braces<ScalarType>(kScalarTypes))
       ->default_str("float32");
   sub->add_option("--encoding", o->encoding, "NRRD encoding")
-      ->transform(CLI::CheckedTransformer(choices<data::NrrdEncoding>(data::kNrrdEncodings)))
+      ->transform(one_of<data::NrrdEncoding>(data::kNrrdEncodings))->type_name(names_in_braces<data::NrrdEncoding>(data::kNrrdEncodings))
       ->default_str("raw");
   sub->callback([o, &chosen, name] {
     chosen.name = "data " + name;
     chosen.run = [o] {
+      check_output_extension("-o", o->output, ".nrrd", "the volume is written as a NRRD file");
       VolumeSpec spec;
       spec.generator = o->params;
       const Volume v = data::make_volume(spec);
@@ -56,6 +80,8 @@ CLI::App* add_generator(CLI::App& data, const std::string& name, const std::stri
 
 void add_data_command(CLI::App& app, Command& chosen) {
   CLI::App* data = app.add_subcommand("data", "generate the paper's test volumes as NRRD files");
+  set_examples(data, {"dvrdiff data checkerboard --n 9 --d 3 -o cb.nrrd",
+                      "dvrdiff data marschner-lobb --n 64 -o ml.nrrd"});
   data->require_subcommand(1);
   auto o = std::make_shared<DataOptions>();
   GeneratorParams* p = &o->params;
@@ -67,7 +93,7 @@ void add_data_command(CLI::App& app, Command& chosen) {
   cb->add_option("--low", p->low, "L, the value of odd checks")->default_val(0);
   cb->add_option("--high", p->high, "H, the value of even checks")->default_val(255);
   cb->add_option("--rule", p->rule, "reading of Eq. 5 for d > 1")
-      ->transform(CLI::CheckedTransformer(choices<CheckerRule>(kCheckerRules)))
+      ->transform(one_of<CheckerRule>(kCheckerRules))->type_name(names_in_braces<CheckerRule>(kCheckerRules))
       ->default_str("block_parity");
 
   o = std::make_shared<DataOptions>();
@@ -76,7 +102,7 @@ void add_data_command(CLI::App& app, Command& chosen) {
                                  chosen, Generator::Ramp);
   ramp->add_option("--n", p->n, "samples per axis")->default_val(4);
   ramp->add_option("--axis", p->axis, "axis along which the value rises")
-      ->transform(CLI::CheckedTransformer(choices<RampAxis>(kRampAxes)))
+      ->transform(one_of<RampAxis>(kRampAxes))->type_name(names_in_braces<RampAxis>(kRampAxes))
       ->default_str("x");
   ramp->add_option("--low", p->low, "L, the value at index 0")->default_val(0);
   ramp->add_option("--high", p->high, "H, the value at index n-1")->default_val(255);
@@ -90,7 +116,7 @@ void add_data_command(CLI::App& app, Command& chosen) {
   ml->add_option("--fm", p->fm, "f_M")->default_val(6.0);
   ml->add_option("--alpha", p->alpha, "alpha")->default_val(0.25);
   ml->add_option("--lattice", p->lattice, "sample lattice")
-      ->transform(CLI::CheckedTransformer(choices<Lattice>(kLattices)))
+      ->transform(one_of<Lattice>(kLattices))->type_name(names_in_braces<Lattice>(kLattices))
       ->default_str("node");
 
   o = std::make_shared<DataOptions>();

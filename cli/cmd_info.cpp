@@ -144,6 +144,9 @@ void add_info_command(CLI::App& app, Command& chosen) {
   auto o = std::make_shared<InfoOptions>();
   CLI::App* info = app.add_subcommand(
       "info", "describe a volume (NRRD, .den, raw) or an image (EXR, deep EXR, PNG)");
+  set_examples(info, {
+               "dvrdiff info /usr/share/doc/libvolpack1-dev/examples/brainsmall.den",
+               "dvrdiff info records.exr"});
   info->add_option("file", o->path, "the file")->required();
   info->add_option("--type", o->type, "raw files: sample type (uint8, uint16, int16, float32)");
   info->add_option("--dims", o->dims, "raw files: three dimensions")->expected(3);

@@ -11,6 +11,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/memory_limit.hpp"
+#include "cli/output_names.hpp"
 #include "core/atomic_file.hpp"
 #include "core/plan.hpp"
 #include "core/presets.hpp"
@@ -55,6 +56,10 @@ std::function<void(std::size_t, std::size_t)> progress_bar() {
 }
 
 int run_render(const RenderArgs& a) {
+  check_output_extension("-o", a.output, ".exr",
+                  "the image is written as OpenEXR" + std::string(a.png.empty() ? "; --png writes an 8-bit PNG" : ""));
+  check_output_extension("--png", a.png, ".png", "an 8-bit PNG is written there");
+  check_output_extension("--records", a.records, ".exr", "the records are written as a deep OpenEXR file");
   const Spec spec = load_spec(a.source, a.sets);
   if (a.records_alpha <= 0 || a.records_alpha > 1)
     throw Error(ErrorKind::Usage, "--records-alpha " + std::to_string(a.records_alpha) +
@@ -105,6 +110,9 @@ int run_render(const RenderArgs& a) {
 void add_render_command(CLI::App& app, Command& chosen) {
   auto a = std::make_shared<RenderArgs>();
   CLI::App* r = app.add_subcommand("render", "render a spec or preset to an OpenEXR image");
+  set_examples(r, {
+               "dvrdiff render levoy -o levoy.exr --png levoy.png",
+               "dvrdiff render splatting --set scene.volume.file=head.nrrd --records records.exr --stats -o splat.exr"});
   r->add_option("spec", a->source, "a preset name or a spec file")->required();
   r->add_option("--set", a->sets, "override an item: path.to.key=value (repeatable)");
   r->add_option("-o,--output", a->output, "output image (OpenEXR, float RGBA)")->required();
@@ -130,6 +138,9 @@ void add_render_command(CLI::App& app, Command& chosen) {
 
   auto p = std::make_shared<RenderArgs>();
   CLI::App* plan = app.add_subcommand("plan", "print what rendering a spec will compute, and why");
+  set_examples(plan, {
+               "dvrdiff plan coherent-projection",
+               "dvrdiff plan levoy --set color_lighting.lighting.model=phong --records"});
   plan->add_option("spec", p->source, "a preset name or a spec file")->required();
   plan->add_option("--set", p->sets, "override an item: path.to.key=value (repeatable)");
   plan->add_flag("--records", p->plan_records, "plan as if sample records were asked for");

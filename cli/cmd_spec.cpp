@@ -121,6 +121,9 @@ void add_presets_command(CLI::App& app, Command& chosen) {
   auto format = std::make_shared<std::string>("text");
   CLI::App* presets = app.add_subcommand(
       "presets", "the published algorithms as presets (the paper's Tables 3 and 4)");
+  set_examples(presets, {
+               "dvrdiff presets",
+               "dvrdiff presets --format json"});
   presets->add_option("--format", *format, "text or json")
       ->check(CLI::IsMember({"text", "json"}))
       ->default_str("text");
@@ -132,10 +135,14 @@ void add_presets_command(CLI::App& app, Command& chosen) {
 
 void add_spec_command(CLI::App& app, Command& chosen) {
   CLI::App* spec = app.add_subcommand("spec", "show or check specs; list every spec key");
+  set_examples(spec, {"dvrdiff spec show levoy > my-spec.json", "dvrdiff spec check my-spec.json"});
   spec->require_subcommand(1);
 
   auto show = std::make_shared<SpecOptions>();
   CLI::App* s = spec->add_subcommand("show", "print the complete resolved spec as JSON");
+  set_examples(s, {
+               "dvrdiff spec show levoy",
+               "dvrdiff spec show my-spec.json --set image.width=512"});
   s->add_option("spec", show->source, "a preset name or a spec file")->required();
   s->add_option("--set", show->sets, "override an item: path.to.key=value (repeatable)");
   s->callback([show, &chosen] {
@@ -148,6 +155,9 @@ void add_spec_command(CLI::App& app, Command& chosen) {
 
   auto check = std::make_shared<SpecOptions>();
   CLI::App* c = spec->add_subcommand("check", "validate a spec; exit 0 when it is valid");
+  set_examples(c, {
+               "dvrdiff spec check my-spec.json",
+               "dvrdiff spec check levoy --set reconstruction.sampling.step=0.5"});
   c->add_option("spec", check->source, "a preset name or a spec file")->required();
   c->add_option("--set", check->sets, "override an item: path.to.key=value (repeatable)");
   c->callback([check, &chosen] {
@@ -165,6 +175,9 @@ void add_spec_command(CLI::App& app, Command& chosen) {
   auto format = std::make_shared<std::string>("markdown");
   CLI::App* r = spec->add_subcommand(
       "reference", "every spec key with its values, default and meaning (docs/spec-reference.md)");
+  set_examples(r, {
+               "dvrdiff spec reference > spec-reference.md",
+               "dvrdiff spec reference --format json"});
   r->add_option("--format", *format, "markdown or json")
       ->check(CLI::IsMember({"markdown", "json"}))
       ->default_str("markdown");

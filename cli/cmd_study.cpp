@@ -497,11 +497,15 @@ int run_study(const RunArgs& a) {
 
 void add_study_command(CLI::App& app, Command& chosen) {
   CLI::App* study = app.add_subcommand("study", "the paper's experiments as studies: list, show, run, accuracy");
+  set_examples(study, {"dvrdiff study list", "dvrdiff study run fig6 -o out/fig6"});
   study->require_subcommand(1);
   add_study_accuracy_command(*study, chosen);  // cli/cmd_accuracy.cpp
 
   auto format = std::make_shared<std::string>("text");
   CLI::App* list = study->add_subcommand("list", "name every built-in study");
+  set_examples(list, {
+               "dvrdiff study list",
+               "dvrdiff study list --format json"});
   list->add_option("--format", *format, "text or json")->check(CLI::IsMember({"text", "json"}));
   list->callback([format, &chosen] {
     chosen.name = "study list";
@@ -523,6 +527,9 @@ void add_study_command(CLI::App& app, Command& chosen) {
 
   auto shown = std::make_shared<std::string>();
   CLI::App* show = study->add_subcommand("show", "print a built-in study file");
+  set_examples(show, {
+               "dvrdiff study show fig6",
+               "dvrdiff study show fig11 > my-study.json"});
   show->add_option("study", *shown, "a study name")->required();
   show->callback([shown, &chosen] {
     chosen.name = "study show";
@@ -538,6 +545,9 @@ void add_study_command(CLI::App& app, Command& chosen) {
 
   auto run = std::make_shared<RunArgs>();
   CLI::App* r = study->add_subcommand("run", "render a study's specs, run its comparisons, write its report");
+  set_examples(r, {
+               "dvrdiff study run fig6 -o out/fig6",
+               "dvrdiff study run fig11 -o out/fig11 --scale 0.25 --only A-B"});
   r->add_option("study", run->study, "a built-in study name or a study file")->required();
   r->add_option("-o,--output", run->output, "output folder (new, empty, or written by dvrdiff before: replaced whole)")
       ->required();

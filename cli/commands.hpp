@@ -25,4 +25,7 @@ void add_study_command(CLI::App& app, Command& chosen);
 // Text of the exit-code table, shown in --help.
 std::string exit_code_help();
 
+// Ends `command`'s --help with real examples (one command line each) above the exit codes.
+void set_examples(CLI::App* command, std::initializer_list<std::string> examples);
+
 }  // namespace dvrdiff::cli

@@ -14,4 +14,10 @@ std::string exit_code_help() {
          "Errors go to stderr as one line, \"dvrdiff COMMAND: FILE-OR-KEY: problem\".";
 }
 
+void set_examples(CLI::App* command, std::initializer_list<std::string> examples) {
+  std::string text = "Examples:\n";
+  for (const std::string& e : examples) text += "  " + e + "\n";
+  command->footer(text + "\n" + exit_code_help());
+}
+
 }  // namespace dvrdiff::cli

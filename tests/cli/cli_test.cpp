@@ -230,3 +230,71 @@ TEST_F(Cli, RenderErrorsLeaveNoFiles) {
 }
 
 }  // namespace
+
+// Output names say what is written to them: -o and --records end in .exr, --png in .png,
+// `data -o` in .nrrd (any case); anything else is a usage error that writes nothing. An
+// existing special file takes whatever is written.
+TEST_F(Cli, OutputNamesSayTheFormat) {
+  const std::string small = " --set image.width=8 --set image.height=8";
+  const struct {
+    std::string args, message;
+  } refused[] = {
+      {"render levoy" + small + " -o " + path("x.png"),
+       "dvrdiff render: -o " + path("x.png") +
+           ": the image is written as OpenEXR; --png writes an 8-bit PNG (expected a name ending in .exr)\n"},
+      {"render levoy" + small + " -o " + path("x.exr") + " --png " + path("x.exr.tmp"),
+       "dvrdiff render: --png " + path("x.exr.tmp") + ": an 8-bit PNG is written there (expected a name ending in .png)\n"},
+      {"render levoy" + small + " -o " + path("x.exr") + " --records " + path("r.png"),
+       "dvrdiff render: --records " + path("r.png") +
+           ": the records are written as a deep OpenEXR file (expected a name ending in .exr)\n"},
+      {"render levoy" + small + " -o " + path("noext"),
+       "dvrdiff render: -o " + path("noext") +
+           ": the image is written as OpenEXR; --png writes an 8-bit PNG (expected a name ending in .exr)\n"},
+      {"data checkerboard -o " + path("cb.exr"),
+       "dvrdiff data checkerboard: -o " + path("cb.exr") +
+           ": the volume is written as a NRRD file (expected a name ending in .nrrd)\n"},
+  };
+  for (const auto& r : refused) {
+    const Result res = run(r.args);
+    EXPECT_EQ(res.code, 2) << r.args;
+    EXPECT_EQ(res.out, r.message) << r.args;
+  }
+  EXPECT_TRUE(fs::is_empty(dir_));
+  EXPECT_EQ(run("render levoy" + small + " -o " + path("X.EXR") + " --png " + path("X.PNG")).code, 0);
+  EXPECT_EQ(run("render levoy" + small + " -o /dev/null").code, 0);
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  EXPECT_EQ(run("data ramp -o " + path("R.NRRD")).code, 0);
+}
+
+// A PNG (8 bits over the background, no opacity) is not an input of compare.
+TEST_F(Cli, ComparePngIsRefusedWithTheReason) {
+  ASSERT_EQ(run("render levoy --set image.width=8 --set image.height=8 -o " + path("a.exr") + " --png " +
+                path("a.png"))
+                .code,
+            0);
+  const Result r = run("compare " + path("a.png") + " " + path("a.exr"));
+  EXPECT_EQ(r.code, 3);
+  EXPECT_EQ(r.out, "dvrdiff compare: " + path("a.png") +
+                       ": a PNG image (8 bits, composited over the background) is not compared: its opacity is gone "
+                       "(expected the OpenEXR image or the spec it was rendered from)\n");
+}
+
+// Choices print as plain lists and take names only; every command's help ends with examples.
+TEST_F(Cli, HelpListsChoicesAndExamples) {
+  const Result h = run("data checkerboard --help");
+  EXPECT_NE(h.out.find("--type {uint8,uint16,int16,float32}=float32"), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("--encoding {raw,gzip}=raw"), std::string::npos) << h.out;
+  EXPECT_EQ(h.out.find("ENUM"), std::string::npos) << h.out;
+  const Result numeric = run("data checkerboard --type 3 -o " + path("cb.nrrd"));
+  EXPECT_EQ(numeric.code, 2);
+  EXPECT_EQ(numeric.out, "dvrdiff: --type: '3' (expected one of uint8, uint16, int16, float32) (see dvrdiff --help)\n");
+  for (const char* command :
+       {"render", "plan", "compare", "info", "presets", "spec", "spec show", "spec check", "spec reference", "study",
+        "study list", "study show", "study run", "study accuracy", "data", "data checkerboard", "data ramp",
+        "data marschner-lobb", "data vfcheckerboard"}) {
+    const Result c = run(std::string(command) + " --help");
+    EXPECT_EQ(c.code, 0) << command;
+    EXPECT_NE(c.out.find("Examples:\n  dvrdiff "), std::string::npos) << command << ":\n" << c.out;
+    EXPECT_NE(c.out.find("Exit codes:"), std::string::npos) << command;
+  }
+}

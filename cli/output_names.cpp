@@ -1,0 +1,23 @@
+#include "cli/output_names.hpp"
+
+#include <cctype>
+#include <filesystem>
+
+#include "core/error.hpp"
+
+namespace dvrdiff::cli {
+
+void check_output_extension(const std::string& flag, const std::string& path, const char* extension,
+                            const std::string& what) {
+  namespace fs = std::filesystem;
+  if (path.empty()) return;
+  std::error_code ec;
+  const fs::file_status status = fs::status(path, ec);
+  if (!ec && fs::exists(status) && !fs::is_regular_file(status) && !fs::is_directory(status)) return;
+  std::string ext = fs::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext != extension)
+    throw Error(ErrorKind::Usage, flag + " " + path + ": " + what + " (expected a name ending in " + extension + ")");
+}
+
+}  // namespace dvrdiff::cli

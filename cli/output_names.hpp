@@ -1,0 +1,15 @@
+// Output names that say what is written to them: `render -o x.png` must not write an
+// OpenEXR file called x.png.
+#pragma once
+
+#include <string>
+
+namespace dvrdiff::cli {
+
+// Throws a Usage error "FLAG PATH: WHAT (expected a name ending in EXTENSION)" unless `path`
+// is empty, ends in `extension` (".exr"; any case), or is a special file that exists
+// (/dev/null, a FIFO), which takes whatever is written to it.
+void check_output_extension(const std::string& flag, const std::string& path, const char* extension,
+                            const std::string& what);
+
+}  // namespace dvrdiff::cli

@@ -4,31 +4,45 @@
 # build tree; inputs the fuzzer finds go to BUILD/fuzz-corpus/TARGET, crashes and other
 # findings to BUILD/fuzz-findings/TARGET/ (crash-*, leak-*, timeout-*, oom-*).
 #
-# Usage: scripts/fuzz.sh [--build-dir DIR] [--keep-going] [SECONDS] [TARGET...]
-#   SECONDS      fuzzing time per target (default 60)
-#   TARGET       nrrd, raw, den, spec (default: all four)
+# Usage: scripts/fuzz.sh [--build-dir DIR] [--keep-going] [--long] [SECONDS] [TARGET...]
+#   SECONDS      fuzzing time per target (default 60; 600 with --long)
+#   TARGET       nrrd, raw, den, spec, exr, deep, study, png (default: all of them)
 #   --build-dir  the clang build tree (default build-fuzz)
 #   --keep-going keep fuzzing after a finding (libFuzzer fork mode), to collect several
+#   --long       the long run: 600 s per target unless SECONDS says otherwise, and a table
+#                of executions, exec/s, coverage, corpus size and findings per target
 # Exits 1 when any target produced a finding, 0 otherwise.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 dir=build-fuzz
 keep_going=0
+long=0
+all_targets=(nrrd raw den spec exr deep study png)
 while [ $# -gt 0 ]; do
   case "$1" in
     --build-dir) dir=$2; shift 2 ;;
     --keep-going) keep_going=1; shift ;;
-    -h|--help) sed -n '2,12s/^# \{0,1\}//p' "$0"; exit 0 ;;
+    --long) long=1; shift ;;
+    -h|--help) sed -n '2,15s/^# \{0,1\}//p' "$0"; exit 0 ;;
     *) break ;;
   esac
 done
-seconds=${1:-60}
-[ $# -gt 0 ] && shift
+default_seconds=60
+[ $long -eq 1 ] && default_seconds=600
+# SECONDS is the first argument when it is a number; a target name starts the targets.
+seconds=$default_seconds
+if [ $# -gt 0 ] && [[ "$1" =~ ^[0-9] || ! " ${all_targets[*]} " =~ " $1 " ]]; then
+  seconds=$1
+  shift
+fi
 targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(nrrd raw den spec)
+[ ${#targets[@]} -eq 0 ] && targets=("${all_targets[@]}")
 case "$seconds" in (*[!0-9]*|'') echo "fuzz.sh: SECONDS must be a whole number, not '$seconds'" >&2; exit 2 ;; esac
 for t in "${targets[@]}"; do
-  case "$t" in nrrd|raw|den|spec) ;; *) echo "fuzz.sh: unknown target '$t' (expected nrrd, raw, den, spec)" >&2; exit 2 ;; esac
+  if [[ ! " ${all_targets[*]} " =~ " $t " ]]; then
+    echo "fuzz.sh: unknown target '$t' (expected $(echo "${all_targets[*]}" | sed 's/ /, /g'))" >&2
+    exit 2
+  fi
 done
 
 cc=${CC_FUZZ:-clang-14}
@@ -64,7 +78,24 @@ if command -v llvm-symbolizer-14 >/dev/null; then
   export ASAN_SYMBOLIZER_PATH=$(command -v llvm-symbolizer-14)
 fi
 
+# One line of the --long table: executions, exec/s, coverage (cov: edges, ft: features) and
+# corpus size from the final statistics, else from the last status line of the log.
+summary() {
+  local t=$1 log=$2 corpus=$3 found=$4 execs rate status cov ft corp
+  execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
+  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
+  status=$(grep -E '^#[0-9]+:? +(INITED|NEW|REDUCE|pulse|DONE|cov)' "$log" | tail -n 1 || true)
+  [ -n "$execs" ] || execs=$(echo "$status" | sed -n 's/^#\([0-9]*\).*/\1/p')
+  [ -n "$rate" ] || rate=$(echo "$status" | sed -n 's/.*exec\/s: *\([0-9]*\).*/\1/p')
+  cov=$(echo "$status" | sed -n 's/.*cov: *\([0-9]*\).*/\1/p')
+  ft=$(echo "$status" | sed -n 's/.*ft: *\([0-9]*\).*/\1/p')
+  corp=$(find "$corpus" -type f | wc -l)
+  printf '%-6s %6ss %12s %8s %8s %8s %8s %8s\n' "$t" "$seconds" "${execs:-?}" "${rate:-?}" \
+    "${cov:-?}" "${ft:-?}" "$corp" "$found"
+}
+
 failed=()
+summaries=()
 for t in "${targets[@]}"; do
   corpus="$dir/fuzz-corpus/$t"
   findings="$dir/fuzz-findings/$t"
@@ -72,7 +103,7 @@ for t in "${targets[@]}"; do
   args=(-max_total_time="$seconds" -timeout=20 -rss_limit_mb=2560 -malloc_limit_mb=2048
         -print_final_stats=1 -artifact_prefix="$findings/")
   [ -f "$seeds/$t.dict" ] && args+=(-dict="$seeds/$t.dict")
-  case "$t" in spec) args+=(-max_len=16384) ;; *) args+=(-max_len=4096) ;; esac
+  case "$t" in spec|study|exr|deep|png) args+=(-max_len=16384) ;; *) args+=(-max_len=4096) ;; esac
   [ $keep_going -eq 1 ] && args+=(-fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1)
   echo "== fuzz $t: ${seconds}s, corpus $corpus, findings $findings"
   before=$(find "$findings" -type f | wc -l)
@@ -82,6 +113,7 @@ for t in "${targets[@]}"; do
   grep -E "^(stat::(number_of_executed_units|average_exec_per_sec|new_units_added|peak_rss_mb)|==[0-9]+==ERROR|SUMMARY|.*fuzz invariant failed|.*runtime error)" "$dir/fuzz-$t.log" | sort -u | tail -n 12 || true
   grep -E "^#[0-9]+: cov" "$dir/fuzz-$t.log" | tail -n 1 || true
   after=$(find "$findings" -type f | wc -l)
+  summaries+=("$(summary "$t" "$dir/fuzz-$t.log" "$corpus" $((after - before)))")
   if [ "$status" -ne 0 ] || [ "$after" -gt "$before" ]; then
     failed+=("$t")
     echo "== fuzz $t: FINDINGS (exit $status); log $dir/fuzz-$t.log; inputs:"
@@ -90,6 +122,11 @@ for t in "${targets[@]}"; do
     echo "== fuzz $t: no findings"
   fi
 done
+if [ $long -eq 1 ]; then
+  echo "== fuzz.sh --long, $(date -u '+%Y-%m-%d %H:%M UTC'), load $(cut -d' ' -f1-3 /proc/loadavg), $(nproc) cores"
+  printf '%-6s %7s %12s %8s %8s %8s %8s %8s\n' target time executions exec/s cov ft corpus findings
+  printf '%s\n' "${summaries[@]}"
+fi
 if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz.sh: findings in: ${failed[*]}" >&2
   exit 1

@@ -157,7 +157,7 @@ void check_deep_scanline(const std::filesystem::path& path) {
     throw Error(ErrorKind::Input, path.string() + ": deep tiled EXR files are not supported");
 }
 
-DeepExr read_records(const std::filesystem::path& path) {
+DeepExr read_records(const std::filesystem::path& path, std::uint64_t file_size) {
   Imf::DeepScanLineInputFile file(path.c_str());
   const Imf::Header& header = file.header();
   const Imath::Box2i window = header.dataWindow();
@@ -185,6 +185,9 @@ DeepExr read_records(const std::filesystem::path& path) {
   file.setFrameBuffer(band.frame_buffer(counts.data(), offsets.data(), nullptr, 0, 0, Present{}));
   file.readPixelSampleCounts(window.min.y, window.max.y);
   for (std::size_t p = 0; p < pixels; ++p) offsets[p + 1] = offsets[p] + counts[p];
+  detail::check_decoded_size(
+      path, file_size, static_cast<long double>(offsets.back()) * sizeof(SampleRecord),
+      std::to_string(offsets.back()) + " samples");
 
   std::vector<SampleRecord> records(offsets.back());
   for (SampleRecord& s : records) s.alpha = 1;  // A missing: opaque samples
@@ -221,8 +224,9 @@ void write_deep_exr(const SampleRecords& records, const std::filesystem::path& p
 DeepExr read_deep_exr(const std::filesystem::path& path) {
   detail::check_input_file(path);
   return detail::guarded(ErrorKind::Input, path, [&] {
+    const detail::ExrHeaderScan scan = detail::scan_exr_header(path);  // before OpenEXR
     check_deep_scanline(path);
-    return read_records(path);
+    return read_records(path, scan.file_size);
   });
 }
 

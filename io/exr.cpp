@@ -139,6 +139,7 @@ void write_exr(const Image& image, const std::filesystem::path& path, const std:
 ExrImage read_exr(const std::filesystem::path& path) {
   detail::check_input_file(path);
   return detail::guarded(ErrorKind::Input, path, [&] {
+    detail::scan_exr_header(path);  // before OpenEXR allocates what the header claims
     check_flat_exr(path);
     return read_flat(path);
   });

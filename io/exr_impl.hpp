@@ -7,6 +7,7 @@
 #include <ImfPixelType.h>
 #include <ImfStdIO.h>
 
+#include <cstdint>
 #include <exception>
 #include <filesystem>
 #include <fstream>
@@ -68,6 +69,32 @@ void write_exr_file(const std::filesystem::path& target, F&& write) {
 // Adds "dvrdiff/spec" (unless empty) and "dvrdiff/version" (unless null or empty).
 void add_dvrdiff_attributes(Imf::Header& header, const std::string& spec_json, const char* version);
 std::string spec_attribute(const Imf::Header& header);  // empty if absent
+
+// The most a reader allocates per byte of the file: deflate's largest ratio is about 1032,
+// and a reader expands a 2-byte HALF sample to a 4-byte float among 16-byte RGBA pixels or
+// 40-byte sample records, so 16384 leaves room for any file that compresses normally.
+// Below kDecodedFloorBytes the ratio is not checked.
+inline constexpr std::uint64_t kMaxExpansion = 16384;
+inline constexpr std::uint64_t kDecodedFloorBytes = std::uint64_t{64} << 20;
+
+// What scan_exr_header found.
+struct ExrHeaderScan {
+  std::uint64_t file_size = 0;
+  int parts = 0;  // headers read; 0 when the file is not EXR or the scan stopped early
+};
+
+// Reads every header of an EXR file without OpenEXR and throws an Input error naming the
+// file before OpenEXR allocates what it claims: an attribute whose size is negative or
+// beyond the file (naming the attribute, the size claimed and the file size), a chunk
+// offset table larger than the file, or a data window (or tile) that would decode to more
+// than check_decoded_size allows. Malformed headers are left to OpenEXR to report. Call it
+// before any Imf file object is constructed.
+ExrHeaderScan scan_exr_header(const std::filesystem::path& path);
+
+// Throws an Input error "path: what: N bytes to decode, more than 16384 times the file's M
+// bytes" when `bytes` exceeds both kDecodedFloorBytes and kMaxExpansion * file_size.
+void check_decoded_size(const std::filesystem::path& path, std::uint64_t file_size,
+                        long double bytes, const std::string& what);
 
 std::string compression_name(Imf::Compression c);  // "ZIP", "ZIPS", "PIZ", ...
 std::string pixel_type_name(Imf::PixelType t);     // "UINT", "HALF", "FLOAT"

@@ -41,6 +41,7 @@ Magic read_magic(const std::filesystem::path& path) {
 }
 
 SampleCountStats sample_count_stats(Imf::MultiPartInputFile& file) {
+  // The window was checked by scan_exr_header (inspect_exr).
   Imf::DeepScanLineInputPart part(file, 0);
   const Imath::Box2i window = part.header().dataWindow();
   const std::size_t w = static_cast<std::size_t>(window.max.x - window.min.x + 1);
@@ -63,6 +64,7 @@ SampleCountStats sample_count_stats(Imf::MultiPartInputFile& file) {
 }
 
 FileInfo inspect_exr(const std::filesystem::path& path) {
+  detail::scan_exr_header(path);  // before OpenEXR allocates what the header claims
   Imf::MultiPartInputFile file(path.c_str());
   const Imf::Header& header = file.header(0);
   FileInfo info;

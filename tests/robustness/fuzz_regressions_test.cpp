@@ -6,14 +6,20 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <utility>
 
 #include "core/presets.hpp"
 #include "core/spec_json.hpp"
 #include "data/nrrd.hpp"
 #include "data/volume_file.hpp"
+#include "io/deep_exr.hpp"
+#include "io/exr.hpp"
+#include "io/inspect.hpp"
 
 namespace dvrdiff {
 namespace {
@@ -136,6 +142,142 @@ TEST(FuzzRegressions, DuplicateKeysAreAnError) {
   const TempFile g("two.json", R"({"image": {"width": 8}, "scene": {"background": [0, 0, 0]},
                                   "view": {"eye": [0, 0, 4], "up": [0, 1, 0]}})");
   EXPECT_EQ(load_spec(g.str()).image.width, 8);
+}
+
+// ---- EXR headers that claim more than the file holds --------------------------------------
+
+std::string file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The bytes of a small flat EXR written by write_exr, with a spec attribute of `spec_bytes`.
+std::string small_exr(std::size_t spec_bytes = 2000) {
+  Image image(4, 3);
+  const TempFile f("small.exr", "");
+  io::write_exr(image, f.str(), "{\"n\": \"" + std::string(spec_bytes, 'x') + "\"}");
+  return file_bytes(f.str());
+}
+
+// Overwrites the little-endian value at `at` (an int32 or the four int32 of a box2i).
+template <class T>
+void poke(std::string& bytes, std::size_t at, T value) {
+  ASSERT_LE(at + sizeof value, bytes.size());
+  std::memcpy(bytes.data() + at, &value, sizeof value);
+}
+
+// Where the value of header attribute `name` of type `type` starts (its size field is the
+// four bytes before).
+std::size_t value_at(const std::string& bytes, const std::string& name, const std::string& type) {
+  const std::string key = name + '\0' + type + '\0';
+  const std::size_t at = bytes.find(key);
+  EXPECT_NE(at, std::string::npos) << name;
+  return at == std::string::npos ? 0 : at + key.size() + 4;
+}
+
+// A 36 KB EXR whose "dvrdiff/spec" claims 2 GiB made OpenEXR allocate 2.1 GB and spend 14 s
+// in Imf::InputFile's constructor before "early end of file" (read_exr, inspect and so
+// `dvrdiff info` and `compare`). The header is now read first and the claim refused before
+// anything is allocated: the message names the attribute, the size and the file size.
+TEST(FuzzRegressions, ExrAttributeClaimingMoreThanTheFileIsRefusedUpFront) {
+  std::string bytes = small_exr(36000);
+  poke(bytes, value_at(bytes, io::kSpecAttribute, "string") - 4, std::int32_t{0x7fffffff});
+  const TempFile f("claims.exr", bytes);
+  const std::string expected = f.str() +
+                               ": header attribute \"dvrdiff/spec\" (string) claims 2147483647 "
+                               "bytes, but the file has " + std::to_string(bytes.size()) + " bytes";
+  EXPECT_EQ(error_of([&] { io::read_exr(f.str()); }, ErrorKind::Input), expected);
+  EXPECT_EQ(error_of([&] { io::inspect_image_file(f.str()); }, ErrorKind::Input), expected);
+  EXPECT_EQ(error_of([&] { io::read_deep_exr(f.str()); }, ErrorKind::Input), expected);
+  poke(bytes, value_at(bytes, io::kSpecAttribute, "string") - 4, std::int32_t{-5});
+  const TempFile g("negative.exr", bytes);
+  EXPECT_EQ(error_of([&] { io::read_exr(g.str()); }, ErrorKind::Input),
+            g.str() + ": header attribute \"dvrdiff/spec\" (string) has a negative size -5");
+}
+
+// A data window as tall as int allows needs 2^27 chunk offsets (ZIP: 16 lines a chunk) in a
+// file of a few KB; OpenEXR would allocate the 1 GiB table first.
+TEST(FuzzRegressions, ExrDataWindowNeedingMoreChunkOffsetsThanTheFileIsRefused) {
+  std::string bytes = small_exr();
+  const std::size_t window = value_at(bytes, "dataWindow", "box2i");
+  poke(bytes, window + 12, std::int32_t{(1 << 30) - 1});  // ymax
+  const TempFile f("tall.exr", bytes);
+  const std::string expected = f.str() + ": data window 4x1073741824 needs 67108864 chunk "
+                               "offsets (536870912 bytes), but the file has " +
+                               std::to_string(bytes.size()) + " bytes";
+  EXPECT_EQ(error_of([&] { io::read_exr(f.str()); }, ErrorKind::Input), expected);
+  EXPECT_EQ(error_of([&] { io::inspect_image_file(f.str()); }, ErrorKind::Input), expected);
+}
+
+// A window 2^28 wide and 3 high is one ZIP chunk, but decoding it takes 2^28 * 3 * (16 + 4
+// per channel) bytes: line buffers in OpenEXR, the Image in read_exr.
+TEST(FuzzRegressions, ExrDataWindowDecodingToMoreThanTheFileCanHoldIsRefused) {
+  std::string bytes = small_exr();
+  const std::size_t window = value_at(bytes, "dataWindow", "box2i");
+  poke(bytes, window + 8, std::int32_t{(1 << 28) - 1});  // xmax
+  const TempFile f("wide.exr", bytes);
+  const std::string expected = f.str() + ": data window 268435456x3 with 4 channels: " +
+                               std::to_string((std::uint64_t{1} << 28) * 3 * 32) +
+                               " bytes to decode, more than 16384 times the file's " +
+                               std::to_string(bytes.size()) + " bytes";
+  EXPECT_EQ(error_of([&] { io::read_exr(f.str()); }, ErrorKind::Input), expected);
+  EXPECT_EQ(error_of([&] { io::inspect_image_file(f.str()); }, ErrorKind::Input), expected);
+}
+
+// A chunkCount (multipart and deep files) beyond the file is refused the same way.
+TEST(FuzzRegressions, ExrChunkCountBeyondTheFileIsRefused) {
+  SampleRecords records(2, 2);
+  const TempFile f("deep.exr", "");
+  io::write_deep_exr(records, f.str(), "");
+  std::string bytes = file_bytes(f.str());
+  const std::size_t at = bytes.find(std::string("chunkCount\0int\0", 15));
+  if (at == std::string::npos) GTEST_SKIP() << "this OpenEXR writes no chunkCount";
+  poke(bytes, at + 15 + 4, std::int32_t{0x7fffffff});
+  const TempFile g("chunks.exr", bytes);
+  EXPECT_EQ(error_of([&] { io::read_deep_exr(g.str()); }, ErrorKind::Input),
+            g.str() + ": chunkCount 2147483647 needs 17179869176 bytes of chunk offsets, but the "
+                      "file has " + std::to_string(bytes.size()) + " bytes");
+}
+
+// The sample counts of a deep file are known only after OpenEXR has read them; records for
+// 53 million samples (2 GiB) in a file of a few hundred bytes are refused before they are
+// allocated.
+TEST(FuzzRegressions, DeepExrSampleCountsBeyondTheFileAreRefused) {
+  SampleRecord r;
+  r.t1 = 1;
+  r.alpha = 0.5f;
+  const SampleRecords records = SampleRecords::from_lists(1, 1, {{r}});
+  const TempFile f("one.exr", "");
+  io::write_deep_exr(records, f.str(), "");
+  std::string bytes = file_bytes(f.str());
+  // The one chunk: int32 y, uint64 packed count table size, packed and unpacked data sizes,
+  // then the count table (one cumulative int32, stored as is: too short to compress).
+  std::size_t chunk = 0;
+  for (std::size_t at = 8; at + 8 <= bytes.size(); ++at) {
+    std::uint64_t offset = 0;
+    std::memcpy(&offset, bytes.data() + at, 8);
+    if (offset == at + 8) {  // the offset table's one entry points just past itself
+      chunk = offset;
+      break;
+    }
+  }
+  ASSERT_NE(chunk, 0u);
+  std::uint64_t table_bytes = 0;
+  std::memcpy(&table_bytes, bytes.data() + chunk + 4, 8);
+  ASSERT_EQ(table_bytes, 4u);
+  // OpenEXR checks the count against the chunk's unpacked data size (10 channels of 4 bytes
+  // a sample), which the chunk states and only OpenEXR's own 2^31 limit bounds: claim both.
+  constexpr std::int32_t kSamples = 0x7fffffff / 40;
+  poke(bytes, chunk + 28, kSamples);
+  poke(bytes, chunk + 20, std::uint64_t{kSamples} * 40);
+  const TempFile g("counts.exr", bytes);
+  EXPECT_EQ(error_of([&] { io::read_deep_exr(g.str()); }, ErrorKind::Input),
+            g.str() + ": " + std::to_string(kSamples) + " samples: " +
+                std::to_string(std::uint64_t{kSamples} * sizeof(SampleRecord)) +
+                " bytes to decode, more than 16384 times the file's " +
+                std::to_string(bytes.size()) + " bytes");
 }
 
 }  // namespace

@@ -15,6 +15,7 @@ add_custom_command(OUTPUT ${DVRDIFF_ACCURACY_STUDIES_CPP}
   DEPENDS ${DVRDIFF_ACCURACY_STUDY_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedStudies.cmake
   COMMENT "Embedding the accuracy studies of studies/accuracy/" VERBATIM)
 add_executable(dvrdiff main.cpp cmd_data.cpp cmd_info.cpp cmd_spec.cpp cmd_render.cpp cmd_compare.cpp
+  study_file.cpp
   cmd_study.cpp exit_codes.cpp ${DVRDIFF_STUDIES_CPP}
   cmd_accuracy.cpp ${DVRDIFF_ACCURACY_STUDIES_CPP})
 target_link_libraries(dvrdiff PRIVATE dvrdiff::dvrdiff CLI11::CLI11 dvrdiff_warnings)

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cli/study_file.hpp"
 #include "core/json_reader.hpp"
 
 namespace CLI {
@@ -48,17 +49,6 @@ inline std::vector<std::size_t> pareto_front(const std::vector<CostPoint>& point
   }
   return front;
 }
-
-// One varied item: a spec key path and the values it takes (JSON).
-struct Variation {
-  std::string key;
-  std::vector<Json> values;
-};
-
-// "KEY=V1,V2,..." -> a Variation. Values split at commas outside brackets, braces and quotes,
-// each read as JSON when it parses (as --set reads values), else as a string. Throws a Usage
-// error naming the argument when there is no "=", no key or no value.
-Variation parse_variation(const std::string& argument);
 
 struct AccuracyArgs {
   std::string spec;                    // preset, spec file, or an accuracy study name / file

@@ -14,6 +14,7 @@
 
 #include "cli/accuracy.hpp"
 #include "cli/commands.hpp"
+#include "cli/study_file.hpp"
 #include "cli/studies.hpp"
 #include "core/atomic_file.hpp"
 #include "core/presets.hpp"
@@ -29,42 +30,6 @@ namespace dvrdiff::cli {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-Variation parse_variation(const std::string& argument) {
-  const auto eq = argument.find('=');
-  if (eq == std::string::npos || eq == 0 || eq + 1 == argument.size())
-    throw Error(ErrorKind::Usage, "--vary " + argument + " (expected KEY=V1,V2,...)");
-  Variation v;
-  v.key = argument.substr(0, eq);
-  std::string item;
-  int depth = 0;
-  bool quoted = false;
-  auto push = [&] {
-    Json value;
-    try {
-      value = Json::parse(item);
-    } catch (const Json::parse_error&) {
-      value = item;
-    }
-    v.values.push_back(value);
-    item.clear();
-  };
-  for (std::size_t i = eq + 1; i < argument.size(); ++i) {
-    const char c = argument[i];
-    if (c == '"' && (i == 0 || argument[i - 1] != '\\')) quoted = !quoted;
-    if (!quoted && (c == '[' || c == '{')) ++depth;
-    if (!quoted && (c == ']' || c == '}')) --depth;
-    if (c == ',' && depth == 0 && !quoted) {
-      if (item.empty()) throw Error(ErrorKind::Usage, "--vary " + argument + ": an empty value (expected KEY=V1,V2,...)");
-      push();
-    } else {
-      item += c;
-    }
-  }
-  if (item.empty()) throw Error(ErrorKind::Usage, "--vary " + argument + ": an empty value (expected KEY=V1,V2,...)");
-  push();
-  return v;
-}
-
 std::vector<std::string> accuracy_study_names() {
   std::vector<std::string> names;
   for (const auto& e : embedded_accuracy_studies()) names.emplace_back(e.name);
@@ -73,40 +38,12 @@ std::vector<std::string> accuracy_study_names() {
 
 namespace {
 
-// The base a combination starts from: a spec object, or a preset / spec file.
-struct Base {
-  std::optional<Json> json;  // a spec object (from a study file)
-  std::string source;        // a preset or spec file
-  std::string origin;        // for messages
-  Spec resolve(const std::vector<std::string>& assignments) const {
-    return json ? spec_from_layers(*json, origin, assignments) : load_spec(source, assignments);
-  }
-};
-
-struct Reference {
-  std::optional<Base> spec;  // a spec reference, or else an image file
-  std::string file;
-  std::string label;
-};
-
-struct AccuracyPlan {
-  std::string title, notes;
-  Base base;
-  std::vector<Variation> vary;
-  Reference reference;
-};
-
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream s;
   s << in.rdbuf();
   if (!in && !in.eof()) throw Error(ErrorKind::Input, path + ": cannot be read");
   return s.str();
-}
-
-bool is_exr_file(const std::string& path) {
-  const std::string ext = fs::path(path).extension().string();
-  return ext == ".exr" || ext == ".EXR";
 }
 
 // An accuracy study file: {"name", "title", "notes", "spec": {...} | "preset",
@@ -125,43 +62,7 @@ std::optional<AccuracyPlan> study_plan(const std::string& name_or_file) {
     if (probe.is_discarded() || !probe.is_object() || !probe.contains("vary")) return std::nullopt;  // a spec file
     origin = name_or_file;
   }
-  Json j = Json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) throw Error(ErrorKind::Spec, origin + ": not a JSON object");
-  for (const auto& [k, v] : j.items())
-    if (k != "name" && k != "title" && k != "notes" && k != "spec" && k != "vary" && k != "reference")
-      throw Error(ErrorKind::Spec, origin + ": unknown key \"" + k + "\" (expected name, title, notes, spec, vary, reference)");
-  AccuracyPlan p;
-  p.title = j.value("title", j.value("name", name_or_file));
-  p.notes = j.value("notes", "");
-  const Json spec = j.value("spec", Json::object());
-  if (spec.is_string()) p.base = {std::nullopt, spec.get<std::string>(), spec.get<std::string>()};
-  else if (spec.is_object()) p.base = {spec, "", origin + ".spec"};
-  else throw Error(ErrorKind::Spec, origin + ".spec: " + spec.dump() + " (expected a spec object or a preset name)");
-  const Json vary = j.value("vary", Json::array());
-  if (!vary.is_array()) throw Error(ErrorKind::Spec, origin + ".vary: expected [{\"key\", \"values\"}, ...]");
-  for (std::size_t i = 0; i < vary.size(); ++i) {
-    const Json& o = vary[i];
-    const std::string where = origin + ".vary[" + std::to_string(i) + "]";
-    if (!o.is_object() || !o.contains("key") || !o["key"].is_string() || !o.contains("values") ||
-        !o["values"].is_array() || o["values"].empty())
-      throw Error(ErrorKind::Spec, where + ": " + o.dump() + " (expected {\"key\": \"a.b\", \"values\": [...]})");
-    p.vary.push_back({o["key"].get<std::string>(), o["values"].get<std::vector<Json>>()});
-  }
-  if (j.contains("reference")) {
-    const Json& r = j["reference"];
-    if (r.is_object() && p.base.json) {
-      p.reference.spec = Base{merge_spec_patch(*p.base.json, r), "", origin + ".reference"};
-    } else if (r.is_string() && is_exr_file(r.get<std::string>())) {
-      p.reference.file = r.get<std::string>();
-    } else if (r.is_string()) {
-      p.reference.spec = Base{std::nullopt, r.get<std::string>(), r.get<std::string>()};
-    } else {
-      throw Error(ErrorKind::Spec, origin + ".reference: " + r.dump() +
-                                       " (expected a spec patch over \"spec\", a preset, a spec file or an EXR)");
-    }
-    p.reference.label = r.is_string() ? r.get<std::string>() : "the study's reference, " + r.dump();
-  }
-  return p;
+  return parse_accuracy_study(text, origin, name_or_file);
 }
 
 std::string value_text(const Json& v) { return v.is_string() ? v.get<std::string>() : v.dump(); }
@@ -299,7 +200,7 @@ AccuracyPlan make_accuracy_plan(const AccuracyArgs& a) {
     p.reference = {};
     p.reference.label = a.reference;
     if (is_exr_file(a.reference)) p.reference.file = a.reference;
-    else p.reference.spec = Base{std::nullopt, a.reference, a.reference};
+    else p.reference.spec = AccuracyBase{std::nullopt, a.reference, a.reference};
   }
   if (p.vary.empty()) throw Error(ErrorKind::Usage, "--vary: none given (expected KEY=V1,V2,... at least once)");
   if (!p.reference.spec && p.reference.file.empty())

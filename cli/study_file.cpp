@@ -1,0 +1,236 @@
+#include "cli/study_file.hpp"
+
+#include <filesystem>
+#include <set>
+#include <sstream>
+
+#include "core/spec_json.hpp"
+
+namespace dvrdiff::cli {
+namespace {
+
+[[noreturn]] void bad(const std::string& where, const std::string& what) {
+  std::string message = where;
+  message += ": ";
+  message += what;
+  throw Error(ErrorKind::Spec, message);
+}
+
+std::string text_of(const Json& o, const std::string& where, const char* key, bool required,
+                    std::string fallback = {}) {
+  const auto it = o.find(key);
+  if (it == o.end()) {
+    if (required) bad(where, std::string("missing key \"") + key + "\"");
+    return fallback;
+  }
+  if (!it->is_string()) bad(where + "." + key, it->dump() + " (expected a string)");
+  return it->get<std::string>();
+}
+
+void only_keys(const Json& o, const std::string& where, std::initializer_list<const char*> keys) {
+  for (const auto& [k, v] : o.items()) {
+    bool known = false;
+    for (const char* allowed : keys) known = known || k == allowed;
+    if (!known) {
+      std::string list;
+      for (const char* allowed : keys) list += (list.empty() ? "" : ", ") + std::string(allowed);
+      bad(where, "unknown key \"" + k + "\" (expected one of " + list + ")");
+    }
+  }
+}
+
+std::vector<double> alphas_of(const Json& o, const std::string& where) {
+  if (!o.is_array() || o.empty()) bad(where, "expected an array of opacities");
+  std::vector<double> out;
+  for (const Json& a : o) {
+    if (!a.is_number() || !(a.get<double>() > 0 && a.get<double>() <= 1))
+      bad(where, a.dump() + " (expected opacities in (0, 1])");
+    out.push_back(a.get<double>());
+  }
+  return out;
+}
+
+std::vector<std::string> ids_of(const Json& o, const std::string& where, const std::set<std::string>& ids) {
+  if (!o.is_array() || o.empty()) bad(where, "expected a non-empty array of image ids");
+  std::vector<std::string> out;
+  for (const Json& id : o) {
+    if (!id.is_string() || !ids.count(id.get<std::string>()))
+      bad(where, id.dump() + " (expected one of the images' ids)");
+    out.push_back(id.get<std::string>());
+  }
+  return out;
+}
+
+}  // namespace
+
+Study parse_study(const std::string& text, const std::string& source) {
+  const Json j = parse_json_text(text, source);  // line and column; depth and duplicates checked
+  if (!j.is_object()) bad(source, "a study is a JSON object");
+  only_keys(j, source, {"name", "title", "paper", "notes", "base", "images", "comparisons", "maps"});
+  Study s;
+  s.source = source;
+  s.name = text_of(j, source, "name", true);
+  s.title = text_of(j, source, "title", true);
+  s.paper = text_of(j, source, "paper", false);
+  s.notes = text_of(j, source, "notes", false);
+  if (j.contains("base")) {
+    if (!j["base"].is_object()) bad(source + ".base", "expected a spec object");
+    s.base = j["base"];
+  }
+  if (!j.contains("images") || !j["images"].is_array() || j["images"].empty())
+    bad(source + ".images", "expected a non-empty array of {\"id\", \"label\", \"spec\"}");
+  std::set<std::string> ids;
+  for (std::size_t i = 0; i < j["images"].size(); ++i) {
+    const Json& o = j["images"][i];
+    const std::string where = source + ".images[" + std::to_string(i) + "]";
+    if (!o.is_object()) bad(where, "expected an object");
+    only_keys(o, where, {"id", "label", "spec"});
+    StudyImage im;
+    im.id = text_of(o, where, "id", true);
+    im.label = text_of(o, where, "label", false);
+    if (im.id.empty() || im.id.find_first_of("/\\. ") != std::string::npos)
+      bad(where + ".id", "\"" + im.id + "\" (expected a short name without / \\ . or spaces)");
+    if (!ids.insert(im.id).second) bad(where + ".id", "\"" + im.id + "\" is given twice");
+    im.spec = o.value("spec", Json::object());
+    if (!im.spec.is_object()) bad(where + ".spec", "expected a spec object");
+    s.images.push_back(std::move(im));
+  }
+  const Json comparisons = j.value("comparisons", Json::array());
+  if (!comparisons.is_array()) bad(source + ".comparisons", "expected an array");
+  for (std::size_t i = 0; i < comparisons.size(); ++i) {
+    const Json& o = comparisons[i];
+    const std::string where = source + ".comparisons[" + std::to_string(i) + "]";
+    if (!o.is_object()) bad(where, "expected an object");
+    only_keys(o, where, {"name", "title", "inputs", "reference", "alphas", "pairing"});
+    StudyComparison c;
+    c.name = text_of(o, where, "name", true);
+    c.title = text_of(o, where, "title", false);
+    c.reference = text_of(o, where, "reference", false);
+    c.pairing = text_of(o, where, "pairing", false, "auto");
+    c.inputs = ids_of(o.value("inputs", Json()), where + ".inputs", ids);
+    if (!c.reference.empty() && !ids.count(c.reference))
+      bad(where + ".reference", "\"" + c.reference + "\" (expected one of the images' ids)");
+    if (c.reference.empty() && c.inputs.size() != 2)
+      bad(where + ".inputs", "two images, or any number with a \"reference\"");
+    if (o.contains("alphas")) {
+      std::string list;
+      for (const double a : alphas_of(o["alphas"], where + ".alphas")) {
+        std::ostringstream t;
+        t << a;
+        if (!list.empty()) list += ',';
+        list += t.str();
+      }
+      c.alphas = list;
+    }
+    s.comparisons.push_back(std::move(c));
+  }
+  std::set<std::string> names;
+  for (const auto& c : s.comparisons)
+    if (!names.insert(c.name).second) bad(source + ".comparisons", "\"" + c.name + "\" is given twice");
+  if (j.contains("maps")) {
+    if (!j["maps"].is_array()) bad(source + ".maps", "expected an array of {\"name\", \"images\", \"alphas\"}");
+    for (std::size_t i = 0; i < j["maps"].size(); ++i) {
+      const Json& o = j["maps"][i];
+      const std::string where = source + ".maps[" + std::to_string(i) + "]";
+      if (!o.is_object()) bad(where, "expected an object");
+      only_keys(o, where, {"name", "title", "images", "alphas"});
+      StudyMaps m;
+      m.name = text_of(o, where, "name", true);
+      if (m.name.empty() || m.name.find_first_of("/\\. ") != std::string::npos)
+        bad(where + ".name", "\"" + m.name + "\" (expected a folder name without / \\ . or spaces)");
+      m.title = text_of(o, where, "title", false);
+      m.images = ids_of(o.value("images", Json()), where + ".images", ids);
+      if (!o.contains("alphas")) bad(where, "missing key \"alphas\"");
+      m.alphas = alphas_of(o["alphas"], where + ".alphas");
+      if (!names.insert(m.name).second) bad(where + ".name", "\"" + m.name + "\" is given twice (comparisons and maps share folder names)");
+      s.maps.push_back(std::move(m));
+    }
+  }
+  if (s.comparisons.empty() && s.maps.empty())
+    bad(source, "a study needs at least one comparison or map set");
+  return s;
+}
+
+Variation parse_variation(const std::string& argument) {
+  const auto eq = argument.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == argument.size())
+    throw Error(ErrorKind::Usage, "--vary " + argument + " (expected KEY=V1,V2,...)");
+  Variation v;
+  v.key = argument.substr(0, eq);
+  std::string item;
+  int depth = 0;
+  bool quoted = false;
+  auto push = [&] {
+    Json value;
+    try {
+      value = Json::parse(item);
+    } catch (const Json::parse_error&) {
+      value = item;
+    }
+    v.values.push_back(value);
+    item.clear();
+  };
+  for (std::size_t i = eq + 1; i < argument.size(); ++i) {
+    const char c = argument[i];
+    if (c == '"' && (i == 0 || argument[i - 1] != '\\')) quoted = !quoted;
+    if (!quoted && (c == '[' || c == '{')) ++depth;
+    if (!quoted && (c == ']' || c == '}')) --depth;
+    if (c == ',' && depth == 0 && !quoted) {
+      if (item.empty()) throw Error(ErrorKind::Usage, "--vary " + argument + ": an empty value (expected KEY=V1,V2,...)");
+      push();
+    } else {
+      item += c;
+    }
+  }
+  if (item.empty()) throw Error(ErrorKind::Usage, "--vary " + argument + ": an empty value (expected KEY=V1,V2,...)");
+  push();
+  return v;
+}
+
+bool is_exr_file(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  return ext == ".exr" || ext == ".EXR";
+}
+
+AccuracyPlan parse_accuracy_study(const std::string& text, const std::string& origin,
+                                  const std::string& name) {
+  Json j = Json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) throw Error(ErrorKind::Spec, origin + ": not a JSON object");
+  for (const auto& [k, v] : j.items())
+    if (k != "name" && k != "title" && k != "notes" && k != "spec" && k != "vary" && k != "reference")
+      throw Error(ErrorKind::Spec, origin + ": unknown key \"" + k + "\" (expected name, title, notes, spec, vary, reference)");
+  AccuracyPlan p;
+  p.title = j.value("title", j.value("name", name));
+  p.notes = j.value("notes", "");
+  const Json spec = j.value("spec", Json::object());
+  if (spec.is_string()) p.base = {std::nullopt, spec.get<std::string>(), spec.get<std::string>()};
+  else if (spec.is_object()) p.base = {spec, "", origin + ".spec"};
+  else throw Error(ErrorKind::Spec, origin + ".spec: " + spec.dump() + " (expected a spec object or a preset name)");
+  const Json vary = j.value("vary", Json::array());
+  if (!vary.is_array()) throw Error(ErrorKind::Spec, origin + ".vary: expected [{\"key\", \"values\"}, ...]");
+  for (std::size_t i = 0; i < vary.size(); ++i) {
+    const Json& o = vary[i];
+    const std::string where = origin + ".vary[" + std::to_string(i) + "]";
+    if (!o.is_object() || !o.contains("key") || !o["key"].is_string() || !o.contains("values") ||
+        !o["values"].is_array() || o["values"].empty())
+      throw Error(ErrorKind::Spec, where + ": " + o.dump() + " (expected {\"key\": \"a.b\", \"values\": [...]})");
+    p.vary.push_back({o["key"].get<std::string>(), o["values"].get<std::vector<Json>>()});
+  }
+  if (j.contains("reference")) {
+    const Json& r = j["reference"];
+    if (r.is_object() && p.base.json) {
+      p.reference.spec = AccuracyBase{merge_spec_patch(*p.base.json, r), "", origin + ".reference"};
+    } else if (r.is_string() && is_exr_file(r.get<std::string>())) {
+      p.reference.file = r.get<std::string>();
+    } else if (r.is_string()) {
+      p.reference.spec = AccuracyBase{std::nullopt, r.get<std::string>(), r.get<std::string>()};
+    } else {
+      throw Error(ErrorKind::Spec, origin + ".reference: " + r.dump() +
+                                       " (expected a spec patch over \"spec\", a preset, a spec file or an EXR)");
+    }
+    p.reference.label = r.is_string() ? r.get<std::string>() : "the study's reference, " + r.dump();
+  }
+  return p;
+}
+
+}  // namespace dvrdiff::cli

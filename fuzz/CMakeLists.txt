@@ -9,8 +9,8 @@ endif()
 
 set(DVRDIFF_FUZZ_TARGETS)
 function(dvrdiff_fuzzer name)
-  cmake_parse_arguments(F "" "" "DEPS" ${ARGN})
-  add_executable(${name}_fuzzer ${name}_fuzzer.cpp)
+  cmake_parse_arguments(F "" "" "DEPS;SOURCES" ${ARGN})
+  add_executable(${name}_fuzzer ${name}_fuzzer.cpp ${F_SOURCES})
   target_link_libraries(${name}_fuzzer PRIVATE ${F_DEPS} dvrdiff_warnings)
   target_include_directories(${name}_fuzzer PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_options(${name}_fuzzer PRIVATE -fsanitize=fuzzer)
@@ -22,9 +22,17 @@ dvrdiff_fuzzer(nrrd DEPS dvrdiff::data ZLIB::ZLIB)
 dvrdiff_fuzzer(raw DEPS dvrdiff::data)
 dvrdiff_fuzzer(den DEPS dvrdiff::data)
 dvrdiff_fuzzer(spec DEPS dvrdiff::core)
+dvrdiff_fuzzer(exr DEPS dvrdiff::io)
+dvrdiff_fuzzer(deep DEPS dvrdiff::io)
+dvrdiff_fuzzer(png DEPS dvrdiff::io)
+# The study parsers are part of the command, not of a library; they need only core.
+dvrdiff_fuzzer(study DEPS dvrdiff::core SOURCES ${PROJECT_SOURCE_DIR}/cli/study_file.cpp)
 
 add_executable(make_seeds make_seeds.cpp)
-target_link_libraries(make_seeds PRIVATE dvrdiff::core dvrdiff::data dvrdiff_warnings)
+target_link_libraries(make_seeds PRIVATE dvrdiff::core dvrdiff::data dvrdiff::io ZLIB::ZLIB
+                                         dvrdiff_warnings)
 target_include_directories(make_seeds PRIVATE ${PROJECT_SOURCE_DIR})
+# The study seeds are the files of studies/, read where they are.
+target_compile_definitions(make_seeds PRIVATE DVRDIFF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_custom_target(fuzzers DEPENDS ${DVRDIFF_FUZZ_TARGETS} make_seeds)

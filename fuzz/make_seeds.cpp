@@ -1,8 +1,15 @@
 // Writes the seed corpora and dictionaries of the fuzz targets (nothing of them is committed):
-//   make_seeds DIR  ->  DIR/{nrrd,raw,den,spec}/seed-NNN and DIR/{nrrd,spec}.dict
+//   make_seeds DIR  ->  DIR/{nrrd,raw,den,spec,exr,deep,study,png}/seed-NNN and DIR/*.dict
 // The seeds are valid files of every kind the readers accept plus near misses of each
-// check; the dictionaries hold the NRRD field and type names and every spec key and enum
-// value that the presets spell.
+// check; the dictionaries hold the NRRD field and type names, every spec key and enum
+// value that the presets spell, EXR attribute names and types, PNG chunk types and the keys
+// of the study files. EXR and PNG seeds are written by dvrdiff's own writers (io/), the
+// study seeds are the files of studies/.
+#include <zlib.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +23,9 @@
 #include "data/den.hpp"
 #include "data/generators.hpp"
 #include "data/nrrd.hpp"
+#include "io/deep_exr.hpp"
+#include "io/exr.hpp"
+#include "io/png.hpp"
 
 namespace fs = std::filesystem;
 using namespace dvrdiff;
@@ -42,9 +52,16 @@ void write_dict(const fs::path& path, const std::set<std::string>& words) {
   for (const std::string& w : words) {
     out << '"';
     for (char c : w) {
-      if (c == '"' || c == '\\') out << '\\' << c;
-      else if (c == '\n') out << "\\x0A";
-      else out << c;
+      const auto u = static_cast<unsigned char>(c);
+      if (c == '"' || c == '\\') {
+        out << '\\' << c;
+      } else if (u < 0x20 || u >= 0x7f) {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "\\x%02X", u);
+        out << hex;
+      } else {
+        out << c;
+      }
     }
     out << "\"\n";
   }
@@ -214,6 +231,206 @@ void spec_seeds(const fs::path& dir, const fs::path& dict) {
   std::cout << "spec: " << c.size() << " seeds, " << words.size() << " dictionary words\n";
 }
 
+
+std::string read_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Replaces the first `from` in `bytes` by `to` (the same length: offsets stay valid).
+std::string replaced(std::string bytes, const std::string& from, const std::string& to) {
+  const std::size_t at = bytes.find(from);
+  if (at != std::string::npos) bytes.replace(at, from.size(), to);
+  return bytes;
+}
+
+// `bytes` with the int32 size field of attribute NAME (type TYPE) set to `size`.
+std::string with_attribute_size(std::string bytes, const std::string& name,
+                                const std::string& type, std::int32_t size) {
+  const std::string key = name + '\0' + type + '\0';
+  const std::size_t at = bytes.find(key);
+  if (at != std::string::npos) std::memcpy(bytes.data() + at + key.size(), &size, 4);
+  return bytes;
+}
+
+Image test_image(int w, int h, const std::vector<std::string>& extras) {
+  Image im(w, h);
+  for (std::size_t p = 0; p < im.pixels().size(); ++p) {
+    const float v = float(p) / float(im.pixels().size());
+    im.pixels()[p] = {v, v * 0.5f, 1 - v, p % 3 == 0 ? 0.0f : 1.0f};
+  }
+  for (std::size_t c = 0; c < extras.size(); ++c) {
+    std::vector<float> values(im.pixel_count());
+    for (std::size_t p = 0; p < values.size(); ++p) values[p] = float(p * (c + 1)) - 1.5f;
+    if (!values.empty()) values[0] = NAN;
+    im.set_channel(extras[c], std::move(values));
+  }
+  return im;
+}
+
+void exr_seeds(const fs::path& dir, const fs::path& scratch) {
+  Corpus c(dir);
+  const fs::path f = scratch / "seed.exr";
+  const std::string short_spec = R"({"algorithm": {"preset": "levoy"}})";
+  auto written = [&](const Image& im, const std::string& spec, const char* version) {
+    io::write_exr(im, f, spec, version);
+    return read_bytes(f);
+  };
+  c.add(written(test_image(1, 1, {}), "", nullptr));
+  c.add(written(test_image(2, 2, {}), short_spec, io::writer_version()));
+  c.add(written(test_image(3, 2, {"depth"}), short_spec, "0.0.1"));
+  c.add(written(test_image(2, 3, {"z", "alpha_raw", "n"}), "", io::writer_version()));
+  c.add(written(test_image(4, 1, {"nsd"}), dump_spec(default_spec()), io::writer_version()));
+  const std::string base = written(test_image(3, 2, {"b", "a"}), short_spec, "0.1.0");
+  c.add(base);
+  // Near misses: cut short, a channel renamed (the dvrdiff/channels order no longer
+  // matches), attribute sizes beyond the file, negative, or a type of another size.
+  c.add(base.substr(0, base.size() / 2));
+  c.add(base.substr(0, 400));
+  c.add(replaced(base, std::string("b\0", 2), std::string("c\0", 2)));
+  c.add(with_attribute_size(base, io::kSpecAttribute, "string", 0x7fffffff));
+  c.add(with_attribute_size(base, io::kSpecAttribute, "string", -1));
+  c.add(with_attribute_size(base, io::kChannelOrderAttribute, "stringvector", 3));
+  c.add(with_attribute_size(base, "dataWindow", "box2i", 15));
+  c.add(replaced(base, "dvrdiff/version\0string", std::string("dvrdiff/version\0int\0\0\0\0", 23)));
+  // A deep file where a flat one is expected.
+  io::write_deep_exr(SampleRecords(1, 1), f, "");
+  c.add(read_bytes(f));
+  std::cout << "exr: " << c.size() << " seeds\n";
+}
+
+void deep_seeds(const fs::path& dir, const fs::path& scratch) {
+  Corpus c(dir);
+  const fs::path f = scratch / "seed.exr";
+  auto written = [&](const SampleRecords& r, const std::string& spec) {
+    io::write_deep_exr(r, f, spec);
+    return read_bytes(f);
+  };
+  auto record = [](float t0, float alpha, std::uint32_t source) {
+    SampleRecord s;
+    s.t0 = t0;
+    s.t1 = t0 + 0.5f;
+    s.r = s.g = s.b = alpha * 0.5f;
+    s.alpha = s.alpha_raw = alpha;
+    s.accumulated_alpha = alpha;
+    s.scalar = t0 * 10;
+    s.source = source;
+    return s;
+  };
+  c.add(written(SampleRecords(1, 1), ""));
+  c.add(written(SampleRecords(2, 2), R"({"algorithm": {"preset": "levoy"}})"));
+  c.add(written(SampleRecords::from_lists(1, 1, {{record(1, 0.5f, 7)}}), ""));
+  const SampleRecords varied = SampleRecords::from_lists(
+      3, 2, {{}, {record(0, 0.25f, 1)}, {record(0, 0.1f, 2), record(1, 0.9f, 3)}, {},
+             {record(2, 1, kNoSource)}, {record(0, 0, 0), record(0.5f, 0.5f, 1), record(1, 1, 2)}});
+  const std::string base = written(varied, R"({"image": {"width": 3, "height": 2}})");
+  c.add(base);
+  // Near misses: channels of a foreign file (dvrdiff's renamed: the reader fills them in),
+  // cut short, the spec's size beyond the file, a flat file where a deep one is expected.
+  c.add(replaced(base, std::string("ZBack\0", 6), std::string("ZBacl\0", 6)));
+  c.add(replaced(base, std::string("scalar\0", 7), std::string("scalbr\0", 7)));
+  c.add(replaced(base, std::string("accumulated_alpha\0", 18), std::string("accumulated_alphb\0", 18)));
+  c.add(base.substr(0, base.size() - 20));
+  c.add(with_attribute_size(base, io::kSpecAttribute, "string", 0x40000000));
+  io::write_exr(test_image(2, 1, {}), f, "");
+  c.add(read_bytes(f));
+  std::cout << "deep: " << c.size() << " seeds\n";
+}
+
+// A PNG chunk: length, type, data, CRC of type and data.
+std::string png_chunk(const std::string& type, const std::string& data) {
+  std::string out;
+  const auto n = static_cast<std::uint32_t>(data.size());
+  for (int b = 3; b >= 0; --b) out += char((n >> (8 * b)) & 0xff);
+  const std::string body = type + data;
+  out += body;
+  const auto crc = static_cast<std::uint32_t>(
+      crc32(0, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size())));
+  for (int b = 3; b >= 0; --b) out += char((crc >> (8 * b)) & 0xff);
+  return out;
+}
+
+// A PNG of one row per string in `rows` (each: filter byte, then the packed samples).
+std::string png_bytes(int w, int h, int depth, int colour, int interlace,
+                      const std::string& rows, const std::string& extra_chunks = "") {
+  std::string ihdr;
+  for (std::uint32_t v : {std::uint32_t(w), std::uint32_t(h)})
+    for (int b = 3; b >= 0; --b) ihdr += char((v >> (8 * b)) & 0xff);
+  ihdr += char(depth);
+  ihdr += char(colour);
+  ihdr += '\0';
+  ihdr += '\0';
+  ihdr += char(interlace);
+  uLongf size = compressBound(static_cast<uLong>(rows.size()));
+  std::string z(size, '\0');
+  compress(reinterpret_cast<Bytef*>(z.data()), &size, reinterpret_cast<const Bytef*>(rows.data()),
+           static_cast<uLong>(rows.size()));
+  z.resize(size);
+  return std::string("\x89PNG\r\n\x1a\n", 8) + png_chunk("IHDR", ihdr) + extra_chunks +
+         png_chunk("IDAT", z) + png_chunk("IEND", "");
+}
+
+void png_seeds(const fs::path& dir, const fs::path& scratch) {
+  Corpus c(dir);
+  const fs::path f = scratch / "seed.png";
+  auto written = [&](const Image& im, const std::string& spec) {
+    io::write_png(im, {0.1f, 0.2f, 0.3f}, f, spec);
+    return read_bytes(f);
+  };
+  c.add(written(test_image(1, 1, {}), ""));
+  c.add(written(test_image(3, 2, {}), R"({"algorithm": {"preset": "levoy"}})"));
+  c.add(written(test_image(2, 2, {}), dump_spec(default_spec())));  // compressed text
+  const std::string text = png_chunk("tEXt", std::string("dvrdiff-spec\0{}", 15));
+  const std::string ztxt = [] {
+    std::string z(64, '\0');
+    uLongf n = z.size();
+    compress(reinterpret_cast<Bytef*>(z.data()), &n, reinterpret_cast<const Bytef*>("{}"), 2);
+    z.resize(n);
+    return png_chunk("zTXt", std::string("dvrdiff-spec\0\0", 14) + z);
+  }();
+  c.add(png_bytes(2, 1, 1, 0, 0, std::string("\0\x80", 2), text));          // grey, 1 bit
+  c.add(png_bytes(1, 2, 4, 0, 0, std::string("\0\xf0\0\x10", 4)));          // grey, 4 bits
+  c.add(png_bytes(1, 1, 16, 6, 0, std::string("\0\x12\x34\x56\x78\x9a\xbc\xde\xf0", 9), ztxt));
+  c.add(png_bytes(2, 1, 8, 3, 0, std::string("\0\x00\x01", 3),
+                  png_chunk("PLTE", std::string("\xff\0\0\0\xff\0", 6)) +
+                      png_chunk("tRNS", std::string("\x80", 1))));  // palette
+  c.add(png_bytes(1, 1, 8, 4, 1, std::string("\0\x40\x80", 3)));  // grey + alpha, interlaced
+  c.add(png_bytes(1, 1, 16, 2, 0, std::string("\0\1\2\3\4\5\6", 7)));
+  const std::string base = written(test_image(2, 2, {}), "{}");
+  c.add(base.substr(0, base.size() - 12));  // no IEND
+  c.add(base.substr(0, 33));                // the IHDR only
+  std::cout << "png: " << c.size() << " seeds\n";
+}
+
+void study_seeds(const fs::path& dir, const fs::path& dict) {
+  Corpus c(dir);
+  std::set<std::string> words = {"{", "}", "[", "]", ":", ",", "\"id\"", "\"images\"",
+                                 "\"comparisons\"", "\"maps\"", "\"vary\"", "\"key\"",
+                                 "\"values\"", "\"reference\"", "\"alphas\"", "1e400",
+                                 "\"a.exr\"", "=", "image.width=", "0.5,1"};
+  const fs::path root = DVRDIFF_SOURCE_DIR;
+  for (const fs::path folder : {root / "studies", root / "studies" / "accuracy"}) {
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(folder))
+      if (e.path().extension() == ".json") files.push_back(e.path());
+    std::sort(files.begin(), files.end());
+    for (const fs::path& p : files) {
+      const std::string text = read_bytes(p);
+      c.add(text);
+      const Json j = Json::parse(text, nullptr, false);
+      if (!j.is_discarded()) collect_words(j, words);
+    }
+  }
+  c.add(R"({"name": "n", "title": "t", "images": [{"id": "A", "spec": {}}, {"id": "B"}],
+ "comparisons": [{"name": "A-B", "inputs": ["A", "B"], "alphas": [0.5, 1]}],
+ "maps": [{"name": "M", "images": ["A"], "alphas": [0.25]}]})");
+  c.add(R"({"spec": {"algorithm": {"preset": "levoy"}}, "vary": [{"key": "image.width",
+ "values": [8, 16]}], "reference": {"image": {"width": 32}}})");
+  c.add(R"({"spec": "levoy", "vary": [{"key": "k", "values": ["a"]}], "reference": "ref.exr"})");
+  c.add("image.width=8,16,[1,2],{\"a\":1}\nreconstruction.sampling.step=\"0.5\",1e400\n");
+  write_dict(dict, words);
+  std::cout << "study: " << c.size() << " seeds, " << words.size() << " dictionary words\n";
+}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -227,6 +444,30 @@ int main(int argc, char** argv) {
   raw_seeds(out / "raw");
   den_seeds(out / "den");
   spec_seeds(out / "spec", out / "spec.dict");
+  const fs::path scratch = out / "scratch";
+  fs::create_directories(scratch);
+  exr_seeds(out / "exr", scratch);
+  deep_seeds(out / "deep", scratch);
+  png_seeds(out / "png", scratch);
+  fs::remove_all(scratch);
+  study_seeds(out / "study", out / "study.dict");
+  const std::set<std::string> exr_words = {
+      std::string("\x76\x2f\x31\x01", 4), std::string("\x02\0\0\0", 4),
+      std::string("\x02\x02\0\0", 4), std::string("\x02\x08\0\0", 4),
+      std::string("\x02\x10\0\0", 4), std::string("\xff\xff\xff\x7f", 4),
+      std::string("\0\0\0\x80", 4), "channels", "chlist", "compression", "dataWindow",
+      "displayWindow", "box2i", "box2f", "lineOrder", "pixelAspectRatio", "float",
+      "screenWindowCenter", "screenWindowWidth", "v2f", "string", "stringvector", "int",
+      "dvrdiff/spec", "dvrdiff/version", "dvrdiff/channels", "tiles", "tiledesc", "type",
+      "scanlineimage", "tiledimage", "deepscanline", "deeptile", "chunkCount", "name",
+      "version", "maxSamplesPerPixel", "R", "G", "B", "A", "Z", "ZBack", "scalar", "alpha_raw",
+      "accumulated_alpha", "source", "opaque"};
+  write_dict(out / "exr.dict", exr_words);
+  write_dict(out / "deep.dict", exr_words);
+  write_dict(out / "png.dict",
+             {std::string("\x89PNG\r\n\x1a\n", 8), "IHDR", "IDAT", "IEND", "PLTE", "tEXt",
+              "zTXt", "iTXt", "tRNS", "gAMA", "sRGB", "bKGD", "dvrdiff-spec",
+              std::string("\xff\xff\xff\x7f", 4), std::string("\0\0\0\0", 4)});
   write_dict(out / "nrrd.dict",
              {"NRRD0001", "NRRD0004", "NRRD0005", "type: ", "dimension: ", "sizes: ",
               "spacings: ", "space directions: ", "space origin: ", "axis mins: ",

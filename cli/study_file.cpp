@@ -23,7 +23,7 @@ std::string text_of(const Json& o, const std::string& where, const char* key, bo
     if (required) bad(where, std::string("missing key \"") + key + "\"");
     return fallback;
   }
-  if (!it->is_string()) bad(where + "." + key, it->dump() + " (expected a string)");
+  if (!it->is_string()) bad(where + "." + key, json_dump(*it) + " (expected a string)");
   return it->get<std::string>();
 }
 
@@ -44,7 +44,7 @@ std::vector<double> alphas_of(const Json& o, const std::string& where) {
   std::vector<double> out;
   for (const Json& a : o) {
     if (!a.is_number() || !(a.get<double>() > 0 && a.get<double>() <= 1))
-      bad(where, a.dump() + " (expected opacities in (0, 1])");
+      bad(where, json_dump(a) + " (expected opacities in (0, 1])");
     out.push_back(a.get<double>());
   }
   return out;
@@ -55,7 +55,7 @@ std::vector<std::string> ids_of(const Json& o, const std::string& where, const s
   std::vector<std::string> out;
   for (const Json& id : o) {
     if (!id.is_string() || !ids.count(id.get<std::string>()))
-      bad(where, id.dump() + " (expected one of the images' ids)");
+      bad(where, json_dump(id) + " (expected one of the images' ids)");
     out.push_back(id.get<std::string>());
   }
   return out;
@@ -160,14 +160,10 @@ Variation parse_variation(const std::string& argument) {
   std::string item;
   int depth = 0;
   bool quoted = false;
+  // As --set reads its value (parse_json_text): a number beyond the double range or text
+  // that is not JSON is the string itself; a nesting deeper than kMaxJsonDepth is an error.
   auto push = [&] {
-    Json value;
-    try {
-      value = Json::parse(item);
-    } catch (const Json::parse_error&) {
-      value = item;
-    }
-    v.values.push_back(value);
+    v.values.push_back(parse_json_text(item, "--vary " + v.key, /*string_if_invalid=*/true));
     item.clear();
   };
   for (std::size_t i = eq + 1; i < argument.size(); ++i) {
@@ -194,18 +190,19 @@ bool is_exr_file(const std::string& path) {
 
 AccuracyPlan parse_accuracy_study(const std::string& text, const std::string& origin,
                                   const std::string& name) {
-  Json j = Json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) throw Error(ErrorKind::Spec, origin + ": not a JSON object");
+  // Like a comparison study: line and column of a syntax error, depth and duplicates checked.
+  const Json j = parse_json_text(text, origin);
+  if (!j.is_object()) throw Error(ErrorKind::Spec, origin + ": not a JSON object");
   for (const auto& [k, v] : j.items())
     if (k != "name" && k != "title" && k != "notes" && k != "spec" && k != "vary" && k != "reference")
       throw Error(ErrorKind::Spec, origin + ": unknown key \"" + k + "\" (expected name, title, notes, spec, vary, reference)");
   AccuracyPlan p;
-  p.title = j.value("title", j.value("name", name));
-  p.notes = j.value("notes", "");
+  p.title = text_of(j, origin, "title", false, text_of(j, origin, "name", false, name));
+  p.notes = text_of(j, origin, "notes", false);
   const Json spec = j.value("spec", Json::object());
   if (spec.is_string()) p.base = {std::nullopt, spec.get<std::string>(), spec.get<std::string>()};
   else if (spec.is_object()) p.base = {spec, "", origin + ".spec"};
-  else throw Error(ErrorKind::Spec, origin + ".spec: " + spec.dump() + " (expected a spec object or a preset name)");
+  else throw Error(ErrorKind::Spec, origin + ".spec: " + json_dump(spec) + " (expected a spec object or a preset name)");
   const Json vary = j.value("vary", Json::array());
   if (!vary.is_array()) throw Error(ErrorKind::Spec, origin + ".vary: expected [{\"key\", \"values\"}, ...]");
   for (std::size_t i = 0; i < vary.size(); ++i) {
@@ -213,7 +210,7 @@ AccuracyPlan parse_accuracy_study(const std::string& text, const std::string& or
     const std::string where = origin + ".vary[" + std::to_string(i) + "]";
     if (!o.is_object() || !o.contains("key") || !o["key"].is_string() || !o.contains("values") ||
         !o["values"].is_array() || o["values"].empty())
-      throw Error(ErrorKind::Spec, where + ": " + o.dump() + " (expected {\"key\": \"a.b\", \"values\": [...]})");
+      throw Error(ErrorKind::Spec, where + ": " + json_dump(o) + " (expected {\"key\": \"a.b\", \"values\": [...]})");
     p.vary.push_back({o["key"].get<std::string>(), o["values"].get<std::vector<Json>>()});
   }
   if (j.contains("reference")) {
@@ -225,10 +222,10 @@ AccuracyPlan parse_accuracy_study(const std::string& text, const std::string& or
     } else if (r.is_string()) {
       p.reference.spec = AccuracyBase{std::nullopt, r.get<std::string>(), r.get<std::string>()};
     } else {
-      throw Error(ErrorKind::Spec, origin + ".reference: " + r.dump() +
+      throw Error(ErrorKind::Spec, origin + ".reference: " + json_dump(r) +
                                        " (expected a spec patch over \"spec\", a preset, a spec file or an EXR)");
     }
-    p.reference.label = r.is_string() ? r.get<std::string>() : "the study's reference, " + r.dump();
+    p.reference.label = r.is_string() ? r.get<std::string>() : "the study's reference, " + json_dump(r);
   }
   return p;
 }

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <utility>
 
+#include "cli/study_file.hpp"
 #include "core/presets.hpp"
 #include "core/spec_json.hpp"
 #include "data/nrrd.hpp"
@@ -278,6 +279,45 @@ TEST(FuzzRegressions, DeepExrSampleCountsBeyondTheFileAreRefused) {
                 std::to_string(std::uint64_t{kSamples} * sizeof(SampleRecord)) +
                 " bytes to decode, more than 16384 times the file's " +
                 std::to_string(bytes.size()) + " bytes");
+}
+
+// ---- Study files and --vary arguments -----------------------------------------------------
+
+// study fuzzer, crash-71d19692: parse_variation read each value with Json::parse and caught
+// parse_error only; "1e400" throws out_of_range 406, which escaped `dvrdiff study accuracy
+// --vary reconstruction.sampling.step=0.5,1e400` as an internal error (exit 4). Values are
+// now read as --set reads them: a number beyond the double range is the string itself, and
+// the spec check names it.
+TEST(FuzzRegressions, VaryValueBeyondTheDoubleRange) {
+  const cli::Variation v = cli::parse_variation("reconstruction.sampling.step=0.5,1e400,-1e999");
+  ASSERT_EQ(v.values.size(), 3u);
+  EXPECT_EQ(v.values[0], Json(0.5));
+  EXPECT_EQ(v.values[1], Json("1e400"));
+  EXPECT_EQ(v.values[2], Json("-1e999"));
+  const std::string deep = "k=" + std::string(300, '[') + std::string(300, ']');
+  EXPECT_EQ(error_of([&] { cli::parse_variation(deep); }, ErrorKind::Spec),
+            "--vary k: invalid JSON: nested deeper than 256 levels");
+}
+
+// The accuracy study parser read its file with Json::parse without exceptions and its
+// "name", "title" and "notes" with Json::value, which throws type_error 302 for a value
+// that is not a string: {"name": 1} was an internal error. It now reads the file as
+// comparison studies are read (parse_json_text: position, depth, duplicate keys) and
+// checks each text field's type.
+TEST(FuzzRegressions, AccuracyStudyFieldsOfTheWrongType) {
+  for (const char* key : {"name", "title", "notes"})
+    EXPECT_EQ(error_of([&] {
+                cli::parse_accuracy_study(std::string("{\"") + key + "\": 1}", "a.json", "a");
+              }, ErrorKind::Spec),
+              std::string("a.json.") + key + ": 1 (expected a string)");
+  EXPECT_EQ(error_of([&] { cli::parse_accuracy_study("{\"name\": 1e400}", "a.json", "a"); },
+                     ErrorKind::Spec),
+            "a.json: line 1, column 10: invalid JSON: number 1e400 (expected a number within the "
+            "double range)");
+  EXPECT_EQ(error_of([&] { cli::parse_accuracy_study("{\"spec\": {}, \"spec\": {}}", "a.json", "a"); },
+                     ErrorKind::Spec),
+            "a.json: invalid JSON: key \"spec\" given twice in one object");
+  EXPECT_EQ(cli::parse_accuracy_study("{\"name\": \"n\"}", "a.json", "a").title, "n");
 }
 
 }  // namespace

@@ -2,15 +2,19 @@
 
 #include <png.h>
 
+#include <algorithm>
+#include <array>
 #include <cerrno>
 #include <csetjmp>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 #include <memory>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "io/exr_impl.hpp"
 
 namespace dvrdiff::io {
 namespace {
@@ -74,6 +78,7 @@ bool run_png_write(PngWriteJob* job) {
 
 struct PngReadJob {
   std::FILE* file;
+  std::uint64_t file_size;
   bool header_only;
   png_uint_32 width, height;
   int bit_depth, color_type, interlace;
@@ -100,8 +105,29 @@ void take_spec_text(png_structp png, png_infop info, PngReadJob* job) {
   }
 }
 
+// Refuses, before anything is allocated, an image whose pixels and row pointers could not
+// have come from a file of this size: libpng accepts IHDR sizes up to 10^6 x 10^6, and a
+// file of under 100 bytes claiming that asked for 3 TB. The bound is the EXR readers'
+// (detail::check_decoded_size): 16384 times the file, 64 MiB always allowed.
+void check_pixel_bytes(png_structp png, const PngReadJob* job) {
+  const long double bytes =
+      static_cast<long double>(job->width) * job->height * 3.0L +
+      static_cast<long double>(job->height) * sizeof(png_bytep);
+  if (bytes <= static_cast<long double>(detail::kDecodedFloorBytes) ||
+      bytes <= static_cast<long double>(detail::kMaxExpansion) * job->file_size)
+    return;
+  char message[kErrorSize];
+  std::snprintf(message, sizeof message,
+                "image %lux%lu: %.0Lf bytes to decode, more than %llu times the file's %llu bytes",
+                static_cast<unsigned long>(job->width), static_cast<unsigned long>(job->height),
+                bytes, static_cast<unsigned long long>(detail::kMaxExpansion),
+                static_cast<unsigned long long>(job->file_size));
+  png_error(png, message);
+}
+
 // Sets up the transformations to 8-bit RGB and allocates the pixels.
 void prepare_rgb8(png_structp png, png_infop info, PngReadJob* job) {
+  check_pixel_bytes(png, job);
   if (job->color_type == PNG_COLOR_TYPE_PALETTE) png_set_palette_to_rgb(png);
   if (job->color_type == PNG_COLOR_TYPE_GRAY && job->bit_depth < 8)
     png_set_expand_gray_1_2_4_to_8(png);
@@ -153,6 +179,38 @@ struct FreeDeleter {
   void operator()(void* p) const noexcept { std::free(p); }
 };
 
+// Refuses, before libpng reads the file, a chunk whose stated length runs past the end of the
+// file: libpng 1.6 allocates (and clears) an ancillary chunk's length before reading it, so
+// a 94-byte file whose tEXt chunk claims 2 GB cost 2 GB and half a minute before "Read
+// Error". Layout (PNG specification, section 5): the 8-byte signature, then chunks of a
+// big-endian uint32 length, a 4-letter type, the data and a 4-byte CRC, IEND last. The scan
+// stops at IEND and at anything malformed, which libpng then reports.
+void check_chunk_lengths(const std::filesystem::path& path, std::uint64_t file_size) {
+  std::ifstream in(path, std::ios::binary);
+  std::array<unsigned char, 8> head{};
+  auto read_head = [&] {
+    return static_cast<bool>(in.read(reinterpret_cast<char*>(head.data()), head.size()));
+  };
+  constexpr std::array<unsigned char, 8> kSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (!read_head() || head != kSignature) return;
+  for (std::uint64_t at = 8, next = 0; read_head(); at = next) {
+    const std::uint64_t length = std::uint64_t{head[0]} << 24 | std::uint64_t{head[1]} << 16 |
+                                 std::uint64_t{head[2]} << 8 | std::uint64_t{head[3]};
+    const std::string type(reinterpret_cast<const char*>(head.data()) + 4, 4);
+    if (!std::all_of(type.begin(), type.end(),
+                     [](char c) { return (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z'); }))
+      return;
+    next = at + 8 + length + 4;  // header, data, CRC
+    if (next > file_size)
+      throw Error(ErrorKind::Input, path.string() + ": PNG chunk \"" + type + "\" at byte " +
+                                        std::to_string(at) + " claims " + std::to_string(length) +
+                                        " bytes, but the file has " + std::to_string(file_size) +
+                                        " bytes (truncated?)");
+    if (type == "IEND") return;
+    in.seekg(static_cast<std::streamoff>(next));
+  }
+}
+
 // Runs a read job on `path`; on return the job's buffers are owned by `owned`.
 void read_job(const std::filesystem::path& path, PngReadJob& job,
               std::unique_ptr<std::uint8_t, FreeDeleter>& rgb,
@@ -162,6 +220,9 @@ void read_job(const std::filesystem::path& path, PngReadJob& job,
     throw Error(ErrorKind::Input,
                 path.string() + (std::filesystem::exists(path, ec) ? ": not a regular file"
                                                                    : ": no such file"));
+  job.file_size = std::filesystem::file_size(path, ec);
+  if (ec) job.file_size = 0;
+  check_chunk_lengths(path, job.file_size);
   errno = 0;
   job.file = std::fopen(path.c_str(), "rb");
   if (job.file == nullptr)

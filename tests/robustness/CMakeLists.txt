@@ -9,4 +9,4 @@ add_dependencies(robustness_test dvrdiff)
 dvrdiff_test(robustness_unit LABEL unit
   SOURCES fuzz_regressions_test.cpp nonfinite_render_test.cpp
           ${PROJECT_SOURCE_DIR}/cli/study_file.cpp
-  DEPS dvrdiff::dvrdiff)
+  DEPS dvrdiff::dvrdiff ZLIB::ZLIB)

@@ -4,6 +4,7 @@
 // problem).
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include <atomic>
 #include <cstdint>
@@ -21,6 +22,7 @@
 #include "io/deep_exr.hpp"
 #include "io/exr.hpp"
 #include "io/inspect.hpp"
+#include "io/png.hpp"
 
 namespace dvrdiff {
 namespace {
@@ -279,6 +281,88 @@ TEST(FuzzRegressions, DeepExrSampleCountsBeyondTheFileAreRefused) {
                 std::to_string(std::uint64_t{kSamples} * sizeof(SampleRecord)) +
                 " bytes to decode, more than 16384 times the file's " +
                 std::to_string(bytes.size()) + " bytes");
+}
+
+// ---- PNG headers that claim more than the file holds ---------------------------------------
+
+// A PNG chunk: big-endian length, type, data, CRC-32 of type and data.
+std::string png_chunk(const std::string& type, const std::string& data) {
+  auto be32 = [](std::uint32_t v) {
+    return std::string{char(v >> 24), char(v >> 16), char(v >> 8), char(v)};
+  };
+  const std::string body = type + data;
+  const auto crc = static_cast<std::uint32_t>(
+      crc32(0, reinterpret_cast<const Bytef*>(body.data()), static_cast<uInt>(body.size())));
+  return be32(static_cast<std::uint32_t>(data.size())) + body + be32(crc);
+}
+
+// An 8-bit RGB PNG whose IHDR claims w x h, with at most one scan line of pixel data, and
+// `after_header` (raw bytes) between IHDR and IDAT.
+std::string png_claiming(std::uint32_t w, std::uint32_t h, const std::string& after_header = "") {
+  std::string ihdr;
+  for (std::uint32_t v : {w, h})
+    for (int b = 3; b >= 0; --b) ihdr += char((v >> (8 * b)) & 0xff);
+  ihdr += std::string{8, 2, 0, 0, 0};  // depth 8, RGB, deflate, filter 0, no interlace
+  const std::string row(1 + 3 * std::size_t{std::min<std::uint32_t>(w, 64)}, '\0');
+  uLongf size = compressBound(static_cast<uLong>(row.size()));
+  std::string z(size, '\0');
+  compress(reinterpret_cast<Bytef*>(z.data()), &size, reinterpret_cast<const Bytef*>(row.data()),
+           static_cast<uLong>(row.size()));
+  z.resize(size);
+  return std::string("\x89PNG\r\n\x1a\n", 8) + png_chunk("IHDR", ihdr) + after_header +
+         png_chunk("IDAT", z) + png_chunk("IEND", "");
+}
+
+// png fuzzer, timeout-c21c3630: a 94-byte PNG whose tEXt chunk (at byte 33, after IHDR)
+// claims 0x7a00000f bytes. libpng 1.6 allocates and clears the chunk's length before it
+// reads it: 2 GB and 38 s (under ASan) before "Read Error", in read_png, read_png_header and
+// so `dvrdiff info`. The chunk lengths are now checked against the file before libpng runs.
+TEST(FuzzRegressions, PngChunkLongerThanTheFileIsRefusedBeforeLibpngAllocatesIt) {
+  const std::string bytes =
+      png_claiming(2, 1, std::string("\x7a\x00\x00\x0ftEXtdvrdiff-spec\0{}", 23));
+  const TempFile f("text.png", bytes);
+  const std::string expected = f.str() + ": PNG chunk \"tEXt\" at byte 33 claims 2046820367 "
+                               "bytes, but the file has " + std::to_string(bytes.size()) +
+                               " bytes (truncated?)";
+  EXPECT_EQ(error_of([&] { io::read_png(f.str()); }, ErrorKind::Input), expected);
+  EXPECT_EQ(error_of([&] { io::read_png_header(f.str()); }, ErrorKind::Input), expected);
+  EXPECT_EQ(error_of([&] { io::inspect_image_file(f.str()); }, ErrorKind::Input), expected);
+  // A file cut inside its image data is reported the same way, naming the chunk.
+  const std::string whole = png_claiming(2, 1);
+  const TempFile g("cut.png", whole.substr(0, whole.size() - 16));
+  EXPECT_NE(error_of([&] { io::read_png(g.str()); }, ErrorKind::Input).find(": PNG chunk \"IDAT\" at byte 33 claims "),
+            std::string::npos);
+  EXPECT_EQ(io::read_png(TempFile("whole.png", whole).str()).width, 2);
+}
+
+// png fuzzer (peak RSS 2.3 GB and slow units): libpng accepts an IHDR of up to 10^6 x 10^6,
+// and read_png allocated width * height * 3 bytes and the row pointers before reading a
+// line, so a 70-byte file claiming 10^6 x 10^6 asked malloc for 3 TB (and 20000 x 20000
+// cost 1.2 GB, touched while the missing lines were filled). The size is now checked
+// against the file first, as the EXR readers do; the header alone still reads.
+TEST(FuzzRegressions, PngSizeBeyondTheFileIsRefusedBeforeAllocating) {
+  const std::string bytes = png_claiming(1000000, 1000000);
+  const TempFile f("huge.png", bytes);
+  const std::uint64_t claimed = std::uint64_t{1000000} * 1000000 * 3 + 1000000 * sizeof(void*);
+  EXPECT_EQ(error_of([&] { io::read_png(f.str()); }, ErrorKind::Input),
+            f.str() + ": image 1000000x1000000: " + std::to_string(claimed) +
+                " bytes to decode, more than 16384 times the file's " +
+                std::to_string(bytes.size()) + " bytes");
+  const io::PngHeader header = io::read_png_header(f.str());
+  EXPECT_EQ(header.width, 1000000);
+  EXPECT_EQ(header.height, 1000000);
+  EXPECT_EQ(io::inspect_image_file(f.str()).width, 1000000);
+  // Just above the 64 MiB floor a small file is refused; below it the truncation is reported.
+  const TempFile g("wide.png", png_claiming(8192, 2731));
+  const std::uint64_t just_over = std::uint64_t{8192} * 2731 * 3 + 2731 * sizeof(void*);
+  ASSERT_GT(just_over, std::uint64_t{64} << 20);
+  EXPECT_NE(error_of([&] { io::read_png(g.str()); }, ErrorKind::Input)
+                .find(": image 8192x2731: " + std::to_string(just_over) +
+                      " bytes to decode, more than 16384 times"),
+            std::string::npos);
+  const TempFile h("short.png", png_claiming(64, 64));
+  EXPECT_EQ(error_of([&] { io::read_png(h.str()); }, ErrorKind::Input).find("bytes to decode"),
+            std::string::npos);
 }
 
 // ---- Study files and --vary arguments -----------------------------------------------------

@@ -20,7 +20,10 @@
 namespace dvrdiff::io::detail {
 namespace {
 
-constexpr std::uint32_t kTiledFlag = 0x200, kLongNamesFlag = 0x400, kMultipartFlag = 0x1000;
+constexpr std::uint32_t kTiledFlag = 0x200, kMultipartFlag = 0x1000;
+// OpenEXR 3.1 reads every name (attribute, type, channel) up to Imf::Name::MAX_LENGTH
+// whether or not the long-names flag is set; the scan must not stop where OpenEXR goes on.
+constexpr std::size_t kMaxNameLength = 255;
 
 // What the size checks need from one part's header; absent attributes keep these values.
 struct PartHeader {
@@ -87,41 +90,103 @@ class HeaderReader {
   std::uint64_t size_ = 0;
 };
 
-// Reads the value of an attribute the checks use (the reader is just past its size field).
-// Returns false when the value cannot be read as that type (OpenEXR will then complain).
+// The value size of each attribute type whose OpenEXR 3.1 reader reads a fixed number of
+// bytes (TypedAttribute<T>::readValueFrom reads its own layout and ignores the size field);
+// 0 for the others (chlist, preview, string, stringvector, floatvector, idmanifest and
+// unknown types), whose readers are checked below or read exactly the size field.
+std::int64_t fixed_value_size(const std::string& type) {
+  static const std::pair<const char*, std::int64_t> kSizes[] = {
+      {"box2i", 16},    {"box2f", 16},         {"compression", 1}, {"chromaticities", 32},
+      {"deepImageState", 1}, {"double", 8},    {"envmap", 1},      {"float", 4},
+      {"int", 4},       {"keycode", 28},       {"lineOrder", 1},   {"m33d", 72},
+      {"m33f", 36},     {"m44d", 128},         {"m44f", 64},       {"rational", 8},
+      {"tiledesc", 9},  {"timecode", 8},       {"v2d", 16},        {"v2f", 8},
+      {"v2i", 8},       {"v3d", 24},           {"v3f", 12},        {"v3i", 12}};
+  for (const auto& [name, size] : kSizes)
+    if (type == name) return size;
+  return 0;
+}
+
+// Reads the value of an attribute the checks use (the reader is just past its size field),
+// and checks that OpenEXR will read exactly `size` bytes of it: its readers of fixed-size
+// types and of channel lists read their own layout whatever the size field says, so a
+// value shorter or longer than its size would leave OpenEXR reading the following bytes as
+// attributes this scan never saw (a 657-byte file whose chlist claims 18 bytes too many
+// hid an attribute claiming 1.9 GB). Returns false when the value cannot be read (the file
+// ends; OpenEXR will say so).
 bool read_value(HeaderReader& in, const std::string& name, const std::string& type,
                 std::int32_t size, PartHeader& part, std::size_t max_name) {
   const std::uint64_t end = in.position() + static_cast<std::uint64_t>(size);
-  if (name == "dataWindow" && type == "box2i" && size == 16) {
+  auto wrong_size = [&](const std::string& expected) {
+    in.fail("header attribute \"" + name + "\" (" + type + ") has size " + std::to_string(size) +
+            ", but its value " + expected);
+  };
+  if (const std::int64_t fixed = fixed_value_size(type); fixed > 0 && size != fixed)
+    wrong_size("is " + std::to_string(fixed) + " bytes");
+  if (name == "dataWindow" && type == "box2i") {
     for (auto& v : part.data_window)
       if (!in.value(v)) return false;
     part.has_window = true;
-  } else if (name == "compression" && type == "compression" && size == 1) {
+  } else if (name == "compression" && type == "compression") {
     std::uint8_t c = 0;
     if (!in.value(c)) return false;
     part.compression = c;
-  } else if (name == "tiles" && type == "tiledesc" && size == 9) {
+  } else if (name == "tiles" && type == "tiledesc") {
     std::uint8_t mode = 0;
     if (!in.value(part.tile_x) || !in.value(part.tile_y) || !in.value(mode)) return false;
-  } else if (name == "chunkCount" && type == "int" && size == 4) {
+  } else if (name == "chunkCount" && type == "int") {
     std::int32_t n = 0;
     if (!in.value(n)) return false;
     part.chunk_count = n;
   } else if (name == "type" && type == "string") {
     part.type.resize(static_cast<std::size_t>(size));
     if (!in.bytes(part.type.data(), part.type.size())) return false;
-  } else if (name == "channels" && type == "chlist") {
+  } else if (type == "chlist") {
     // name\0, int32 pixel type, uint8 pLinear, 3 reserved, int32 x and y sampling; then \0.
     std::string channel;
-    while (in.position() < end) {
+    std::int64_t channels = 0, pixel_bytes = 0;
+    for (;;) {
+      if (in.position() >= end) wrong_size("has no end (an empty channel name) within it");
       if (!in.text(channel, max_name)) return false;
       if (channel.empty()) break;
       std::int32_t pixel_type = 0;
       if (!in.value(pixel_type)) return false;
       in.skip(12);
-      ++part.channels;
-      part.pixel_bytes += pixel_type == 1 ? 2 : 4;  // HALF; UINT and FLOAT are 4
+      ++channels;
+      pixel_bytes += pixel_type == 1 ? 2 : 4;  // HALF; UINT and FLOAT are 4
     }
+    if (!in.ok()) return false;
+    if (in.position() != end)
+      wrong_size("ends after " + std::to_string(in.position() - (end - size)) + " bytes");
+    if (name == "channels") {
+      part.channels = channels;
+      part.pixel_bytes = pixel_bytes;
+    }
+  } else if (type == "stringvector") {
+    // int32 length, then the bytes, until the size is used up; OpenEXR allocates each
+    // length before it reads it.
+    for (std::uint64_t at = in.position(); at < end; at = in.position()) {
+      std::int32_t length = 0;
+      if (!in.value(length)) return false;
+      if (length < 0 || static_cast<std::uint64_t>(length) > end - in.position())
+        wrong_size("holds a string of " + std::to_string(length) + " bytes at byte " +
+                   std::to_string(at - (end - size)) + " of it");
+      in.skip(static_cast<std::uint64_t>(length));
+    }
+    if (!in.ok() || in.position() > end) return false;
+  } else if (type == "preview") {
+    // uint32 width and height, then width * height RGBA bytes, allocated before reading.
+    std::uint32_t w = 0, h = 0;
+    if (!in.value(w) || !in.value(h)) return false;
+    const long double bytes = 8.0L + 4.0L * w * h;  // up to 2^66: beyond uint64
+    if (bytes != static_cast<long double>(size)) {
+      char amount[64];
+      std::snprintf(amount, sizeof amount, "%.0Lf", bytes);
+      wrong_size("is a " + std::to_string(w) + "x" + std::to_string(h) + " preview of " +
+                 amount + " bytes");
+    }
+  } else if (type == "floatvector" && size % 4 != 0) {
+    wrong_size("is a whole number of floats");
   }
   return in.ok() && in.position() <= end;
 }
@@ -181,7 +246,7 @@ ExrHeaderScan scan_exr_header(const std::filesystem::path& path) {
   if (!in.bytes(reinterpret_cast<char*>(magic.data()), magic.size()) ||
       magic != std::array<unsigned char, 4>{0x76, 0x2f, 0x31, 0x01} || !in.value(version))
     return scan;  // not EXR: the readers say so
-  const std::size_t max_name = version & kLongNamesFlag ? 255 : 31;
+  const std::size_t max_name = kMaxNameLength;
   const bool multipart = version & kMultipartFlag;
   std::vector<PartHeader> parts(1);
   for (std::string name, type;;) {

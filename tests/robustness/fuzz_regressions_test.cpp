@@ -244,6 +244,83 @@ TEST(FuzzRegressions, ExrChunkCountBeyondTheFileIsRefused) {
                       "file has " + std::to_string(bytes.size()) + " bytes");
 }
 
+// exr fuzzer (a unit of 3.3 s, RSS 300 MB): OpenEXR 3.1 reads a channel list, and every
+// attribute of a fixed-size type, by its own layout and ignores the size field; the scan
+// skipped by the size field. A 657-byte file whose "channels" claimed 18 bytes more than its
+// list made the two part ways: OpenEXR read the next bytes as attributes the scan never
+// saw, one of an unknown type claiming hundreds of MB, which it allocated and cleared
+// before "early end of file". An attribute whose size disagrees with its value is refused.
+TEST(FuzzRegressions, ExrAttributeSizesThatDisagreeWithTheirValuesAreRefused) {
+  const std::string base = small_exr();
+  auto size_at = [&](const std::string& bytes, std::size_t value) {
+    std::int32_t size = 0;
+    std::memcpy(&size, bytes.data() + value - 4, 4);
+    return size;
+  };
+  std::string longer = base;
+  const std::size_t channels = value_at(longer, "channels", "chlist");
+  const std::int32_t list = size_at(longer, channels);
+  poke(longer, channels - 4, list + 18);
+  const TempFile f("chlist.exr", longer);
+  const std::string expected = f.str() + ": header attribute \"channels\" (chlist) has size " +
+                               std::to_string(list + 18) + ", but its value ends after " +
+                               std::to_string(list) + " bytes";
+  EXPECT_EQ(error_of([&] { io::read_exr(f.str()); }, ErrorKind::Input), expected);
+  EXPECT_EQ(error_of([&] { io::inspect_image_file(f.str()); }, ErrorKind::Input), expected);
+  EXPECT_EQ(error_of([&] { io::read_deep_exr(f.str()); }, ErrorKind::Input), expected);
+
+  std::string shorter = base;
+  poke(shorter, channels - 4, list - 18);  // the list's end falls in its last channel
+  const TempFile g("short.exr", shorter);
+  EXPECT_EQ(error_of([&] { io::read_exr(g.str()); }, ErrorKind::Input),
+            g.str() + ": header attribute \"channels\" (chlist) has size " +
+                std::to_string(list - 18) + ", but its value has no end (an empty channel "
+                "name) within it");
+
+  std::string fixed = base;
+  poke(fixed, value_at(fixed, "compression", "compression") - 4, std::int32_t{5});
+  const TempFile h("compression.exr", fixed);
+  EXPECT_EQ(error_of([&] { io::read_exr(h.str()); }, ErrorKind::Input),
+            h.str() + ": header attribute \"compression\" (compression) has size 5, but its "
+                      "value is 1 bytes");
+
+  // A string of a stringvector longer than the attribute: OpenEXR allocates its length.
+  Image image(2, 2);
+  image.set_channel("depth", std::vector<float>(4, 1.0f));
+  const TempFile w("order.exr", "");
+  io::write_exr(image, w.str(), "");
+  std::string order = file_bytes(w.str());
+  const std::size_t names = value_at(order, io::kChannelOrderAttribute, "stringvector");
+  poke(order, names, std::int32_t{0x7fffffff});
+  const TempFile v("vector.exr", order);
+  EXPECT_EQ(error_of([&] { io::read_exr(v.str()); }, ErrorKind::Input),
+            v.str() + ": header attribute \"" + io::kChannelOrderAttribute +
+                "\" (stringvector) has size " + std::to_string(size_at(order, names)) +
+                ", but its value holds a string of 2147483647 bytes at byte 0 of it");
+  EXPECT_EQ(io::read_exr(w.str()).image.channels().size(), 1u);
+}
+
+// deep fuzzer, timeout-827b0d35: a name of 35 bytes in a file without the long-names flag.
+// The scan read names of at most 31 bytes there and stopped, leaving the rest to OpenEXR,
+// but OpenEXR 3.1 reads names of up to 255 bytes whatever the flag: the string attribute
+// behind the name claimed 1.98 GB, which OpenEXR allocated and cleared (20 s under ASan).
+TEST(FuzzRegressions, ExrLongAttributeNameDoesNotHideItsClaimFromTheScan) {
+  std::string bytes = small_exr();
+  const std::string key = std::string(io::kSpecAttribute) + '\0' + "string" + '\0';
+  const std::size_t at = bytes.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const std::string name = io::kSpecAttribute + std::string(23, 'q');
+  bytes.insert(at + std::string(io::kSpecAttribute).size(), std::string(23, 'q'));
+  poke(bytes, at + name.size() + 8, std::int32_t{0x76000024});
+  const TempFile f("name.exr", bytes);
+  const std::string expected = f.str() + ": header attribute \"" + name + "\" (string) claims "
+                               "1979711524 bytes, but the file has " +
+                               std::to_string(bytes.size()) + " bytes";
+  EXPECT_EQ(error_of([&] { io::read_deep_exr(f.str()); }, ErrorKind::Input), expected);
+  EXPECT_EQ(error_of([&] { io::read_exr(f.str()); }, ErrorKind::Input), expected);
+  EXPECT_EQ(error_of([&] { io::inspect_image_file(f.str()); }, ErrorKind::Input), expected);
+}
+
 // The sample counts of a deep file are known only after OpenEXR has read them; records for
 // 53 million samples (2 GiB) in a file of a few hundred bytes are refused before they are
 // allocated.

@@ -84,7 +84,7 @@ summary() {
   local t=$1 log=$2 corpus=$3 found=$4 execs rate status cov ft corp
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -n 1)
   rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -n 1)
-  status=$(grep -E '^#[0-9]+:? +(INITED|NEW|REDUCE|pulse|DONE|cov)' "$log" | tail -n 1 || true)
+  status=$(grep -E '^#[0-9]+:?[[:space:]]+(INITED|NEW|REDUCE|pulse|DONE|cov)' "$log" | tail -n 1 || true)
   [ -n "$execs" ] || execs=$(echo "$status" | sed -n 's/^#\([0-9]*\).*/\1/p')
   [ -n "$rate" ] || rate=$(echo "$status" | sed -n 's/.*exec\/s: *\([0-9]*\).*/\1/p')
   cov=$(echo "$status" | sed -n 's/.*cov: *\([0-9]*\).*/\1/p')

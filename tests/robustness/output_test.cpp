@@ -216,6 +216,8 @@ TEST(Interrupt, DuringTheRender) {
   for (int sig : {SIGINT, SIGTERM}) {
     Scratch s;
     Child child(s, long_render(s));
+    // From the handler's installation (the first thing main() does): into the render.
+    ASSERT_TRUE(child.wait_until_handling(sig)) << "no handler for signal " << sig << ": " << child.stderr_text();
     std::this_thread::sleep_for(std::chrono::milliseconds(700));
     ASSERT_TRUE(child.running()) << "the render finished too soon to be interrupted: exit "
                                   << child.wait() << ", " << child.stderr_text();

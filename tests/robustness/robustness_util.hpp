@@ -14,10 +14,12 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "tests/support/process.hpp"
@@ -181,6 +183,25 @@ class Child {
     return true;
   }
   void signal(int sig) { ::kill(pid_, sig); }
+  // Whether the child has installed a handler for `sig` (its SigCgt mask in
+  // /proc/PID/status): before that, under a loaded machine or a sanitizer's slow start, a
+  // signal kills it by the default action instead of reaching dvrdiff's cleanup.
+  bool handles(int sig) const {
+    std::ifstream status("/proc/" + std::to_string(pid_) + "/status");
+    std::string line;
+    while (std::getline(status, line))
+      if (line.rfind("SigCgt:", 0) == 0) return (std::stoull(line.substr(7), nullptr, 16) >> (sig - 1)) & 1u;
+    return false;
+  }
+  // Waits (at most `limit`) until handles(sig) or the child ended; whether it handles it.
+  bool wait_until_handling(int sig, std::chrono::seconds limit = std::chrono::seconds(60)) {
+    const auto start = std::chrono::steady_clock::now();
+    while (running() && std::chrono::steady_clock::now() - start < limit) {
+      if (handles(sig)) return true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return false;
+  }
   // The exit code, or 128 + the signal that killed it.
   int wait() {
     if (!reaped_) {

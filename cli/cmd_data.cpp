@@ -66,6 +66,7 @@ CLI::App* add_generator(CLI::App& data, const std::string& name, const std::stri
       VolumeSpec spec;
       spec.generator = o->params;
       const Volume v = data::make_volume(spec);
+      make_parent_folders(o->output);
       data::write_nrrd(v, o->output, o->encoding, o->type);
       std::cout << o->output << ": " << v.dims()[0] << "x" << v.dims()[1] << "x" << v.dims()[2]
                 << " " << enum_name<ScalarType>(kScalarTypes, o->type) << ", range "

@@ -86,6 +86,9 @@ int run_render(const RenderArgs& a) {
     throw record_limit_error(e, a.source + " with --records " + a.records, record_limit, "--records-alpha");
   }
   const std::string json = dump_spec(spec);
+  // The frame is made: the folders the outputs go to may be created now.
+  for (const std::string* path : {&a.output, &a.png, &a.records})
+    if (!path->empty()) make_parent_folders(*path);
   AtomicFileSet outputs;  // all of -o, --png, --records, or none
   outputs.add(a.output, [&](const fs::path& p) { io::write_exr(frame.image, p, json); });
   if (!a.png.empty()) {

@@ -20,4 +20,14 @@ void check_output_extension(const std::string& flag, const std::string& path, co
     throw Error(ErrorKind::Usage, flag + " " + path + ": " + what + " (expected a name ending in " + extension + ")");
 }
 
+void make_parent_folders(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path parent = fs::path(path).parent_path();
+  std::error_code ec;
+  if (parent.empty() || fs::exists(fs::symlink_status(parent, ec)) || fs::is_symlink(fs::symlink_status(parent, ec)))
+    return;
+  fs::create_directories(parent, ec);
+  if (ec) throw Error(ErrorKind::Output, path + ": cannot create its folder " + parent.string() + ": " + ec.message());
+}
+
 }  // namespace dvrdiff::cli

@@ -12,4 +12,10 @@ namespace dvrdiff::cli {
 void check_output_extension(const std::string& flag, const std::string& path, const char* extension,
                             const std::string& what);
 
+// Creates the missing folders above `path` (as compare -o, study run -o and study accuracy -o
+// create theirs), once there is something to write. Only when `path`'s folder does not exist
+// at all: a parent that is a file is left to the writer, whose message names it. Throws an
+// Output error "PATH: cannot create its folder F: reason".
+void make_parent_folders(const std::string& path);
+
 }  // namespace dvrdiff::cli

@@ -91,10 +91,30 @@ TEST_F(Cli, BadGeneratorParameterIsASpecError) {
 }
 
 TEST_F(Cli, UnwritableOutputLeavesNothing) {
-  const Result r = run("data checkerboard -o " + path("missing/dir/cb.nrrd"));
+  std::ofstream(path("file")) << "a regular file";
+  const Result r = run("data checkerboard -o " + path("file/dir/cb.nrrd"));
   EXPECT_EQ(r.code, 3) << r.out;
-  EXPECT_NE(r.out.find(path("missing/dir/cb.nrrd")), std::string::npos) << r.out;
-  EXPECT_TRUE(fs::is_empty(dir_));
+  EXPECT_EQ(r.out, "dvrdiff data checkerboard: " + path("file/dir/cb.nrrd") + ": cannot create its folder " +
+                       path("file/dir") + ": Not a directory\n");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+}
+
+// Missing folders above an output are created, by render and data as by compare -o; only
+// once the frame is made, so a render that fails creates none.
+TEST_F(Cli, MissingOutputFoldersAreCreated) {
+  const std::string small = " --set image.width=8 --set image.height=8";
+  EXPECT_EQ(run("render levoy --set image.width=-3 -o " + path("a/b/x.exr")).code, 2);
+  EXPECT_FALSE(fs::exists(path("a")));
+  const Result r = run("render levoy" + small + " -o " + path("a/b/x.exr") + " --png " + path("p/x.png") +
+                       " --records " + path("a/r/records.exr"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(fs::is_regular_file(path("a/b/x.exr")));
+  EXPECT_TRUE(fs::is_regular_file(path("p/x.png")));
+  EXPECT_TRUE(fs::is_regular_file(path("a/r/records.exr")));
+  EXPECT_EQ(run("data ramp -o " + path("v/w/ramp.nrrd")).code, 0);
+  EXPECT_TRUE(fs::is_regular_file(path("v/w/ramp.nrrd")));
+  EXPECT_EQ(run("compare levoy splatting" + small + " -o " + path("c/d/cmp")).code, 0);
+  EXPECT_TRUE(fs::is_directory(path("c/d/cmp")));
 }
 
 TEST_F(Cli, MissingInputIsAnInputError) {
@@ -223,10 +243,11 @@ TEST_F(Cli, RenderErrorsLeaveNoFiles) {
   const Result bad = run("render levoy --set image.width=-3 -o " + path("b.exr"));
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_NE(bad.out.find("image.width: -3"), std::string::npos) << bad.out;
+  std::ofstream(path("file")) << "a regular file";
   const Result unwritable = run("render levoy --set image.width=8 --set image.height=8 -o " +
-                                path("no/such/dir/x.exr"));
+                                path("file/x.exr"));
   EXPECT_EQ(unwritable.code, 3) << unwritable.out;
-  EXPECT_TRUE(fs::is_empty(dir_));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
 }
 
 }  // namespace

@@ -127,14 +127,15 @@ TEST(Output, FullDisk) {
 // neither a partial nor a temporary file is left.
 TEST(Output, FailingRenderLeavesNoPartialFile) {
   Scratch s;
+  write_file(s.in("file"), "a regular file");
   const CliResult r = dvrdiff_cli(s, render_args(s.out("x.exr"), " --png " + quoted(s.out("x.png")) +
                                                                " --records " +
-                                                               quoted(s.out("no/such/dir/r.exr"))));
+                                                               quoted(s.in("file/r.exr"))));
   EXPECT_EQ(r.code, 3);
-  EXPECT_NE(r.err.find("dvrdiff render: " + s.out("no/such/dir/r.exr") + ": "), std::string::npos)
+  EXPECT_NE(r.err.find("dvrdiff render: " + s.in("file/r.exr") + ": "), std::string::npos)
       << r.err;
   EXPECT_FALSE(has_temporary(s.left_in_out())) << joined(s.left_in_out());
-  const CliResult png = dvrdiff_cli(s, render_args(s.out("y.exr"), " --png " + quoted(s.out("no/y.png"))));
+  const CliResult png = dvrdiff_cli(s, render_args(s.out("y.exr"), " --png " + quoted(s.in("file/y.png"))));
   EXPECT_EQ(png.code, 3);
   EXPECT_FALSE(has_temporary(s.left_in_out())) << joined(s.left_in_out());
 }
@@ -143,9 +144,10 @@ TEST(Output, FailingRenderLeavesNoPartialFile) {
 // wrote before the failure.
 TEST(Output, FailingRenderLeavesNothing) {
   Scratch s;
+  write_file(s.in("file"), "a regular file");
   const CliResult r = dvrdiff_cli(s, render_args(s.out("x.exr"), " --png " + quoted(s.out("x.png")) +
                                                                " --records " +
-                                                               quoted(s.out("no/such/dir/r.exr"))));
+                                                               quoted(s.in("file/r.exr"))));
   EXPECT_EQ(r.code, 3);
   EXPECT_TRUE(s.left_in_out().empty()) << "left behind: " << joined(s.left_in_out());
 }

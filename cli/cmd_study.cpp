@@ -102,8 +102,7 @@ void check_volume_file(const Json& spec, const std::string& where) {
 // not reached), every map as a float channel NS_ID_ALPHA of ns.exr (NaN where not
 // reached), the renderings as ID.png and the summaries as maps.json. Returns the table.
 std::string run_maps(const StudyMaps& m, const Study& study, const std::map<std::string, fs::path>& spec_files,
-                     const fs::path& dir, int threads, const std::string& max_memory) {
-  const std::uint64_t record_limit = parse_record_limit(max_memory);
+                     const fs::path& dir, int threads, std::uint64_t record_limit) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw Error(ErrorKind::Output, dir.string() + ": cannot create the folder (" + ec.message() + ")");
@@ -284,7 +283,7 @@ void write_study(const Study& study, const RunArgs& a, const std::set<std::strin
   if (!study.maps.empty()) index << "<h2>Threshold maps</h2>\n";
   for (const StudyMaps& m : study.maps) {
     if (!wanted(a, m.name)) continue;
-    const std::string out = run_maps(m, study, spec_files, dir / m.name, a.threads, a.max_memory);
+    const std::string out = run_maps(m, study, spec_files, dir / m.name, a.threads, parse_record_limit(a.max_memory));
     const std::string heading = m.name + (m.title.empty() ? "" : ": " + m.title);
     std::cout << "== " << heading << "\n" << out << "\n";
     tables << "\n== " << heading << "\n" << out;

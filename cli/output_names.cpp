@@ -24,8 +24,7 @@ void make_parent_folders(const std::string& path) {
   namespace fs = std::filesystem;
   const fs::path parent = fs::path(path).parent_path();
   std::error_code ec;
-  if (parent.empty() || fs::exists(fs::symlink_status(parent, ec)) || fs::is_symlink(fs::symlink_status(parent, ec)))
-    return;
+  if (parent.empty() || fs::exists(fs::symlink_status(parent, ec))) return;  // a dangling link too
   fs::create_directories(parent, ec);
   if (ec) throw Error(ErrorKind::Output, path + ": cannot create its folder " + parent.string() + ": " + ec.message());
 }

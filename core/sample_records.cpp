@@ -56,6 +56,7 @@ SampleRecords SampleRecords::from_counts(int width, int height,
   return out;
 }
 
+namespace {
 // Asks the kernel to back the untouched memory at [data, data + bytes) with transparent huge
 // pages: a frame's records are tens of megabytes, written once in order, and faulting them
 // in 4 KiB pages costs more than the copy. A hint: ignored where it is not supported.
@@ -66,6 +67,7 @@ void advise_huge_pages(void* data, std::size_t bytes) noexcept {
   const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
   if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
+}  // namespace
 
 SampleRecords SampleRecords::from_tiles(int width, int height, int tile,
                                         const std::vector<std::vector<SampleRecord>>& records,
@@ -121,9 +123,21 @@ std::string format_bytes(std::uint64_t bytes) {
   return text;
 }
 
+namespace {
+std::string over_the_limit(std::uint64_t limit) {
+  return "sample records need more than the limit of " + format_bytes(limit);
+}
+}  // namespace
+
+void RecordBudget::refuse_estimate(double estimate, const std::string& from) const {
+  throw RecordLimitError(ErrorKind::Input, over_the_limit(limit_) + ": about " +
+                                               format_bytes(std::uint64_t(std::min(estimate, 1.8e19))) +
+                                               " for the whole frame, estimated from " + from);
+}
+
 void RecordBudget::exceeded(std::uint64_t now) const {
   const std::size_t done = done_.load(std::memory_order_relaxed);
-  std::string message = "sample records need more than the limit of " + format_bytes(limit_);
+  std::string message = over_the_limit(limit_);
   if (done > 0 && done < units_)
     message += ": " + format_bytes(now) + " after " + std::to_string(done) + " of " + std::to_string(units_) + " " +
                unit_name_ + " (about " + format_bytes(std::uint64_t(double(now) * double(units_) / double(done))) +

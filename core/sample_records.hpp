@@ -119,6 +119,9 @@ class RecordBudget {
   void unit_done() noexcept { done_.fetch_add(1, std::memory_order_relaxed); }
   std::uint64_t charged() const noexcept { return charged_.load(std::memory_order_relaxed); }
   std::uint64_t limit() const noexcept { return limit_; }
+  // Throws the budget's error for a frame refused before it is rendered, whose records
+  // `from` (what was sampled) puts at `estimate` bytes.
+  [[noreturn]] void refuse_estimate(double estimate, const std::string& from) const;
 
  private:
   [[noreturn]] void exceeded(std::uint64_t now) const;

@@ -726,11 +726,8 @@ void check_pilot_estimate(const RecordBudget& budget, const std::vector<std::siz
   for (std::size_t t : pilot) records += outputs[t].records.size();
   const double estimate = double(records) * double(sizeof(SampleRecord)) * double(tiles) / double(pilot.size());
   if (estimate <= double(budget.limit())) return;
-  throw RecordLimitError(ErrorKind::Input,
-                         "sample records need more than the limit of " + format_bytes(budget.limit()) + ": about " +
-                             format_bytes(std::uint64_t(std::min(estimate, 1.8e19))) + " for the whole frame, estimated from " +
-                             std::to_string(pilot.size()) + " of " + std::to_string(tiles) +
-                             " tiles spread over the image");
+  budget.refuse_estimate(estimate, std::to_string(pilot.size()) + " of " + std::to_string(tiles) +
+                                       " tiles spread over the image");
 }
 
 Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& options,

@@ -8,23 +8,6 @@ namespace dvrdiff {
 PiecewiseLinear::PiecewiseLinear(std::vector<double> x, std::vector<double> y)
     : x_(std::move(x)), y_(std::move(y)) {}
 
-double PiecewiseLinear::operator()(double v) const noexcept {
-  const std::size_t n = x_.size();
-  if (n == 0) return 0.0;
-  if (v < x_[0]) return y_[0];
-  if (v >= x_[n - 1]) return y_[n - 1];
-  // The first point right of v: v lies in [x[i-1], x[i]) and x[i-1] < x[i].
-  std::size_t i = 1;
-  if (n <= 8) {
-    while (x_[i] <= v) ++i;
-  } else {
-    i = static_cast<std::size_t>(std::upper_bound(x_.begin(), x_.end(), v) - x_.begin());
-  }
-  const double x0 = x_[i - 1], x1 = x_[i];
-  const double u = (v - x0) / (x1 - x0);
-  return y_[i - 1] + u * (y_[i] - y_[i - 1]);
-}
-
 bool PiecewiseLinear::zero_on(double lo, double hi) const noexcept {
   if (x_.empty()) return true;
   if ((*this)(lo) != 0.0 || (*this)(hi) != 0.0) return false;
@@ -99,11 +82,6 @@ Classifier::Classifier(const Spec& spec)
                     (type != SurfaceType::None && !scaling_.empty());
 }
 
-Material Classifier::transfer(double f) const noexcept {
-  return {static_cast<float>(red_(f)), static_cast<float>(green_(f)), static_cast<float>(blue_(f)),
-          static_cast<float>(opacity_(f))};
-}
-
 // Unassociated surface colour and opacity (before the scaling table).
 Material Classifier::surface(double f, double g) const noexcept {
   const SurfaceSpec& s = surface_spec_;
@@ -145,7 +123,7 @@ Material Classifier::surface(double f, double g) const noexcept {
   return m;
 }
 
-Material Classifier::classify(double f, double g) const noexcept {
+Material Classifier::classify_with_surface(double f, double g) const noexcept {
   // A NaN sample (a NaN voxel, or an interpolation that weights an infinite voxel by 0 or
   // mixes +inf and -inf) is transparent; a NaN gradient magnitude counts as zero.
   if (std::isnan(f)) return {};

@@ -5,7 +5,10 @@
 // an AS transfer function alone, unassociated otherwise (surface colours are materials).
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <cmath>
+#include <cstddef>
 #include <vector>
 
 #include "core/spec.hpp"
@@ -18,7 +21,26 @@ class PiecewiseLinear {
  public:
   PiecewiseLinear() = default;
   PiecewiseLinear(std::vector<double> x, std::vector<double> y);
-  double operator()(double v) const noexcept;
+  // Inline: the per-pixel classifications of the object-order engine call it four times a
+  // sample.
+  double operator()(double v) const noexcept {
+    const std::size_t n = x_.size();
+    if (n == 0) return 0.0;
+    const double* x = x_.data();
+    const double* y = y_.data();
+    if (v < x[0]) return y[0];
+    if (v >= x[n - 1]) return y[n - 1];
+    // The first point right of v: v lies in [x[i-1], x[i]) and x[i-1] < x[i].
+    std::size_t i = 1;
+    if (n <= 8) {
+      while (x[i] <= v) ++i;
+    } else {
+      i = std::size_t(std::upper_bound(x, x + n, v) - x);
+    }
+    const double x0 = x[i - 1], x1 = x[i];
+    const double u = (v - x0) / (x1 - x0);
+    return y[i - 1] + u * (y[i] - y[i - 1]);
+  }
   bool empty() const noexcept { return x_.empty(); }
   // Whether the function is zero everywhere on [lo, hi] (exactly, from its points).
   bool zero_on(double lo, double hi) const noexcept;
@@ -40,15 +62,24 @@ class Classifier {
   bool needs_gradient_magnitude() const noexcept { return needs_gradient_; }
   // Whether classify()'s colours are associated (an AS transfer function, no surface).
   bool output_associated() const noexcept { return output_associated_; }
-  // Colour and opacity for value f with gradient magnitude g.
-  Material classify(double f, double g) const noexcept;
+  // Colour and opacity for value f with gradient magnitude g. Without a surface it is the
+  // transfer function alone, inline.
+  Material classify(double f, double g) const noexcept {
+    if (surface_spec_.type != SurfaceType::None) return classify_with_surface(f, g);
+    if (std::isnan(f)) return {};  // a NaN sample is transparent
+    return transfer(f);
+  }
   // Whether every value in [lo, hi] is transparent for every gradient magnitude.
   bool transparent_on(double lo, double hi) const noexcept;
   // Whether every value in [lo, hi] has zero colour (surface colours count as non-zero).
   bool colorless_on(double lo, double hi) const noexcept;
 
  private:
-  Material transfer(double f) const noexcept;
+  Material transfer(double f) const noexcept {
+    return {static_cast<float>(red_(f)), static_cast<float>(green_(f)), static_cast<float>(blue_(f)),
+            static_cast<float>(opacity_(f))};
+  }
+  Material classify_with_surface(double f, double g) const noexcept;
   Material surface(double f, double g) const noexcept;
 
   PiecewiseLinear opacity_, red_, green_, blue_;

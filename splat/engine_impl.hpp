@@ -178,6 +178,12 @@ class Compositor {
   bool wants_record(const Pixel& p) const noexcept { return records_ && (back_to_front_ || p.a < records_alpha_); }
   // Whether the pixel takes no more contributions (FB early termination).
   bool culled(const Pixel& p) const noexcept { return early_termination_ && p.a >= termination_; }
+  // The opacity from which culled() holds: the termination threshold, or +inf without early
+  // termination (opacities are at most 1 and a NaN compares false, as in culled()).
+  double cull_threshold() const noexcept { return early_termination_ ? termination_ : INFINITY; }
+  // Whether add() is plain front-to-back "over": no back to front, no emission or
+  // absorption model. The typed per-pixel loops inline exactly that arithmetic.
+  bool plain_over() const noexcept { return !back_to_front_ && !emission_ && !absorption_; }
   // Composites c (already interval-corrected); `record` is filled in with the colour,
   // opacity and accumulated opacity when records are kept. Returns false for an empty c.
   bool add(Pixel& p, Contribution c, const SampleRecord& record) const {

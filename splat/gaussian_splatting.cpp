@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "footprints/splat_footprint.hpp"
 #include "footprints/table.hpp"
@@ -86,6 +87,7 @@ class Splatter {
     }
     scalar_ = spec.pipeline_order == PipelineOrder::Data;
     skip_ = skip;
+    choose_tile_loop();
   }
 
   Frame render() {
@@ -162,7 +164,7 @@ class Splatter {
       }
       parallel(arena, busy.size(), [&](std::size_t b) {
         const std::size_t t = busy[b];
-        splat_tile(t, tiles[t], items, bins[t]);
+        (this->*tile_loop_)(t, tiles[t], items, bins[t]);
         bins[t].clear();
       });
       budget.unit_done();
@@ -178,6 +180,7 @@ class Splatter {
     compositor_.set_budget(nullptr);  // the budget lives in this function
     totals.voxels_classified = plan_.voxel_classification ? std::uint64_t(volume_.sample_count()) : 0;
     frame.stats = totals;
+    frame.stats.kernel = loop_name_;
     frame.stats.render_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return frame;
@@ -258,6 +261,117 @@ class Splatter {
         }
       }
     }
+  }
+
+  // The per-pixel loop for composite-every-splat with INTEG under the power or the
+  // exponential correction, composited front to back by "over" (the splatting preset and
+  // most of its variants), typed on what is fixed for the frame: perspective, records, the
+  // correction and whether colours are associated. It does splat_tile()'s arithmetic in
+  // the same order -- the row's r^2 term and the splat's logarithm taken once, SplatRule's
+  // contribution and Compositor::add()'s "over" inlined -- without the frame-constant tests
+  // and without building an empty record per pixel, so the image, the records and the
+  // counters are bit-identical to splat_tile()'s (tests/splat/skipping_test.cpp renders
+  // every variant both ways). Only used with skipping on; the reference renders
+  // (detail::render_without_skipping) run splat_tile().
+  template <bool Perspective, bool Records, bool Power, bool Associated>
+  void splat_tile_typed(std::size_t t, TileState& tile, const std::vector<VoxelItem>& items,
+                        const std::vector<std::uint32_t>& bin) const {
+    const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
+    const int x1 = std::min(x0 + kTile, grid_.width), y1 = std::min(y0 + kTile, grid_.height), tw = x1 - x0;
+    if (tile.pixels.empty()) tile.pixels.resize(std::size_t(tw) * std::size_t(y1 - y0));
+    Pixel* const pixels = tile.pixels.data();
+    const std::size_t pixel_count = tile.pixels.size();
+    const double cull = compositor_.cull_threshold(), radius2 = radius2_, unit = rule_.unit;
+    const bool unit_one = unit == 1.0;
+    std::uint64_t composited = 0;
+    for (std::uint32_t q : bin) {
+      if (tile.done) break;
+      const VoxelItem& it = items[q];
+      const auto& s = it.shape;
+      const Span xs = pixel_span(s.x - s.half_width, s.x + s.half_width, x0, x1 - 1);
+      const Span ys = pixel_span(s.y - s.half_height, s.y + s.half_height, y0, y1 - 1);
+      if (xs.empty() || ys.empty()) continue;
+      // SplatRule's per-material terms.
+      const double a = std::clamp(double(it.m.a), 0.0, 1.0);
+      const double log_keep = Power && a > 0.0 && a < 1.0 ? std::log1p(-a) : 0.0;
+      const double mr = it.m.r, mg = it.m.g, mb = it.m.b;
+      const double m00 = s.form[0][0], m01 = 0.5 * (s.form[0][1] + s.form[1][0]), m11 = s.form[1][1];
+      const double cross = s.form[0][1] + s.form[1][0];  // SplatShape::r2's dx dy coefficient
+      for (int y = ys.lo; y <= ys.hi; ++y) {
+        const double dy = y + 0.5 - s.y;
+        const double b = m01 * dy, disc = b * b - m00 * (m11 * dy * dy - radius2);
+        if (!(disc > 0)) continue;
+        const double root = std::sqrt(disc);
+        const Span row = pixel_span(s.x + (-b - root) / m00, s.x + (-b + root) / m00, xs.lo, xs.hi);
+        const double row_term = m11 * dy * dy;  // SplatShape::r2's last term
+        Pixel* const line = pixels + std::size_t(y - y0) * std::size_t(tw) - std::size_t(x0);
+        for (int x = row.lo; x <= row.hi; ++x) {
+          Pixel& px = line[x];
+          if (px.a >= cull) continue;
+          const double dx = x + 0.5 - s.x;
+          const double r2 = m00 * dx * dx + cross * dx * dy + row_term;
+          if (!(r2 < radius2)) continue;
+          double length = s.scale * table_.lookup_r2(r2);
+          if constexpr (Perspective)
+            length *= s.ray_norm * inverse_ray_norm_[std::size_t(y) * std::size_t(grid_.width) + std::size_t(x)];
+          if (!(length > 0)) continue;
+          // SplatRule::operator()
+          const double ratio = unit_one ? length : length / unit;  // x / 1 is x
+          double ac;
+          if (!(a > 0.0) || !(ratio > 0.0)) ac = 0.0;
+          else if constexpr (!Power) ac = -std::expm1(-a * ratio);
+          else if (a >= 1.0) ac = 1.0;
+          else if (ratio == 1.0) ac = a;
+          else ac = -std::expm1(ratio * log_keep);
+          double k = ac;
+          if constexpr (Associated) {
+            if (Power && ratio == 1.0) k = 1.0;
+            else if (a > 1e-8) k = ac / a;
+            else k = Power ? ratio * (1.0 + (1.0 - ratio) * a / 2.0) : ratio * (1.0 - a * ratio / 2.0);
+          }
+          const Contribution c{mr * k, mg * k, mb * k, ac, a};
+          // Compositor::add(), front to back "over"
+          if (c.empty()) continue;
+          if constexpr (Records) {
+            compositor_.add(px, c, compositor_.wants_record(px) ? record(it, x, y, r2) : SampleRecord{});
+          } else {
+            const double keep = 1 - px.a;
+            px.r += keep * c.r, px.g += keep * c.g, px.b += keep * c.b, px.a += keep * c.alpha;
+          }
+          ++composited;
+          if (px.a >= cull) tile.done = ++tile.culled == pixel_count;  // count_culled()
+        }
+      }
+    }
+    tile.stats.intervals_composited += composited;
+  }
+
+  using TileLoop = void (Splatter::*)(std::size_t, TileState&, const std::vector<VoxelItem>&,
+                                      const std::vector<std::uint32_t>&) const;
+
+  // One loop per frame: the typed one where it applies, splat_tile() otherwise.
+  void choose_tile_loop() {
+    tile_loop_ = &Splatter::splat_tile;
+    loop_name_ = "general";
+    const bool integ = rule_.integration == ColorIntegration::Integrated &&
+                       (rule_.correction == OpacityCorrection::Power || rule_.correction == OpacityCorrection::Exponential);
+    if (!skip_ || sheets_ || !integ || !compositor_.plain_over()) return;
+    const bool perspective = !inverse_ray_norm_.empty(), records = compositor_.recording();
+    const bool associated = rule_.colors_associated;
+    // The 16 instantiations, indexed by the four choices.
+    static constexpr TileLoop loops[16] = {
+        &Splatter::splat_tile_typed<false, false, false, false>, &Splatter::splat_tile_typed<false, false, false, true>,
+        &Splatter::splat_tile_typed<false, false, true, false>,  &Splatter::splat_tile_typed<false, false, true, true>,
+        &Splatter::splat_tile_typed<false, true, false, false>,  &Splatter::splat_tile_typed<false, true, false, true>,
+        &Splatter::splat_tile_typed<false, true, true, false>,   &Splatter::splat_tile_typed<false, true, true, true>,
+        &Splatter::splat_tile_typed<true, false, false, false>,  &Splatter::splat_tile_typed<true, false, false, true>,
+        &Splatter::splat_tile_typed<true, false, true, false>,   &Splatter::splat_tile_typed<true, false, true, true>,
+        &Splatter::splat_tile_typed<true, true, false, false>,   &Splatter::splat_tile_typed<true, true, false, true>,
+        &Splatter::splat_tile_typed<true, true, true, false>,    &Splatter::splat_tile_typed<true, true, true, true>};
+    tile_loop_ = loops[(perspective ? 8 : 0) + (records ? 4 : 0) + (power_ ? 2 : 0) + (associated ? 1 : 0)];
+    loop_name_ = std::string("every_splat/") + (perspective ? "perspective" : "parallel") + "/" +
+              (power_ ? "integ_power" : "integ_exponential") + "/" + (associated ? "as" : "nas") + "/over" +
+              (records ? "/records" : "");
   }
 
   SampleRecord record(const VoxelItem& it, int x, int y, double r2) const {
@@ -376,6 +490,8 @@ class Splatter {
   std::vector<double> inverse_ray_norm_;  // perspective: 1 / |S^-1 r| per pixel
   bool sheets_ = false, power_ = true, scalar_ = true;
   bool skip_ = true;  // skip what adds nothing (empty voxels, macrocells, finished tiles)
+  TileLoop tile_loop_ = nullptr;
+  std::string loop_name_;  // FrameStats::kernel
 };
 
 }  // namespace

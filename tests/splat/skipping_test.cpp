@@ -177,7 +177,9 @@ std::vector<Variant> variants(const std::string& preset) {
 
 // The images and records of an object-order preset and its variants, with and without
 // skipping, on the sparse volumes: bit-identical, the same contributions, and skipping seen.
-int compare_with_and_without_skipping(const std::string& preset) {
+// `typed` counts the renders that ran a typed per-pixel loop (FrameStats::kernel other than
+// "general"); the references always run the general one.
+int compare_with_and_without_skipping(const std::string& preset, int* typed = nullptr) {
   RenderOptions options;
   options.records = true;
   options.threads = 2;
@@ -197,6 +199,10 @@ int compare_with_and_without_skipping(const std::string& preset) {
       EXPECT_EQ(without.stats.items_skipped, 0u) << what;
       EXPECT_EQ(without.stats.macrocells, 0u) << what;
       EXPECT_EQ(without.stats.tiles_terminated, 0u) << what;
+      if (typed) {
+        EXPECT_EQ(without.stats.kernel, "general") << what;
+        if (with.stats.kernel != "general") ++*typed;
+      }
       if (v.skips) {
         EXPECT_GT(with.stats.items_skipped, 0u) << what;
         EXPECT_GT(with.stats.macrocells_empty, 0u) << what;
@@ -209,7 +215,11 @@ int compare_with_and_without_skipping(const std::string& preset) {
 }
 
 TEST(SplatSkipping, GaussianSplattingChangesNoPixelAndNoRecord) {
-  EXPECT_EQ(compare_with_and_without_skipping("splatting"), 2 * 43);  // volumes x variants
+  // The renders with skipping also run the typed per-pixel loop where it applies (composite
+  // every splat, INTEG, "over"): compared here with the general loop of the references.
+  int typed = 0;
+  EXPECT_EQ(compare_with_and_without_skipping("splatting", &typed), 2 * 43);  // volumes x variants
+  EXPECT_EQ(typed, 2 * 19);  // the variants it applies to
 }
 
 TEST(SplatSkipping, CoherentProjectionChangesNoPixelAndNoRecord) {

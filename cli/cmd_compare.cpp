@@ -15,6 +15,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/compare.hpp"
+#include "cli/data_fit.hpp"
 #include "cli/memory_limit.hpp"
 #include "core/atomic_file.hpp"
 #include "core/presets.hpp"
@@ -25,6 +26,7 @@
 #include "metrics/colormap.hpp"
 #include "metrics/metrics.hpp"
 #include "metrics/report.hpp"
+#include "data/generators.hpp"
 #include "render/render.hpp"
 
 namespace dvrdiff::cli {
@@ -38,6 +40,7 @@ struct Loaded {
   std::string label, source;
   std::string spec_json;
   std::optional<Spec> spec;  // when rendered from a spec
+  std::shared_ptr<const Volume> volume;  // its volume, loaded once (a second render reuses it)
   Image image;
   std::optional<SampleRecords> records;
   double cut_alpha = 1.0;       // see DataMetricsOptions::cut_alpha_a
@@ -196,6 +199,7 @@ bool looks_like_file(const std::string& s) {
 struct RenderSettings {
   int threads = 0;
   std::uint64_t record_limit = 0;
+  std::string fit;  // --fit-tf
 };
 
 void render_loaded(Loaded& l, double records_alpha, const RenderSettings& settings) {
@@ -210,7 +214,7 @@ void render_loaded(Loaded& l, double records_alpha, const RenderSettings& settin
   const auto t0 = std::chrono::steady_clock::now();
   Frame f;
   try {
-    f = render(*l.spec, o);
+    f = render(*l.spec, *l.volume, o);
   } catch (const RecordLimitError& e) {
     throw record_limit_error(e, l.label + " (" + l.source + ")", settings.record_limit,
                              records_alpha < 1 ? "the largest --alpha" : "");
@@ -246,6 +250,8 @@ Loaded load_input(const std::string& label, const std::string& source, const std
                                       "opacity is gone (expected the OpenEXR image or the spec it was rendered from)");
   sets.insert(sets.end(), own_sets.begin(), own_sets.end());
   l.spec = load_spec(source, sets);
+  l.volume = std::make_shared<const Volume>(data::make_volume(l.spec->scene.volume));
+  fit_and_advise(*l.spec, *l.volume, settings.fit, "dvrdiff compare: " + label + " (" + shown + ")");
   l.spec_json = dump_spec(*l.spec);
   l.background = {float(l.spec->scene.background[0]), float(l.spec->scene.background[1]),
                   float(l.spec->scene.background[2])};
@@ -383,7 +389,7 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
   if (!args.reference.empty() && args.inputs.empty())
     throw Error(ErrorKind::Usage, "give at least one input to compare against --reference");
   const double alpha_max = *std::max_element(alphas.begin(), alphas.end());
-  const RenderSettings settings{args.threads, parse_record_limit(args.max_memory)};
+  const RenderSettings settings{args.threads, parse_record_limit(args.max_memory), args.fit};
   // The output folder is checked, and its temporary made, before anything is rendered.
   std::optional<AtomicFolder> folder;
   if (!args.output.empty() && !args.within) folder.emplace(args.output, "compare");
@@ -585,6 +591,7 @@ void add_compare_command(CLI::App& app, Command& chosen) {
       ->default_val("auto");
   c->add_option("--threads", a->threads, "worker threads (0: all)")->default_val(0)->check(CLI::Range(0, 1024));
   add_max_memory_option(c, a->max_memory);
+  add_fit_option(c, a->fit);
   c->callback([a, &chosen] {
     chosen.name = "compare";
     std::string line = "dvrdiff compare";

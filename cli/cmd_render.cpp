@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "cli/commands.hpp"
+#include "cli/data_fit.hpp"
 #include "cli/memory_limit.hpp"
 #include "cli/output_names.hpp"
 #include "core/atomic_file.hpp"
@@ -35,6 +36,7 @@ struct RenderArgs {
   std::string records;
   double records_alpha = 1.0;
   std::string max_memory;  // --max-memory, as given
+  std::string fit;         // --fit-tf
   int threads = 0;
   int repeat = 1;
   bool stats = false;
@@ -60,12 +62,13 @@ int run_render(const RenderArgs& a) {
                   "the image is written as OpenEXR" + std::string(a.png.empty() ? "; --png writes an 8-bit PNG" : ""));
   check_output_extension("--png", a.png, ".png", "an 8-bit PNG is written there");
   check_output_extension("--records", a.records, ".exr", "the records are written as a deep OpenEXR file");
-  const Spec spec = load_spec(a.source, a.sets);
+  Spec spec = load_spec(a.source, a.sets);
   if (a.records_alpha <= 0 || a.records_alpha > 1)
     throw Error(ErrorKind::Usage, "--records-alpha " + std::to_string(a.records_alpha) +
                                       " (expected an opacity in (0, 1])");
   const std::uint64_t record_limit = parse_record_limit(a.max_memory);
   const Volume volume = data::make_volume(spec.scene.volume);
+  fit_and_advise(spec, volume, a.fit, "dvrdiff render");
   RenderOptions options;
   options.threads = a.threads;
   options.records = !a.records.empty();
@@ -115,7 +118,8 @@ void add_render_command(CLI::App& app, Command& chosen) {
   CLI::App* r = app.add_subcommand("render", "render a spec or preset to an OpenEXR image");
   set_examples(r, {
                "dvrdiff render levoy -o levoy.exr --png levoy.png",
-               "dvrdiff render splatting --set scene.volume.file=head.nrrd --records records.exr --stats -o splat.exr"});
+               "dvrdiff render splatting --set scene.volume.file=head.nrrd --records records.exr --stats -o splat.exr",
+               "dvrdiff render levoy --set scene.volume.file=brainsmall.den --fit-tf percentiles -o head.exr"});
   r->add_option("spec", a->source, "a preset name or a spec file")->required();
   r->add_option("--set", a->sets, "override an item: path.to.key=value (repeatable)");
   r->add_option("-o,--output", a->output, "output image (OpenEXR, float RGBA)")->required();
@@ -125,6 +129,7 @@ void add_render_command(CLI::App& app, Command& chosen) {
                 "stop recording a pixel once its accumulated opacity reaches this, in (0, 1]")
       ->default_val(1.0);
   add_max_memory_option(r, a->max_memory);
+  add_fit_option(r, a->fit);
   r->add_option("--threads", a->threads, "worker threads (0: all)")
       ->default_val(0)
       ->check(CLI::Range(0, 1024));

@@ -22,6 +22,7 @@ struct CompareArgs {
   std::string pairing = "auto";
   int threads = 0;
   std::string max_memory;           // --max-memory as given (parse_record_limit); empty: default
+  std::string fit;                  // --fit-tf: range, percentiles or empty
   bool no_maps = false;
   std::string command_line;
   // Set by a study, whose comparisons write inside the folder it is building: `output` is

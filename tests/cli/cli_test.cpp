@@ -319,3 +319,31 @@ TEST_F(Cli, HelpListsChoicesAndExamples) {
     EXPECT_NE(c.out.find("Exit codes:"), std::string::npos) << command;
   }
 }
+
+// --fit-tf and the warnings about a classification that shows nothing of the volume.
+TEST_F(Cli, RenderWarnsOfAnInvisibleClassificationAndFitsIt) {
+  const std::string vol = path("cb.nrrd");
+  ASSERT_EQ(run("data checkerboard --n 8 --d 2 --low 10 --high 200 -o " + vol).code, 0);
+  const std::string common = "render coherent-projection --set scene.volume.file=" + vol +
+                             " --set image.width=16 --set image.height=16"
+                             " --set 'classification.opacity=[[0,0],[220,0],[255,1]]' -o " + path("a.exr");
+  Result r = run(common);
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("dvrdiff render: warning: classification.opacity: the transfer function's opacity is 0 at "
+                       "every sample of the volume (range 10 .. 200, p1 10, p50 10, p99 200); --fit-tf percentiles"),
+            std::string::npos)
+      << r.out;
+  r = run(common + " --fit-tf range");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("dvrdiff render: classification values 0 .. 255 mapped onto 10 .. 200 (the volume's min .. max)"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
+  // The spec stored with the image is the fitted one.
+  r = run("info " + path("a.exr"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("[173.921568627451, 0.0]"), std::string::npos) << r.out;  // 10 + 220 (190 / 255)
+  r = run(common + " --fit-tf p5");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("--fit-tf"), std::string::npos) << r.out;
+}

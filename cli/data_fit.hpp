@@ -1,0 +1,21 @@
+// What render and compare do between loading a spec's volume and rendering it: --fit-tf
+// (the classification mapped onto the volume's values) and the warnings of
+// render/advice.hpp, each one line on stderr.
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "core/spec.hpp"
+#include "core/volume.hpp"
+
+namespace dvrdiff::cli {
+
+// Adds --fit-tf MODE to `command`.
+void add_fit_option(CLI::App* command, std::string& mode);
+// Applies --fit-tf (when `mode` is not empty) and prints the advice for spec and volume;
+// `who` prefixes the lines ("dvrdiff render", "dvrdiff compare: A (levoy)").
+void fit_and_advise(Spec& spec, const Volume& volume, const std::string& mode, const std::string& who);
+
+}  // namespace dvrdiff::cli

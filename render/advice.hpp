@@ -1,6 +1,6 @@
 // Advice on a spec that is valid but probably not what was meant, and on how well its
 // classification fits a volume; and the mapping of a transfer function onto a volume's
-// values (docs/classification.md#fitting-a-transfer-function-to-the-data).
+// values (docs/render.md#real-data-warnings-and---fit-tf).
 #pragma once
 
 #include <string>

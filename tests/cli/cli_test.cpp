@@ -179,10 +179,17 @@ TEST_F(Cli, RenderWritesImagePngAndRecords) {
 }
 
 TEST_F(Cli, RenderSplatting) {
-  const Result r = run("render splatting --set image.width=16 --set image.height=16 -o " + path("sp.exr") +
-                       " --stats");
+  // The stats on stdout; stderr has the preset's warning (its AS colour above its opacity).
+  const std::string args = "render splatting --set image.width=16 --set image.height=16 -o " + path("sp.exr");
+  const Result r = dvrdiff::test::run_command(std::string(DVRDIFF_CLI_PATH) + " " + args + " --stats 2>/dev/null");
   ASSERT_EQ(r.code, 0) << r.out;
-  EXPECT_GT(dvrdiff::Json::parse(r.out)["intervals_composited"].get<int>(), 0);
+  const auto stats = dvrdiff::Json::parse(r.out);
+  EXPECT_GT(stats["intervals_composited"].get<int>(), 0);
+  EXPECT_EQ(stats["kernel"], "every_splat/parallel/integ_power/as/over");
+  const Result warned = run(args);
+  EXPECT_NE(warned.out.find("warning: classification.color: an associated (AS) colour 1 above its opacity 0.1"),
+            std::string::npos)
+      << warned.out;
 }
 
 TEST_F(Cli, RenderCoherentProjection) {

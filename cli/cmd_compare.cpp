@@ -19,6 +19,7 @@
 #include "cli/memory_limit.hpp"
 #include "core/atomic_file.hpp"
 #include "core/presets.hpp"
+#include "data/generators.hpp"
 #include "io/deep_exr.hpp"
 #include "io/exr.hpp"
 #include "io/inspect.hpp"
@@ -26,7 +27,6 @@
 #include "metrics/colormap.hpp"
 #include "metrics/metrics.hpp"
 #include "metrics/report.hpp"
-#include "data/generators.hpp"
 #include "render/render.hpp"
 
 namespace dvrdiff::cli {

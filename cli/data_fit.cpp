@@ -15,9 +15,10 @@ void add_fit_option(CLI::App* command, std::string& mode) {
 }
 
 void fit_and_advise(Spec& spec, const Volume& volume, const std::string& mode, const std::string& who) {
-  const ValueSummary values = summarize_values(volume);
-  if (!mode.empty()) std::cerr << who << ": " << fit_transfer_function(spec, values, parse_fit_mode(mode, "--fit-tf")) << "\n";
-  for (const Advice& a : advise(spec, volume, values)) std::cerr << who << ": warning: " << a.key << ": " << a.text << "\n";
+  if (!mode.empty())
+    std::cerr << who << ": "
+              << fit_transfer_function(spec, summarize_values(volume), parse_fit_mode(mode, "--fit-tf")) << "\n";
+  for (const Advice& a : advise(spec, volume)) std::cerr << who << ": warning: " << a.key << ": " << a.text << "\n";
 }
 
 }  // namespace dvrdiff::cli

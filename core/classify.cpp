@@ -16,9 +16,7 @@ bool PiecewiseLinear::zero_on(double lo, double hi) const noexcept {
   return true;
 }
 
-namespace {
-
-PiecewiseLinear column(const std::vector<std::array<double, 2>>& pts) {
+PiecewiseLinear piecewise_linear(const std::vector<std::array<double, 2>>& pts) {
   std::vector<double> x, y;
   for (const auto& p : pts) {
     x.push_back(p[0]);
@@ -27,7 +25,7 @@ PiecewiseLinear column(const std::vector<std::array<double, 2>>& pts) {
   return {x, y};
 }
 
-PiecewiseLinear column(const std::vector<std::array<double, 4>>& pts, int c) {
+PiecewiseLinear piecewise_linear(const std::vector<std::array<double, 4>>& pts, int c) {
   std::vector<double> x, y;
   for (const auto& p : pts) {
     x.push_back(p[0]);
@@ -36,6 +34,8 @@ PiecewiseLinear column(const std::vector<std::array<double, 4>>& pts, int c) {
   return {x, y};
 }
 
+namespace {
+
 struct Rgb {
   double r, g, b;
 };
@@ -43,11 +43,11 @@ struct Rgb {
 }  // namespace
 
 Classifier::Classifier(const Spec& spec)
-    : opacity_(column(spec.classification.opacity)),
-      red_(column(spec.classification.color, 1)),
-      green_(column(spec.classification.color, 2)),
-      blue_(column(spec.classification.color, 3)),
-      scaling_(column(spec.classification.gradient_scaling)),
+    : opacity_(piecewise_linear(spec.classification.opacity)),
+      red_(piecewise_linear(spec.classification.color, 1)),
+      green_(piecewise_linear(spec.classification.color, 2)),
+      blue_(piecewise_linear(spec.classification.color, 3)),
+      scaling_(piecewise_linear(spec.classification.gradient_scaling)),
       surface_spec_(spec.classification.surface),
       combine_(spec.classification.combine),
       scaling_target_(spec.classification.gradient_scaling_target),

@@ -49,6 +49,11 @@ class PiecewiseLinear {
   std::vector<double> x_, y_;
 };
 
+// The function through a transfer function's [value, y] points, or through column c of its
+// [value, r, g, b] points.
+PiecewiseLinear piecewise_linear(const std::vector<std::array<double, 2>>& points);
+PiecewiseLinear piecewise_linear(const std::vector<std::array<double, 4>>& points, int c);
+
 struct Material {
   float r = 0, g = 0, b = 0;  // colour, associated or not as Classifier::output_associated()
   float a = 0;                // opacity

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 
 #include "core/classify.hpp"
 #include "core/error.hpp"
@@ -15,44 +14,6 @@ std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
-}
-
-PiecewiseLinear opacity_function(const ClassificationSpec& c) {
-  std::vector<double> x, y;
-  for (const auto& p : c.opacity) x.push_back(p[0]), y.push_back(p[1]);
-  return {x, y};
-}
-
-PiecewiseLinear color_function(const ClassificationSpec& c, int channel) {
-  std::vector<double> x, y;
-  for (const auto& p : c.color) x.push_back(p[0]), y.push_back(p[std::size_t(channel)]);
-  return {x, y};
-}
-
-// Whether the classification can give a sample of value f a non-zero opacity, by value
-// alone (binary and region-boundary surfaces; iso-value surfaces are counted by cells).
-std::function<bool(double)> visible_by_value(const ClassificationSpec& c) {
-  const PiecewiseLinear tf = opacity_function(c);
-  const SurfaceSpec& s = c.surface;
-  const bool multiply = c.combine == SurfaceCombine::Multiply;
-  switch (s.type) {
-    case SurfaceType::None: return [tf](double f) { return tf(f) > 0; };
-    case SurfaceType::Binary:
-      return [tf, s, multiply](double f) {
-        return s.opacity > 0 && f >= s.range[0] && f <= s.range[1] && (!multiply || tf(f) > 0);
-      };
-    case SurfaceType::RegionBoundary: {
-      double lo = INFINITY, hi = -INFINITY;
-      bool any = false;
-      for (const RegionBoundary& b : s.boundaries) {
-        lo = std::min(lo, b.value), hi = std::max(hi, b.value);
-        any = any || b.opacity > 0;
-      }
-      return [tf, lo, hi, any, multiply](double f) { return any && f >= lo && f <= hi && (!multiply || tf(f) > 0); };
-    }
-    case SurfaceType::IsoValue: break;
-  }
-  return {};
 }
 
 }  // namespace
@@ -88,8 +49,9 @@ std::vector<Advice> advise(const Spec& spec) {
   if (c.color_domain == ColorDomain::Associative && spec.optical_model == OpticalModel::EmissionAbsorption &&
       !c.color.empty() && !c.opacity.empty()) {
     // Both are piecewise linear: colour minus opacity is largest at one of their points.
-    const PiecewiseLinear alpha = opacity_function(c);
-    const PiecewiseLinear rgb[3] = {color_function(c, 1), color_function(c, 2), color_function(c, 3)};
+    const PiecewiseLinear alpha = piecewise_linear(c.opacity);
+    const PiecewiseLinear rgb[3] = {piecewise_linear(c.color, 1), piecewise_linear(c.color, 2),
+                                    piecewise_linear(c.color, 3)};
     double worst = 0, at = 0, colour = 0, opacity = 0;
     auto check = [&](double v, double col, double a) {
       if (col - a > worst) worst = col - a, at = v, colour = col, opacity = a;
@@ -109,10 +71,12 @@ std::vector<Advice> advise(const Spec& spec) {
   return out;
 }
 
-std::vector<Advice> advise(const Spec& spec, const Volume& volume, const ValueSummary& values) {
+std::vector<Advice> advise(const Spec& spec, const Volume& volume) {
   std::vector<Advice> out = advise(spec);
   const ClassificationSpec& c = spec.classification;
-  if (values.finite == 0 || spec.optical_model == OpticalModel::Mip) return out;
+  if (spec.optical_model == OpticalModel::Mip) return out;
+  // The count stops once it reaches 0.1 % of all samples (the finite ones are at most all).
+  const double enough = 1e-3 * double(volume.sample_count());
   std::size_t visible = 0, total = 0;
   std::string what, key = "classification.opacity";
   if (c.surface.type == SurfaceType::IsoValue) {
@@ -120,31 +84,29 @@ std::vector<Advice> advise(const Spec& spec, const Volume& volume, const ValueSu
     key = "classification.surface.contours";
     what = "no cell of the volume crosses an iso-value contour of non-zero opacity";
     std::vector<double> levels;
-    const PiecewiseLinear tf = opacity_function(c);
+    const PiecewiseLinear tf = piecewise_linear(c.opacity);
     for (const IsoContour& k : c.surface.contours)
       if (k.opacity > 0 && (c.combine == SurfaceCombine::Replace || tf(k.value) > 0)) levels.push_back(k.value);
     const auto& d = volume.dims();
-    const auto values_of = volume.values();
+    const auto samples = volume.values();
     const std::int64_t stride[3] = {1, d[0], d[0] * d[1]};
-    for (std::int64_t k = 0; k < d[2]; ++k)
-      for (std::int64_t j = 0; j < d[1]; ++j)
-        for (std::int64_t i = 0; i < d[0]; ++i) {
-          const std::int64_t n = i + d[0] * (j + d[1] * k);
-          const double f = values_of[std::size_t(n)];
-          if (!std::isfinite(f)) continue;
-          ++total;
-          const std::int64_t at[3] = {i, j, k};
-          bool near = false;
-          for (int a = 0; a < 3 && !near; ++a) {
-            if (at[a] + 1 >= d[std::size_t(a)]) continue;
-            const double g = values_of[std::size_t(n + stride[a])];
-            const double lo = std::min(f, g), hi = std::max(f, g);
-            for (double v : levels) near = near || (v >= lo && v <= hi);
-          }
-          visible += near;
-        }
+    for (std::int64_t n = 0; n < std::int64_t(samples.size()) && double(visible) < enough; ++n) {
+      const double f = samples[std::size_t(n)];
+      if (!std::isfinite(f)) continue;
+      ++total;
+      const std::int64_t at[3] = {n % d[0], (n / d[0]) % d[1], n / (d[0] * d[1])};
+      bool near = false;
+      for (int a = 0; a < 3 && !near; ++a) {
+        if (at[a] + 1 >= d[std::size_t(a)]) continue;
+        const double g = samples[std::size_t(n + stride[a])];
+        const double lo = std::min(f, g), hi = std::max(f, g);
+        for (double v : levels) near = near || (v >= lo && v <= hi);
+      }
+      visible += near;
+    }
   } else {
-    const auto visible_at = visible_by_value(c);
+    // The classifier's own rule for values that nothing can make visible.
+    const Classifier classifier(spec);
     if (c.surface.type != SurfaceType::None) key = "classification.surface";
     what = std::string(c.surface.type == SurfaceType::None ? "the transfer function's opacity is 0"
                                                            : "the surface's opacity is 0") +
@@ -152,19 +114,21 @@ std::vector<Advice> advise(const Spec& spec, const Volume& volume, const ValueSu
     float last = NAN;
     bool last_visible = false;
     for (float f : volume.values()) {
+      if (double(visible) >= enough) break;
       if (!std::isfinite(f)) continue;
       ++total;
-      if (!(f == last)) last = f, last_visible = visible_at(f);
+      if (!(f == last)) last = f, last_visible = !classifier.transparent_on(f, f);
       visible += last_visible;
     }
   }
+  if (total == 0 || double(visible) >= 1e-3 * double(total)) return out;
+  const std::string data = summarize_values(volume).describe();
   const std::string fix = "; --fit-tf percentiles maps the classification's values onto p1 .. p99";
   if (visible == 0)
-    out.push_back({key, what + " (" + values.describe() + ")" + fix});
-  else if (double(visible) < 1e-3 * double(total))
+    out.push_back({key, what + " (" + data + ")" + fix});
+  else
     out.push_back({key, "only " + std::to_string(visible) + " of " + std::to_string(total) + " samples (" +
-                            num(100.0 * double(visible) / double(total)) +
-                            " %) can be visible (" + values.describe() + ")" + fix});
+                            num(100.0 * double(visible) / double(total)) + " %) can be visible (" + data + ")" + fix});
   return out;
 }
 

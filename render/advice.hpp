@@ -32,9 +32,9 @@ struct Advice {
 std::vector<Advice> advise(const Spec& spec);
 
 // The classification on the volume's values: zero opacity at every sample, or at fewer than
-// 0.1 % of them (by value alone: the transfer function's opacity, a binary or region
-// boundary surface's value range; an iso-value surface counts the cells its values cross).
-std::vector<Advice> advise(const Spec& spec, const Volume& volume, const ValueSummary& values);
+// 0.1 % of them, the data's summary in the line (by value alone, Classifier::transparent_on;
+// an iso-value surface counts the samples next to a crossing of its contour values).
+std::vector<Advice> advise(const Spec& spec, const Volume& volume);
 
 // --fit-tf: the classification's data values (transfer function points, surface ranges,
 // contours and boundaries) mapped linearly from their own extent [a, b] onto the volume's

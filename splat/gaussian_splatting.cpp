@@ -207,6 +207,16 @@ class Splatter {
     it.source = id < std::size_t(kNoSource) ? std::uint32_t(id) : kNoSource;
   }
 
+  // The pixels of the row at offset dy inside the ellipse r^2 < R^2 (m00 dx^2 + 2 m01 dy dx +
+  // m11 dy^2 < R^2), within xs; empty when the row misses it.
+  Span ellipse_row(const footprints::SplatShape& s, double m00, double m01, double m11, double dy,
+                   const Span& xs) const noexcept {
+    const double b = m01 * dy, disc = b * b - m00 * (m11 * dy * dy - radius2_);
+    if (!(disc > 0)) return {};
+    const double root = std::sqrt(disc);
+    return pixel_span(s.x + (-b - root) / m00, s.x + (-b + root) / m00, xs.lo, xs.hi);
+  }
+
   void splat_tile(std::size_t t, TileState& tile, const std::vector<VoxelItem>& items,
                   const std::vector<std::uint32_t>& bin) const {
     const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
@@ -231,11 +241,7 @@ class Splatter {
       const double m00 = s.form[0][0], m01 = 0.5 * (s.form[0][1] + s.form[1][0]), m11 = s.form[1][1];
       for (int y = ys.lo; y <= ys.hi; ++y) {
         const double dy = y + 0.5 - s.y;
-        // The row's part of the ellipse r^2 < R^2: m00 dx^2 + 2 m01 dy dx + m11 dy^2 < R^2.
-        const double b = m01 * dy, disc = b * b - m00 * (m11 * dy * dy - radius2_);
-        if (!(disc > 0)) continue;
-        const double root = std::sqrt(disc);
-        const Span row = pixel_span(s.x + (-b - root) / m00, s.x + (-b + root) / m00, xs.lo, xs.hi);
+        const Span row = ellipse_row(s, m00, m01, m11, dy, xs);
         for (int x = row.lo; x <= row.hi; ++x) {
           const std::size_t p = std::size_t(y - y0) * std::size_t(tw) + std::size_t(x - x0);
           if (compositor_.culled(tile.pixels[p])) continue;
@@ -299,10 +305,8 @@ class Splatter {
       const double cross = s.form[0][1] + s.form[1][0];  // SplatShape::r2's dx dy coefficient
       for (int y = ys.lo; y <= ys.hi; ++y) {
         const double dy = y + 0.5 - s.y;
-        const double b = m01 * dy, disc = b * b - m00 * (m11 * dy * dy - radius2);
-        if (!(disc > 0)) continue;
-        const double root = std::sqrt(disc);
-        const Span row = pixel_span(s.x + (-b - root) / m00, s.x + (-b + root) / m00, xs.lo, xs.hi);
+        const Span row = ellipse_row(s, m00, m01, m11, dy, xs);
+        if (row.empty()) continue;
         const double row_term = m11 * dy * dy;  // SplatShape::r2's last term
         Pixel* const line = pixels + std::size_t(y - y0) * std::size_t(tw) - std::size_t(x0);
         for (int x = row.lo; x <= row.hi; ++x) {

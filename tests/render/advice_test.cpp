@@ -56,19 +56,18 @@ TEST(Advice, AnAssociatedColourAboveItsOpacityIsNamed) {
 
 TEST(Advice, ZeroOrScarceOpacityOverTheVolumeIsNamedWithItsValues) {
   const Volume v = ramp();
-  const ValueSummary values = summarize_values(v);
   Spec s = preset_spec("coherent-projection");  // no surface
   s.classification.opacity = {{0, 0}, {1000, 0}, {1001, 1}};
-  auto a = advise(s, v, values);
+  auto a = advise(s, v);
   ASSERT_EQ(a.size(), 1u);
   EXPECT_EQ(a[0].key, "classification.opacity");
   EXPECT_NE(a[0].text.find("opacity is 0 at every sample"), std::string::npos) << a[0].text;
   EXPECT_NE(a[0].text.find("range 0 .. 999, p1 9"), std::string::npos) << a[0].text;
   // Above 0 at 999 alone: 1 sample of 1000 is 0.1 %, not below it; of 2000, it is.
   s.classification.opacity = {{0, 0}, {998.5, 0}, {999, 1}, {1000, 0}};
-  EXPECT_TRUE(advise(s, v, values).empty());
+  EXPECT_TRUE(advise(s, v).empty());
   const Volume wide = ramp(20);
-  a = advise(s, wide, summarize_values(wide));
+  a = advise(s, wide);
   ASSERT_EQ(a.size(), 1u);
   EXPECT_NE(a[0].text.find("only 1 of 2000 samples (0.05 %)"), std::string::npos) << a[0].text;
   // A binary surface over [2000, 3000]: nothing; an iso-value contour at 2000: no cell
@@ -76,17 +75,17 @@ TEST(Advice, ZeroOrScarceOpacityOverTheVolumeIsNamedWithItsValues) {
   // along z) do.
   s.classification.surface.type = SurfaceType::Binary;
   s.classification.surface.range = {2000, 3000};
-  a = advise(s, v, values);
+  a = advise(s, v);
   ASSERT_EQ(a.size(), 1u);
   EXPECT_EQ(a[0].key, "classification.surface");
   s.classification.surface.type = SurfaceType::IsoValue;
   s.classification.surface.contours = {{2000, 1, 1}};
-  a = advise(s, v, values);
+  a = advise(s, v);
   ASSERT_EQ(a.size(), 1u);
   EXPECT_EQ(a[0].key, "classification.surface.contours");
   EXPECT_NE(a[0].text.find("no cell of the volume crosses"), std::string::npos) << a[0].text;
   s.classification.surface.contours = {{500.5, 1, 1}};
-  EXPECT_TRUE(advise(s, v, values).empty());
+  EXPECT_TRUE(advise(s, v).empty());
 }
 
 TEST(Advice, FittingMapsEveryClassificationValueLinearly) {

@@ -222,7 +222,7 @@ class RayCaster {
   // SampleRecord::source says. The frame's constants are made once (SourceIndex).
   struct SourceIndex {
     SourceIndex(const Spec& spec, const Volume& volume) noexcept;
-    bool voxel = false;
+    double shift = 0;  // VOXEL: 0.5 (the nearest voxel, floor(p + 0.5)); CELL: 0 (the cell, floor(p))
     std::int64_t top[3] = {0, 0, 0};  // the largest cell or voxel index per axis
     std::int64_t nx = 1, ny = 1;      // cells or voxels per row and per column
   };
@@ -230,7 +230,8 @@ class RayCaster {
     const Vec3 p = points_.index_position(ray, t);
     std::int64_t c[3];
     for (int a = 0; a < 3; ++a) {
-      const double x = source_index_.voxel ? std::floor(p[a] + 0.5) : std::floor(p[a]);
+      // (p + 0 turns -0 into +0, whose floor converts to the same integer 0.)
+      const double x = std::floor(p[a] + source_index_.shift);
       c[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(x), 0, source_index_.top[a]);
     }
     const std::int64_t id = c[0] + source_index_.nx * (c[1] + source_index_.ny * c[2]);
@@ -267,7 +268,8 @@ class RayCaster {
 };
 
 RayCaster::SourceIndex::SourceIndex(const Spec& spec, const Volume& volume) noexcept {
-  voxel = spec.reconstruction.data_location == DataLocation::Voxel;
+  const bool voxel = spec.reconstruction.data_location == DataLocation::Voxel;
+  shift = voxel ? 0.5 : 0.0;
   for (int a = 0; a < 3; ++a) {
     const std::int64_t n = volume.dims()[a];
     top[a] = voxel ? n - 1 : std::max<std::int64_t>(n - 2, 0);

@@ -354,3 +354,36 @@ TEST_F(Cli, RenderWarnsOfAnInvisibleClassificationAndFitsIt) {
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("--fit-tf"), std::string::npos) << r.out;
 }
+
+// compare fits and advises each spec input, its lines prefixed with the input; a volume of
+// one value has nothing to fit onto (exit 3, nothing written).
+TEST_F(Cli, CompareFitsEachInputAndRefusesAFlatVolume) {
+  const std::string vol = path("cb.nrrd");
+  ASSERT_EQ(run("data checkerboard --n 8 --d 2 --low 10 --high 200 -o " + vol).code, 0);
+  const std::string sets = " --set scene.volume.file=" + vol +
+                           " --set image.width=16 --set image.height=16"
+                           " --set 'classification.opacity=[[0,0],[220,0],[255,1]]'";
+  Result r = run("compare coherent-projection coherent-projection" + sets +
+                 " --set-b color_lighting.opacity_correction.convention=exponential");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("dvrdiff compare: A (coherent-projection): warning: classification.opacity: the transfer "
+                       "function's opacity is 0 at every sample"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("dvrdiff compare: B (coherent-projection): warning: classification.opacity"), std::string::npos)
+      << r.out;
+  r = run("compare coherent-projection coherent-projection" + sets +
+          " --set-b color_lighting.opacity_correction.convention=exponential --fit-tf range");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("dvrdiff compare: A (coherent-projection): classification values 0 .. 255 mapped onto 10 .. 200"),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("warning"), std::string::npos) << r.out;
+  const std::string flat = path("flat.nrrd");
+  ASSERT_EQ(run("data checkerboard --n 4 --d 2 --low 7 --high 7 -o " + flat).code, 0);
+  r = run("render coherent-projection --set scene.volume.file=" + flat + " --fit-tf percentiles -o " +
+          path("flat.exr"));
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("--fit-tf: the volume's p1 .. p99 is one value (range 7 .. 7"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(path("flat.exr")));
+}

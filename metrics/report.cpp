@@ -4,10 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
@@ -101,6 +104,114 @@ void flatten(const Json& j, const std::string& prefix, std::vector<std::pair<std
   }
 }
 
+// ---- Spec items that change what the numbers mean ----------------------------------------
+
+// Which specs an item is in effect in.
+enum class ItemUse {
+  Always,
+  Discrete,          // only under DISC and CONST integration: not compared when a side integrates
+  IntegratedOpacity  // INTEG and PREINT correct the opacity for the interval's length; DISC and
+                     // CONST use it as classified, i.e. as {"convention": "none"}
+};
+
+// The spec items whose difference makes two inputs' numbers measure different quantities,
+// with the reason every report prints. Not among them: scene.background, since the metrics
+// compare the stored colours, composited over black (metrics.hpp), and the background enters
+// only the pictures; and the numerical choices (sampling, filters, integration, precision)
+// the comparison exists to measure.
+struct MeaningItem {
+  const char* key;
+  ItemUse use;
+  const char* why;
+};
+constexpr MeaningItem kMeaningItems[] = {
+    {"optical_model", ItemUse::Always,
+     "the images are different quantities: emission-absorption composites colour over opacity, "
+     "emission adds colours unoccluded, absorption keeps only opacity, MIP keeps one sample per ray"},
+    {"classification.color_domain", ItemUse::Always,
+     "AS colours are opacity-weighted, NAS colours are not: colour differences include the opacity "
+     "weighting"},
+    {"color_lighting.equation", ItemUse::Discrete,
+     "Eq. 3 (AS) composites a sample colour as opacity-weighted, Eq. 4 (NAS) multiplies it by its "
+     "opacity first: the same classified colours give different pixel colours"},
+    {"color_lighting.opacity_correction", ItemUse::IntegratedOpacity,
+     "the classified opacity is per sample with none, per u voxel units of length with power or "
+     "exponential: the same opacity is a different opacity per sample, so colours, NS and depths "
+     "are on different scales"},
+};
+
+const Json* find_item(const Json& spec, std::string_view key) {
+  const Json* j = &spec;
+  while (!key.empty()) {
+    const std::size_t dot = key.find('.');
+    const std::string part(key.substr(0, dot));
+    if (!j->is_object()) return nullptr;
+    const auto it = j->find(part);
+    if (it == j->end()) return nullptr;
+    j = &*it;
+    key = dot == std::string_view::npos ? std::string_view() : key.substr(dot + 1);
+  }
+  return j;
+}
+
+std::string value_text(const Json& v) { return v.is_string() ? v.get<std::string>() : json_dump(v); }
+
+// An item as a spec's renderer uses it: the value to compare and the text to show.
+struct ItemValue {
+  Json compared;
+  std::string shown;
+};
+
+std::optional<ItemValue> item_value(const Json& spec, const MeaningItem& item) {
+  const Json* v = find_item(spec, item.key);
+  if (!v) return std::nullopt;
+  if (item.use == ItemUse::Always) return ItemValue{*v, value_text(*v)};
+  const Json* integration = find_item(spec, "color_lighting.integration");
+  if (!integration || !integration->is_string()) return std::nullopt;
+  const std::string name = integration->get<std::string>();
+  const bool discrete = name == "DISC" || name == "CONST";
+  if (item.use == ItemUse::Discrete) {
+    if (!discrete) return std::nullopt;
+    return ItemValue{*v, value_text(*v)};
+  }
+  if (discrete) return ItemValue{Json{{"convention", "none"}}, "per sample (" + name + ")"};
+  return ItemValue{*v, value_text(*v)};
+}
+
+std::optional<Json> parse_spec(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  try {
+    Json j = parse_json_text(text, "spec");
+    if (!j.is_object()) return std::nullopt;
+    return j;
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+// ---- Alphas no pixel reaches in both ------------------------------------------------------
+
+// The shortest text (at least 2 significant digits) of an opacity below `alpha` that still
+// reads as below it in single precision, so 0.9499 is not shown as "0.95".
+std::string opacity_below_text(float value, double alpha) {
+  char buf[32];
+  for (int digits = 2; digits <= 9; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, double(value));
+    if (std::strtof(buf, nullptr) < float(alpha)) break;
+  }
+  return buf;
+}
+
+// " (its largest accumulated opacity is 0.31)" for a side that reaches alpha nowhere; empty
+// without records.
+std::string largest_opacity_note(const SampleRecords* records, double alpha) {
+  if (!records) return "";
+  if (records->total() == 0) return " (it has no sample records)";
+  float largest = 0;
+  for (const SampleRecord& r : records->records()) largest = std::max(largest, r.accumulated_alpha);
+  return " (its largest accumulated opacity is " + opacity_below_text(largest, alpha) + ")";
+}
+
 }  // namespace
 
 std::string base64(std::string_view bytes) {
@@ -139,6 +250,35 @@ std::string alpha_text(double alpha) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", alpha);
   return buf;
+}
+
+std::vector<MeaningDifference> meaning_differences(const std::string& test_spec,
+                                                   const std::string& reference_spec) {
+  std::vector<MeaningDifference> out;
+  const std::optional<Json> test = parse_spec(test_spec), reference = parse_spec(reference_spec);
+  if (!test || !reference) return out;
+  for (const MeaningItem& item : kMeaningItems) {
+    const auto a = item_value(*test, item), b = item_value(*reference, item);
+    if (!a || !b || a->compared == b->compared) continue;
+    out.push_back({item.key, a->shown, b->shown, item.why});
+  }
+  return out;
+}
+
+std::vector<MeaningDifference> meaning_differences(const PairResult& pair) {
+  if (!pair.test || !pair.reference) return {};
+  return meaning_differences(pair.test->spec_json, pair.reference->spec_json);
+}
+
+std::string none_reached_reason(const PairResult& pair, const AlphaComparison& ac) {
+  const std::string a = pair.test ? pair.test->label : "?", b = pair.reference ? pair.reference->label : "?";
+  std::string s = "no pixel is reached by both: " + a + " reaches opacity " + alpha_text(ac.alpha) + " at " +
+                  std::to_string(ac.reached_a) + " of " + std::to_string(pair.image.pixels) + " pixels";
+  if (ac.reached_a == 0 && pair.test) s += largest_opacity_note(pair.test->records, ac.alpha);
+  s += ", " + b + " at " + std::to_string(ac.reached_b);
+  if (ac.reached_b == 0 && pair.reference) s += largest_opacity_note(pair.reference->records, ac.alpha);
+  if (ac.reached_a > 0 && ac.reached_b > 0) s += ", never at the same pixel";
+  return s;
 }
 
 std::vector<std::string> bound_metric_names(const std::vector<double>& alphas) {
@@ -204,6 +344,14 @@ std::optional<double> bound_metric_value(const PairResult& pair, const std::stri
 
 std::string format_text(const std::vector<PairResult>& pairs, const std::vector<double>& alphas) {
   std::ostringstream o;
+  bool any_meaning = false;
+  for (const auto& p : pairs)
+    for (const auto& d : meaning_differences(p)) {
+      o << p.label() << ": what the numbers mean differs: " << d.key << " " << d.test << " vs " << d.reference
+        << " (" << d.why << ")\n";
+      any_meaning = true;
+    }
+  if (any_meaning) o << "\n";
   o << "Image level (as Table 8): |A - B| per channel; MAE and RMSE on the 0-255 scale "
        "(0-1: divide by 255)\n"
        "non-black: pixels where A or B has a channel >= 0.5/255; differing: pixels where |A - B| is non-black\n";
@@ -236,8 +384,9 @@ std::string format_text(const std::vector<PairResult>& pairs, const std::vector<
       o << "no sample records (give specs, or deep EXR record files, for data-level metrics)\n";
       continue;
     }
-    for (const auto& ac : p.data.alphas) o << pad(nsd_text(ac.nsd_summary), 24, true);
-    for (const auto& ac : p.data.alphas) o << pad(corr_pair_text(ac), 20, true);
+    for (const auto& ac : p.data.alphas)
+      o << pad(ac.reached_both ? nsd_text(ac.nsd_summary) : "none reached by both", 24, true);
+    for (const auto& ac : p.data.alphas) o << pad(ac.reached_both ? corr_pair_text(ac) : "none reached", 20, true);
     o << "\n";
   }
   for (const auto& p : pairs) {
@@ -245,6 +394,10 @@ std::string format_text(const std::vector<PairResult>& pairs, const std::vector<
     o << "\n" << p.label() << ": pairing " << pairing_name(p.data.pairing) << ": "
       << p.data.pairing_reason << "\n";
     for (const auto& ac : p.data.alphas) {
+      if (ac.reached_both == 0) {
+        o << "  a=" << alpha_text(ac.alpha) << ": " << none_reached_reason(p, ac) << "\n";
+        continue;
+      }
       const auto& g = ac[Channel::Grey];
       o << "  a=" << alpha_text(ac.alpha) << ": reached by " << p.test->label << " " << ac.reached_a
         << ", by " << p.reference->label << " " << ac.reached_b << ", by both " << ac.reached_both
@@ -271,6 +424,10 @@ Json to_json(const std::vector<PairResult>& pairs, const std::vector<double>& al
     pj["label"] = p.label();
     pj["test"] = {{"label", p.test->label}, {"source", p.test->source}};
     pj["reference"] = {{"label", p.reference->label}, {"source", p.reference->source}};
+    Json meaning = Json::array();
+    for (const auto& d : meaning_differences(p))
+      meaning.push_back({{"key", d.key}, {"test", d.test}, {"reference", d.reference}, {"why", d.why}});
+    pj["meaning_differs"] = meaning;
     const auto& im = p.image;
     Json ij{{"width", im.width},
             {"height", im.height},
@@ -312,6 +469,7 @@ Json to_json(const std::vector<PairResult>& pairs, const std::vector<double>& al
         aj["reached_test"] = ac.reached_a;
         aj["reached_reference"] = ac.reached_b;
         aj["reached_both"] = ac.reached_both;
+        aj["none_reached_reason"] = ac.reached_both ? Json(nullptr) : Json(none_reached_reason(p, ac));
         aj["depth_matched"] = ac.depth_matched;
         aj["records_cut"] = ac.records_cut;
         aj["nsd"] = summary_json(ac.nsd_summary);
@@ -532,14 +690,24 @@ std::string data_table(const PairResult& p) {
   }
   o << "<p class=\"pairing\"><b>Pairing: " << pairing_name(p.data.pairing) << ".</b> "
     << html_escape(p.data.pairing_reason) << ".</p>";
+  // A column per alpha that some pixel reaches in both; one line each for the others.
+  std::vector<const AlphaComparison*> reached;
+  for (const auto& ac : p.data.alphas)
+    if (ac.reached_both) reached.push_back(&ac);
+  std::string unreached;
+  for (const auto& ac : p.data.alphas)
+    if (!ac.reached_both)
+      unreached += "<p class=\"warn none-reached\">&alpha; = " + alpha_text(ac.alpha) + ": " +
+                   html_escape(none_reached_reason(p, ac)) + ".</p>";
+  if (reached.empty()) return o.str() + unreached;
   o << "<table class=\"metrics\"><caption>Data level (as the paper's Table 9): NSD = NS<sub>"
     << html_escape(p.test->label) << "</sub> &minus; NS<sub>" << html_escape(p.reference->label)
     << "</sub> and MeanCorr over the pixels where both reach &alpha;.</caption><tr><th></th>";
-  for (const auto& ac : p.data.alphas) o << "<th>&alpha; = " << alpha_text(ac.alpha) << "</th>";
+  for (const AlphaComparison* ac : reached) o << "<th>&alpha; = " << alpha_text(ac->alpha) << "</th>";
   o << "</tr>";
   auto row = [&](const std::string& name, auto&& cell) {
     o << "<tr><td>" << name << "</td>";
-    for (const auto& ac : p.data.alphas) o << "<td>" << cell(ac) << "</td>";
+    for (const AlphaComparison* ac : reached) o << "<td>" << cell(*ac) << "</td>";
     o << "</tr>";
   };
   row("NSD (min, max)", [](const AlphaComparison& ac) {
@@ -585,7 +753,22 @@ std::string data_table(const PairResult& p) {
         return (a.defined() ? fixed(a.mean, 2) : std::string("undef")) + " / " +
                (b.defined() ? fixed(b.mean, 2) : std::string("undef"));
       });
-  o << "</table>";
+  o << "</table>" << unreached;
+  return o.str();
+}
+
+// The box at the top of a pair's section: the spec items that change what its numbers mean.
+std::string meaning_box(const PairResult& p) {
+  const auto diffs = meaning_differences(p);
+  if (diffs.empty()) return "";
+  std::ostringstream o;
+  o << "<div class=\"warn meaning\"><b>" << html_escape(p.test->label) << " and " << html_escape(p.reference->label)
+    << " differ in items that change what the numbers mean:</b><ul>";
+  for (const auto& d : diffs)
+    o << "<li><code>" << html_escape(d.key) << "</code>: " << html_escape(p.test->label) << " <code>"
+      << html_escape(d.test) << "</code>, " << html_escape(p.reference->label) << " <code>" << html_escape(d.reference)
+      << "</code> &mdash; " << html_escape(d.why) << ".</li>";
+  o << "</ul></div>";
   return o.str();
 }
 
@@ -700,7 +883,7 @@ void write_report(const std::filesystem::path& path, const std::vector<ReportInp
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const auto& p = pairs[k];
     h << "<section class=\"pair\" data-pair=\"" << k << "\"><h2>" << html_escape(p.label()) << "</h2>\n";
-    h << image_table(p) << "\n" << data_table(p) << "\n";
+    h << meaning_box(p) << image_table(p) << "\n" << data_table(p) << "\n";
     // Pickable images: the two renderings and |A - B|.
     h << "<h3>Renderings and the ray viewer</h3><p class=\"note\">Click a pixel of either rendering or of the "
          "difference to see the sample records along its ray.</p><div class=\"pick-row\">";

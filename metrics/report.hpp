@@ -63,9 +63,34 @@ std::optional<double> bound_metric_value(const PairResult& pair, const std::stri
 // A threshold as the metric names write it: 0.95 -> "0.95", 0.5 -> "0.5".
 std::string alpha_text(double alpha);
 
+// A spec item whose difference between a pair's inputs changes what the numbers mean (the
+// images, NS or Corr measure different quantities, not different approximations of one);
+// the table of such items, each with its reason, is kMeaningItems in report.cpp.
+struct MeaningDifference {
+  std::string key;              // JSON path in the spec: "classification.color_domain"
+  std::string test, reference;  // the item's value in each spec: compact JSON, a string
+                                // without its quotes ("NAS", {"convention":"power","unit":1.0})
+  std::string why;              // one line: why the numbers change meaning
+};
+// The items that differ between two resolved specs (JSON text), in the table's order. An
+// item missing from either spec, or one that a spec's colour integration does not use, is
+// not compared; an empty or unparsable spec gives none. Never throws on bad text.
+std::vector<MeaningDifference> meaning_differences(const std::string& test_spec,
+                                                   const std::string& reference_spec);
+// The same for a pair's inputs.
+std::vector<MeaningDifference> meaning_differences(const PairResult& pair);
+
+// Why no pixel is reached by both inputs at `ac.alpha` (for an alpha with reached_both == 0),
+// one sentence: "no pixel is reached by both: A reaches opacity 0.95 at 0 of 65536 pixels
+// (its largest accumulated opacity is 0.31), B at 65536". The largest opacity of a side that
+// reaches alpha nowhere is taken from its ReportInput::records, and left out without them.
+std::string none_reached_reason(const PairResult& pair, const AlphaComparison& ac);
+
 // The tables as plain text, like the paper's Tables 8 and 9 (and Fig. 8 when there are
 // several pairs): image metrics per channel on both scales, then NSD (min, max, mean) and
-// MeanCorr (grey, A) at every alpha, and the pairing rule used.
+// MeanCorr (grey, A) at every alpha, and the pairing rule used. First, one line per spec item
+// that changes what the numbers mean and differs within a pair; an alpha no pixel reaches in
+// both gets one line with none_reached_reason in place of its counts.
 std::string format_text(const std::vector<PairResult>& pairs, const std::vector<double>& alphas);
 
 // Everything in the tables as JSON (schema: docs/compare.md).

@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "core/image.hpp"
 #include "core/json_reader.hpp"
@@ -21,6 +22,15 @@ struct RenderOptions {
   // In (0, 1]: stop recording a pixel once its accumulated opacity reaches this (the
   // record that reaches it is kept); 1 records every contribution.
   double records_alpha = 1.0;
+  // Per pixel (row-major, image.width * image.height values; empty: none; only with
+  // records_alpha < 1): how deep a comparison needs the pixel's records, in the records'
+  // depth units. Past records_alpha a pixel then also keeps every record that starts before
+  // the deeper of this depth and the deepest end of its records up to records_alpha. -inf:
+  // the pixel's records stop at records_alpha as without records_until (no window is needed
+  // there); the lowest finite float: its own records' window only. That is what Corr's
+  // window (down to where the later of two renderings reaches an opacity) needs of both, in
+  // one render each (dvrdiff compare); Frame::records_complete_to says what was kept.
+  std::vector<float> records_until;
   // The memory the records may take, in bytes (RecordBudget): a frame whose records would
   // need more stops with an Input error as soon as they pass it. 0: no limit.
   std::uint64_t max_record_bytes = 0;
@@ -82,6 +92,13 @@ struct FrameStats {
 struct Frame {
   Image image;                           // width x height of the spec, associated RGBA
   std::optional<SampleRecords> records;  // present when RenderOptions::records was set
+  // What records_alpha and records_until left out, per pixel, from the engines whose
+  // records of one pixel overlap in depth (splatting, coherent projection; empty from the
+  // ray caster, whose records follow each other in depth): every record that starts before
+  // records_complete_to[p] was kept (+inf: none was left out; -inf: not known), and the
+  // first records_prefix[p] records are the pixel's first records in order.
+  std::vector<float> records_complete_to;
+  std::vector<std::uint32_t> records_prefix;
   FrameStats stats;
 };
 

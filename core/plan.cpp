@@ -18,6 +18,13 @@ Plan make_plan(const Spec& spec, const RenderOptions& options) {
   p.gradients_at_voxels = p.gradients && p.voxel_classification;
   p.records = options.records;
   p.records_alpha = options.records_alpha;
+  if (options.records && options.records_alpha < 1 && !options.records_until.empty()) {
+    const std::size_t pixels = std::size_t(spec.image.width) * std::size_t(spec.image.height);
+    if (options.records_until.size() != pixels)
+      throw Error(ErrorKind::Usage, "RenderOptions::records_until has " + std::to_string(options.records_until.size()) +
+                                        " values (expected one per pixel: " + std::to_string(pixels) + ")");
+    p.records_until = options.records_until;
+  }
   const ColorLightingSpec& c = spec.color_lighting;
   const OpticalModel model = spec.optical_model;
   // Where the colour counts without opacity, empty space must also be colourless.
@@ -65,6 +72,7 @@ std::vector<std::string> Plan::describe() const {
     std::ostringstream s;
     s << "sample records: kept";
     if (records_alpha < 1.0) s << " until a pixel's opacity reaches " << records_alpha;
+    if (!records_until.empty()) s << " (or, past it, a depth given per pixel)";
     lines.push_back(s.str());
   } else {
     lines.push_back("sample records: not kept (nothing asked for them)");

@@ -23,6 +23,7 @@ struct Plan {
   bool voxel_classification = false;  // COLOR, COLOR_OW: classify grid points once per frame
   bool records = false;               // RenderOptions::records
   double records_alpha = 1.0;         // RenderOptions::records_alpha
+  std::vector<float> records_until;   // RenderOptions::records_until (empty: none)
   bool empty_space = false;           // build and query the empty-space bounds
   bool empty_space_needs_zero_color = false;  // colour counts even where opacity is 0
   // Stop a ray at `termination` accumulated opacity: only when it is < 1, compositing is

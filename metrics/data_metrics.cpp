@@ -50,6 +50,35 @@ bool is_cut(std::span<const SampleRecord> recs, double cut_alpha) noexcept {
   return !recs.empty() && recs.back().accumulated_alpha >= float(cut_alpha);
 }
 
+// What is known of one side's records at one pixel: how they were cut (cut_alpha), and,
+// when the engine said (DataMetricsOptions::complete_to_*), what was left out.
+struct SideCut {
+  double cut_alpha = 1.0;
+  bool known = false;
+  float complete_to = INFINITY;  // every record starting before it is there
+  std::uint32_t prefix = 0;      // the first `prefix` records are the first in order
+};
+
+SideCut side_cut(double cut_alpha, std::span<const float> complete_to, std::span<const std::uint32_t> prefix,
+                 std::size_t p) noexcept {
+  SideCut c;
+  c.cut_alpha = cut_alpha;
+  if (!complete_to.empty() && !prefix.empty()) {
+    c.known = true;
+    c.complete_to = complete_to[p];
+    c.prefix = prefix[p];
+  }
+  return c;
+}
+
+// Whether each record starts where the one before it ends or later (a ray's records): then
+// records cut at an opacity hold every record that starts before the last one ends.
+bool in_depth_order(std::span<const SampleRecord> r, double tol) noexcept {
+  for (std::size_t i = 1; i < r.size(); ++i)
+    if (double(r[i].t0) < double(r[i - 1].t1) - tol * std::max(1.0, std::abs(double(r[i - 1].t1)))) return false;
+  return true;
+}
+
 std::int32_t distinct_sources(std::span<const SampleRecord> recs, std::vector<std::uint32_t>& tmp) {
   // Consecutive repeats first (a ray stays in a cell for several records); a monotone list
   // of run heads is already distinct, anything else is sorted.
@@ -272,8 +301,8 @@ void register_into(std::span<const SampleRecord> a, std::span<const SampleRecord
 }
 
 PixelCorr pixel_corr_impl(std::span<const SampleRecord> a, std::span<const SampleRecord> b,
-                          std::int32_t ns_a, std::int32_t ns_b, Pairing pairing, double cut_a,
-                          double cut_b, double tol, Scratch& s) {
+                          std::int32_t ns_a, std::int32_t ns_b, Pairing pairing, const SideCut& cut_a,
+                          const SideCut& cut_b, double tol, Scratch& s) {
   PixelCorr pc;
   pc.ns_a = ns_a;
   pc.ns_b = ns_b;
@@ -286,7 +315,11 @@ PixelCorr pixel_corr_impl(std::span<const SampleRecord> a, std::span<const Sampl
   const std::vector<std::array<double, kChannelCount>>* v = nullptr;
   const std::vector<std::array<double, kChannelCount>>* w = nullptr;
   if (pairing == Pairing::Index) {
-    if ((a.size() < n && is_cut(a, cut_a)) || (b.size() < n && is_cut(b, cut_b))) {
+    // The first n records of each side, in order.
+    auto short_of = [&](std::span<const SampleRecord> r, const SideCut& cut) {
+      return cut.known ? cut.prefix < n : r.size() < n && is_cut(r, cut.cut_alpha);
+    };
+    if (short_of(a, cut_a) || short_of(b, cut_b)) {
       pc.status = CorrStatus::RecordsCut;
       return pc;
     }
@@ -299,11 +332,18 @@ PixelCorr pixel_corr_impl(std::span<const SampleRecord> a, std::span<const Sampl
     v = &s.va;
     w = &s.vb;
   } else {
+    // Every record that starts before the window's end (register_into's in_window). Known:
+    // as the engine said. Otherwise, for records in depth order, those up to the last one
+    // that ends before the end; records that overlap in depth (object order) may have left
+    // out a later one that starts before it, unless they were not cut at all.
     const double end_tol = tol * std::max(1.0, std::abs(end));
-    auto short_of = [&](std::span<const SampleRecord> r, double cut) {
+    auto short_of = [&](std::span<const SampleRecord> r, const SideCut& cut) {
+      if (cut.known) return double(cut.complete_to) < end - end_tol;
+      if (!is_cut(r, cut.cut_alpha)) return false;
+      if (!in_depth_order(r, tol)) return true;
       double last = -std::numeric_limits<double>::infinity();
       for (const auto& x : r) last = std::max(last, double(x.t1));
-      return last < end - end_tol && is_cut(r, cut);
+      return last < end - end_tol;
     };
     if (short_of(a, cut_a) || short_of(b, cut_b)) {
       pc.status = CorrStatus::RecordsCut;
@@ -330,6 +370,17 @@ std::int32_t ns_alpha(std::span<const SampleRecord> records, double alpha) noexc
   for (std::size_t i = 0; i < records.size(); ++i)
     if (records[i].accumulated_alpha >= a) return std::int32_t(i + 1);
   return -1;
+}
+
+void deepen_records_until(std::vector<float>& until, const SampleRecords& other, std::span<const double> alphas) {
+  until.resize(other.pixel_count(), -INFINITY);
+  for (std::size_t p = 0; p < other.pixel_count(); ++p) {
+    const auto records = other.pixel(p);
+    for (const double alpha : alphas) {
+      const std::int32_t ns = ns_alpha(records, alpha);
+      if (ns > 0) until[p] = std::max(until[p], records[std::size_t(ns) - 1].t1);
+    }
+  }
 }
 
 namespace {
@@ -439,8 +490,8 @@ PixelCorr pixel_corr(std::span<const SampleRecord> a, std::span<const SampleReco
   if (pairing == Pairing::Auto)
     throw Error(ErrorKind::Usage, "pixel_corr: pairing must be index or registered");
   Scratch s;
-  return pixel_corr_impl(a, b, ns_alpha(a, alpha), ns_alpha(b, alpha), pairing, cut_alpha_a,
-                         cut_alpha_b, tolerance, s);
+  return pixel_corr_impl(a, b, ns_alpha(a, alpha), ns_alpha(b, alpha), pairing, side_cut(cut_alpha_a, {}, {}, 0),
+                         side_cut(cut_alpha_b, {}, {}, 0), tolerance, s);
 }
 
 std::vector<float> AlphaComparison::nsd_float() const {
@@ -512,7 +563,9 @@ DataComparison compare_records(const SampleRecords& a, const SampleRecords& b,
   auto corr_pixel = [&](std::size_t ai, std::size_t p, Pairing pairing, Scratch& s) {
     auto& ac = d.alphas[ai];
     const PixelCorr pc = pixel_corr_impl(a.pixel(p), b.pixel(p), ac.a.ns[p], ac.b.ns[p], pairing,
-                                         o.cut_alpha_a, o.cut_alpha_b, o.depth_tolerance, s);
+                                         side_cut(o.cut_alpha_a, o.complete_to_a, o.prefix_a, p),
+                                         side_cut(o.cut_alpha_b, o.complete_to_b, o.prefix_b, p),
+                                         o.depth_tolerance, s);
     status[ai][p] = std::uint8_t(pc.status);
     for (std::size_t c = 0; c < kChannelCount; ++c)
       ac.corr[c].map[p] = pc.corr[c] ? float(*pc.corr[c]) : kNaN;

@@ -138,6 +138,13 @@ std::vector<float> channel_plane(const Image& image, Channel c);
 // it ("black" in the paper's maps). alpha in (0, 1].
 std::int32_t ns_alpha(std::span<const SampleRecord> records, double alpha) noexcept;
 
+// How deep each pixel's records must reach to be compared with `other`'s at `alphas`, for
+// RenderOptions::records_until: raises until[p] (resized to other's pixel count, new values
+// -inf) to the end (t1) of each record at which `other` reaches one of the alphas. Corr's
+// window at an alpha ends at the deeper of the two records that reach it, so a rendering
+// recorded to alpha with these depths has every record a comparison with `other` reads.
+void deepen_records_until(std::vector<float>& until, const SampleRecords& other, std::span<const double> alphas);
+
 // The depth at which the accumulated opacity reaches alpha, inside the record k that
 // reaches it: t0 + f (t1 - t0), with f solving 1 - (1 - acc_before)(1 - alpha_k)^f = alpha
 // (exact for an interval of constant extinction), clamped to [0, 1]. Same units as the
@@ -228,6 +235,11 @@ struct DataMetricsOptions {
   // opacity reaches it may have had more contributions that were not recorded. 1: complete.
   double cut_alpha_a = 1.0;
   double cut_alpha_b = 1.0;
+  // What the engine says it left out of each side's records (Frame::records_complete_to
+  // and Frame::records_prefix, one value per pixel; empty: not known). Without them, records
+  // that overlap in depth and were cut count as cut for Corr wherever they are cut.
+  std::span<const float> complete_to_a, complete_to_b;
+  std::span<const std::uint32_t> prefix_a, prefix_b;
   int threads = 0;  // 0 = all hardware threads
 };
 

@@ -51,6 +51,9 @@ struct RayStart {
   bool hit = false;       // the ray meets the domain
   bool skipping = false;  // `intervals` holds the ray's non-empty intervals
   std::vector<Interval> intervals;
+  // Keep recording past records_alpha until a record ends at or beyond this depth
+  // (RenderOptions::records_until; -inf: no).
+  double record_until = -INFINITY;
 };
 
 // Per-thread scratch buffers (reused from ray to ray).
@@ -331,6 +334,7 @@ RayCaster::Accumulated RayCaster::trace(const RayStart& start, bool record, Scra
 
   const std::size_t segments = point_mode_ ? n : n - 1;
   FrontToBack<T, Quantize> acc;
+  double covered = -INFINITY;  // the deepest end of a kept record
   std::size_t next_interval = 0;
   s.contributions.clear();
   const bool emission_only = spec_.optical_model == OpticalModel::Emission;
@@ -392,11 +396,12 @@ RayCaster::Accumulated RayCaster::trace(const RayStart& start, bool record, Scra
       acc.add(c);
     }
     if (back_to_front_) s.contributions.push_back(c);
-    if (record && before < plan_.records_alpha) {
+    if (record && (before < plan_.records_alpha || covered < start.record_until)) {
       const float scalar = rule_.averaging ? 0.5f * (front.scalar + back.scalar) : front.scalar;
       s.ray_records.push_back({float(t0), float(t1), scalar, float(c.r), float(c.g), float(c.b),
                                float(c.alpha), float(c.alpha_raw), float(acc.a),
                                source_of(ray, 0.5 * (t0 + t1))});
+      covered = std::max(covered, double(float(t1)));
     }
     if (plan_.early_termination && double(acc.a) >= plan_.termination) {
       ++stats.early_terminations;
@@ -449,6 +454,9 @@ RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record
   // -inf records nothing (as `record && before < records_alpha` with record false).
   const double termination = plan_.early_termination ? plan_.termination : INFINITY;
   const double records_alpha = record ? plan_.records_alpha : -INFINITY;
+  // Past records_alpha, records are kept while the deepest kept one ends before `until`.
+  const double until = record ? start.record_until : -INFINITY;
+  double covered = -INFINITY;
   // Composites one contribution; false when the ray terminates.
   auto composite = [&](const Contribution& c, double t0, double t1, float scalar) noexcept
       __attribute__((always_inline)) {
@@ -456,10 +464,12 @@ RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record
     ++composited;
     const double before = double(acc.a);
     acc.add(c);
-    if (before < records_alpha)
+    if (before < records_alpha || covered < until) {
       s.ray_records.push_back({float(t0), float(t1), scalar, float(c.r), float(c.g), float(c.b),
                                float(c.alpha), float(c.alpha_raw), float(acc.a),
                                source_of(ray, 0.5 * (t0 + t1))});
+      covered = std::max(covered, double(float(t1)));
+    }
     if (double(acc.a) >= termination) {
       ++stats.early_terminations;
       return false;
@@ -486,9 +496,11 @@ RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record
                              acc.g += w * c.g;
                              acc.b += w * c.b;
                              acc.a += w * c.a;
-                             if (double(before) < records_alpha)
+                             if (double(before) < records_alpha || covered < until) {
                                s.ray_records.push_back({float(t0), float(t1), p.scalar, c.r, c.g, c.b, c.a, c.a,
                                                         acc.a, source_of(ray, 0.5 * (t0 + t1))});
+                               covered = std::max(covered, double(float(t1)));
+                             }
                              if (double(acc.a) >= termination) {
                                ++stats.early_terminations;
                                return false;
@@ -553,6 +565,7 @@ void RayCaster::render_tile(int tx, int ty, Image& image, TileOutput& out, Scrat
   const int x1 = std::min(x0 + kTile, w), y1 = std::min(y0 + kTile, h);
   const int ss = spec_.image.supersampling;
   const bool record = plan_.records;
+  const std::vector<float>& until = plan_.records_until;
   out.counts.assign(std::size_t(x1 - x0) * std::size_t(y1 - y0), 0);
   s.ray_records.clear();
   s.ray_first = 0;
@@ -564,7 +577,11 @@ void RayCaster::render_tile(int tx, int ty, Image& image, TileOutput& out, Scrat
     // The row's rays first, so that Embree answers their intervals in one query.
     for (int x = x0, i = 0; x < x1; ++x)
       for (int sy = 0; sy < ss; ++sy)
-        for (int sx = 0; sx < ss; ++sx, ++i) s.row[std::size_t(i)].ray = camera_.ray(x, y, sx, sy, ss);
+        for (int sx = 0; sx < ss; ++sx, ++i) {
+          s.row[std::size_t(i)].ray = camera_.ray(x, y, sx, sy, ss);
+          s.row[std::size_t(i)].record_until =
+              until.empty() ? -INFINITY : double(until[std::size_t(y) * std::size_t(w) + std::size_t(x)]);
+        }
     begin_rays(row_rays, s, out.stats);
     for (int x = x0; x < x1; ++x, ++p) {
       Accumulated sum;

@@ -581,7 +581,7 @@ class Projector {
     const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
     const int x1 = std::min(x0 + kTile, grid_.width), y1 = std::min(y0 + kTile, grid_.height);
     const Window win{x0, y0, x1, y1, x1 - x0};
-    if (tile.pixels.empty()) tile.pixels.resize(std::size_t(win.x1 - win.x0) * std::size_t(win.y1 - win.y0));
+    compositor_.make_pixels(tile.pixels, win.x0, win.y0, win.x1, win.y1);
     for (std::uint32_t q : bin) {
       if (tile.done) break;  // no pixel takes more
       const CellItem& it = items[q];

@@ -1,5 +1,7 @@
 #include "splat/engine_impl.hpp"
 
+#include <malloc.h>
+
 #include <numeric>
 
 #include "core/reconstruct.hpp"
@@ -98,7 +100,17 @@ Compositor::Compositor(const Spec& spec, const Plan& plan)
       emission_(spec.optical_model == OpticalModel::Emission),
       absorption_(spec.optical_model == OpticalModel::Absorption),
       early_termination_(plan.early_termination), records_(plan.records),
-      termination_(plan.termination), records_alpha_(plan.records_alpha) {}
+      termination_(plan.termination), records_alpha_(plan.records_alpha), width_(spec.image.width),
+      until_(plan.records ? plan.records_until : std::vector<float>{}) {}
+
+void Compositor::make_pixels(std::vector<Pixel>& pixels, int x0, int y0, int x1, int y1) const {
+  if (!pixels.empty()) return;
+  pixels.resize(std::size_t(x1 - x0) * std::size_t(y1 - y0));
+  if (until_.empty()) return;
+  std::size_t q = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = x0; x < x1; ++x, ++q) pixels[q].until = until_[std::size_t(y) * std::size_t(width_) + std::size_t(x)];
+}
 
 void Compositor::push_record(Pixel& p, const Contribution& c, SampleRecord record) const {
   record.r = float(c.r), record.g = float(c.g), record.b = float(c.b);
@@ -113,13 +125,25 @@ void Compositor::push_record(Pixel& p, const Contribution& c, SampleRecord recor
 void Compositor::finish(Pixel& p) const {
   if (!back_to_front_ || !records_) return;
   std::reverse(p.records.begin(), p.records.end());
+  // Front to back now: keep what add() would have kept (a filter: past records_alpha a
+  // window may keep a later record and not an earlier one). Every record is known here, so
+  // what is left out is known exactly.
   double a = 0;
+  float until = p.until;
+  const bool windowed = until > -INFINITY;
   std::size_t keep = 0;
   for (SampleRecord& r : p.records) {
-    if (!(a < records_alpha_)) break;
+    const bool before_alpha = a < records_alpha_;
     a += (1 - a) * double(r.alpha);
-    r.accumulated_alpha = float(a);
-    ++keep;
+    if (!before_alpha && !(windowed && r.t0 < until)) {
+      if (p.prefix == std::numeric_limits<std::uint32_t>::max()) p.prefix = std::uint32_t(keep);
+      p.complete_to = std::min(p.complete_to, r.t0);
+      continue;
+    }
+    SampleRecord kept = r;
+    kept.accumulated_alpha = float(a);
+    if (before_alpha && windowed) until = std::max(until, kept.t1);
+    p.records[keep++] = kept;
   }
   p.records.resize(keep);
 }
@@ -275,21 +299,44 @@ void write_tiles(const TileGrid& grid, const Compositor& compositor, std::vector
         for (int x = x0; x < x1; ++x, ++q) fn(x, y, tiles[t][q]);
     }
   };
+  if (records) {
+    frame.records_complete_to.assign(counts.size(), INFINITY);
+    frame.records_prefix.assign(counts.size(), 0);
+  }
   each_pixel([&](int x, int y, Pixel& p) {
     compositor.finish(p);
     frame.image.at(x, y) = {float(p.r), float(p.g), float(p.b), float(p.a)};
-    if (records) counts[frame.image.index(x, y)] = std::uint32_t(p.records.size());
+    if (records) {
+      const std::size_t i = frame.image.index(x, y);
+      counts[i] = std::uint32_t(p.records.size());
+      frame.records_complete_to[i] = p.complete_to;
+      frame.records_prefix[i] = std::min(p.prefix, counts[i]);
+    }
   });
   if (records) {
-    // One copy of every record, straight to its place in image pixel order.
-    std::vector<std::uint64_t> offset(counts.size() + 1, 0);
-    for (std::size_t p = 0; p < counts.size(); ++p) offset[p + 1] = offset[p] + counts[p];
-    if (compositor.budget()) compositor.budget()->charge_records(offset.back());  // beside the pixels' lists
-    std::vector<SampleRecord> all(offset.back());
-    each_pixel([&](int x, int y, Pixel& p) {
-      std::copy(p.records.begin(), p.records.end(), all.begin() + std::ptrdiff_t(offset[frame.image.index(x, y)]));
-      std::vector<SampleRecord>().swap(p.records);
-    });
+    // One copy of every record, appended in image pixel order, each pixel's list freed once
+    // copied and the freed memory handed back after each row of tiles: the frame's list
+    // grows as the pixels' lists go, instead of both being held whole at once.
+    std::uint64_t total = 0;
+    for (const std::uint32_t c : counts) total += c;
+    if (compositor.budget()) compositor.budget()->charge_records(total);  // beside the pixels' lists
+    std::vector<SampleRecord> all;
+    all.reserve(total);
+    for (int ty = 0; ty < grid.tiles_y; ++ty) {
+      const int y0 = ty * kTile, y1 = std::min(y0 + kTile, grid.height);
+      for (int y = y0; y < y1; ++y)
+        for (int tx = 0; tx < grid.tiles_x; ++tx) {
+          std::vector<Pixel>& tile = tiles[std::size_t(ty) * std::size_t(grid.tiles_x) + std::size_t(tx)];
+          if (tile.empty()) continue;
+          const int x0 = tx * kTile, tw = std::min(x0 + kTile, grid.width) - x0;
+          for (int i = 0; i < tw; ++i) {
+            std::vector<SampleRecord>& list = tile[std::size_t(y - y0) * std::size_t(tw) + std::size_t(i)].records;
+            all.insert(all.end(), list.begin(), list.end());
+            std::vector<SampleRecord>().swap(list);
+          }
+        }
+      ::malloc_trim(0);
+    }
     frame.stats.records = all.size();
     frame.records = SampleRecords::from_counts(grid.width, grid.height, counts, std::move(all));
   }

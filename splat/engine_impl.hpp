@@ -161,6 +161,12 @@ int principal_axis(const Camera& camera, const Volume& volume) noexcept;
 struct Pixel {
   double r = 0, g = 0, b = 0, a = 0;
   std::vector<SampleRecord> records;
+  // With RenderOptions::records_until (`until` > -inf), records past records_alpha are kept
+  // when they start before `until` (the given depth, deepened to the ends of the pixel's
+  // records up to records_alpha). What was left out: every record starting before
+  // `complete_to` was kept (-inf: not known), and the first `prefix` are the first in order.
+  float until = -INFINITY, complete_to = INFINITY;
+  std::uint32_t prefix = std::numeric_limits<std::uint32_t>::max();  // max: nothing left out
 };
 
 // Per-pixel compositing as the spec says. FB: "over" in traversal order (emission only adds
@@ -175,7 +181,11 @@ class Compositor {
   bool back_to_front() const noexcept { return back_to_front_; }
   bool recording() const noexcept { return records_; }
   // Whether add() would keep a record for the pixel now (build the record only then).
-  bool wants_record(const Pixel& p) const noexcept { return records_ && (back_to_front_ || p.a < records_alpha_); }
+  bool wants_record(const Pixel& p) const noexcept {
+    return records_ && (back_to_front_ || p.a < records_alpha_ || p.until > -INFINITY);
+  }
+  // Makes a tile's pixels, for the image pixels [x0, x1) x [y0, y1), when it has none yet.
+  void make_pixels(std::vector<Pixel>& pixels, int x0, int y0, int x1, int y1) const;
   // Whether the pixel takes no more contributions (FB early termination).
   bool culled(const Pixel& p) const noexcept { return early_termination_ && p.a >= termination_; }
   // The opacity from which culled() holds: the termination threshold, or +inf without early
@@ -205,7 +215,19 @@ class Compositor {
       const double keep = 1 - p.a;
       p.r += keep * c.r, p.g += keep * c.g, p.b += keep * c.b, p.a += keep * c.alpha;
     }
-    if (records_ && (back_to_front_ || before < records_alpha_)) push_record(p, c, record);
+    if (!records_) return true;
+    if (back_to_front_) {
+      push_record(p, c, record);
+    } else if (before < records_alpha_) {
+      push_record(p, c, record);
+      if (p.until > -INFINITY) p.until = std::max(p.until, record.t1);  // its own alphas' window
+    } else if (p.until > -INFINITY && record.t0 < p.until) {
+      push_record(p, c, record);
+    } else {
+      // Left out: its depth is known only where a window asked for the record.
+      if (p.prefix == std::numeric_limits<std::uint32_t>::max()) p.prefix = std::uint32_t(p.records.size());
+      p.complete_to = std::min(p.complete_to, p.until > -INFINITY ? record.t0 : -INFINITY);
+    }
     return true;
   }
   // BF: puts the records front to back and computes their accumulated opacity.
@@ -221,6 +243,8 @@ class Compositor {
   bool back_to_front_ = false, emission_ = false, absorption_ = false;
   bool early_termination_ = false, records_ = false;
   double termination_ = 1.0, records_alpha_ = 1.0;
+  int width_ = 0;               // the image's
+  std::vector<float> until_;    // Plan::records_until
 };
 
 // IntervalRule's INTEG contribution of one material over many lengths (a splat at many

@@ -222,7 +222,7 @@ class Splatter {
     const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
     const int x1 = std::min(x0 + kTile, grid_.width), y1 = std::min(y0 + kTile, grid_.height), tw = x1 - x0;
     if (tile.pixels.empty()) {
-      tile.pixels.resize(std::size_t(tw) * std::size_t(y1 - y0));
+      compositor_.make_pixels(tile.pixels, x0, y0, x1, y1);
       if (sheets_) tile.sheet.resize(tile.pixels.size());
     }
     for (std::uint32_t q : bin) {
@@ -284,7 +284,7 @@ class Splatter {
                         const std::vector<std::uint32_t>& bin) const {
     const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
     const int x1 = std::min(x0 + kTile, grid_.width), y1 = std::min(y0 + kTile, grid_.height), tw = x1 - x0;
-    if (tile.pixels.empty()) tile.pixels.resize(std::size_t(tw) * std::size_t(y1 - y0));
+    compositor_.make_pixels(tile.pixels, x0, y0, x1, y1);
     Pixel* const pixels = tile.pixels.data();
     const std::size_t pixel_count = tile.pixels.size();
     const double cull = compositor_.cull_threshold(), radius2 = radius2_, unit = rule_.unit;

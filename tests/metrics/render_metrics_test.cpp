@@ -4,6 +4,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <iostream>
+#include <limits>
 
 #include "core/presets.hpp"
 #include "metrics/metrics.hpp"
@@ -110,6 +112,132 @@ TEST(RealRenders, RayCastingAgainstCoherentProjection) {
       EXPECT_GE(ch.summary.min, -1.0);
       EXPECT_LE(ch.summary.max, 1.0);
     }
+}
+
+}  // namespace
+}  // namespace dvrdiff::metrics
+
+namespace dvrdiff::metrics {
+namespace {
+
+// Bit for bit, NaN equal to NaN.
+bool same_floats(const std::vector<float>& a, const std::vector<float>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (!(a[i] == b[i] || (std::isnan(a[i]) && std::isnan(b[i])))) return false;
+  return true;
+}
+
+void expect_same_metrics(const DataComparison& planned, const DataComparison& complete) {
+  EXPECT_EQ(planned.pairing, complete.pairing);
+  ASSERT_EQ(planned.alphas.size(), complete.alphas.size());
+  for (std::size_t k = 0; k < planned.alphas.size(); ++k) {
+    const AlphaComparison& p = planned.alphas[k];
+    const AlphaComparison& c = complete.alphas[k];
+    SCOPED_TRACE("alpha " + std::to_string(p.alpha));
+    EXPECT_EQ(p.records_cut, 0u);
+    EXPECT_EQ(p.a.ns, c.a.ns);
+    EXPECT_EQ(p.b.ns, c.b.ns);
+    EXPECT_TRUE(same_floats(p.a.depth, c.a.depth));
+    EXPECT_TRUE(same_floats(p.b.depth, c.b.depth));
+    EXPECT_EQ(p.a.cells, c.a.cells);
+    EXPECT_EQ(p.b.cells, c.b.cells);
+    EXPECT_EQ(p.nsd, c.nsd);
+    EXPECT_EQ(p.reached_both, c.reached_both);
+    EXPECT_EQ(p.depth_matched, c.depth_matched);
+    for (std::size_t ch = 0; ch < kChannelCount; ++ch) {
+      EXPECT_TRUE(same_floats(p.corr[ch].map, c.corr[ch].map)) << "channel " << ch;
+      EXPECT_EQ(p.corr[ch].zero_variance, c.corr[ch].zero_variance);
+    }
+  }
+}
+
+std::size_t records_past(const SampleRecords& r, double alpha) {
+  std::size_t n = 0;
+  for (std::size_t p = 0; p < r.pixel_count(); ++p) {
+    float before = 0;
+    for (const SampleRecord& s : r.pixel(p)) {
+      n += before >= float(alpha);
+      before = s.accumulated_alpha;
+    }
+  }
+  return n;
+}
+
+// dvrdiff compare renders each input once: recorded to the largest alpha, the first with its
+// own records' windows (RenderOptions::records_until at the lowest float), the second as deep
+// as the first reaches the alphas (deepen_records_until), the first again only where the
+// second reaches deeper. The metrics must be those of complete records, bit for bit, for
+// overlapping splat records, back to front, and cell projection as for rays.
+TEST(RealRenders, RecordsPlannedFromTheAlphasGiveTheMetricsOfCompleteRecords) {
+  const std::vector<double> alphas{0.5, 0.75};
+  const double alpha_max = 0.75;
+  struct Case {
+    std::string a, b;
+    std::vector<std::string> sets_a, sets_b;
+  };
+  const std::vector<Case> cases{
+      {"levoy", "splatting", {}, {"classification.color_domain=NAS"}},
+      {"splatting", "levoy", {"classification.color_domain=NAS"}, {}},
+      {"levoy", "coherent-projection", {}, {}},
+      {"splatting", "coherent-projection", {"color_lighting.direction=BF"}, {}},
+      {"coherent-projection", "splatting", {"color_lighting.direction=BF"}, {"reconstruction.termination=0.9"}},
+  };
+  std::size_t windows_used = 0, fallbacks = 0;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.a + " vs " + c.b);
+    auto spec = [](const std::string& preset, std::vector<std::string> sets) {
+      sets.insert(sets.end(), {"image.width=24", "image.height=24", "scene.volume.n=5", "scene.volume.d=2"});
+      return load_spec(preset, sets);
+    };
+    const Spec sa = spec(c.a, c.sets_a), sb = spec(c.b, c.sets_b);
+    RenderOptions full;
+    full.records = true;
+    const Frame fa = render(sa, full), fb = render(sb, full);
+    DataMetricsOptions o;
+    o.alphas = alphas;
+    const DataComparison complete = compare_records(*fa.records, *fb.records, o);
+
+    RenderOptions planned = full;
+    planned.records_alpha = alpha_max;
+    planned.records_until.assign(24 * 24, std::numeric_limits<float>::lowest());
+    Frame pa = render(sa, planned);
+    planned.records_until.clear();
+    deepen_records_until(planned.records_until, *pa.records, alphas);
+    const Frame pb = render(sb, planned);
+    o.cut_alpha_a = std::min(alpha_max, sa.reconstruction.termination);
+    o.cut_alpha_b = std::min(alpha_max, sb.reconstruction.termination);
+    auto extents = [&] {
+      o.complete_to_a = pa.records_complete_to;
+      o.prefix_a = pa.records_prefix;
+      o.complete_to_b = pb.records_complete_to;
+      o.prefix_b = pb.records_prefix;
+    };
+    extents();
+    DataComparison d = compare_records(*pa.records, *pb.records, o);
+    std::size_t cut = 0;
+    for (const auto& ac : d.alphas) cut += ac.records_cut;
+    if (cut > 0) {
+      ++fallbacks;
+      planned.records_until.clear();
+      deepen_records_until(planned.records_until, *pb.records, alphas);
+      pa = render(sa, planned);
+      extents();
+      d = compare_records(*pa.records, *pb.records, o);
+    }
+    expect_same_metrics(d, complete);
+    for (const Frame* f : {static_cast<const Frame*>(&pa), &pb})
+      if (records_past(*f->records, alpha_max) > 0) ++windows_used;
+    EXPECT_LT(pa.records->total() + pb.records->total(), fa.records->total() + fb.records->total())
+        << "recording to the alphas keeps fewer records than recording everything";
+    // The images do not depend on what is recorded.
+    EXPECT_EQ(pa.image.pixels().size(), fa.image.pixels().size());
+    for (std::size_t i = 0; i < fa.image.pixel_count(); ++i)
+      ASSERT_TRUE(pa.image.pixels()[i].r == fa.image.pixels()[i].r && pa.image.pixels()[i].a == fa.image.pixels()[i].a);
+  }
+  EXPECT_GT(windows_used, 0u) << "no render kept a record past alpha: the windows were not exercised";
+  std::cout << "renders keeping records past alpha: " << windows_used << ", first input rendered again: " << fallbacks
+            << "\n";
 }
 
 }  // namespace

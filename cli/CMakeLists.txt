@@ -16,7 +16,7 @@ add_custom_command(OUTPUT ${DVRDIFF_ACCURACY_STUDIES_CPP}
   COMMENT "Embedding the accuracy studies of studies/accuracy/" VERBATIM)
 add_executable(dvrdiff main.cpp cmd_data.cpp cmd_info.cpp cmd_spec.cpp cmd_render.cpp cmd_compare.cpp
   study_file.cpp
-  cmd_study.cpp exit_codes.cpp memory_limit.cpp output_names.cpp data_fit.cpp ${DVRDIFF_STUDIES_CPP}
+  cmd_study.cpp exit_codes.cpp memory_limit.cpp output_names.cpp data_fit.cpp progress.cpp ${DVRDIFF_STUDIES_CPP}
   cmd_accuracy.cpp ${DVRDIFF_ACCURACY_STUDIES_CPP})
 target_link_libraries(dvrdiff PRIVATE dvrdiff::dvrdiff CLI11::CLI11 dvrdiff_warnings)
 target_include_directories(dvrdiff PRIVATE ${DVRDIFF_INCLUDE_ROOT})

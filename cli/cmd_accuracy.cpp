@@ -15,6 +15,7 @@
 #include "cli/accuracy.hpp"
 #include "cli/commands.hpp"
 #include "cli/memory_limit.hpp"
+#include "cli/progress.hpp"
 #include "cli/study_file.hpp"
 #include "cli/studies.hpp"
 #include "core/atomic_file.hpp"
@@ -299,6 +300,8 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
                                         "x" + std::to_string(reference.height()) + ", but combination " + row.label + " renders " +
                                         std::to_string(spec.image.width) + "x" + std::to_string(spec.image.height) +
                                         " (expected the same size)");
+    progress_line("dvrdiff study accuracy: " + std::to_string(rows.size() + 1) + " of " + std::to_string(combos.size()) +
+                  ", " + row.label);
     RenderOptions o;
     o.threads = a.threads;
     std::vector<double> render_times, total_times;
@@ -350,7 +353,6 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
         row.nsd_mean_abs.push_back(n ? std::optional<double>(sum / double(n)) : std::nullopt);
       }
     }
-    std::cerr << "dvrdiff study accuracy: " << rows.size() + 1 << "/" << combos.size() << " " << row.label << "\n";
     rows.push_back(std::move(row));
   }
   {

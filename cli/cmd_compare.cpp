@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -17,7 +18,9 @@
 #include "cli/compare.hpp"
 #include "cli/data_fit.hpp"
 #include "cli/memory_limit.hpp"
+#include "cli/progress.hpp"
 #include "core/atomic_file.hpp"
+#include "core/plan.hpp"
 #include "core/presets.hpp"
 #include "data/generators.hpp"
 #include "io/deep_exr.hpp"
@@ -45,7 +48,15 @@ struct Loaded {
   std::optional<SampleRecords> records;
   double cut_alpha = 1.0;       // see DataMetricsOptions::cut_alpha_a
   double records_alpha = 1.0;   // what it was rendered with (1 for files)
-  bool rendered = false;
+  // Per pixel, how deep its records must reach past records_alpha (RenderOptions::
+  // records_until): as deep as the inputs it is compared with reach the alphas.
+  std::vector<float> until;
+  // What the render left out of the records (Frame::records_complete_to, records_prefix).
+  std::vector<float> complete_to;
+  std::vector<std::uint32_t> prefix;
+  bool rendered = false;  // from a spec (rendered, or to be rendered)
+  bool done = false;      // has its image (and records)
+  std::string progress_note;  // ", 2 of 3": which render of the comparison it is
   double render_ms = 0;
   std::array<float, 3> background{0, 0, 0};
   OpticalModel optical = OpticalModel::EmissionAbsorption;
@@ -200,6 +211,7 @@ struct RenderSettings {
   int threads = 0;
   std::uint64_t record_limit = 0;
   std::string fit;  // --fit-tf
+  std::string progress;  // what a render's progress line starts with (progress_bar)
 };
 
 void render_loaded(Loaded& l, double records_alpha, const RenderSettings& settings) {
@@ -208,9 +220,11 @@ void render_loaded(Loaded& l, double records_alpha, const RenderSettings& settin
   o.records = l.spec->image.supersampling == 1;
   o.records_alpha = records_alpha;
   o.max_record_bytes = settings.record_limit;
-  if (!o.records)
+  if (records_alpha < 1) o.records_until = l.until;  // the windows Corr needs (empty for files)
+  if (!o.records && !l.done)
     std::cerr << "dvrdiff compare: " << l.label << " (" << l.source
               << "): image.supersampling > 1, so no sample records: image-level metrics only\n";
+  o.progress = progress_bar(settings.progress + " rendering " + l.label + " (" + l.source + ")" + l.progress_note + ":");
   const auto t0 = std::chrono::steady_clock::now();
   Frame f;
   try {
@@ -222,15 +236,25 @@ void render_loaded(Loaded& l, double records_alpha, const RenderSettings& settin
   l.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   l.image = std::move(f.image);
   l.records = std::move(f.records);
+  l.complete_to = std::move(f.records_complete_to);
+  l.prefix = std::move(f.records_prefix);
   l.records_alpha = records_alpha;
   l.cut_alpha = std::min(records_alpha, l.spec->reconstruction.termination);
+  l.done = true;
 }
 
-// `sets` apply to every spec input; `own_sets` (--set-a, --set-b) only to this one, which
-// must then be a spec or a preset.
-// `shown` is how the source is named in messages and outputs.
+// Whether the records of a render cut at `alpha` hold every contribution anyway: early
+// termination stops the pixel no later than the records stop.
+bool records_complete_at(const Spec& spec, double alpha) {
+  if (!(alpha < 1)) return true;
+  const Plan plan = make_plan(spec, RenderOptions{});
+  return plan.early_termination && plan.termination <= alpha;
+}
+
+// Files are read here; a spec or preset is loaded with its volume, and rendered later
+// (run_compare plans the order and each input's records).
 Loaded load_input(const std::string& label, const std::string& source, const std::string& shown,
-                  std::vector<std::string> sets, const std::vector<std::string>& own_sets, double records_alpha,
+                  std::vector<std::string> sets, const std::vector<std::string>& own_sets,
                   const RenderSettings& settings) {
   Loaded l;
   l.label = label;
@@ -241,6 +265,7 @@ Loaded load_input(const std::string& label, const std::string& source, const std
     if (!own_sets.empty())
       throw Error(ErrorKind::Usage, source + ": --set-a and --set-b apply to specs and presets, not to EXR files");
     load_files(l, source);
+    l.done = true;
     return l;
   }
   if (!exists && looks_like_file(source)) throw Error(ErrorKind::Input, source + ": no such file");
@@ -257,7 +282,6 @@ Loaded load_input(const std::string& label, const std::string& source, const std
                   float(l.spec->scene.background[2])};
   l.optical = l.spec->optical_model;
   l.rendered = true;
-  render_loaded(l, records_alpha, settings);
   return l;
 }
 
@@ -389,7 +413,8 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
   if (!args.reference.empty() && args.inputs.empty())
     throw Error(ErrorKind::Usage, "give at least one input to compare against --reference");
   const double alpha_max = *std::max_element(alphas.begin(), alphas.end());
-  const RenderSettings settings{args.threads, parse_record_limit(args.max_memory), args.fit};
+  const RenderSettings settings{args.threads, parse_record_limit(args.max_memory), args.fit,
+                                args.progress.empty() ? "dvrdiff compare:" : args.progress};
   // The output folder is checked, and its temporary made, before anything is rendered.
   std::optional<AtomicFolder> folder;
   if (!args.output.empty() && !args.within) folder.emplace(args.output, "compare");
@@ -404,7 +429,7 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
                                                       : "I" + std::to_string(i + 1);
     const auto& own = i == 0 ? args.sets_a : i == 1 ? args.sets_b : none;
     loaded.push_back(std::make_unique<Loaded>(
-        load_input(label, args.inputs[i], shown(args.inputs[i]), args.sets, own, alpha_max, settings)));
+        load_input(label, args.inputs[i], shown(args.inputs[i]), args.sets, own, settings)));
   }
   std::vector<std::pair<Loaded*, Loaded*>> pair_ptrs;  // (test, reference)
   if (args.reference.empty()) {
@@ -416,24 +441,87 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
     if (!ref) {
       const std::string label = args.reference_label.empty() ? "R" : args.reference_label;
       loaded.push_back(std::make_unique<Loaded>(
-          load_input(label, args.reference, shown(args.reference), args.sets, none, alpha_max, settings)));
+          load_input(label, args.reference, shown(args.reference), args.sets, none, settings)));
       ref = loaded.back().get();
     }
     for (auto& l : loaded)
       if (l.get() != ref) pair_ptrs.emplace_back(l.get(), ref);
   }
 
-  // Sizes first, naming both inputs: the metrics' own message knows no file names.
+  // Sizes first, naming both inputs (the metrics' own message knows no file names), and
+  // before anything is rendered.
+  auto size_of = [](const Loaded& l) {
+    return l.spec ? std::array<int, 2>{l.spec->image.width, l.spec->image.height}
+                  : std::array<int, 2>{l.image.width(), l.image.height()};
+  };
   for (const auto& [t, r] : pair_ptrs) {
-    auto size = [](const Loaded& l) {
-      return std::to_string(l.image.width()) + "x" + std::to_string(l.image.height());
-    };
-    if (t->image.width() != r->image.width() || t->image.height() != r->image.height())
+    auto text = [&](const Loaded& l) { return std::to_string(size_of(l)[0]) + "x" + std::to_string(size_of(l)[1]); };
+    if (size_of(*t) != size_of(*r))
       throw Error(ErrorKind::Input, "the images differ in size: " + t->label + " (" + t->source + ") is " +
-                                        size(*t) + ", " + r->label + " (" + r->source + ") is " + size(*r));
+                                        text(*t) + ", " + r->label + " (" + r->source + ") is " + text(*r));
   }
 
-  // Metrics, with records re-rendered complete where Corr needs them past alpha_max.
+  // One render per input, its records planned from the metrics. Corr's window at an alpha
+  // ends where the later of the two renderings reaches it, so records cut at the largest
+  // alpha may lack what a comparison reads when the rendering goes on past it:
+  // * an input whose rendering stops there anyway (early termination at or below alpha_max)
+  //   has all its records when cut there: it renders first;
+  // * then the ray casts that would be cut, with every record (a ray's records are one per
+  //   sample: complete they cost little more than cut);
+  // * then the object-order inputs, which keep their records past alpha_max as deep as their
+  //   partners reach the alphas (RenderOptions::records_until); one rendered before an
+  //   object-order partner keeps its own window, and is rendered again where the partner
+  //   reaches deeper (below, said on stderr). An input compared with several (the
+  //   reference) renders after them.
+  auto partners_of = [&](const Loaded* l) {
+    std::vector<const Loaded*> out;
+    for (const auto& [t, r] : pair_ptrs) {
+      if (t == l) out.push_back(r);
+      if (r == l) out.push_back(t);
+    }
+    return out;
+  };
+  auto cut_at_alpha = [&](const Loaded& l) {
+    return l.rendered && !records_complete_at(*l.spec, alpha_max) && l.spec->image.supersampling == 1;
+  };
+  auto ray_cast = [](const Loaded& l) { return l.spec->algorithm.engine == Engine::Raycast; };
+  std::vector<Loaded*> order;
+  for (auto& l : loaded)
+    if (l->rendered && !cut_at_alpha(*l)) order.push_back(l.get());
+  for (auto& l : loaded)
+    if (cut_at_alpha(*l) && ray_cast(*l)) order.push_back(l.get());
+  for (auto& l : loaded)
+    if (cut_at_alpha(*l) && !ray_cast(*l) && partners_of(l.get()).size() == 1) order.push_back(l.get());
+  for (auto& l : loaded)
+    if (cut_at_alpha(*l) && !ray_cast(*l) && partners_of(l.get()).size() > 1) order.push_back(l.get());
+  // Rendered before any partner has records, an input keeps its own records' window at
+  // every pixel; after one, only where a partner reaches an alpha, as deep as it does.
+  auto deepen_from_partners = [&](Loaded& l) {
+    bool known = false;
+    for (const Loaded* partner : partners_of(&l)) known = known || (partner->done && partner->records);
+    l.until.assign(std::size_t(size_of(l)[0]) * std::size_t(size_of(l)[1]),
+                   known ? -INFINITY : std::numeric_limits<float>::lowest());
+    for (const Loaded* partner : partners_of(&l))
+      if (partner->done && partner->records) deepen_records_until(l.until, *partner->records, alphas);
+  };
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    Loaded& l = *order[k];
+    l.progress_note = ", " + std::to_string(k + 1) + " of " + std::to_string(order.size());
+    if (cut_at_alpha(l) && ray_cast(l)) {
+      render_loaded(l, 1.0, settings);
+      continue;
+    }
+    if (cut_at_alpha(l)) deepen_from_partners(l);
+    render_loaded(l, alpha_max, settings);
+  }
+  auto rendered_before = [&](const Loaded* a, const Loaded* b) {
+    const auto ia = std::find(order.begin(), order.end(), a), ib = std::find(order.begin(), order.end(), b);
+    return ia != order.end() && ib != order.end() && ia < ib;
+  };
+
+  // Metrics. Two object-order inputs that both stop recording at alpha_max while rendering
+  // on cannot both be planned ahead: where the second reaches an alpha deeper than the
+  // first's window, the first is rendered again as deep as the second (said on stderr).
   std::vector<PairResult> pairs(pair_ptrs.size());
   std::vector<ReportInput> report_inputs;
   report_inputs.reserve(loaded.size());
@@ -450,6 +538,10 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
       o.pairing = pairing;
       o.cut_alpha_a = t->cut_alpha;
       o.cut_alpha_b = r->cut_alpha;
+      o.complete_to_a = t->complete_to;
+      o.complete_to_b = r->complete_to;
+      o.prefix_a = t->prefix;
+      o.prefix_b = r->prefix;
       o.threads = args.threads;
       pr.data = compare_records(*t->records, *r->records, o);
     }
@@ -462,12 +554,16 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
       for (const auto& ac : pairs[k].data.alphas) cut += ac.records_cut;
     if (cut == 0) continue;
     bool again = false;
-    for (Loaded* side : {pair_ptrs[k].first, pair_ptrs[k].second})
-      if (side->rendered && side->records_alpha < 1 && side->cut_alpha < side->spec->reconstruction.termination) {
-        std::cerr << "dvrdiff compare: " << side->label << ": Corr needs records past alpha " << alpha_max
-                  << " at " << cut << " pixel comparisons; rendering " << side->label
-                  << " again with complete records\n";
-        render_loaded(*side, 1.0, settings);
+    for (auto [side, other] : {pair_ptrs[k], std::pair{pair_ptrs[k].second, pair_ptrs[k].first}})
+      if (cut_at_alpha(*side) && !ray_cast(*side) && rendered_before(side, other)) {
+        std::cerr << "dvrdiff compare: " << side->label << ": Corr needs " << side->label
+                  << "'s records deeper than where it reaches alpha " << alpha_max << " at " << cut
+                  << " pixel comparisons (" << side->label << " and " << other->label
+                  << " both stop recording there while rendering on); rendering " << side->label
+                  << " again with records as deep as " << other->label << "'s\n";
+        deepen_from_partners(*side);
+        side->progress_note = ", again";
+        render_loaded(*side, alpha_max, settings);
         again = true;
       }
     if (again)

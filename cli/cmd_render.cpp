@@ -1,18 +1,16 @@
 // dvrdiff render and dvrdiff plan: render a spec (image, optional PNG and sample records,
 // optional frame stats as JSON), or print what rendering it would compute.
-#include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <mutex>
 
 #include "cli/commands.hpp"
 #include "cli/data_fit.hpp"
 #include "cli/memory_limit.hpp"
 #include "cli/output_names.hpp"
+#include "cli/progress.hpp"
 #include "core/atomic_file.hpp"
 #include "core/plan.hpp"
 #include "core/presets.hpp"
@@ -43,20 +41,6 @@ struct RenderArgs {
   bool plan_records = false;  // dvrdiff plan --records
 };
 
-// A progress line on stderr, only when it is a terminal and the render takes over a second.
-std::function<void(std::size_t, std::size_t)> progress_bar() {
-  if (!::isatty(STDERR_FILENO)) return {};
-  const auto start = std::chrono::steady_clock::now();
-  auto mutex = std::make_shared<std::mutex>();
-  return [start, mutex](std::size_t done, std::size_t all) {
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (s < 1.0) return;
-    std::lock_guard lock(*mutex);
-    std::fprintf(stderr, "\rdvrdiff render: %3zu%%", done * 100 / all);
-    if (done == all) std::fprintf(stderr, "\n");
-  };
-}
-
 int run_render(const RenderArgs& a) {
   check_output_extension("-o", a.output, ".exr",
                   "the image is written as OpenEXR" + std::string(a.png.empty() ? "; --png writes an 8-bit PNG" : ""));
@@ -74,7 +58,7 @@ int run_render(const RenderArgs& a) {
   options.records = !a.records.empty();
   options.records_alpha = a.records_alpha;
   options.max_record_bytes = record_limit;
-  options.progress = progress_bar();
+  options.progress = progress_bar("dvrdiff render:");
   // --repeat N: N frames in one process through one Renderer (from the second on, what
   // depends only on the volume and the unchanged spec items is reused); the last is kept.
   Renderer renderer;

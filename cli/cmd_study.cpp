@@ -15,16 +15,19 @@
 #include <span>
 #include <sstream>
 
-#include "cli/commands.hpp"
-#include "cli/memory_limit.hpp"
 #include "cli/accuracy.hpp"
+#include "cli/commands.hpp"
 #include "cli/compare.hpp"
+#include "cli/data_fit.hpp"
+#include "cli/memory_limit.hpp"
+#include "cli/progress.hpp"
 #include "cli/studies.hpp"
 #include "cli/study_file.hpp"
 #include "core/atomic_file.hpp"
 #include "core/enum_table.hpp"
 #include "core/presets.hpp"
 #include "core/spec_json.hpp"
+#include "data/generators.hpp"
 #include "io/exr.hpp"
 #include "io/png.hpp"
 #include "metrics/colormap.hpp"
@@ -64,6 +67,7 @@ struct RunArgs {
   double scale = 1.0;
   int threads = 0;
   std::string max_memory;  // --max-memory as given (parse_record_limit)
+  std::string fit;         // --fit-tf: range, percentiles or empty
   std::vector<std::string> only;
 };
 
@@ -102,7 +106,7 @@ void check_volume_file(const Json& spec, const std::string& where) {
 // not reached), every map as a float channel NS_ID_ALPHA of ns.exr (NaN where not
 // reached), the renderings as ID.png and the summaries as maps.json. Returns the table.
 std::string run_maps(const StudyMaps& m, const Study& study, const std::map<std::string, fs::path>& spec_files,
-                     const fs::path& dir, int threads, std::uint64_t record_limit) {
+                     const fs::path& dir, int threads, std::uint64_t record_limit, const std::string& progress) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw Error(ErrorKind::Output, dir.string() + ": cannot create the folder (" + ec.message() + ")");
@@ -128,6 +132,7 @@ std::string run_maps(const StudyMaps& m, const Study& study, const std::map<std:
     o.records = true;
     o.records_alpha = alpha_max;
     o.max_record_bytes = record_limit;
+    o.progress = progress_bar(progress + " rendering " + id + ":");
     Frame f;
     try {
       f = renderer.render(spec, o);
@@ -225,6 +230,10 @@ void write_study(const Study& study, const RunArgs& a, const std::set<std::strin
       spec.image.width = std::max(8, int(std::lround(spec.image.width * a.scale)));
       spec.image.height = std::max(8, int(std::lround(spec.image.height * a.scale)));
     }
+    // --fit-tf: the spec written (and compared, and stored with every picture) is the fitted
+    // one; the comparisons then only warn about what the fit leaves.
+    if (!a.fit.empty())
+      fit_and_advise(spec, data::make_volume(spec.scene.volume), a.fit, "dvrdiff study run: image " + im.id);
     const fs::path resolved = dir / "specs" / (im.id + ".json");
     write_file_atomically(resolved, dump_spec(spec));
     fs::remove(input, ec);
@@ -251,9 +260,19 @@ void write_study(const Study& study, const RunArgs& a, const std::set<std::strin
   }
   index << "</ul><h2>Comparisons</h2>\n";
 
+  // Progress on a terminal: which comparison or map set, of how many.
+  std::size_t steps = 0, step = 0;
+  for (const auto& c : study.comparisons) steps += wanted(a, c.name);
+  for (const auto& m : study.maps) steps += wanted(a, m.name);
+  auto progress = [&](const std::string& what) {
+    const std::string line = "dvrdiff study run: " + std::to_string(++step) + " of " + std::to_string(steps) + ", " + what;
+    progress_line(line);
+    return line + ":";  // what its renders' progress lines start with
+  };
   for (const StudyComparison& c : study.comparisons) {
     if (!wanted(a, c.name)) continue;
     CompareArgs args;
+    args.progress = progress("comparison " + c.name);
     for (const auto& id : c.inputs) {
       args.inputs.push_back(spec_files[id].string());
       args.labels.push_back(id);
@@ -283,7 +302,8 @@ void write_study(const Study& study, const RunArgs& a, const std::set<std::strin
   if (!study.maps.empty()) index << "<h2>Threshold maps</h2>\n";
   for (const StudyMaps& m : study.maps) {
     if (!wanted(a, m.name)) continue;
-    const std::string out = run_maps(m, study, spec_files, dir / m.name, a.threads, parse_record_limit(a.max_memory));
+    const std::string out = run_maps(m, study, spec_files, dir / m.name, a.threads, parse_record_limit(a.max_memory),
+                                     progress("maps " + m.name));
     const std::string heading = m.name + (m.title.empty() ? "" : ": " + m.title);
     std::cout << "== " << heading << "\n" << out << "\n";
     tables << "\n== " << heading << "\n" << out;
@@ -384,6 +404,7 @@ void add_study_command(CLI::App& app, Command& chosen) {
   r->add_option("--scale", run->scale, "scale every image size by this factor (quick runs: 0.25)")->default_val(1.0);
   r->add_option("--threads", run->threads, "worker threads (0: all)")->default_val(0)->check(CLI::Range(0, 1024));
   add_max_memory_option(r, run->max_memory);
+  add_fit_option(r, run->fit);
   r->add_option("--only", run->only, "run only these comparisons (repeatable)");
   r->callback([run, &chosen] {
     chosen.name = "study run";

@@ -25,6 +25,9 @@ struct CompareArgs {
   std::string fit;                  // --fit-tf: range, percentiles or empty
   bool no_maps = false;
   std::string command_line;
+  // What the progress lines on a terminal start with (cli/progress.hpp); empty: "dvrdiff
+  // compare:". A study names its comparison there.
+  std::string progress;
   // Set by a study, whose comparisons write inside the folder it is building: `output` is
   // then written in place (the study puts its whole folder into place at the end), and the
   // paths in that folder (spec inputs, the report) are shown as they will be once it is.

@@ -227,3 +227,44 @@ TEST(Compare, ReportOpensInHeadlessChromium) {
 
 }  // namespace
 }  // namespace dvrdiff
+
+namespace dvrdiff {
+namespace {
+
+// Each input is rendered once, its records planned from the alphas (docs/compare.md, "One
+// render per input"): ray casting against splatting and against coherent projection with
+// the default alphas, where the splats reach 0.95 and the rays go on past it, renders no
+// input again; the Corr values are defined where both reach alpha and no records are cut.
+TEST(Compare, RendersEachInputOnceWithTheRecordsTheAlphasNeed) {
+  for (const char* b : {"splatting --set-b classification.color_domain=NAS", "coherent-projection"}) {
+    SCOPED_TRACE(b);
+    const auto r = run_command(kCli + " compare levoy " + b + kSmall + " --format json 2>&1");
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_EQ(r.out.find("again"), std::string::npos) << r.out;
+    const auto j = json_of(r.out);
+    std::size_t defined = 0;
+    for (const auto& a : j["pairs"][0]["data"]["alphas"]) {
+      EXPECT_EQ(a["records_cut"], 0) << a.dump();
+      defined += a["corr"]["grey"]["count"].get<std::size_t>();
+    }
+    EXPECT_GT(defined, 0u) << "some pixel reaches an alpha in both, so Corr is compared somewhere";
+  }
+}
+
+// Progress goes to a terminal only: under script(1) (a pseudo-terminal) study accuracy names
+// each combination "k of n"; in a pipe it prints none of it.
+TEST(Compare, ProgressOnATerminalOnly) {
+  const TempDir tmp("progress");
+  const std::string cmd = kCli + " study accuracy levoy --vary reconstruction.sampling.step=1,0.5 --reference levoy --repeats 1" +
+                          kSmall + " -o " + (tmp.path / "acc").string();
+  const auto piped = run_command(cmd + " 2>&1");
+  ASSERT_EQ(piped.code, 0) << piped.out;
+  EXPECT_EQ(piped.out.find("1 of 2"), std::string::npos) << piped.out;
+  const auto tty = run_command("script -qec '" + cmd + "' /dev/null 2>&1");
+  ASSERT_EQ(tty.code, 0) << tty.out;
+  EXPECT_NE(tty.out.find("dvrdiff study accuracy: 1 of 2"), std::string::npos) << tty.out;
+  EXPECT_NE(tty.out.find("dvrdiff study accuracy: 2 of 2"), std::string::npos) << tty.out;
+}
+
+}  // namespace
+}  // namespace dvrdiff

@@ -196,7 +196,9 @@ TEST(Output, CompareBeyondTheMemoryLimitMakesNoFolder) {
   const CliResult r = dvrdiff_cli(s, "compare levoy splatting --set image.width=64 --set image.height=64 -o " +
                                          quoted(s.out("cmp")) + " --max-memory 64K");
   EXPECT_EQ(r.code, 3) << r.err;
-  EXPECT_EQ(r.err.rfind("dvrdiff compare: A (levoy): sample records need more than the limit of 64.0 KiB", 0), 0u)
+  // After the inputs' advice lines (both are loaded before either is rendered), the error.
+  EXPECT_NE(r.err.find("\ndvrdiff compare: A (levoy): sample records need more than the limit of 64.0 KiB"),
+            std::string::npos)
       << r.err;
   EXPECT_TRUE(s.left_in_out().empty()) << "left behind: " << joined(s.left_in_out());
 }

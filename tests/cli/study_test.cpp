@@ -17,6 +17,7 @@
 #include "core/presets.hpp"
 #include "data/generators.hpp"
 #include "io/exr.hpp"
+#include "io/inspect.hpp"
 #include "io/png.hpp"
 #include "render/render.hpp"
 #include "tests/support/process.hpp"
@@ -504,6 +505,47 @@ TEST(Study, BadMapsNameTheKeyAndExit2) {
   const auto r4 = run(R"([])");
   EXPECT_EQ(r4.code, 2);
   EXPECT_NE(r4.out.find("at least one comparison or map set"), std::string::npos) << r4.out;
+}
+
+}  // namespace
+}  // namespace dvrdiff
+
+namespace dvrdiff {
+namespace {
+
+// --fit-tf fits every rendering's classification to its volume before the specs are written:
+// on a checkerboard of values 0 .. 100, the default transfer function's 0 .. 255 maps onto it
+// (its last point to 100), in DIR/specs and in the spec each comparison rendered and stored.
+TEST(Study, FitTfWritesTheFittedSpecs) {
+  StudyDir d("fit");
+  const fs::path f = d.path / "s.json";
+  std::ofstream(f) << R"({"name": "s", "title": "t",
+      "base": {"scene": {"volume": {"generator": "checkerboard", "n": 3, "d": 1, "rule": "block_parity",
+                                    "low": 0, "high": 100}},
+               "image": {"width": 16, "height": 16}},
+      "images": [{"id": "A"}, {"id": "B", "spec": {"reconstruction": {"sampling": {"pattern": "CF"}}}}],
+      "comparisons": [{"name": "x", "inputs": ["A", "B"]}]})";
+  auto last_point = [](const std::string& spec) {
+    return nlohmann::json::parse(spec)["classification"]["opacity"][1][0].get<double>();
+  };
+  const auto plain = run_command(kCli + " study run '" + f.string() + "' -o '" + (d.path / "o1").string() + "' 2>&1");
+  ASSERT_EQ(plain.code, 0) << plain.out;
+  EXPECT_DOUBLE_EQ(last_point(read(d.path / "o1/specs/A.json")), 255.0);
+  const auto fit = run_command(kCli + " study run '" + f.string() + "' --fit-tf range -o '" +
+                               (d.path / "o2").string() + "' 2>&1");
+  ASSERT_EQ(fit.code, 0) << fit.out;
+  EXPECT_NE(fit.out.find("dvrdiff study run: image A: classification values 0 .. 255 mapped onto 0 .. 100"),
+            std::string::npos)
+      << fit.out;
+  for (const char* id : {"A", "B"}) {
+    EXPECT_DOUBLE_EQ(last_point(read(d.path / "o2/specs" / (std::string(id) + ".json"))), 100.0) << id;
+    EXPECT_DOUBLE_EQ(last_point(io::inspect_image_file(d.path / "o2/x" / (std::string(id) + ".png")).spec_json), 100.0)
+        << "the comparison rendered the fitted spec of " << id;
+  }
+  const auto bad = run_command(kCli + " study run '" + f.string() + "' --fit-tf median -o '" +
+                               (d.path / "o3").string() + "' 2>&1");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_FALSE(fs::exists(d.path / "o3"));
 }
 
 }  // namespace

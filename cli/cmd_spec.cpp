@@ -1,16 +1,42 @@
 // dvrdiff presets (the taxonomy of the paper's Tables 3 and 4, read from the preset specs
 // themselves) and dvrdiff spec show|check|reference.
+#include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "core/json_reader.hpp"
 #include "core/presets.hpp"
 #include "core/spec_reference.hpp"
+#include "io/inspect.hpp"
 
 namespace dvrdiff::cli {
 namespace {
+
+// Whether `path` starts as an OpenEXR or a PNG file does.
+bool is_image_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  unsigned char m[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  in.read(reinterpret_cast<char*>(m), 8);
+  const bool exr = in.gcount() >= 4 && m[0] == 0x76 && m[1] == 0x2f && m[2] == 0x31 && m[3] == 0x01;
+  const bool png = in.gcount() == 8 && m[0] == 0x89 && m[1] == 'P' && m[2] == 'N' && m[3] == 'G';
+  return exr || png;
+}
+
+// A preset, a spec file, or an image dvrdiff rendered (its embedded spec, as `info` shows).
+Spec load_spec_or_embedded(const std::string& source, const std::vector<std::string>& sets) {
+  if (!std::filesystem::is_regular_file(source) || !is_image_file(source)) return load_spec(source, sets);
+  const io::FileInfo info = io::inspect_image_file(source);
+  if (info.spec_json.empty())
+    throw Error(ErrorKind::Input, source + ": a " + io::file_kind_name(info.kind) +
+                                      " without an embedded spec (expected a preset, a spec file, or an image "
+                                      "dvrdiff rendered)");
+  const std::string origin = source + " (its embedded spec)";
+  return spec_from_layers(parse_json_text(info.spec_json, origin), origin, sets);
+}
 
 struct Column {
   const char* title;
@@ -142,13 +168,15 @@ void add_spec_command(CLI::App& app, Command& chosen) {
   CLI::App* s = spec->add_subcommand("show", "print the complete resolved spec as JSON");
   set_examples(s, {
                "dvrdiff spec show levoy",
-               "dvrdiff spec show my-spec.json --set image.width=512"});
-  s->add_option("spec", show->source, "a preset name or a spec file")->required();
+               "dvrdiff spec show my-spec.json --set image.width=512",
+               "dvrdiff spec show head.exr > head-spec.json"});
+  s->add_option("spec", show->source, "a preset name, a spec file, or an EXR or PNG file dvrdiff rendered")
+      ->required();
   s->add_option("--set", show->sets, "override an item: path.to.key=value (repeatable)");
   s->callback([show, &chosen] {
     chosen.name = "spec show";
     chosen.run = [show] {
-      std::cout << dump_spec(load_spec(show->source, show->sets));
+      std::cout << dump_spec(load_spec_or_embedded(show->source, show->sets));
       return 0;
     };
   });
@@ -163,7 +191,7 @@ void add_spec_command(CLI::App& app, Command& chosen) {
   c->callback([check, &chosen] {
     chosen.name = "spec check";
     chosen.run = [check] {
-      const Spec s = load_spec(check->source, check->sets);
+      const Spec s = load_spec_or_embedded(check->source, check->sets);
       std::cout << check->source << ": valid ("
                 << (s.algorithm.preset.empty() ? std::string("no preset")
                                                : "preset " + s.algorithm.preset)

@@ -131,6 +131,33 @@ TEST_F(Cli, SpecShowPrintsTheResolvedSpecThatParsesBack) {
   EXPECT_EQ(dvrdiff::spec_from_json(dvrdiff::Json::parse(r.out)), expected);
 }
 
+// An image dvrdiff rendered carries its spec: spec show and spec check read it from the EXR
+// and the PNG (what `info` shows), with --set on top; an image without one is exit 3.
+TEST_F(Cli, SpecShowReadsTheSpecOfARenderedImage) {
+  const Result r = run("render voltx --set image.width=20 --set image.height=16 -o " + path("v.exr") + " --png " +
+                       path("v.png"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  dvrdiff::Spec expected = dvrdiff::preset_spec("voltx");
+  expected.image.width = 20;
+  expected.image.height = 16;
+  for (const char* f : {"v.exr", "v.png"}) {
+    const Result shown = run(std::string("spec show ") + path(f));
+    ASSERT_EQ(shown.code, 0) << shown.out;
+    EXPECT_EQ(dvrdiff::spec_from_json(dvrdiff::Json::parse(shown.out)), expected) << f;
+  }
+  const Result wider = run("spec show " + path("v.exr") + " --set image.width=64");
+  ASSERT_EQ(wider.code, 0) << wider.out;
+  EXPECT_EQ(dvrdiff::spec_from_json(dvrdiff::Json::parse(wider.out)).image.width, 64);
+  EXPECT_EQ(run("spec check " + path("v.png")).code, 0);
+  const Result bad = run("spec check " + path("v.exr") + " --set image.width=-1");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("image.width"), std::string::npos) << bad.out;
+  ASSERT_EQ(run("compare " + path("v.exr") + " " + path("v.exr") + " -o " + path("cmp")).code, 0);
+  const Result none = run("spec show " + path("cmp/metrics.exr"));
+  EXPECT_EQ(none.code, 3) << none.out;
+  EXPECT_NE(none.out.find("without an embedded spec"), std::string::npos) << none.out;
+}
+
 TEST_F(Cli, SpecCheckReportsErrorsWithKeyPaths) {
   const std::string good = path("good.json");
   const std::string bad = path("bad.json");

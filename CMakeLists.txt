@@ -44,7 +44,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/DvrdiffModule.cmake)
 set(DVRDIFF_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Module dependency order (a module never includes one above it):
-#   core -> data, io, footprints -> raycast, splat -> render -> metrics -> cli
+#   core -> data, io, footprints -> raycast, splat -> render -> metrics -> explain -> cli
 add_subdirectory(core)
 add_subdirectory(data)
 add_subdirectory(io)
@@ -56,11 +56,12 @@ if(VolPack_FOUND)
 endif()
 add_subdirectory(render)
 add_subdirectory(metrics)
+add_subdirectory(explain)
 
 add_library(dvrdiff_all INTERFACE)
 target_link_libraries(dvrdiff_all INTERFACE
   dvrdiff::core dvrdiff::data dvrdiff::io dvrdiff::footprints
-  dvrdiff::raycast dvrdiff::splat dvrdiff::render dvrdiff::metrics)
+  dvrdiff::raycast dvrdiff::splat dvrdiff::render dvrdiff::metrics dvrdiff::explain)
 add_library(dvrdiff::dvrdiff ALIAS dvrdiff_all)
 
 add_subdirectory(cli)

@@ -1,0 +1,4 @@
+# explain: which spec items make two renderings differ, and how much of it each (Shapley).
+dvrdiff_module(explain
+  SOURCES groups.cpp explain.cpp evaluate.cpp format.cpp
+  DEPS dvrdiff::core dvrdiff::render dvrdiff::metrics)

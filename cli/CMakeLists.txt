@@ -14,7 +14,7 @@ add_custom_command(OUTPUT ${DVRDIFF_ACCURACY_STUDIES_CPP}
           -DFUNCTION=embedded_accuracy_studies -P ${PROJECT_SOURCE_DIR}/cmake/EmbedStudies.cmake
   DEPENDS ${DVRDIFF_ACCURACY_STUDY_FILES} ${PROJECT_SOURCE_DIR}/cmake/EmbedStudies.cmake
   COMMENT "Embedding the accuracy studies of studies/accuracy/" VERBATIM)
-add_executable(dvrdiff main.cpp cmd_data.cpp cmd_info.cpp cmd_spec.cpp cmd_render.cpp cmd_compare.cpp
+add_executable(dvrdiff main.cpp cmd_data.cpp cmd_info.cpp cmd_spec.cpp cmd_render.cpp cmd_compare.cpp cmd_explain.cpp
   study_file.cpp
   cmd_study.cpp exit_codes.cpp memory_limit.cpp output_names.cpp data_fit.cpp progress.cpp ${DVRDIFF_STUDIES_CPP}
   cmd_accuracy.cpp ${DVRDIFF_ACCURACY_STUDIES_CPP})

@@ -20,6 +20,7 @@ void add_presets_command(CLI::App& app, Command& chosen);
 void add_spec_command(CLI::App& app, Command& chosen);
 void add_render_command(CLI::App& app, Command& chosen);
 void add_compare_command(CLI::App& app, Command& chosen);
+void add_explain_command(CLI::App& app, Command& chosen);
 void add_study_command(CLI::App& app, Command& chosen);
 
 // Text of the exit-code table, shown in --help.

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   cli::add_spec_command(app, chosen);
   cli::add_render_command(app, chosen);
   cli::add_compare_command(app, chosen);
+  cli::add_explain_command(app, chosen);
   cli::add_study_command(app, chosen);
   try {
     app.parse(argc, argv);

@@ -1,0 +1,159 @@
+// dvrdiff explain: which spec items make two renderings differ, and how much of the
+// difference each carries (explain/explain.hpp); tables or JSON on stdout, and with -o a
+// folder with explain.json, explain.txt and the renderings along the path from A to B.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include <tbb/task_arena.h>
+
+#include "cli/commands.hpp"
+#include "cli/progress.hpp"
+#include "core/atomic_file.hpp"
+#include "core/error.hpp"
+#include "core/presets.hpp"
+#include "core/spec_json.hpp"
+#include "explain/explain.hpp"
+#include "io/png.hpp"
+
+namespace dvrdiff::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ExplainArgs {
+  std::vector<std::string> inputs;
+  std::vector<std::string> metrics;
+  std::size_t budget = 256;
+  int max_exact_groups = 8;
+  std::uint64_t seed = 1;
+  std::vector<std::string> sets, sets_a, sets_b;
+  int threads = 0;
+  std::string format = "text";
+  std::string output;
+};
+
+std::vector<std::string> split_metrics(const std::vector<std::string>& given) {
+  std::vector<std::string> out;
+  for (const auto& g : given) {
+    std::stringstream s(g);
+    std::string item;
+    while (std::getline(s, item, ','))
+      if (!item.empty()) out.push_back(item);
+  }
+  return out;
+}
+
+std::array<float, 3> background_of(const std::string& spec_json) {
+  const Spec s = spec_from_json(Json::parse(spec_json));
+  return {float(s.scene.background[0]), float(s.scene.background[1]), float(s.scene.background[2])};
+}
+
+int run_explain(const ExplainArgs& args, std::ostream& out) {
+  if (args.inputs.size() != 2)
+    throw Error(ErrorKind::Usage, "expected two inputs A B (presets or spec files), got " + std::to_string(args.inputs.size()));
+  explain::ExplainOptions options;
+  if (!args.metrics.empty()) options.metrics = split_metrics(args.metrics);
+  for (const auto& m : options.metrics) {
+    try {
+      explain::check_metric(m);
+    } catch (const Error& e) {
+      throw e.with_context("--metric");
+    }
+  }
+  options.budget = args.budget;
+  options.max_exact_groups = args.max_exact_groups;
+  options.seed = args.seed;
+  options.threads = args.threads;
+  options.keep_images = !args.output.empty();
+  std::optional<AtomicFolder> folder;
+  if (!args.output.empty()) folder.emplace(args.output, "explain");  // refused before any render
+
+  std::vector<std::string> sets_a = args.sets, sets_b = args.sets;
+  sets_a.insert(sets_a.end(), args.sets_a.begin(), args.sets_a.end());
+  sets_b.insert(sets_b.end(), args.sets_b.begin(), args.sets_b.end());
+  const Spec a = load_spec(args.inputs[0], sets_a);
+  const Spec b = load_spec(args.inputs[1], sets_b);
+  if (progress_shown())
+    options.progress = [](std::size_t done, std::size_t planned) {
+      progress_line("dvrdiff explain: render " + std::to_string(done) + " of " + std::to_string(planned));
+    };
+  const explain::ExplainResult result = explain::explain(a, b, options);
+
+  const std::string header = "dvrdiff explain " + args.inputs[0] + " " + args.inputs[1] + ": ";
+  const std::string text = header + explain::format_text(result);
+  Json j = explain::to_json(result);
+  j["a"] = args.inputs[0];
+  j["b"] = args.inputs[1];
+  if (folder) {
+    for (std::size_t i = 0; i + 1 < result.path.size(); ++i)
+      if (i > 0 && result.path[i].invalid.empty()) j["path"][i]["png"] = "path-" + std::to_string(i) + ".png";
+    if (!result.path.empty()) {
+      j["path"][0]["png"] = "A.png";
+      j["path"][result.path.size() - 1]["png"] = "B.png";
+    }
+    folder->build([&](const fs::path& dir) {
+      io::write_png(result.image_a, result.background_a, dir / "A.png", result.spec_a_json);
+      io::write_png(result.image_b, result.background_b, dir / "B.png", result.spec_b_json);
+      for (std::size_t i = 1; i + 1 < result.path.size(); ++i) {
+        const explain::PathStep& step = result.path[i];
+        if (!step.invalid.empty()) continue;
+        io::write_png(step.image, background_of(step.spec_json), dir / ("path-" + std::to_string(i) + ".png"),
+                      step.spec_json);
+      }
+      write_file_atomically(dir / "explain.json", json_dump(j, 2) + "\n");
+      write_file_atomically(dir / "explain.txt", text);
+    });
+    folder->commit();
+  }
+  if (args.format == "json") {
+    out << json_dump(j, 2) << "\n";
+  } else {
+    out << text;
+    if (folder) out << "wrote " << (fs::path(args.output) / "explain.txt").string() << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_explain_command(CLI::App& app, Command& chosen) {
+  auto a = std::make_shared<ExplainArgs>();
+  CLI::App* c = app.add_subcommand(
+      "explain", "which spec items make two renderings differ, and how much of it each (Shapley values)");
+  set_examples(c, {"dvrdiff explain levoy coherent-projection --set image.width=64 --set image.height=64",
+                   "dvrdiff explain levoy levoy --set-b reconstruction.sampling.pattern=CF --metric grey.mae,grey.rmse "
+                   "--format json -o levoy-cf"});
+  c->add_option("inputs", a->inputs, "A B: presets or spec files")->required();
+  c->add_option("--metric", a->metrics,
+                "metrics, comma-separated: " + explain::metric_syntax() + "; default grey.mae,nsd.0.95")
+      ->allow_extra_args(false);
+  c->add_option("--budget", a->budget, "the most renders (distinct specs), A and B included")
+      ->default_val(256)
+      ->check(CLI::Range(std::size_t{2}, std::size_t{1} << 20));
+  c->add_option("--max-exact-groups", a->max_exact_groups,
+                "exact Shapley values up to this many groups (and 2^k <= budget); sampled beyond")
+      ->default_val(8)
+      ->check(CLI::Range(1, 62));
+  c->add_option("--seed", a->seed, "seed of the permutation sampling")->default_val(1);
+  c->add_option("--set", a->sets, "override an item of both specs: path.to.key=value (repeatable)")
+      ->allow_extra_args(false);
+  c->add_option("--set-a", a->sets_a, "override an item of A's spec (repeatable)")->allow_extra_args(false);
+  c->add_option("--set-b", a->sets_b, "override an item of B's spec (repeatable)")->allow_extra_args(false);
+  c->add_option("--threads", a->threads, "worker threads (0: all)")->default_val(0)->check(CLI::Range(0, 1024));
+  c->add_option("--format", a->format, "what goes to stdout")->check(CLI::IsMember({"text", "json"}))->default_val("text");
+  c->add_option("-o,--output", a->output,
+                "folder for explain.json, explain.txt and A.png, path-N.png, B.png (new, empty, or written by "
+                "dvrdiff before: replaced whole)");
+  c->callback([a, &chosen] {
+    chosen.name = "explain";
+    chosen.run = [a] {
+      if (a->threads <= 0) return run_explain(*a, std::cout);
+      tbb::task_arena arena(a->threads);
+      return arena.execute([&] { return run_explain(*a, std::cout); });
+    };
+  });
+}
+
+}  // namespace dvrdiff::cli

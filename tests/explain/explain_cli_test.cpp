@@ -1,0 +1,81 @@
+// End to end: dvrdiff explain's text and JSON, its output folder, and its exit codes.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/process.hpp"
+
+namespace dvrdiff {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run_command;
+
+const std::string kCli = DVRDIFF_CLI_PATH;
+const std::string kSmall = " --set image.width=24 --set image.height=24 --set scene.volume.n=9 --set scene.volume.d=2";
+const std::string kPair = kCli + " explain levoy levoy --set-b reconstruction.sampling.step=0.5 --set-b pipeline_order=DATA" + kSmall;
+
+TEST(ExplainCli, TextNamesTheMetricsGroupsInteractionAndRenders) {
+  const auto r = run_command(kPair + " --metric grey.mae,nsd.0.5");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* s : {"grey.mae", "nsd.0.5", "reconstruction.sampling.step", "pipeline_order", "Shapley",
+                        "share", "interaction", "total", "renders: 4"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+}
+
+TEST(ExplainCli, JsonHasEachMetricWithItsGroupsAndTheRenders) {
+  const auto r = run_command(kPair + " --metric grey.mae,grey.rmse --format json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["renders"], 4);
+  EXPECT_TRUE(j["merged"].is_array());
+  for (const char* name : {"grey.mae", "grey.rmse"}) {
+    const auto& m = j["metrics"][name];
+    ASSERT_TRUE(m.is_object()) << name;
+    EXPECT_GT(m["total"].get<double>(), 0);
+    EXPECT_TRUE(m["interaction"].is_number());
+    ASSERT_EQ(m["groups"].size(), 2u);
+    double sum = 0;
+    for (const auto& g : m["groups"]) {
+      for (const char* key : {"items", "alone_from_a", "alone_from_b", "shapley", "share"})
+        EXPECT_TRUE(g.contains(key)) << key;
+      EXPECT_FALSE(g.contains("error"));  // exact
+      sum += g["shapley"].get<double>();
+    }
+    EXPECT_NEAR(sum, m["total"].get<double>(), 1e-9 * m["total"].get<double>());
+  }
+}
+
+TEST(ExplainCli, OutputFolderHasTheJsonTheTextAndThePictures) {
+  const fs::path dir = fs::temp_directory_path() / ("dvrdiff-explain-test-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const auto r = run_command(kPair + " --metric grey.mae -o " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"explain.json", "explain.txt", "A.png", "B.png", "path-1.png", ".dvrdiff-output"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  std::ifstream in(dir / "explain.txt");
+  std::stringstream text;
+  text << in.rdbuf();
+  EXPECT_NE(text.str().find("grey.mae"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(ExplainCli, AnUnknownMetricIsExitTwoNamingIt) {
+  const auto r = run_command(kPair + " --metric grey.mae,grey.mad 2>&1");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("grey.mad"), std::string::npos) << r.out;
+}
+
+TEST(ExplainCli, AMissingSpecFileIsExitThree) {
+  const auto r = run_command(kCli + " explain levoy /nonexistent/spec.json 2>&1");
+  EXPECT_EQ(r.code, 3) << r.out;
+  EXPECT_NE(r.out.find("/nonexistent/spec.json"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace dvrdiff

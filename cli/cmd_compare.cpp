@@ -1,6 +1,6 @@
 // dvrdiff compare: image- and data-level comparison of renderings given as specs, presets or
 // already-rendered EXR / deep-EXR files; prints the paper's Tables 8-9, writes difference
-// images, metric maps, metrics.exr, metrics.json and a self-contained report.html.
+// images, metric maps, metrics.exr, metrics.json and report.html.
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -633,6 +633,7 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
     ro.command_line = args.command_line;
     ro.alphas = alphas;
     ro.failed = failed;
+    ro.form = parse_enum<ReportForm>(kReportForms, args.report, "--report");
     write_report(dir / "report.html", report_inputs, pairs, ro);
   };
   if (folder) {
@@ -688,6 +689,16 @@ void add_compare_command(CLI::App& app, Command& chosen) {
   c->add_option("--threads", a->threads, "worker threads (0: all)")->default_val(0)->check(CLI::Range(0, 1024));
   add_max_memory_option(c, a->max_memory);
   add_fit_option(c, a->fit);
+  {
+    std::vector<std::string> forms;
+    std::string help = "the HTML report's form:";
+    for (const auto& f : kReportForms) {
+      forms.emplace_back(f.name);
+      help += std::string(" ") + std::string(f.name) + ": " + std::string(f.description) + ";";
+    }
+    help.back() = '.';
+    c->add_option("--report", a->report, help)->check(CLI::IsMember(forms))->default_val("folder");
+  }
   c->callback([a, &chosen] {
     chosen.name = "compare";
     std::string line = "dvrdiff compare";
@@ -698,6 +709,7 @@ void add_compare_command(CLI::App& app, Command& chosen) {
     for (const auto& s : a->sets_a) line += " --set-a " + s;
     for (const auto& s : a->sets_b) line += " --set-b " + s;
     if (a->pairing != "auto") line += " --pairing " + a->pairing;
+    if (a->report != "folder") line += " --report " + a->report;
     a->command_line = line;
     chosen.run = [a] {
       if (a->threads <= 0) return run_compare(*a);

@@ -24,6 +24,7 @@ struct CompareArgs {
   std::string max_memory;           // --max-memory as given (parse_record_limit); empty: default
   std::string fit;                  // --fit-tf: range, percentiles or empty
   bool no_maps = false;
+  std::string report = "folder";    // --report: folder | single (metrics::kReportForms)
   std::string command_line;
   // What the progress lines on a terminal start with (cli/progress.hpp); empty: "dvrdiff
   // compare:". A study names its comparison there.

@@ -2,6 +2,7 @@
 #include "metrics/report.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +17,7 @@
 #include "core/error.hpp"
 #include "core/version.hpp"
 #include "metrics/report_impl.hpp"
+#include "metrics/report_rays.hpp"
 
 namespace dvrdiff::metrics {
 namespace {
@@ -79,6 +81,31 @@ std::string read_bytes(const std::filesystem::path& p) {
 
 std::string data_uri(const std::filesystem::path& p) {
   return "data:image/png;base64," + base64(read_bytes(p));
+}
+
+// A figure's path relative to the report's folder, percent-encoded for a src attribute;
+// throws an Input error when the file is missing or outside the folder.
+std::string relative_url(const std::filesystem::path& figure, const std::filesystem::path& report_dir) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(figure, ec))
+    throw Error(ErrorKind::Input, figure.string() + ": cannot read the figure for the report");
+  const auto base = std::filesystem::weakly_canonical(report_dir.empty() ? "." : report_dir, ec);
+  const auto rel = std::filesystem::weakly_canonical(figure, ec).lexically_relative(base);
+  const std::string text = rel.generic_string();
+  if (rel.empty() || text.starts_with(".."))
+    throw Error(ErrorKind::Input, figure.string() + ": the figure is outside the report's folder " +
+                                      report_dir.string() + " (use the single-file form)");
+  std::string out;
+  for (const unsigned char c : text) {
+    if (std::isalnum(c) || c == '.' || c == '_' || c == '-' || c == '/') {
+      out += char(c);
+    } else {
+      char buf[4];
+      std::snprintf(buf, sizeof buf, "%%%02X", c);
+      out += buf;
+    }
+  }
+  return out;
 }
 
 std::string nsd_text(const Summary& s) {
@@ -533,130 +560,6 @@ std::vector<SpecRow> spec_rows(const std::vector<std::string>& spec_jsons) {
 
 namespace {
 
-// The ray viewer's inline data: for the chosen pixels, every input's records (t0, t1, r, g,
-// b, a, acc per record) and, per pair and alpha, NS, NSD and Corr at that pixel.
-std::string ray_data_json(const std::vector<ReportInput>& inputs, const std::vector<PairResult>& pairs,
-                          const ReportOptions& options, int& cell_out) {
-  int w = 0, h = 0;
-  for (const auto& in : inputs)
-    if (in.records) {
-      w = in.records->width();
-      h = in.records->height();
-    }
-  cell_out = 1;
-  if (w == 0) return "null";
-  auto cost = [&](int s) {
-    std::size_t total = 0;
-    for (int cy = 0; cy * s < h; ++cy)
-      for (int cx = 0; cx * s < w; ++cx) {
-        const int x = std::min(w - 1, cx * s + s / 2), y = std::min(h - 1, cy * s + s / 2);
-        for (const auto& in : inputs)
-          if (in.records) total += in.records->count(std::size_t(y) * std::size_t(w) + std::size_t(x));
-      }
-    return total;
-  };
-  std::size_t all = 0;
-  for (const auto& in : inputs)
-    if (in.records) all += in.records->total();
-  int s = std::max(1, int(std::floor(std::sqrt(double(all) / double(std::max<std::size_t>(options.ray_record_budget, 1))))));
-  while (s < std::max(w, h) && cost(s) > options.ray_record_budget) ++s;
-  cell_out = s;
-  std::vector<std::size_t> chosen;
-  for (int cy = 0; cy * s < h; ++cy)
-    for (int cx = 0; cx * s < w; ++cx) {
-      const int x = std::min(w - 1, cx * s + s / 2), y = std::min(h - 1, cy * s + s / 2);
-      const std::size_t p = std::size_t(y) * std::size_t(w) + std::size_t(x);
-      bool any = false;
-      for (const auto& in : inputs)
-        if (in.records && in.records->count(p) > 0) any = true;
-      if (any) chosen.push_back(p);
-    }
-  std::string out;
-  out.reserve(1 << 20);
-  char buf[64];
-  auto num = [&](double v) {
-    if (!std::isfinite(v)) {
-      out += "null";
-      return;
-    }
-    std::snprintf(buf, sizeof buf, "%.6g", v);
-    out += buf;
-  };
-  out += "{\"w\":" + std::to_string(w) + ",\"h\":" + std::to_string(h) + ",\"cell\":" + std::to_string(s) +
-         ",\"alphas\":[";
-  for (std::size_t i = 0; i < options.alphas.size(); ++i) {
-    if (i) out += ",";
-    num(options.alphas[i]);
-  }
-  out += "],\"inputs\":{";
-  bool first_in = true;
-  for (const auto& in : inputs) {
-    if (!in.records) continue;
-    if (!first_in) out += ",";
-    first_in = false;
-    out += "\"" + in.label + "\":{";
-    bool first_p = true;
-    for (const std::size_t p : chosen) {
-      const auto recs = in.records->pixel(p);
-      if (recs.empty()) continue;
-      if (!first_p) out += ",";
-      first_p = false;
-      out += '"';
-      out += std::to_string(p);
-      out += "\":[";
-      bool first_r = true;
-      for (const auto& r : recs) {
-        for (const double v : {double(r.t0), double(r.t1), double(r.r), double(r.g), double(r.b),
-                               double(r.alpha), double(r.accumulated_alpha)}) {
-          if (!first_r) out += ",";
-          first_r = false;
-          num(v);
-        }
-      }
-      out += "]";
-    }
-    out += "}";
-  }
-  out += "},\"pairs\":[";
-  for (std::size_t k = 0; k < pairs.size(); ++k) {
-    const auto& pr = pairs[k];
-    if (k) out += ",";
-    out += "{\"test\":\"" + pr.test->label + "\",\"ref\":\"" + pr.reference->label + "\",\"pairing\":\"" +
-           std::string(pr.has_data ? pairing_name(pr.data.pairing) : "none") + "\",\"px\":{";
-    if (pr.has_data) {
-      bool first_p = true;
-      for (const std::size_t p : chosen) {
-        if (!first_p) out += ",";
-        first_p = false;
-        out += '"';
-      out += std::to_string(p);
-      out += "\":[";
-        for (std::size_t ai = 0; ai < pr.data.alphas.size(); ++ai) {
-          const auto& ac = pr.data.alphas[ai];
-          if (ai) out += ",";
-          out += "[";
-          num(ac.a.ns[p] >= 0 ? double(ac.a.ns[p]) : NAN);
-          out += ",";
-          num(ac.b.ns[p] >= 0 ? double(ac.b.ns[p]) : NAN);
-          out += ",";
-          num(ac.a.depth[p]);
-          out += ",";
-          num(ac.b.depth[p]);
-          for (const Channel c : kChannels) {
-            out += ",";
-            num(ac[c].map[p]);
-          }
-          out += "]";
-        }
-        out += "]";
-      }
-    }
-    out += "}}";
-  }
-  out += "]}";
-  return out;
-}
-
 std::string image_table(const PairResult& p) {
   std::ostringstream o;
   o << "<table class=\"metrics\"><caption>Image level (as the paper's Table 8): |" << html_escape(p.test->label)
@@ -825,6 +728,30 @@ std::string bar_chart_svg(const std::vector<PairResult>& pairs) {
 
 void write_report(const std::filesystem::path& path, const std::vector<ReportInput>& inputs,
                   const std::vector<PairResult>& pairs, const ReportOptions& options) {
+  const bool single = options.form == ReportForm::Single;
+  auto src = [&](const std::filesystem::path& figure) {
+    return single ? data_uri(figure) : relative_url(figure, path.parent_path());
+  };
+  // Every figure first, so that a missing one stops the report before any file is written.
+  std::map<std::filesystem::path, std::string> sources;
+  for (const auto& p : pairs)
+    for (const auto& f : p.figures)
+      for (const auto* fig : {&f.rainbow, &f.viridis})
+        if (!fig->empty() && !sources.count(*fig)) sources[*fig] = src(*fig);
+  const detail::RayViewerData rays = detail::ray_viewer_data(path, inputs, pairs, options);
+  std::string form_note;
+  if (rays.json == "null")
+    form_note = "No input has sample records: the ray viewer has nothing to show.";
+  else if (!single)
+    form_note = "Every pixel can be inspected: its records are read from rays/ beside this file when you click "
+                "(keep the folder together).";
+  else if (rays.cell > 1)
+    form_note = "This single-file report holds the records of the centre pixel of every " + std::to_string(rays.cell) +
+                "&times;" + std::to_string(rays.cell) +
+                " cell only: a click shows the centre pixel of its cell. <code>dvrdiff compare --report folder</code> "
+                "writes a report in which every pixel can be inspected.";
+  else
+    form_note = "Every pixel can be inspected (all records are in this file).";
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>" << html_escape(options.title)
     << "</title>\n<style>" << kReportCss << "</style></head>\n<body>\n";
@@ -886,11 +813,12 @@ void write_report(const std::filesystem::path& path, const std::vector<ReportInp
     h << meaning_box(p) << image_table(p) << "\n" << data_table(p) << "\n";
     // Pickable images: the two renderings and |A - B|.
     h << "<h3>Renderings and the ray viewer</h3><p class=\"note\">Click a pixel of either rendering or of the "
-         "difference to see the sample records along its ray.</p><div class=\"pick-row\">";
+         "difference to see the sample records along its ray. "
+      << form_note << "</p><div class=\"pick-row\">";
     for (const auto& f : p.figures) {
       if (f.group != "renderings") continue;
       h << "<figure><div class=\"pickwrap\"><img class=\"pick\" data-pair=\"" << k << "\" alt=\"" << html_escape(f.title)
-        << "\" src=\"" << data_uri(f.rainbow) << "\"><div class=\"marker\"></div></div><figcaption>"
+        << "\" src=\"" << sources[f.rainbow] << "\"><div class=\"marker\"></div></div><figcaption>"
         << html_escape(f.title) << "</figcaption></figure>";
     }
     h << "</div><div class=\"viewer\" id=\"viewer-" << k << "\"><p class=\"note\">No pixel selected.</p></div>\n";
@@ -903,9 +831,9 @@ void write_report(const std::filesystem::path& path, const std::vector<ReportInp
         h << "<h3>" << html_escape(group) << "</h3><div class=\"maps\">";
       }
       h << "<figure>";
-      h << "<img class=\"map rainbow\" alt=\"" << html_escape(f.title) << "\" src=\"" << data_uri(f.rainbow) << "\">";
+      h << "<img class=\"map rainbow\" alt=\"" << html_escape(f.title) << "\" src=\"" << sources[f.rainbow] << "\">";
       if (!f.viridis.empty())
-        h << "<img class=\"map viridis\" alt=\"" << html_escape(f.title) << " (viridis)\" src=\"" << data_uri(f.viridis)
+        h << "<img class=\"map viridis\" alt=\"" << html_escape(f.title) << " (viridis)\" src=\"" << sources[f.viridis]
           << "\">";
       h << "<figcaption>" << html_escape(f.title) << "</figcaption></figure>";
     }
@@ -913,9 +841,7 @@ void write_report(const std::filesystem::path& path, const std::vector<ReportInp
     h << "</section>\n";
   }
   h << "<h2>Tables as text</h2><pre class=\"table\">" << html_escape(format_text(pairs, options.alphas)) << "</pre>\n";
-  int cell = 1;
-  const std::string rays = ray_data_json(inputs, pairs, options, cell);
-  h << "<script type=\"application/json\" id=\"raydata\">" << script_safe(rays) << "</script>\n";
+  h << "<script type=\"application/json\" id=\"raydata\">" << script_safe(rays.json) << "</script>\n";
   h << "<script>" << kReportJs << "</script>\n</body></html>\n";
   write_file_atomically(path, h.str());
 }

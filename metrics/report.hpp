@@ -1,14 +1,14 @@
-// Reports of a comparison: the paper-style tables as text and JSON, and one self-contained
-// HTML file (images as base64 PNG data URIs, inline script and data, no network) with the
-// tables, the images and metric maps, the specs side by side with their differences
-// highlighted, and a ray viewer: click a pixel to see both renderings' sample records along
-// its ray plotted against depth.
+// Reports of a comparison: the paper-style tables as text and JSON, and an HTML page (no
+// network) with the tables, the images and metric maps, the specs side by side with their
+// differences highlighted, and a ray viewer: click a pixel to see both renderings' sample
+// records along its ray plotted against depth. The page comes in two forms (ReportForm).
 #pragma once
 
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "core/enum_table.hpp"
 #include "core/image.hpp"
 #include "core/json_reader.hpp"
 #include "core/sample_records.hpp"
@@ -96,19 +96,38 @@ std::string format_text(const std::vector<PairResult>& pairs, const std::vector<
 // Everything in the tables as JSON (schema: docs/compare.md).
 Json to_json(const std::vector<PairResult>& pairs, const std::vector<double>& alphas);
 
+// The two forms of the HTML report.
+enum class ReportForm { Folder, Single };
+inline constexpr EnumEntry<ReportForm> kReportForms[] = {
+    {ReportForm::Folder, "folder",
+     "report.html refers to the PNGs beside it; every pixel's rays in rays/, loaded on a click"},
+    {ReportForm::Single, "single",
+     "one self-contained file (PNGs inline, the centre pixel of each cell of a coarse grid)"},
+};
+
 struct ReportOptions {
   std::string title = "dvrdiff compare";
   std::string command_line;         // shown at the top
   std::vector<double> alphas;       // the thresholds of the comparison
   std::vector<std::string> failed;  // --fail-above bounds that were exceeded, as text
-  // At most this many records (all inputs together) go into the ray viewer's inline data;
-  // above it the viewer offers the centre pixel of every cell of a coarse grid, the
-  // smallest grid (cells of s x s pixels) that fits.
+  ReportForm form = ReportForm::Folder;
+  // Single form: at most this many records (all inputs together) go into the ray viewer's
+  // inline data; above it the viewer offers the centre pixel of every cell of a coarse grid,
+  // the smallest grid (cells of s x s pixels) that fits.
   std::size_t ray_record_budget = 150000;
+  // A pixel with more records than this is shown (and, in the folder form, stored) as this
+  // many depth-ordered groups of consecutive records (ray_entries in report_rays.hpp); 0:
+  // every record alone. The pixel's metrics in the viewer are exact either way.
+  std::size_t ray_groups = 32;
+  // Folder form: image rows per side file rays/band-NNNN.js.
+  int ray_band_rows = 16;
 };
 
-// Writes the HTML report atomically. Figures' PNG files are read and embedded. Throws an
-// Output error naming `path`, or an Input error naming a figure that cannot be read.
+// Writes the HTML report atomically. Folder form: the page refers to the figures by their
+// path relative to its folder (they must be inside it) and the ray viewer's side files go
+// to rays/ beside it. Single form: the figures' PNG files are read and embedded. Throws an
+// Output error naming `path`, or an Input error naming a figure that cannot be read (or, in
+// the folder form, is missing or outside the report's folder); nothing is written then.
 void write_report(const std::filesystem::path& path, const std::vector<ReportInput>& inputs,
                   const std::vector<PairResult>& pairs, const ReportOptions& options);
 

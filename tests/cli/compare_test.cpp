@@ -3,12 +3,15 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "io/deep_exr.hpp"
+#include "metrics/report_rays.hpp"
 #include "tests/support/process.hpp"
 
 namespace dvrdiff {
@@ -74,13 +77,76 @@ TEST(Compare, ARenderingWithItself) {
   }
   EXPECT_EQ(pair["image"]["channels"]["grey"]["mae"], 0.0);
   EXPECT_TRUE(pair["image"]["channels"]["grey"]["psnr_db"].is_null()) << "identical: infinite PSNR";
-  // The report is one file: images inline, no external references.
+  // The folder report (the default) refers to the PNGs beside it and reads its rays from rays/.
   const std::string html = read(dir / "report.html");
-  EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);
+  EXPECT_EQ(html.find("data:image/png;base64,"), std::string::npos);
+  EXPECT_NE(html.find("src=\"A.png\""), std::string::npos);
+  EXPECT_NE(html.find("src=\"nsd_0.75_viridis.png\""), std::string::npos);
   EXPECT_EQ(html.find("src=\"http"), std::string::npos);
   EXPECT_EQ(html.find("src=\"file"), std::string::npos);
   EXPECT_NE(html.find("Pairing: index"), std::string::npos);
   EXPECT_NE(html.find("id=\"raydata\""), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "rays" / "band-0000.js"));
+  EXPECT_TRUE(fs::exists(dir / "rays" / "band-0001.js")) << "24 rows in bands of 16";
+  EXPECT_FALSE(fs::exists(dir / "rays" / "band-0002.js"));
+}
+
+TEST(Compare, SingleReportIsOneSelfContainedFile) {
+  const TempDir tmp("single");
+  const fs::path& dir = tmp.path;
+  const auto r = run_command(kCli + " compare levoy levoy" + kSmall + kLow + " --report single -o " + dir.string() + " 2>&1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const std::string html = read(dir / "report.html");
+  EXPECT_NE(html.find("data:image/png;base64,"), std::string::npos);
+  EXPECT_EQ(html.find("src=\"A.png\""), std::string::npos);
+  EXPECT_EQ(html.find("rays/"), html.find("rays/band-")) << "the page names no side file but in its loader";
+  EXPECT_FALSE(fs::exists(dir / "rays"));
+  EXPECT_NE(html.find("\"form\":\"single\""), std::string::npos);
+  EXPECT_NE(html.find("--report single"), std::string::npos) << "the command line at the top says so";
+  EXPECT_EQ(run_command(kCli + " compare levoy levoy --report zip 2>&1").code, 2);
+}
+
+// The side files of the folder report hold every pixel of an input with records, each with
+// its record count and, for a pixel of more than 32 records, 32 groups whose last
+// accumulated opacity is the pixel's last record's, bit for bit.
+TEST(Compare, FolderReportSideFilesHoldEveryPixel) {
+  const TempDir tmp("sidefiles");
+  const fs::path& dir = tmp.path;
+  const std::string a = (dir / "a.exr").string(), rec = (dir / "a_rec.exr").string();
+  ASSERT_EQ(run_command(kCli + " render splatting" + kSmall + " -o " + a + " --records " + rec).code, 0);
+  const auto r = run_command(kCli + " compare " + a + "+" + rec + " levoy" + kSmall + " -o " + (dir / "out").string() +
+                             " 2>&1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const SampleRecords records = io::read_deep_exr(rec).records;
+  EXPECT_LT(fs::file_size(dir / "out" / "report.html"), 200u * 1000u);
+  std::size_t pixels = 0, grouped = 0, with = 0;
+  for (int band = 0; band < 2; ++band) {
+    std::string text = read(dir / "out" / "rays" / metrics::detail::ray_band_name(band));
+    const std::string call = "dvrdiffRays(" + std::to_string(band) + ",";
+    ASSERT_EQ(text.rfind(call, 0), 0u);
+    const auto j = nlohmann::json::parse(text.substr(call.size(), text.rfind(");") - call.size()));
+    const auto& in = j["inputs"]["A"];
+    const std::string bytes = metrics::base64_decode(in["acc"].get<std::string>());
+    std::vector<float> acc(bytes.size() / 4);
+    std::memcpy(acc.data(), bytes.data(), acc.size() * 4);
+    const std::size_t y0 = j["y0"].get<std::size_t>();
+    std::size_t at = 0;
+    for (std::size_t i = 0; i < in["count"].size(); ++i, ++pixels) {
+      const std::size_t p = y0 * 24 + i, n = in["count"][i].get<std::size_t>();
+      ASSERT_EQ(n, records.count(p)) << "pixel " << p;
+      const std::size_t m = std::min<std::size_t>(n, 32);
+      grouped += n > 32;
+      with += n > 0;
+      if (n) {
+        EXPECT_EQ(acc[at + m - 1], records.pixel(p).back().accumulated_alpha) << "pixel " << p;
+      }
+      at += m;
+    }
+    EXPECT_EQ(acc.size(), at) << "one accumulated opacity per entry";
+  }
+  EXPECT_EQ(pixels, 24u * 24u) << "every pixel";
+  EXPECT_GT(with, 100u);
+  EXPECT_GT(grouped, 0u) << "splats overlap: some pixel has more than 32 records";
 }
 
 TEST(Compare, CellFaceAgainstRegularSamplingIsRegistered) {
@@ -197,32 +263,61 @@ TEST(Compare, EveryInputAgainstAReference) {
   EXPECT_EQ(s.out.find("A - A"), std::string::npos);
 }
 
-TEST(Compare, ReportOpensInHeadlessChromium) {
+// The verdict of report.html's self-test (report.html#selftest...) in headless Chromium, or
+// empty when no browser is installed; `dom` gets the page as the browser left it.
+std::string chromium_selftest(const fs::path& dir, const std::string& hash, std::string& dom) {
   std::string browser;
   for (const char* b : {"chromium", "chromium-browser", "google-chrome"})
     if (test::have_command(b)) {
       browser = b;
       break;
     }
-  if (browser.empty()) GTEST_SKIP() << "chromium is not installed (apt-get install chromium): report check skipped";
-  const TempDir tmp("chromium");
+  if (browser.empty()) return "";
+  const std::string url = "file://" + fs::absolute(dir / "report.html").string() + hash;
+  dom = run_command(browser +
+                    " --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run"
+                    " --user-data-dir=" + (dir / "profile").string() +
+                    " --virtual-time-budget=15000 --dump-dom '" + url + "' 2>/dev/null")
+            .out;
+  const auto at = dom.find("data-selftest=\"");
+  if (at == std::string::npos) return "the page's script did not run: " + dom.substr(0, 2000);
+  return dom.substr(at + 15, dom.find('"', at + 15) - at - 15);
+}
+
+TEST(Compare, ReportOpensInHeadlessChromium) {
+  if (!test::have_command("chromium") && !test::have_command("chromium-browser") && !test::have_command("google-chrome"))
+    GTEST_SKIP() << "chromium is not installed (apt-get install chromium): report check skipped";
+  for (const char* form : {"folder", "single"}) {
+    SCOPED_TRACE(form);
+    const TempDir tmp(std::string("chromium-") + form);
+    const fs::path& dir = tmp.path;
+    ASSERT_EQ(run_command(kCli + " compare levoy levoy" + kSmall +
+                          " --set view.eye=[1.6,1.3,2.5] --set-b reconstruction.sampling.pattern=CF -o " +
+                          dir.string() + kLow + " --report " + form)
+                  .code,
+              0);
+    std::string dom;
+    EXPECT_EQ(chromium_selftest(dir, "#selftest", dom), "ok: 1 ray viewers");
+    // The ray viewer drew its plots into the page.
+    EXPECT_NE(dom.find("class=\"plot lanes\""), std::string::npos);
+    EXPECT_NE(dom.find("class=\"plot acc\""), std::string::npos);
+    EXPECT_NE(dom.find("accumulated opacity"), std::string::npos);
+  }
+}
+
+// In the folder report a click on any pixel shows that pixel, not the centre of a cell:
+// splatting against levoy, where pixels have more than 32 records, clicked at (13, 6).
+TEST(Compare, FolderReportShowsTheExactPixelClicked) {
+  if (!test::have_command("chromium") && !test::have_command("chromium-browser") && !test::have_command("google-chrome"))
+    GTEST_SKIP() << "chromium is not installed (apt-get install chromium): report check skipped";
+  const TempDir tmp("chromium-pixel");
   const fs::path& dir = tmp.path;
-  ASSERT_EQ(run_command(kCli + " compare levoy levoy" + kSmall +
-                        " --set view.eye=[1.6,1.3,2.5] --set-b reconstruction.sampling.pattern=CF -o " + dir.string() + kLow)
-                .code,
-            0);
-  const std::string url = "file://" + fs::absolute(dir / "report.html").string() + "#selftest";
-  const auto r = run_command(browser +
-                             " --headless --no-sandbox --disable-gpu --disable-dev-shm-usage --no-first-run"
-                             " --user-data-dir=" + (dir / "profile").string() +
-                             " --virtual-time-budget=15000 --dump-dom '" + url + "' 2>/dev/null");
-  ASSERT_NE(r.out.find("data-selftest="), std::string::npos) << "the page's script did not run:\n"
-                                                             << r.out.substr(0, 2000);
-  EXPECT_NE(r.out.find("data-selftest=\"ok: 1 ray viewers\""), std::string::npos)
-      << r.out.substr(r.out.find("data-selftest="), 600);
-  // The ray viewer drew its plots into the page.
-  EXPECT_NE(r.out.find("class=\"plot\""), std::string::npos);
-  EXPECT_NE(r.out.find("accumulated opacity"), std::string::npos);
+  ASSERT_EQ(run_command(kCli + " compare splatting levoy" + kSmall + " -o " + dir.string()).code, 0);
+  std::string dom;
+  EXPECT_EQ(chromium_selftest(dir, "#selftest=13,6", dom), "ok: 1 ray viewers");
+  EXPECT_NE(dom.find("data-pixel=\"13,6\""), std::string::npos);
+  EXPECT_NE(dom.find("Pixel (13, 6): A has "), std::string::npos);
+  EXPECT_NE(dom.find("groups of consecutive records"), std::string::npos) << "splats overlap at that pixel";
 }
 
 }  // namespace

@@ -299,6 +299,7 @@ TEST(Html, SelfContainedWithFiguresAndRayData) {
   ReportOptions o;
   o.alphas = {0.9, 0.95};
   o.failed = {"A - B: mae = 3 > 2"};
+  o.form = ReportForm::Single;
   write_report(dir / "r.html", {f.ia, f.ib}, {f.pair}, o);
   std::ifstream in(dir / "r.html");
   std::stringstream s;

@@ -490,8 +490,15 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
     if (l->rendered && !cut_at_alpha(*l)) order.push_back(l.get());
   for (auto& l : loaded)
     if (cut_at_alpha(*l) && ray_cast(*l)) order.push_back(l.get());
-  for (auto& l : loaded)
-    if (cut_at_alpha(*l) && !ray_cast(*l) && partners_of(l.get()).size() == 1) order.push_back(l.get());
+  // Of two object-order inputs the first may be rendered again: cell projection first, its
+  // frames being cheaper than splatting's (one record per cell and pixel, not per splat).
+  auto cells = [](const Loaded& l) {
+    return l.spec->reconstruction.footprint.profile == FootprintProfile::CellProjection;
+  };
+  for (const bool cell_pass : {true, false})
+    for (auto& l : loaded)
+      if (cut_at_alpha(*l) && !ray_cast(*l) && cells(*l) == cell_pass && partners_of(l.get()).size() == 1)
+        order.push_back(l.get());
   for (auto& l : loaded)
     if (cut_at_alpha(*l) && !ray_cast(*l) && partners_of(l.get()).size() > 1) order.push_back(l.get());
   // Rendered before any partner has records, an input keeps its own records' window at

@@ -9,11 +9,13 @@
 #include <tbb/task_arena.h>
 
 #include "cli/commands.hpp"
+#include "cli/data_fit.hpp"
 #include "cli/progress.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/presets.hpp"
 #include "core/spec_json.hpp"
+#include "data/generators.hpp"
 #include "explain/explain.hpp"
 #include "io/png.hpp"
 
@@ -32,6 +34,7 @@ struct ExplainArgs {
   int threads = 0;
   std::string format = "text";
   std::string output;
+  std::string fit;  // --fit-tf
 };
 
 std::vector<std::string> split_metrics(const std::vector<std::string>& given) {
@@ -73,12 +76,13 @@ int run_explain(const ExplainArgs& args, std::ostream& out) {
   std::vector<std::string> sets_a = args.sets, sets_b = args.sets;
   sets_a.insert(sets_a.end(), args.sets_a.begin(), args.sets_a.end());
   sets_b.insert(sets_b.end(), args.sets_b.begin(), args.sets_b.end());
-  const Spec a = load_spec(args.inputs[0], sets_a);
-  const Spec b = load_spec(args.inputs[1], sets_b);
-  if (progress_shown())
-    options.progress = [](std::size_t done, std::size_t planned) {
-      progress_line("dvrdiff explain: render " + std::to_string(done) + " of " + std::to_string(planned));
-    };
+  Spec a = load_spec(args.inputs[0], sets_a);
+  Spec b = load_spec(args.inputs[1], sets_b);
+  // --fit-tf and the warnings of render/advice.hpp, for each input's own volume (the
+  // intermediate specs take the fitted classification of the side they switch to).
+  fit_and_advise(a, data::make_volume(a.scene.volume), args.fit, "dvrdiff explain: A (" + args.inputs[0] + ")");
+  fit_and_advise(b, data::make_volume(b.scene.volume), args.fit, "dvrdiff explain: B (" + args.inputs[1] + ")");
+  options.progress = progress_bar("dvrdiff explain: rendering the intermediate specs:");
   const explain::ExplainResult result = explain::explain(a, b, options);
 
   const std::string header = "dvrdiff explain " + args.inputs[0] + " " + args.inputs[1] + ": ";
@@ -142,6 +146,7 @@ void add_explain_command(CLI::App& app, Command& chosen) {
   c->add_option("--set-a", a->sets_a, "override an item of A's spec (repeatable)")->allow_extra_args(false);
   c->add_option("--set-b", a->sets_b, "override an item of B's spec (repeatable)")->allow_extra_args(false);
   c->add_option("--threads", a->threads, "worker threads (0: all)")->default_val(0)->check(CLI::Range(0, 1024));
+  add_fit_option(c, a->fit);
   c->add_option("--format", a->format, "what goes to stdout")->check(CLI::IsMember({"text", "json"}))->default_val("text");
   c->add_option("-o,--output", a->output,
                 "folder for explain.json, explain.txt and A.png, path-N.png, B.png (new, empty, or written by "

@@ -79,3 +79,29 @@ TEST(ExplainCli, AMissingSpecFileIsExitThree) {
 
 }  // namespace
 }  // namespace dvrdiff
+
+namespace dvrdiff {
+namespace {
+
+// --fit-tf fits both inputs' classifications to their volumes before anything is explained
+// (a checkerboard of 0 .. 100: the transfer function's 0 .. 255 onto it), and A as rendered
+// carries the fitted spec; a bad mode is exit 2.
+TEST(ExplainCli, FitTfFitsBothInputs) {
+  const fs::path dir = fs::temp_directory_path() / ("dvrdiff-explain-fit-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string cmd = kCli + " explain levoy levoy --set-b pipeline_order=DATA --set scene.volume.high=100" +
+                          " --set image.width=16 --set image.height=16 --metric grey.mae";
+  const auto r = run_command(cmd + " --fit-tf range -o " + dir.string() + " 2>&1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* who : {"dvrdiff explain: A (levoy): classification values 0 .. 255 mapped onto 0 .. 100",
+                          "dvrdiff explain: B (levoy): classification values 0 .. 255 mapped onto 0 .. 100"})
+    EXPECT_NE(r.out.find(who), std::string::npos) << r.out;
+  const auto shown = run_command(kCli + " spec show " + (dir / "A.png").string());
+  ASSERT_EQ(shown.code, 0) << shown.out;
+  EXPECT_EQ(nlohmann::json::parse(shown.out)["classification"]["opacity"][1][0], 100.0);
+  fs::remove_all(dir);
+  EXPECT_EQ(run_command(cmd + " --fit-tf median 2>&1").code, 2);
+}
+
+}  // namespace
+}  // namespace dvrdiff

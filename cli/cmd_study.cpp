@@ -68,6 +68,7 @@ struct RunArgs {
   int threads = 0;
   std::string max_memory;  // --max-memory as given (parse_record_limit)
   std::string fit;         // --fit-tf: range, percentiles or empty
+  std::string report = "single";  // --report: the form of each comparison's report
   std::vector<std::string> only;
 };
 
@@ -273,6 +274,7 @@ void write_study(const Study& study, const RunArgs& a, const std::set<std::strin
     if (!wanted(a, c.name)) continue;
     CompareArgs args;
     args.progress = progress("comparison " + c.name);
+    args.report = a.report;
     for (const auto& id : c.inputs) {
       args.inputs.push_back(spec_files[id].string());
       args.labels.push_back(id);
@@ -405,6 +407,11 @@ void add_study_command(CLI::App& app, Command& chosen) {
   r->add_option("--threads", run->threads, "worker threads (0: all)")->default_val(0)->check(CLI::Range(0, 1024));
   add_max_memory_option(r, run->max_memory);
   add_fit_option(r, run->fit);
+  r->add_option("--report", run->report,
+                "each comparison's report: single (one file, the ray viewer at cell centres) or folder (every "
+                "pixel's rays in side files, tens of MB per comparison)")
+      ->check(CLI::IsMember({"single", "folder"}))
+      ->default_val("single");
   r->add_option("--only", run->only, "run only these comparisons (repeatable)");
   r->callback([run, &chosen] {
     chosen.name = "study run";

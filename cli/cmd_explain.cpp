@@ -108,6 +108,11 @@ int run_explain(const ExplainArgs& args, std::ostream& out) {
       }
       write_file_atomically(dir / "explain.json", json_dump(j, 2) + "\n");
       write_file_atomically(dir / "explain.txt", text);
+      std::vector<std::string> pngs(result.path.size());
+      for (std::size_t i = 0; i < result.path.size(); ++i)
+        if (j["path"][i].contains("png")) pngs[i] = j["path"][i]["png"].get<std::string>();
+      write_file_atomically(dir / "explain.html",
+                            explain::format_html(result, "dvrdiff explain " + args.inputs[0] + " " + args.inputs[1], pngs));
     });
     folder->commit();
   }

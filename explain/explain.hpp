@@ -122,5 +122,11 @@ ExplainResult explain(const Spec& a, const Spec& b, const ExplainOptions& option
 // The text tables (one per metric) and the JSON of a result (docs/explain.md).
 std::string format_text(const ExplainResult& result);
 Json to_json(const ExplainResult& result);
+// An HTML page of the result: the groups, per metric a bar chart of the Shapley values (with
+// ± one standard error when sampled, the total dashed) and the table, and the renderings along
+// the path from A to B, path_pngs[i] being the picture of result.path[i] (relative to the
+// page; empty: none).
+std::string format_html(const ExplainResult& result, const std::string& title,
+                        const std::vector<std::string>& path_pngs);
 
 }  // namespace dvrdiff::explain

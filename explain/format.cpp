@@ -1,4 +1,5 @@
 // The text tables and the JSON of an explanation (docs/explain.md).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -32,7 +33,119 @@ std::string method(const ExplainResult& r) {
   return "Shapley values sampled over " + std::to_string(r.permutations) + " permutations (± one standard error)";
 }
 
+std::string html_escape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else if (c == '"') out += "&quot;";
+    else out += c;
+  }
+  return out;
+}
+
+// One metric's Shapley values as horizontal bars (with ± one standard error when sampled)
+// about a zero line, on a scale that holds the largest |value| and the total (dashed).
+std::string shapley_bars(const ExplainResult& r, const MetricResult& m) {
+  const int W = 720, L = 260, R = 20, row = 22, top = 24;
+  const int H = top + row * int(m.groups.size()) + 24;
+  double scale = std::abs(m.total);
+  for (const GroupValue& gv : m.groups) scale = std::max(scale, std::abs(gv.shapley) + gv.error.value_or(0.0));
+  if (!(scale > 0)) scale = 1;
+  const double zero = L + 0.5 * (W - L - R), half = 0.5 * (W - L - R);
+  auto X = [&](double v) { return zero + v / scale * half; };
+  std::ostringstream o;
+  o << "<svg class=\"bars\" width=\"" << W << "\" height=\"" << H << "\" role=\"img\" aria-label=\"Shapley values of "
+    << html_escape(m.name) << "\">";
+  o << "<line x1=\"" << zero << "\" x2=\"" << zero << "\" y1=\"" << top - 6 << "\" y2=\"" << H - 18
+    << "\" stroke=\"#666\"/>";
+  o << "<line class=\"total\" x1=\"" << X(m.total) << "\" x2=\"" << X(m.total) << "\" y1=\"" << top - 6 << "\" y2=\""
+    << H - 18 << "\" stroke=\"#d62728\" stroke-dasharray=\"4 3\"/>";
+  o << "<text x=\"" << X(m.total) << "\" y=\"" << top - 10 << "\" font-size=\"11\" text-anchor=\"middle\" fill=\"#d62728\">total "
+    << fixed(m.total, 3) << "</text>";
+  int y = top;
+  for (const GroupValue& gv : m.groups) {
+    const double x0 = std::min(X(0), X(gv.shapley)), x1 = std::max(X(0), X(gv.shapley));
+    std::string label = std::to_string(gv.group + 1) + "  " + r.groups[gv.group].label();
+    if (label.size() > 40) label = label.substr(0, 39) + "…";
+    o << "<text x=\"" << L - 8 << "\" y=\"" << y + 14 << "\" font-size=\"12\" text-anchor=\"end\">" << html_escape(label)
+      << "</text>";
+    o << "<rect class=\"bar\" x=\"" << x0 << "\" y=\"" << y + 3 << "\" width=\"" << std::max(1.0, x1 - x0)
+      << "\" height=\"" << row - 6 << "\" fill=\"" << (gv.shapley < 0 ? "#1f77b4" : "#ff7f0e") << "\"><title>"
+      << html_escape(fixed(gv.shapley)) << "</title></rect>";
+    if (gv.error) {
+      const double e0 = X(gv.shapley - *gv.error), e1 = X(gv.shapley + *gv.error), ym = y + row / 2.0;
+      o << "<line x1=\"" << e0 << "\" x2=\"" << e1 << "\" y1=\"" << ym << "\" y2=\"" << ym << "\" stroke=\"#333\"/>";
+    }
+    y += row;
+  }
+  o << "<text x=\"" << L << "\" y=\"" << H - 4 << "\" font-size=\"10\">" << fixed(-scale, 3) << "</text>";
+  o << "<text x=\"" << W - R << "\" y=\"" << H - 4 << "\" font-size=\"10\" text-anchor=\"end\">" << fixed(scale, 3)
+    << "</text></svg>";
+  return o.str();
+}
+
 }  // namespace
+
+std::string format_html(const ExplainResult& r, const std::string& title, const std::vector<std::string>& path_pngs) {
+  std::ostringstream h;
+  h << "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>" << html_escape(title) << "</title><style>"
+       "body{font-family:sans-serif;margin:1.5em;max-width:1100px}table{border-collapse:collapse;margin:.5em 0}"
+       "td,th{border:1px solid #ccc;padding:2px 8px;text-align:right}td.items{text-align:left}"
+       "figure{display:inline-block;margin:0 6px 6px 0;text-align:center;font-size:11px;max-width:140px}"
+       "figure img{width:128px;image-rendering:pixelated;border:1px solid #999}.warn{background:#fff3cd;padding:4px}"
+       "</style></head><body>\n<h1>" << html_escape(title) << "</h1>\n<p>" << r.groups.size()
+    << " groups of differing items";
+  if (r.initial_groups != r.groups.size()) h << " (" << r.initial_groups << " before merging)";
+  h << "; " << html_escape(method(r)) << "; " << r.renders << " renders (budget " << r.budget << ").</p>\n";
+  for (const Merge& m : r.merged) {
+    std::string merged;
+    for (const auto& s : m.merged) merged += (merged.empty() ? "" : ", ") + s;
+    h << "<p class=\"warn\">merged {" << html_escape(merged) << "}: " << html_escape(m.message) << "</p>\n";
+  }
+  h << "<h2>Groups (A &rarr; B)</h2><table><tr><th>group</th><th>item</th><th>A</th><th>B</th></tr>";
+  for (std::size_t g = 0; g < r.groups.size(); ++g)
+    for (const Item& item : r.groups[g].items)
+      h << "<tr><td>" << g + 1 << "</td><td class=\"items\">" << html_escape(item.path) << "</td><td class=\"items\">"
+        << html_escape(shown_value(item.a)) << "</td><td class=\"items\">" << html_escape(shown_value(item.b))
+        << "</td></tr>";
+  h << "</table>\n";
+  for (const MetricResult& m : r.metrics) {
+    h << "<h2>" << html_escape(m.name) << "</h2>\n";
+    if (!m.defined) {
+      h << "<p class=\"warn\">undefined: " << html_escape(m.undefined_reason) << "</p>\n";
+      continue;
+    }
+    h << "<p>Shapley value of each group (a difference from A; they add up to the total, "
+      << html_escape(fixed(m.total)) << "); interaction (total &minus; the effects alone from A): "
+      << html_escape(fixed(m.interaction)) << ".</p>\n" << shapley_bars(r, m) << "\n";
+    h << "<table><tr><th>group</th><th>alone from A</th><th>alone from B</th><th>Shapley</th><th>share</th>"
+         "<th>items</th></tr>";
+    for (const GroupValue& gv : m.groups) {
+      std::string shapley = fixed(gv.shapley);
+      if (gv.error) shapley += " ± " + fixed(*gv.error);
+      h << "<tr><td>" << gv.group + 1 << "</td><td>" << fixed(gv.alone_from_a) << "</td><td>" << fixed(gv.alone_from_b)
+        << "</td><td>" << html_escape(shapley) << "</td><td>" << (gv.share ? fixed(100.0 * *gv.share, 1) + " %" : "-")
+        << "</td><td class=\"items\">" << html_escape(item_paths(r.groups[gv.group])) << "</td></tr>";
+    }
+    h << "</table>\n";
+  }
+  h << "<h2>From A to B</h2><p>The groups switched one after another, in order of decreasing share of "
+    << html_escape(r.metrics.empty() ? std::string("the first metric") : r.metrics.front().name) << ".</p><div class=\"path\">";
+  for (std::size_t i = 0; i < r.path.size(); ++i) {
+    const PathStep& step = r.path[i];
+    std::string caption = i == 0 ? "A" : i + 1 == r.path.size() ? "B" : "+ group " + std::to_string(step.groups.back() + 1);
+    h << "<figure>";
+    if (i < path_pngs.size() && !path_pngs[i].empty())
+      h << "<img src=\"" << html_escape(path_pngs[i]) << "\" alt=\"" << html_escape(caption) << "\">";
+    else if (!step.invalid.empty())
+      h << "<p class=\"warn\">" << html_escape(step.invalid) << "</p>";
+    h << "<figcaption>" << html_escape(caption) << "</figcaption></figure>";
+  }
+  h << "</div>\n</body></html>\n";
+  return h.str();
+}
 
 std::string format_text(const ExplainResult& r) {
   std::ostringstream o;

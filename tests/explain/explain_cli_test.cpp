@@ -56,12 +56,30 @@ TEST(ExplainCli, OutputFolderHasTheJsonTheTextAndThePictures) {
   fs::remove_all(dir);
   const auto r = run_command(kPair + " --metric grey.mae -o " + dir.string());
   ASSERT_EQ(r.code, 0) << r.out;
-  for (const char* f : {"explain.json", "explain.txt", "A.png", "B.png", "path-1.png", ".dvrdiff-output"})
+  for (const char* f : {"explain.json", "explain.txt", "explain.html", "A.png", "B.png", "path-1.png", ".dvrdiff-output"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   std::ifstream in(dir / "explain.txt");
   std::stringstream text;
   text << in.rdbuf();
   EXPECT_NE(text.str().find("grey.mae"), std::string::npos);
+  // The page: one bar per group and metric, and every picture of the path, each one on disk.
+  std::ifstream page_in(dir / "explain.html");
+  std::stringstream page;
+  page << page_in.rdbuf();
+  const std::string html = page.str();
+  const auto j = nlohmann::json::parse(std::ifstream(dir / "explain.json"));
+  std::size_t bars = 0, at = 0;
+  while ((at = html.find("<rect class=\"bar\"", at)) != std::string::npos) ++bars, ++at;
+  EXPECT_EQ(bars, j["metrics"]["grey.mae"]["groups"].size());
+  std::size_t images = 0;
+  for (const auto& step : j["path"])
+    if (step.contains("png")) {
+      ++images;
+      const std::string png = step["png"].get<std::string>();
+      EXPECT_NE(html.find("<img src=\"" + png + "\""), std::string::npos) << png;
+      EXPECT_TRUE(fs::exists(dir / png)) << png;
+    }
+  EXPECT_EQ(images, j["path"].size()) << "A, every step and B";
   fs::remove_all(dir);
 }
 

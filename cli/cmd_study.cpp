@@ -72,17 +72,7 @@ struct RunArgs {
   std::vector<std::string> only;
 };
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
-  }
-  return out;
-}
+using metrics::html_escape;
 
 // A volume file that is not there fails the study before anything is rendered, naming the
 // file (an Input error: exit 3), rather than after the renderings that do not need it.

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "explain/explain.hpp"
+#include "metrics/report.hpp"
 
 namespace dvrdiff::explain {
 namespace {
@@ -33,17 +34,7 @@ std::string method(const ExplainResult& r) {
   return "Shapley values sampled over " + std::to_string(r.permutations) + " permutations (± one standard error)";
 }
 
-std::string html_escape(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    if (c == '<') out += "&lt;";
-    else if (c == '>') out += "&gt;";
-    else if (c == '&') out += "&amp;";
-    else if (c == '"') out += "&quot;";
-    else out += c;
-  }
-  return out;
-}
+using metrics::html_escape;
 
 // One metric's Shapley values as horizontal bars (with ± one standard error when sampled)
 // about a zero line, on a scale that holds the largest |value| and the total (dashed).

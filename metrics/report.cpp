@@ -20,19 +20,6 @@
 #include "metrics/report_rays.hpp"
 
 namespace dvrdiff::metrics {
-namespace {
-
-std::string fixed(double v, int digits) {
-  if (!std::isfinite(v)) return std::isnan(v) ? "undef" : (v > 0 ? "inf" : "-inf");
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
-std::string pad(std::string s, std::size_t width, bool left = false) {
-  if (s.size() >= width) return s + " ";
-  return left ? s + std::string(width - s.size(), ' ') : std::string(width - s.size(), ' ') + s;
-}
 
 std::string html_escape(std::string_view s) {
   std::string out;
@@ -48,6 +35,21 @@ std::string html_escape(std::string_view s) {
   }
   return out;
 }
+
+namespace {
+
+std::string fixed(double v, int digits) {
+  if (!std::isfinite(v)) return std::isnan(v) ? "undef" : (v > 0 ? "inf" : "-inf");
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string pad(std::string s, std::size_t width, bool left = false) {
+  if (s.size() >= width) return s + " ";
+  return left ? s + std::string(width - s.size(), ' ') : std::string(width - s.size(), ' ') + s;
+}
+
 
 // JSON inside <script>: "</" must not appear.
 std::string script_safe(std::string s) {

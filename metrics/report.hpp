@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/enum_table.hpp"
@@ -60,6 +61,9 @@ struct PairResult {
 // bound_metric_names lists them for the given alphas, in this order.
 std::vector<std::string> bound_metric_names(const std::vector<double>& alphas);
 std::optional<double> bound_metric_value(const PairResult& pair, const std::string& name);
+// Text for HTML element content and attribute values: & < > " escaped.
+std::string html_escape(std::string_view s);
+
 // A threshold as the metric names write it: 0.95 -> "0.95", 0.5 -> "0.5".
 std::string alpha_text(double alpha);
 

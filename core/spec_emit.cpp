@@ -159,12 +159,7 @@ Json lighting_json(const LightingSpec& l) {
 
 // Objects whose items depend on one key (the variant): when a patch changes that key, the
 // base's variant-specific items are dropped before merging (see merge_spec_patch()).
-struct VariantRule {
-  std::string_view path;
-  std::string_view key;
-  std::initializer_list<std::string_view> variant_items;
-};
-const VariantRule kVariantRules[] = {
+const SpecVariant kSpecVariants[] = {
     {"view", "projection", {"parallel_extent", "fov"}},
     {"reconstruction.interpolation", "filter", {"continuity", "ef", "interpolating", "parameter"}},
     {"reconstruction.sampling", "pattern",
@@ -184,7 +179,7 @@ Json merge_at(Json base, const Json& patch, const std::string& path) {
   // A volume given by a new generator or file starts afresh.
   if (path == "scene.volume" && (patch.contains("generator") || patch.contains("file")))
     return patch;
-  for (const VariantRule& rule : kVariantRules) {
+  for (const SpecVariant& rule : kSpecVariants) {
     if (rule.path != path) continue;
     const auto p = patch.find(std::string(rule.key));
     const auto b = base.find(std::string(rule.key));
@@ -330,6 +325,8 @@ std::string pretty_json(const Json& j, int indent) {
 }
 
 std::string dump_spec(const Spec& spec) { return pretty_json(to_json(spec), 0) + "\n"; }
+
+std::span<const SpecVariant> spec_variants() noexcept { return kSpecVariants; }
 
 Json merge_spec_patch(Json base, const Json& patch) {
   return merge_at(std::move(base), patch, "");

@@ -4,6 +4,8 @@
 // name the key path. A spec is built in layers: default <- preset <- file <- --set.
 #pragma once
 
+#include <initializer_list>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -33,6 +35,17 @@ std::string pretty_json(const Json& json, int indent = 0);
 // default_spec()) is defined so far; a call of the two-argument form does not link.
 Spec spec_from_json(const Json& json);
 Spec spec_from_json(const Json& json, const Spec& base);
+
+// An object whose items depend on one of its keys (the variant): `path` ("reconstruction.
+// sampling"), the selecting `key` ("pattern") and the items only some variants have ("step",
+// ...), which merge_spec_patch() drops when a patch changes the key.
+struct SpecVariant {
+  std::string_view path;
+  std::string_view key;
+  std::initializer_list<std::string_view> variant_items;
+};
+// Every such object of the spec.
+std::span<const SpecVariant> spec_variants() noexcept;
 
 // Merges `patch` into `base` (RFC 7386 style: objects merge key by key, anything else
 // replaces). When a patch changes the key that selects a variant (sampling "pattern",

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <map>
 #include <string_view>
+#include <vector>
 
 #include "core/spec_json.hpp"
 #include "explain/explain.hpp"
@@ -12,18 +13,20 @@
 namespace dvrdiff::explain {
 namespace {
 
-// The objects whose variant one key selects (docs/spec.md, "Layers"), and algorithm, whose
-// engine selects the engine's own keys.
+// The objects whose variant one key selects (core's spec_variants(), which merge_spec_patch
+// follows), and algorithm, whose engine selects the engine's own keys.
 struct Selector {
   std::string_view parent, key;
 };
-constexpr Selector kSelectors[] = {
-    {"reconstruction.sampling", "pattern"},   {"reconstruction.footprint", "profile"},
-    {"classification.surface", "type"},       {"gradient", "method"},
-    {"reconstruction.interpolation", "filter"}, {"color_lighting.lighting", "model"},
-    {"view", "projection"},                   {"color_lighting.opacity_correction", "convention"},
-    {"color_lighting", "integration"},        {"algorithm", "engine"},
-};
+const std::vector<Selector>& selectors() {
+  static const std::vector<Selector> all = [] {
+    std::vector<Selector> s;
+    for (const SpecVariant& v : spec_variants()) s.push_back({v.path, v.key});
+    s.push_back({"algorithm", "engine"});
+    return s;
+  }();
+  return all;
+}
 constexpr std::string_view kPresetPath = "algorithm.preset";
 constexpr std::string_view kVolumePath = "scene.volume";
 
@@ -85,7 +88,7 @@ std::pair<std::string, std::string> group_key(const std::string& path, const Jso
       if (compact(at(a, v + "." + key)) != compact(at(b, v + "." + key))) return {"whole:" + v, v};
   }
   const std::string parent = parent_of(path);
-  for (const Selector& s : kSelectors) {
+  for (const Selector& s : selectors()) {
     const std::string selector = std::string(s.parent) + "." + std::string(s.key);
     if (path == selector) return {"selector:" + selector, path};
     const bool one_side = !at(a, path) || !at(b, path);
@@ -128,7 +131,7 @@ std::vector<Group> difference_groups(const Spec& spec_a, const Spec& spec_b) {
   // Within a selector group, the selector first.
   for (Group& g : groups)
     std::stable_partition(g.items.begin(), g.items.end(), [&](const Item& i) {
-      return std::any_of(std::begin(kSelectors), std::end(kSelectors), [&](const Selector& s) {
+      return std::any_of(selectors().begin(), selectors().end(), [&](const Selector& s) {
         return i.path == std::string(s.parent) + "." + std::string(s.key);
       });
     });

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -115,21 +114,6 @@ std::string lower(std::string s) {
   return s;
 }
 
-bool is_exr(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  unsigned char magic[4] = {0, 0, 0, 0};
-  in.read(reinterpret_cast<char*>(magic), 4);
-  return in.gcount() == 4 && magic[0] == 0x76 && magic[1] == 0x2f && magic[2] == 0x31 && magic[3] == 0x01;
-}
-
-bool is_png(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  unsigned char magic[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  in.read(reinterpret_cast<char*>(magic), 8);
-  static const unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  return in.gcount() == 8 && std::equal(magic, magic + 8, kPng);
-}
-
 // Composites records front to back into the image they make (docs/file-formats.md).
 Image flatten(const SampleRecords& r, OpticalModel model) {
   Image img(std::max(1, r.width()), std::max(1, r.height()));
@@ -175,7 +159,7 @@ void load_files(Loaded& l, const std::string& source) {
   std::optional<Image> image;
   for (const auto& p : parts) {
     if (!fs::exists(p)) throw Error(ErrorKind::Input, p.string() + ": no such file");
-    if (!is_exr(p)) throw Error(ErrorKind::Input, p.string() + ": not an OpenEXR file (expected a flat or deep EXR)");
+    if (io::image_magic(p) != io::Magic::Exr) throw Error(ErrorKind::Input, p.string() + ": not an OpenEXR file (expected a flat or deep EXR)");
     const io::FileInfo info = io::inspect_image_file(p);
     if (info.kind == io::FileKind::DeepExr) {
       io::DeepExr d = io::read_deep_exr(p);
@@ -261,7 +245,7 @@ Loaded load_input(const std::string& label, const std::string& source, const std
   l.source = shown;
   const bool exists = fs::exists(source);
   const std::string ext = lower(fs::path(source).extension().string());
-  if ((exists && (is_exr(source) || ext == ".exr")) || (!exists && source.find('+') != std::string::npos)) {
+  if ((exists && (io::image_magic(source) == io::Magic::Exr || ext == ".exr")) || (!exists && source.find('+') != std::string::npos)) {
     if (!own_sets.empty())
       throw Error(ErrorKind::Usage, source + ": --set-a and --set-b apply to specs and presets, not to EXR files");
     load_files(l, source);
@@ -269,7 +253,7 @@ Loaded load_input(const std::string& label, const std::string& source, const std
     return l;
   }
   if (!exists && looks_like_file(source)) throw Error(ErrorKind::Input, source + ": no such file");
-  if (exists && is_png(source))
+  if (exists && io::image_magic(source) == io::Magic::Png)
     throw Error(ErrorKind::Input, source +
                                       ": a PNG image (8 bits, composited over the background) is not compared: its "
                                       "opacity is gone (expected the OpenEXR image or the spec it was rendered from)");

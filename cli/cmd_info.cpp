@@ -3,7 +3,6 @@
 // sample-count statistics.
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -25,17 +24,6 @@ struct InfoOptions {
   std::int64_t header_bytes = 0;
   bool allow_nonfinite = false;
 };
-
-bool is_image_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  unsigned char magic[8] = {};
-  in.read(reinterpret_cast<char*>(magic), 8);
-  if (in.gcount() < 4) return false;
-  const bool exr = magic[0] == 0x76 && magic[1] == 0x2f && magic[2] == 0x31 && magic[3] == 0x01;
-  const bool png = in.gcount() == 8 && magic[0] == 0x89 && magic[1] == 'P' && magic[2] == 'N' &&
-                   magic[3] == 'G';
-  return exr || png;
-}
 
 // Mean, standard deviation, percentiles and a 16-bin histogram of the samples.
 void print_statistics(const Volume& v) {
@@ -99,7 +87,7 @@ void print_statistics(const Volume& v) {
 }
 
 int run_info(const InfoOptions& o) {
-  if (is_image_file(o.path)) {
+  if (io::image_magic(o.path) != io::Magic::Unknown) {
     std::cout << io::format_file_info(io::inspect_image_file(o.path));
     return 0;
   }

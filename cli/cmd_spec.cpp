@@ -1,7 +1,6 @@
 // dvrdiff presets (the taxonomy of the paper's Tables 3 and 4, read from the preset specs
 // themselves) and dvrdiff spec show|check|reference.
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -16,19 +15,10 @@
 namespace dvrdiff::cli {
 namespace {
 
-// Whether `path` starts as an OpenEXR or a PNG file does.
-bool is_image_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  unsigned char m[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  in.read(reinterpret_cast<char*>(m), 8);
-  const bool exr = in.gcount() >= 4 && m[0] == 0x76 && m[1] == 0x2f && m[2] == 0x31 && m[3] == 0x01;
-  const bool png = in.gcount() == 8 && m[0] == 0x89 && m[1] == 'P' && m[2] == 'N' && m[3] == 'G';
-  return exr || png;
-}
-
 // A preset, a spec file, or an image dvrdiff rendered (its embedded spec, as `info` shows).
 Spec load_spec_or_embedded(const std::string& source, const std::vector<std::string>& sets) {
-  if (!std::filesystem::is_regular_file(source) || !is_image_file(source)) return load_spec(source, sets);
+  if (!std::filesystem::is_regular_file(source) || io::image_magic(source) == io::Magic::Unknown)
+    return load_spec(source, sets);
   const io::FileInfo info = io::inspect_image_file(source);
   if (info.spec_json.empty())
     throw Error(ErrorKind::Input, source + ": a " + io::file_kind_name(info.kind) +

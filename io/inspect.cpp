@@ -26,18 +26,9 @@ constexpr std::array<unsigned char, 4> kExrMagic = {0x76, 0x2f, 0x31, 0x01};
 constexpr std::array<unsigned char, 8> kPngSignature = {0x89, 'P',  'N',  'G',
                                                         '\r', '\n', 0x1a, '\n'};
 
-enum class Magic { Exr, Png, Unknown };
-
 Magic read_magic(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(ErrorKind::Input, path.string() + ": cannot open");
-  std::array<unsigned char, 8> head{};
-  in.read(reinterpret_cast<char*>(head.data()), head.size());
-  const auto got = static_cast<std::size_t>(in.gcount());
-  if (got >= kExrMagic.size() && std::equal(kExrMagic.begin(), kExrMagic.end(), head.begin()))
-    return Magic::Exr;
-  if (got == head.size() && head == kPngSignature) return Magic::Png;
-  return Magic::Unknown;
+  if (!std::ifstream(path, std::ios::binary)) throw Error(ErrorKind::Input, path.string() + ": cannot open");
+  return image_magic(path);
 }
 
 SampleCountStats sample_count_stats(Imf::MultiPartInputFile& file) {
@@ -121,6 +112,18 @@ const char* file_kind_name(FileKind kind) noexcept {
       return "PNG";
   }
   return "unknown";
+}
+
+Magic image_magic(const std::filesystem::path& path) noexcept {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return Magic::Unknown;
+  std::array<unsigned char, 8> head{};
+  in.read(reinterpret_cast<char*>(head.data()), head.size());
+  const auto got = static_cast<std::size_t>(in.gcount());
+  if (got >= kExrMagic.size() && std::equal(kExrMagic.begin(), kExrMagic.end(), head.begin()))
+    return Magic::Exr;
+  if (got == head.size() && head == kPngSignature) return Magic::Png;
+  return Magic::Unknown;
 }
 
 FileInfo inspect_image_file(const std::filesystem::path& path) {

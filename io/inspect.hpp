@@ -46,6 +46,11 @@ struct FileInfo {
   std::optional<SampleCountStats> samples;  // deep scanline EXR only
 };
 
+// What a file's first bytes say it is: OpenEXR ("v/1" and 0x01) or PNG (its signature);
+// Unknown for anything else, and for a file that cannot be read. Never throws.
+enum class Magic { Exr, Png, Unknown };
+Magic image_magic(const std::filesystem::path& path) noexcept;
+
 // Reads the header (and, for deep EXR, the sample counts) of `path`. Throws an Input
 // error naming the file when it is missing, unreadable or neither EXR nor PNG.
 FileInfo inspect_image_file(const std::filesystem::path& path);

@@ -101,15 +101,15 @@ Compositor::Compositor(const Spec& spec, const Plan& plan)
       absorption_(spec.optical_model == OpticalModel::Absorption),
       early_termination_(plan.early_termination), records_(plan.records),
       termination_(plan.termination), records_alpha_(plan.records_alpha), width_(spec.image.width),
-      until_(plan.records ? plan.records_until : std::vector<float>{}) {}
+      until_(&plan.records_until) {}
 
 void Compositor::make_pixels(std::vector<Pixel>& pixels, int x0, int y0, int x1, int y1) const {
   if (!pixels.empty()) return;
   pixels.resize(std::size_t(x1 - x0) * std::size_t(y1 - y0));
-  if (until_.empty()) return;
+  if (!records_ || until_->empty()) return;
   std::size_t q = 0;
   for (int y = y0; y < y1; ++y)
-    for (int x = x0; x < x1; ++x, ++q) pixels[q].until = until_[std::size_t(y) * std::size_t(width_) + std::size_t(x)];
+    for (int x = x0; x < x1; ++x, ++q) pixels[q].until = (*until_)[std::size_t(y) * std::size_t(width_) + std::size_t(x)];
 }
 
 void Compositor::push_record(Pixel& p, const Contribution& c, SampleRecord record) const {

@@ -243,8 +243,8 @@ class Compositor {
   bool back_to_front_ = false, emission_ = false, absorption_ = false;
   bool early_termination_ = false, records_ = false;
   double termination_ = 1.0, records_alpha_ = 1.0;
-  int width_ = 0;               // the image's
-  std::vector<float> until_;    // Plan::records_until
+  int width_ = 0;                        // the image's
+  const std::vector<float>* until_;      // the plan's records_until (the plan outlives this)
 };
 
 // IntervalRule's INTEG contribution of one material over many lengths (a splat at many

@@ -546,6 +546,17 @@ TEST(Study, FitTfWritesTheFittedSpecs) {
                                (d.path / "o3").string() + "' 2>&1");
   EXPECT_EQ(bad.code, 2) << bad.out;
   EXPECT_FALSE(fs::exists(d.path / "o3"));
+  // --report names its forms; the default writes one file per comparison, folder its rays/.
+  const auto bad_form = run_command(kCli + " study run '" + f.string() + "' --report zip -o '" +
+                                    (d.path / "o4").string() + "' 2>&1");
+  EXPECT_EQ(bad_form.code, 2) << bad_form.out;
+  EXPECT_NE(bad_form.out.find("--report"), std::string::npos) << bad_form.out;
+  EXPECT_FALSE(fs::exists(d.path / "o4"));
+  EXPECT_FALSE(fs::exists(d.path / "o1/x/rays"));
+  const auto folder = run_command(kCli + " study run '" + f.string() + "' --report folder -o '" +
+                                  (d.path / "o5").string() + "' 2>&1");
+  ASSERT_EQ(folder.code, 0) << folder.out;
+  EXPECT_TRUE(fs::exists(d.path / "o5/x/rays/band-0000.js"));
 }
 
 }  // namespace

@@ -242,3 +242,39 @@ TEST(RealRenders, RecordsPlannedFromTheAlphasGiveTheMetricsOfCompleteRecords) {
 
 }  // namespace
 }  // namespace dvrdiff::metrics
+
+namespace dvrdiff::metrics {
+namespace {
+
+// records_until needs one depth per pixel: any other count is a Usage error naming it.
+TEST(RealRenders, RecordsUntilOfTheWrongSizeIsAUsageError) {
+  const Spec spec = load_spec("splatting", {"image.width=8", "image.height=8"});
+  RenderOptions o;
+  o.records = true;
+  o.records_alpha = 0.5;
+  o.records_until.assign(63, 0.0f);
+  try {
+    render(spec, o);
+    FAIL() << "63 depths for 64 pixels were taken";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.kind(), ErrorKind::Usage);
+    EXPECT_NE(std::string(e.what()).find("records_until has 63 values"), std::string::npos) << e.what();
+  }
+  // With the depths a partner gives, the records past alpha are the same bits for any
+  // thread count.
+  RenderOptions full;
+  full.records = true;
+  const Frame partner = render(load_spec("levoy", {"image.width=8", "image.height=8"}), full);
+  o.records_until.clear();
+  deepen_records_until(o.records_until, *partner.records, std::vector<double>{0.5});
+  o.threads = 1;
+  const Frame one = render(spec, o);
+  o.threads = 3;
+  const Frame three = render(spec, o);
+  EXPECT_TRUE(bitwise_equal(*one.records, *three.records));
+  EXPECT_EQ(one.records_complete_to, three.records_complete_to);
+  EXPECT_EQ(one.records_prefix, three.records_prefix);
+}
+
+}  // namespace
+}  // namespace dvrdiff::metrics

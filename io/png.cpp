@@ -259,39 +259,75 @@ const char* color_type_name(int type) {
 
 }  // namespace
 
-void write_png(const Image& image, const std::array<float, 3>& background,
-               const std::filesystem::path& path, const std::string& spec_json) {
-  if (image.width() < 1 || image.height() < 1)
-    throw Error(ErrorKind::Output, path.string() + ": cannot write an empty image");
+namespace {
+
+std::vector<std::uint8_t> rgb8_over(const Image& image, const std::array<float, 3>& background) {
   std::vector<std::uint8_t> rgb(image.pixel_count() * 3);
   for (std::size_t i = 0; i < image.pixel_count(); ++i) {
     const auto c = to_rgb8_over(image.pixels()[i], background);
     std::memcpy(&rgb[3 * i], c.data(), 3);
   }
+  return rgb;
+}
+
+// Writes the PNG to `file`; returns the job's error text, empty on success.
+std::string write_png_stream(std::FILE* file, const Image& image, const std::vector<std::uint8_t>& rgb,
+                             const std::string& spec_json, int& write_errno) {
+  PngWriteJob job{};
+  job.file = file;
+  job.width = static_cast<png_uint_32>(image.width());
+  job.height = static_cast<png_uint_32>(image.height());
+  job.rgb = rgb.data();
+  job.text = spec_json.empty() ? nullptr : spec_json.c_str();
+  job.text_length = spec_json.size();
+  errno = 0;
+  const bool ok = run_png_write(&job);
+  write_errno = errno;
+  return ok ? std::string() : std::string(job.error);
+}
+
+}  // namespace
+
+void write_png(const Image& image, const std::array<float, 3>& background,
+               const std::filesystem::path& path, const std::string& spec_json) {
+  if (image.width() < 1 || image.height() < 1)
+    throw Error(ErrorKind::Output, path.string() + ": cannot write an empty image");
+  const std::vector<std::uint8_t> rgb = rgb8_over(image, background);
   write_atomically(path, [&](const std::filesystem::path& temporary) {
-    PngWriteJob job{};
     errno = 0;
-    job.file = std::fopen(temporary.c_str(), "wb");
-    if (job.file == nullptr)
+    std::FILE* file = std::fopen(temporary.c_str(), "wb");
+    if (file == nullptr)
       throw Error(ErrorKind::Output,
                   path.string() + ": cannot create file: " + std::strerror(errno));
-    job.width = static_cast<png_uint_32>(image.width());
-    job.height = static_cast<png_uint_32>(image.height());
-    job.rgb = rgb.data();
-    job.text = spec_json.empty() ? nullptr : spec_json.c_str();
-    job.text_length = spec_json.size();
+    int write_errno = 0;
+    const std::string error = write_png_stream(file, image, rgb, spec_json, write_errno);
     errno = 0;
-    const bool ok = run_png_write(&job);
-    const int write_errno = errno;
-    errno = 0;
-    const bool closed = std::fclose(job.file) == 0;
+    const bool closed = std::fclose(file) == 0;
     const int close_errno = errno;
     // The reason of a failed write (a full disk) is in errno: from the write, or from the
     // close that flushed the last buffer.
     auto reason = [](int e) { return e != 0 ? std::string(": ") + std::strerror(e) : std::string(); };
-    if (!ok) throw Error(ErrorKind::Output, path.string() + ": " + job.error + reason(write_errno));
+    if (!error.empty()) throw Error(ErrorKind::Output, path.string() + ": " + error + reason(write_errno));
     if (!closed) throw Error(ErrorKind::Output, path.string() + ": write failed" + reason(close_errno));
   });
+}
+
+std::string encode_png(const Image& image, const std::array<float, 3>& background,
+                       const std::string& spec_json) {
+  if (image.width() < 1 || image.height() < 1)
+    throw Error(ErrorKind::Output, "PNG in memory: cannot encode an empty image");
+  const std::vector<std::uint8_t> rgb = rgb8_over(image, background);
+  char* buffer = nullptr;
+  std::size_t size = 0;
+  std::FILE* file = open_memstream(&buffer, &size);
+  if (file == nullptr) throw Error(ErrorKind::Internal, "PNG in memory: open_memstream failed");
+  int write_errno = 0;
+  const std::string error = write_png_stream(file, image, rgb, spec_json, write_errno);
+  const bool closed = std::fclose(file) == 0;  // sets buffer and size
+  std::unique_ptr<char, FreeDeleter> owned(buffer);
+  if (!error.empty() || !closed)
+    throw Error(ErrorKind::Internal, "PNG in memory: " + (error.empty() ? std::string("write failed") : error));
+  return std::string(buffer, size);
 }
 
 PngImage read_png(const std::filesystem::path& path) {

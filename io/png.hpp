@@ -24,6 +24,11 @@ inline constexpr std::size_t kPngCompressAbove = 1024;
 void write_png(const Image& image, const std::array<float, 3>& background,
                const std::filesystem::path& path, const std::string& spec_json);
 
+// The same PNG as write_png() writes, as bytes in memory (a notebook's picture of a frame).
+// Throws an Output error for an empty image.
+std::string encode_png(const Image& image, const std::array<float, 3>& background,
+                       const std::string& spec_json);
+
 // A PNG as read back.
 struct PngImage {
   int width = 0;

@@ -67,6 +67,19 @@ TEST(Png, EmptySpecWritesNoText) {
   EXPECT_EQ(back.rgb, std::vector<std::uint8_t>(9, 255));  // transparent over white
 }
 
+TEST(Png, EncodedInMemoryAreTheBytesOfTheFile) {
+  ScratchDir dir;
+  const Image image = test_image(37, 5);
+  for (const std::string spec : {std::string(), std::string("{\"a\": 1}"), std::string(3000, 'y')}) {
+    write_png(image, {0.25f, 0.5f, 1}, dir / "a.png", spec);
+    std::ifstream in(dir / "a.png", std::ios::binary);
+    const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(encode_png(image, {0.25f, 0.5f, 1}, spec), file);
+  }
+  const Error e = expect_error(ErrorKind::Output, [] { encode_png(Image(), {0, 0, 0}, ""); });
+  EXPECT_NE(std::string(e.what()).find("empty image"), std::string::npos);
+}
+
 TEST(Png, HeaderDescribesRgb8) {
   ScratchDir dir;
   write_png(Image(5, 3), {0, 0, 0}, dir / "a.png", "{}");

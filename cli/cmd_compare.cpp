@@ -115,24 +115,6 @@ std::string lower(std::string s) {
 }
 
 // Composites records front to back into the image they make (docs/file-formats.md).
-Image flatten(const SampleRecords& r, OpticalModel model) {
-  Image img(std::max(1, r.width()), std::max(1, r.height()));
-  for (std::size_t p = 0; p < r.pixel_count(); ++p) {
-    double c[3] = {0, 0, 0}, a = 0;
-    for (const auto& s : r.pixel(p)) {
-      if (model == OpticalModel::Mip) {
-        c[0] = s.r, c[1] = s.g, c[2] = s.b, a = s.alpha;
-      } else if (model == OpticalModel::Emission) {
-        c[0] += s.r, c[1] += s.g, c[2] += s.b, a += (1 - a) * s.alpha;
-      } else {
-        c[0] += (1 - a) * s.r, c[1] += (1 - a) * s.g, c[2] += (1 - a) * s.b, a += (1 - a) * s.alpha;
-      }
-    }
-    img.pixels()[p] = {float(c[0]), float(c[1]), float(c[2]), float(a)};
-  }
-  return img;
-}
-
 // What an embedded spec says about background, termination and optical model.
 void read_embedded_spec(Loaded& l) {
   if (l.spec_json.empty()) return;
@@ -175,7 +157,7 @@ void load_files(Loaded& l, const std::string& source) {
   if (image) {
     l.image = std::move(*image);
   } else if (l.records) {
-    l.image = flatten(*l.records, l.optical);
+    l.image = metrics::flatten_records(*l.records, l.optical);
   }
   if (l.records && (l.records->width() != l.image.width() || l.records->height() != l.image.height()))
     throw Error(ErrorKind::Input, source + ": the image is " + std::to_string(l.image.width()) + "x" +

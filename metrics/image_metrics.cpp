@@ -209,4 +209,22 @@ Image difference_image(const Image& a, const Image& b) {
   return d;
 }
 
+Image flatten_records(const SampleRecords& r, OpticalModel model) {
+  Image img(std::max(1, r.width()), std::max(1, r.height()));
+  for (std::size_t p = 0; p < r.pixel_count(); ++p) {
+    double c[3] = {0, 0, 0}, a = 0;
+    for (const auto& s : r.pixel(p)) {
+      if (model == OpticalModel::Mip) {
+        c[0] = s.r, c[1] = s.g, c[2] = s.b, a = s.alpha;
+      } else if (model == OpticalModel::Emission) {
+        c[0] += s.r, c[1] += s.g, c[2] += s.b, a += (1 - a) * s.alpha;
+      } else {
+        c[0] += (1 - a) * s.r, c[1] += (1 - a) * s.g, c[2] += (1 - a) * s.b, a += (1 - a) * s.alpha;
+      }
+    }
+    img.pixels()[p] = {float(c[0]), float(c[1]), float(c[2]), float(a)};
+  }
+  return img;
+}
+
 }  // namespace dvrdiff::metrics

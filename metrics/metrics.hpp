@@ -28,6 +28,7 @@
 
 #include "core/image.hpp"
 #include "core/sample_records.hpp"
+#include "core/spec.hpp"
 
 namespace dvrdiff::metrics {
 
@@ -62,6 +63,12 @@ Summary summarize(std::span<const float> values) noexcept;
 Summary summarize(std::span<const std::int32_t> values) noexcept;
 
 // ---- Image level ---------------------------------------------------------------------------
+
+// The image a pixel's records composite to, front to back, under `model`: emission sums
+// the colours, MIP takes the last record kept, every other model composites "over". For records read without their image
+// (a deep EXR alone); a 0 x 0 record set gives a 1 x 1 transparent image.
+Image flatten_records(const SampleRecords& records, OpticalModel model);
+
 
 struct ImageMetricsOptions {
   // A pixel is black when each of its R, G, B and A is below this (0-1 scale). The default,

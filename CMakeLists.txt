@@ -14,6 +14,7 @@ option(DVRDIFF_BUILD_TESTS "Build the test suite" ON)
 option(DVRDIFF_BUILD_BENCH "Build the Google Benchmark suite" OFF)
 option(DVRDIFF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DVRDIFF_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(DVRDIFF_BUILD_PYTHON "Build the Python module (needs pybind11-dev, python3-dev, python3-numpy)" ON)
 
 # Dependencies: Debian packages, found with find_package only.
 find_package(glm REQUIRED)
@@ -29,6 +30,20 @@ find_package(Threads REQUIRED)
 # Optional: VolPack (libvolpack1-dev) for the shear-warp peer engine.
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(VolPack)
+# Optional: the Python module, with Debian's pybind11-dev and its interpreter /usr/bin/python3.
+if(DVRDIFF_BUILD_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3 COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.10 CONFIG)
+  if(NOT Python_FOUND OR NOT pybind11_FOUND)
+    message(WARNING "The Python module is not built: pybind11 or Python's headers are missing "
+                    "(scripts/install-deps.sh installs them); -DDVRDIFF_BUILD_PYTHON=OFF silences this")
+    set(DVRDIFF_BUILD_PYTHON OFF)
+  endif()
+endif()
 
 add_library(dvrdiff_warnings INTERFACE)
 target_compile_options(dvrdiff_warnings INTERFACE
@@ -44,7 +59,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/DvrdiffModule.cmake)
 set(DVRDIFF_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Module dependency order (a module never includes one above it):
-#   core -> data, io, footprints -> raycast, splat -> render -> metrics -> explain -> cli
+#   core -> data, io, footprints -> raycast, splat -> render -> metrics -> explain -> cli, python
 add_subdirectory(core)
 add_subdirectory(data)
 add_subdirectory(io)
@@ -69,6 +84,11 @@ add_subdirectory(cli)
 if(DVRDIFF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# The Python package (after the tests, whose CTest set-up it joins).
+if(DVRDIFF_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 if(DVRDIFF_BUILD_BENCH)

@@ -7,6 +7,8 @@ packages=(
   libpng-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev llvm-14
   libvolpack1-dev teem-apps
+  pybind11-dev python3-dev python3-numpy python3-pytest
+  jupyter-nbconvert python3-ipykernel python3-matplotlib
   chromium
 )
 missing=()

@@ -59,7 +59,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/DvrdiffModule.cmake)
 set(DVRDIFF_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Module dependency order (a module never includes one above it):
-#   core -> data, io, footprints -> raycast, splat -> render -> metrics -> explain -> cli, python
+#   core -> data, io, footprints -> raycast, splat -> render -> metrics -> explain -> workflow
+#   -> cli, python
 add_subdirectory(core)
 add_subdirectory(data)
 add_subdirectory(io)
@@ -72,11 +73,12 @@ endif()
 add_subdirectory(render)
 add_subdirectory(metrics)
 add_subdirectory(explain)
+add_subdirectory(workflow)
 
 add_library(dvrdiff_all INTERFACE)
 target_link_libraries(dvrdiff_all INTERFACE
   dvrdiff::core dvrdiff::data dvrdiff::io dvrdiff::footprints
-  dvrdiff::raycast dvrdiff::splat dvrdiff::render dvrdiff::metrics dvrdiff::explain)
+  dvrdiff::raycast dvrdiff::splat dvrdiff::render dvrdiff::metrics dvrdiff::explain dvrdiff::workflow)
 add_library(dvrdiff::dvrdiff ALIAS dvrdiff_all)
 
 add_subdirectory(cli)

@@ -3,12 +3,15 @@
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "cli/output_names.hpp"
+#include "workflow/output_names.hpp"
 #include "core/volume_spec.hpp"
 #include "data/generators.hpp"
 #include "data/nrrd.hpp"
 
 namespace dvrdiff::cli {
+
+using workflow::check_output_extension;
+using workflow::make_parent_folders;
 namespace {
 
 // One of a table's names, given by name only: "--type {float32,int16,uint16,uint8}" in the

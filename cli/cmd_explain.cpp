@@ -9,8 +9,9 @@
 #include <tbb/task_arena.h>
 
 #include "cli/commands.hpp"
-#include "cli/data_fit.hpp"
-#include "cli/progress.hpp"
+#include "cli/options.hpp"
+#include "workflow/data_fit.hpp"
+#include "workflow/progress.hpp"
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
 #include "core/presets.hpp"
@@ -20,6 +21,9 @@
 #include "io/png.hpp"
 
 namespace dvrdiff::cli {
+
+using workflow::fit_and_advise;
+using workflow::progress_bar;
 namespace {
 
 namespace fs = std::filesystem;

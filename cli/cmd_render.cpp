@@ -7,10 +7,11 @@
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "cli/data_fit.hpp"
-#include "cli/memory_limit.hpp"
-#include "cli/output_names.hpp"
-#include "cli/progress.hpp"
+#include "cli/options.hpp"
+#include "workflow/data_fit.hpp"
+#include "workflow/memory_limit.hpp"
+#include "workflow/output_names.hpp"
+#include "workflow/progress.hpp"
 #include "core/atomic_file.hpp"
 #include "core/plan.hpp"
 #include "core/presets.hpp"
@@ -22,6 +23,13 @@
 #include "render/renderer.hpp"
 
 namespace dvrdiff::cli {
+
+using workflow::check_output_extension;
+using workflow::make_parent_folders;
+using workflow::parse_record_limit;
+using workflow::fit_and_advise;
+using workflow::progress_bar;
+using workflow::record_limit_error;
 namespace {
 
 namespace fs = std::filesystem;

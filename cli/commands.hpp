@@ -22,6 +22,8 @@ void add_render_command(CLI::App& app, Command& chosen);
 void add_compare_command(CLI::App& app, Command& chosen);
 void add_explain_command(CLI::App& app, Command& chosen);
 void add_study_command(CLI::App& app, Command& chosen);
+// `dvrdiff study accuracy`, registered by add_study_command on the study command.
+void add_study_accuracy_command(CLI::App& study, Command& chosen);
 
 // Text of the exit-code table, shown in --help.
 std::string exit_code_help();

@@ -25,8 +25,7 @@ dvrdiff_fuzzer(spec DEPS dvrdiff::core)
 dvrdiff_fuzzer(exr DEPS dvrdiff::io)
 dvrdiff_fuzzer(deep DEPS dvrdiff::io)
 dvrdiff_fuzzer(png DEPS dvrdiff::io)
-# The study parsers are part of the command, not of a library; they need only core.
-dvrdiff_fuzzer(study DEPS dvrdiff::core SOURCES ${PROJECT_SOURCE_DIR}/cli/study_file.cpp)
+dvrdiff_fuzzer(study DEPS dvrdiff::workflow)
 
 add_executable(make_seeds make_seeds.cpp)
 target_link_libraries(make_seeds PRIVATE dvrdiff::core dvrdiff::data dvrdiff::io ZLIB::ZLIB

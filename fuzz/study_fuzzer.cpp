@@ -1,4 +1,4 @@
-// libFuzzer target: the study files of `dvrdiff study` (cli/study_file.hpp). Every input is
+// libFuzzer target: the study files of `dvrdiff study` (workflow/study_file.hpp). Every input is
 // parsed as a comparison study (parse_study) and as an accuracy study
 // (parse_accuracy_study), and each of its first lines as a --vary argument
 // (parse_variation). Any dvrdiff::Error is an accepted answer; a crash, a sanitizer report,
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "cli/study_file.hpp"
+#include "workflow/study_file.hpp"
 #include "core/error.hpp"
 #include "core/presets.hpp"
 #include "core/spec_json.hpp"
@@ -32,7 +32,7 @@ bool usable_name(const std::string& s) {
   return !s.empty() && s.find_first_of("/\\. ") == std::string::npos;
 }
 
-void check_study(const cli::Study& s) {
+void check_study(const workflow::Study& s) {
   DVRDIFF_FUZZ_CHECK(!s.images.empty());
   DVRDIFF_FUZZ_CHECK(!s.comparisons.empty() || !s.maps.empty());
   std::set<std::string> ids, folders;
@@ -65,14 +65,14 @@ void check_study(const cli::Study& s) {
   }
 }
 
-void check_variation(const cli::Variation& v) {
+void check_variation(const workflow::Variation& v) {
   DVRDIFF_FUZZ_CHECK(!v.key.empty() && !v.values.empty());
   // run_accuracy tries each value alone as a --set assignment.
   for (const Json& value : v.values)
     accepting_errors([&] { (void)parse_set_override(v.key + "=" + json_dump(value)); });
 }
 
-void check_plan(const cli::AccuracyPlan& p) {
+void check_plan(const workflow::AccuracyPlan& p) {
   for (const auto& v : p.vary) check_variation(v);
   // Only specs given inline: a preset or file name would make the target read other files.
   if (p.base.json) accepting_errors([&] { (void)p.base.resolve({}); });
@@ -84,13 +84,13 @@ void check_plan(const cli::AccuracyPlan& p) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);
-  accepting_errors([&] { check_study(cli::parse_study(text, "fuzz")); });
-  accepting_errors([&] { check_plan(cli::parse_accuracy_study(text, "fuzz", "fuzz")); });
+  accepting_errors([&] { check_study(workflow::parse_study(text, "fuzz")); });
+  accepting_errors([&] { check_plan(workflow::parse_accuracy_study(text, "fuzz", "fuzz")); });
   std::size_t start = 0;
   for (int lines = 0; lines < 8 && start < text.size(); ++lines) {
     const std::size_t end = std::min(text.find('\n', start), text.size());
     const std::string line = text.substr(start, end - start);
-    accepting_errors([&] { check_variation(cli::parse_variation(line)); });
+    accepting_errors([&] { check_variation(workflow::parse_variation(line)); });
     start = end + 1;
   }
   return 0;

@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/accuracy.hpp"
+#include "workflow/accuracy.hpp"
 #include "tests/support/process.hpp"
 
 namespace dvrdiff {
@@ -192,17 +192,17 @@ TEST(StudyAccuracy, EveryBuiltInStudyRunsAtATinySize) {
 }
 
 TEST(ParetoFront, HandMadePointSet) {
-  using cli::CostPoint;
+  using workflow::CostPoint;
   // (time, error): 0 (1, 10), 1 (2, 5), 2 (3, 6) dominated by 1, 3 (4, 1), 4 (4, 2) dominated
   // by 3, 5 (0.5, 20), 6 (2, 5) equal to 1, 7 (5, 1) dominated by 3 (same error, slower).
   const std::vector<CostPoint> p{{1, 10}, {2, 5}, {3, 6}, {4, 1}, {4, 2}, {0.5, 20}, {2, 5}, {5, 1}};
-  EXPECT_EQ(cli::pareto_front(p), (std::vector<std::size_t>{5, 0, 1, 6, 3}));
-  EXPECT_TRUE(cli::pareto_front({}).empty());
-  EXPECT_EQ(cli::pareto_front({{3, 0}}), std::vector<std::size_t>{0});
+  EXPECT_EQ(workflow::pareto_front(p), (std::vector<std::size_t>{5, 0, 1, 6, 3}));
+  EXPECT_TRUE(workflow::pareto_front({}).empty());
+  EXPECT_EQ(workflow::pareto_front({{3, 0}}), std::vector<std::size_t>{0});
   // Brute force on a grid of points: on the front exactly when not dominated.
   std::vector<CostPoint> grid;
   for (int i = 0; i < 40; ++i) grid.push_back({double((i * 7) % 11), double((i * 5) % 13)});
-  const auto front = cli::pareto_front(grid);
+  const auto front = workflow::pareto_front(grid);
   for (std::size_t i = 0; i < grid.size(); ++i) {
     bool dominated = false;
     for (const CostPoint& q : grid)

@@ -6,8 +6,6 @@ dvrdiff_test(robustness LABEL e2e
   SOURCES volume_input_test.cpp spec_input_test.cpp output_test.cpp output_folder_test.cpp
   DEPS ZLIB::ZLIB)
 add_dependencies(robustness_test dvrdiff)
-# The study file parsers belong to the command (cli/), not to a library: compiled in here.
 dvrdiff_test(robustness_unit LABEL unit
   SOURCES fuzz_regressions_test.cpp nonfinite_render_test.cpp record_limit_test.cpp
-          ${PROJECT_SOURCE_DIR}/cli/study_file.cpp
   DEPS dvrdiff::dvrdiff ZLIB::ZLIB)

@@ -14,7 +14,7 @@
 #include <sstream>
 #include <utility>
 
-#include "cli/study_file.hpp"
+#include "workflow/study_file.hpp"
 #include "core/presets.hpp"
 #include "core/spec_json.hpp"
 #include "data/nrrd.hpp"
@@ -450,13 +450,13 @@ TEST(FuzzRegressions, PngSizeBeyondTheFileIsRefusedBeforeAllocating) {
 // now read as --set reads them: a number beyond the double range is the string itself, and
 // the spec check names it.
 TEST(FuzzRegressions, VaryValueBeyondTheDoubleRange) {
-  const cli::Variation v = cli::parse_variation("reconstruction.sampling.step=0.5,1e400,-1e999");
+  const workflow::Variation v = workflow::parse_variation("reconstruction.sampling.step=0.5,1e400,-1e999");
   ASSERT_EQ(v.values.size(), 3u);
   EXPECT_EQ(v.values[0], Json(0.5));
   EXPECT_EQ(v.values[1], Json("1e400"));
   EXPECT_EQ(v.values[2], Json("-1e999"));
   const std::string deep = "k=" + std::string(300, '[') + std::string(300, ']');
-  EXPECT_EQ(error_of([&] { cli::parse_variation(deep); }, ErrorKind::Spec),
+  EXPECT_EQ(error_of([&] { workflow::parse_variation(deep); }, ErrorKind::Spec),
             "--vary k: invalid JSON: nested deeper than 256 levels");
 }
 
@@ -468,17 +468,17 @@ TEST(FuzzRegressions, VaryValueBeyondTheDoubleRange) {
 TEST(FuzzRegressions, AccuracyStudyFieldsOfTheWrongType) {
   for (const char* key : {"name", "title", "notes"})
     EXPECT_EQ(error_of([&] {
-                cli::parse_accuracy_study(std::string("{\"") + key + "\": 1}", "a.json", "a");
+                workflow::parse_accuracy_study(std::string("{\"") + key + "\": 1}", "a.json", "a");
               }, ErrorKind::Spec),
               std::string("a.json.") + key + ": 1 (expected a string)");
-  EXPECT_EQ(error_of([&] { cli::parse_accuracy_study("{\"name\": 1e400}", "a.json", "a"); },
+  EXPECT_EQ(error_of([&] { workflow::parse_accuracy_study("{\"name\": 1e400}", "a.json", "a"); },
                      ErrorKind::Spec),
             "a.json: line 1, column 10: invalid JSON: number 1e400 (expected a number within the "
             "double range)");
-  EXPECT_EQ(error_of([&] { cli::parse_accuracy_study("{\"spec\": {}, \"spec\": {}}", "a.json", "a"); },
+  EXPECT_EQ(error_of([&] { workflow::parse_accuracy_study("{\"spec\": {}, \"spec\": {}}", "a.json", "a"); },
                      ErrorKind::Spec),
             "a.json: invalid JSON: key \"spec\" given twice in one object");
-  EXPECT_EQ(cli::parse_accuracy_study("{\"name\": \"n\"}", "a.json", "a").title, "n");
+  EXPECT_EQ(workflow::parse_accuracy_study("{\"name\": \"n\"}", "a.json", "a").title, "n");
 }
 
 }  // namespace

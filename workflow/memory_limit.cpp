@@ -1,4 +1,4 @@
-#include "cli/memory_limit.hpp"
+#include "workflow/memory_limit.hpp"
 
 #include <sys/resource.h>
 #include <unistd.h>
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 
-namespace dvrdiff::cli {
+namespace dvrdiff::workflow {
 
 std::uint64_t default_record_limit() {
   const long pages = ::sysconf(_SC_PHYS_PAGES);
@@ -45,16 +45,10 @@ std::uint64_t parse_record_limit(const std::string& text) {
   return std::uint64_t(bytes);
 }
 
-void add_max_memory_option(CLI::App* command, std::string& text) {
-  command->add_option("--max-memory", text,
-                      "memory the sample records of one frame may take: bytes with an optional K, M, G or T "
-                      "suffix, or none (default: half of the physical memory)");
-}
-
 Error record_limit_error(const RecordLimitError& e, const std::string& what, std::uint64_t limit,
                          const std::string& alpha_flag) {
   return Error(ErrorKind::Input, what + ": " + e.what() + "; raise --max-memory (now " + format_bytes(limit) +
                                      "), " + (alpha_flag.empty() ? "" : "lower " + alpha_flag + ", ") + "or render fewer pixels");
 }
 
-}  // namespace dvrdiff::cli
+}  // namespace dvrdiff::workflow

@@ -1,4 +1,4 @@
-#include "cli/study_file.hpp"
+#include "workflow/study_file.hpp"
 
 #include <filesystem>
 #include <set>
@@ -6,7 +6,7 @@
 
 #include "core/spec_json.hpp"
 
-namespace dvrdiff::cli {
+namespace dvrdiff::workflow {
 namespace {
 
 [[noreturn]] void bad(const std::string& where, const std::string& what) {
@@ -230,4 +230,4 @@ AccuracyPlan parse_accuracy_study(const std::string& text, const std::string& or
   return p;
 }
 
-}  // namespace dvrdiff::cli
+}  // namespace dvrdiff::workflow

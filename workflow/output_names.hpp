@@ -4,7 +4,7 @@
 
 #include <string>
 
-namespace dvrdiff::cli {
+namespace dvrdiff::workflow {
 
 // Throws a Usage error "FLAG PATH: WHAT (expected a name ending in EXTENSION)" unless `path`
 // is empty, ends in `extension` (".exr"; any case), or is a special file that exists
@@ -18,4 +18,4 @@ void check_output_extension(const std::string& flag, const std::string& path, co
 // Output error "PATH: cannot create its folder F: reason".
 void make_parent_folders(const std::string& path);
 
-}  // namespace dvrdiff::cli
+}  // namespace dvrdiff::workflow

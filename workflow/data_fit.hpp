@@ -5,17 +5,13 @@
 
 #include <string>
 
-#include <CLI/CLI.hpp>
-
 #include "core/spec.hpp"
 #include "core/volume.hpp"
 
-namespace dvrdiff::cli {
+namespace dvrdiff::workflow {
 
-// Adds --fit-tf MODE to `command`.
-void add_fit_option(CLI::App* command, std::string& mode);
 // Applies --fit-tf (when `mode` is not empty) and prints the advice for spec and volume;
 // `who` prefixes the lines ("dvrdiff render", "dvrdiff compare: A (levoy)").
 void fit_and_advise(Spec& spec, const Volume& volume, const std::string& mode, const std::string& who);
 
-}  // namespace dvrdiff::cli
+}  // namespace dvrdiff::workflow

@@ -1,4 +1,4 @@
-// dvrdiff compare as a function, for the command and for the studies that run comparisons.
+// dvrdiff compare as a library call, for the command, the studies and the Python module.
 #pragma once
 
 #include <iostream>
@@ -7,7 +7,7 @@
 
 #include "core/atomic_file.hpp"
 
-namespace dvrdiff::cli {
+namespace dvrdiff::workflow {
 
 struct CompareArgs {
   std::vector<std::string> inputs;  // presets, spec files, EXR / deep EXR files
@@ -41,4 +41,4 @@ struct CompareArgs {
 // replaced is refused before anything is rendered, and it appears whole or not at all.
 int run_compare(const CompareArgs& args, std::ostream& out = std::cout);
 
-}  // namespace dvrdiff::cli
+}  // namespace dvrdiff::workflow

@@ -1,4 +1,4 @@
-#include "cli/progress.hpp"
+#include "workflow/progress.hpp"
 
 #include <unistd.h>
 
@@ -7,7 +7,7 @@
 #include <memory>
 #include <mutex>
 
-namespace dvrdiff::cli {
+namespace dvrdiff::workflow {
 
 bool progress_shown() noexcept { return ::isatty(STDERR_FILENO) == 1; }
 
@@ -30,4 +30,4 @@ void progress_line(const std::string& what) {
   std::fprintf(stderr, "\r%s\x1b[K\n", what.c_str());
 }
 
-}  // namespace dvrdiff::cli
+}  // namespace dvrdiff::workflow

@@ -6,11 +6,10 @@
 #include <cstdint>
 #include <string>
 
-#include <CLI/CLI.hpp>
 
 #include "core/sample_records.hpp"
 
-namespace dvrdiff::cli {
+namespace dvrdiff::workflow {
 
 // The limit when --max-memory is not given: half of the physical memory, or half of the
 // address-space limit (ulimit -v) when that is lower.
@@ -21,8 +20,6 @@ std::uint64_t default_record_limit();
 // Anything else is a Usage error naming the value and what is expected.
 std::uint64_t parse_record_limit(const std::string& text);
 
-// Registers --max-memory on `command`, into `text`.
-void add_max_memory_option(CLI::App* command, std::string& text);
 
 // The error to report for `e`, thrown while rendering `what` (a spec or preset as the user
 // named it) under `limit`: `what`, the engine's account and the flags that change it
@@ -30,4 +27,4 @@ void add_max_memory_option(CLI::App* command, std::string& text);
 Error record_limit_error(const RecordLimitError& e, const std::string& what, std::uint64_t limit,
                          const std::string& alpha_flag);
 
-}  // namespace dvrdiff::cli
+}  // namespace dvrdiff::workflow

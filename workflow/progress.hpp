@@ -5,7 +5,7 @@
 #include <functional>
 #include <string>
 
-namespace dvrdiff::cli {
+namespace dvrdiff::workflow {
 
 // Whether progress is shown: stderr is a terminal.
 bool progress_shown() noexcept;
@@ -19,4 +19,4 @@ std::function<void(std::size_t, std::size_t)> progress_bar(std::string what);
 // 12: A-B"), on its own line; nothing when progress is not shown.
 void progress_line(const std::string& what);
 
-}  // namespace dvrdiff::cli
+}  // namespace dvrdiff::workflow

@@ -1,11 +1,11 @@
-#include "cli/output_names.hpp"
+#include "workflow/output_names.hpp"
 
 #include <cctype>
 #include <filesystem>
 
 #include "core/error.hpp"
 
-namespace dvrdiff::cli {
+namespace dvrdiff::workflow {
 
 void check_output_extension(const std::string& flag, const std::string& path, const char* extension,
                             const std::string& what) {
@@ -29,4 +29,4 @@ void make_parent_folders(const std::string& path) {
   if (ec) throw Error(ErrorKind::Output, path + ": cannot create its folder " + parent.string() + ": " + ec.message());
 }
 
-}  // namespace dvrdiff::cli
+}  // namespace dvrdiff::workflow

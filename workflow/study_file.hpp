@@ -12,7 +12,7 @@
 #include "core/presets.hpp"
 #include "core/spec.hpp"
 
-namespace dvrdiff::cli {
+namespace dvrdiff::workflow {
 
 struct StudyImage {
   std::string id;     // "A"
@@ -92,4 +92,4 @@ bool is_exr_file(const std::string& path);
 AccuracyPlan parse_accuracy_study(const std::string& text, const std::string& origin,
                                   const std::string& name);
 
-}  // namespace dvrdiff::cli
+}  // namespace dvrdiff::workflow

@@ -11,14 +11,10 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cli/study_file.hpp"
+#include "workflow/study_file.hpp"
 #include "core/json_reader.hpp"
 
-namespace CLI {
-class App;
-}
-
-namespace dvrdiff::cli {
+namespace dvrdiff::workflow {
 
 // A point (time, error) for the Pareto front.
 struct CostPoint {
@@ -68,11 +64,7 @@ struct AccuracyArgs {
 // size (naming both sizes) or an unreadable file, Output for an unwritable folder.
 int run_accuracy(const AccuracyArgs& args, std::ostream& out = std::cout);
 
-struct Command;
-// Registers `dvrdiff study accuracy` on the study command.
-void add_study_accuracy_command(CLI::App& study, Command& chosen);
-
 // The built-in accuracy studies (studies/accuracy/*.json) by name.
 std::vector<std::string> accuracy_study_names();
 
-}  // namespace dvrdiff::cli
+}  // namespace dvrdiff::workflow

@@ -5,7 +5,7 @@
 # (/usr/local/lib/python3.X/dist-packages for the prefix /usr/local).
 set(DVRDIFF_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/dvrdiff)
 pybind11_add_module(dvrdiff_python MODULE
-  module.cpp bind_spec.cpp bind_frame.cpp bind_compare.cpp bind_io.cpp bind_explain.cpp)
+  module.cpp bind_spec.cpp bind_frame.cpp bind_compare.cpp bind_io.cpp bind_explain.cpp bind_workflow.cpp)
 target_link_libraries(dvrdiff_python PRIVATE dvrdiff::dvrdiff dvrdiff_warnings)
 target_include_directories(dvrdiff_python PRIVATE ${DVRDIFF_INCLUDE_ROOT})
 set_target_properties(dvrdiff_python PROPERTIES

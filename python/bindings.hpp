@@ -61,5 +61,6 @@ void bind_frame(py::module_& m);
 void bind_compare(py::module_& m);
 void bind_io(py::module_& m);
 void bind_explain(py::module_& m);
+void bind_workflow(py::module_& m);
 
 }  // namespace dvrdiff::python

@@ -13,4 +13,5 @@ PYBIND11_MODULE(_core, m) {
   bind_compare(m);
   bind_io(m);
   bind_explain(m);
+  bind_workflow(m);
 }

@@ -16,7 +16,8 @@ from . import _core
 from ._core import Volume, Spec, Frame, Records, Comparison, Explanation
 from ._api import (spec, presets, load_volume, make_volume, render, compare, explain,
                    load_frame, frame_from_image, read_records, write_records, read_png,
-                   fit_tf, advise, value_summary, volpack_available)
+                   fit_tf, advise, value_summary, volpack_available,
+                   run_compare, studies, study_file, run_study, accuracy)
 from . import _display
 
 __version__ = _core.__version__
@@ -27,6 +28,7 @@ __all__ = [
     "spec", "presets", "load_volume", "make_volume", "render", "compare", "explain",
     "load_frame", "frame_from_image", "read_records", "write_records", "read_png",
     "fit_tf", "advise", "value_summary", "volpack_available",
+    "run_compare", "studies", "study_file", "run_study", "accuracy",
 ]
 
 _display.install()

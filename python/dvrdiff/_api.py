@@ -151,3 +151,93 @@ def value_summary(volume):
 def volpack_available():
     """Whether this build has VolPack's shear-warp engine (algorithm.engine volpack)."""
     return _core._volpack_available()
+
+
+# ---- The command's workflows (workflow/): folders, reports, studies, accuracy sweeps -------
+
+class _SpecFiles:
+    """Spec arguments as the command takes them: preset names and files pass as they are; a
+    Spec or dict is written to a temporary spec file for the run."""
+
+    def __init__(self):
+        self._dir = None
+
+    def __call__(self, item, name):
+        if isinstance(item, (str, os.PathLike)):
+            return os.fspath(item)
+        s = _as_spec(item)
+        if self._dir is None:
+            import tempfile
+            self._dir = tempfile.TemporaryDirectory(prefix="dvrdiff-")
+        path = os.path.join(self._dir.name, "%s.json" % name)
+        with open(path, "w") as f:
+            f.write(s.json())
+        return path
+
+    def close(self):
+        if self._dir is not None:
+            self._dir.cleanup()
+
+
+def run_compare(inputs, output=None, *, reference=None, labels=None, alphas=(0.75, 0.95),
+                overrides=None, overrides_a=None, overrides_b=None, pairing="auto", threads=0,
+                max_memory="", fit_tf=None, report="folder", maps=True):
+    """``dvrdiff compare`` as a call: ``inputs`` are presets, spec files, EXR files (``"a.exr+a-rec.exr"``
+    for an image with its records), Specs or dicts; each spec is rendered once with the records
+    its alphas need. With ``output`` the folder is written whole (images, maps, metrics.json,
+    report.html in the ``report`` form). Returns the JSON of ``--format json`` as a dict."""
+    files = _SpecFiles()
+    try:
+        names = [files(x, "input-%d" % i) for i, x in enumerate(inputs)]
+        ref = "" if reference is None else files(reference, "reference")
+        return _core._run_compare(names, list(labels or []), ref, [float(a) for a in alphas],
+                                  "" if output is None else os.fspath(output), _assignments(overrides),
+                                  _assignments(overrides_a), _assignments(overrides_b), pairing, int(threads),
+                                  str(max_memory), fit_tf or "", report, not maps)
+    finally:
+        files.close()
+
+
+def studies():
+    """The built-in comparison studies (the paper's experiments): name, title, paper, counts."""
+    return _core._studies()
+
+
+def study_file(name):
+    """A built-in study file as a dict (to edit and save as your own study)."""
+    return json.loads(_core._study_text(name))
+
+
+def run_study(study, output, *, scale=1.0, only=(), threads=0, max_memory="", fit_tf=None,
+              report="single"):
+    """``dvrdiff study run``: renders a study's specs, runs its comparisons and threshold maps,
+    and writes the folder ``output`` whole (tables.txt, index.html, one folder per comparison).
+    ``study`` is a built-in name, a study file, or a dict of a study. Returns the tables."""
+    if isinstance(study, dict):
+        import tempfile
+        with tempfile.TemporaryDirectory(prefix="dvrdiff-") as d:
+            path = os.path.join(d, "%s.json" % study.get("name", "study"))
+            with open(path, "w") as f:
+                json.dump(study, f)
+            return run_study(path, output, scale=scale, only=only, threads=threads,
+                             max_memory=max_memory, fit_tf=fit_tf, report=report)
+    return _core._run_study(os.fspath(study), os.fspath(output), float(scale), list(only), int(threads),
+                            str(max_memory), fit_tf or "", report)
+
+
+def accuracy(spec, vary=None, reference=None, *, output=None, repeats=3, overrides=None, threads=0,
+             max_memory="", alphas=(0.75, 0.95)):
+    """``dvrdiff study accuracy``: every combination of the ``vary`` items ({key: [values]}),
+    timed (median of ``repeats`` renders) and measured against ``reference`` (a spec, preset or
+    flat EXR; an accuracy study names its own), with the Pareto front of error against time.
+    ``spec`` is a preset, spec file, Spec, or an accuracy study name. Returns the JSON dict."""
+    files = _SpecFiles()
+    try:
+        name = spec if isinstance(spec, str) else files(spec, "spec")
+        ref = "" if reference is None else files(reference, "reference")
+        items = [(k, list(v)) for k, v in (vary or {}).items()]
+        return _core._run_accuracy(name, items, ref, _assignments(overrides),
+                                   "" if output is None else os.fspath(output), int(repeats), int(threads),
+                                   str(max_memory), [float(a) for a in alphas])
+    finally:
+        files.close()

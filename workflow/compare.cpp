@@ -607,6 +607,8 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
     ro.failed = failed;
     ro.form = parse_enum<ReportForm>(kReportForms, args.report, "--report");
     write_report(dir / "report.html", report_inputs, pairs, ro);
+    if (args.figures)
+      for (const PairResult& pr : pairs) args.figures->insert(args.figures->end(), pr.figures.begin(), pr.figures.end());
   };
   if (folder) {
     folder->build(write_outputs);
@@ -623,7 +625,9 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
     out << json_dump(j, 2) << "\n";
   } else {
     out << format_text(pairs, alphas);
-    if (!args.output.empty()) out << "\nwrote " << shown((fs::path(args.output) / "report.html").string()) << "\n";
+    // A study links the reports from its index instead.
+    if (!args.output.empty() && !args.within)
+      out << "\nwrote " << shown((fs::path(args.output) / "report.html").string()) << "\n";
   }
   for (const auto& f : failed) std::cerr << "dvrdiff compare: bound exceeded: " << f << "\n";
   return failed.empty() ? 0 : static_cast<int>(ExitCode::BoundExceeded);

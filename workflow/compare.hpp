@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/atomic_file.hpp"
+#include "metrics/report.hpp"
 
 namespace dvrdiff::workflow {
 
@@ -33,6 +34,10 @@ struct CompareArgs {
   // then written in place (the study puts its whole folder into place at the end), and the
   // paths in that folder (spec inputs, the report) are shown as they will be once it is.
   const AtomicFolder* within = nullptr;
+  // When set, receives every picture the run wrote into its output folder (inputs, difference
+  // images and maps of every pair), each with the folder it was written in: the study's index
+  // shows them.
+  std::vector<metrics::ReportFigure>* figures = nullptr;
 };
 
 // Runs the comparison, printing the tables (or JSON) to `out`; returns the exit code (0, or

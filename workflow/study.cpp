@@ -165,6 +165,24 @@ std::string run_maps(const StudyMaps& m, const Study& study, const std::map<std:
   return table.str();
 }
 
+// A comparison's pictures on the study's index, small, each a link to the comparison's
+// report: the renderings (once each), the scaled difference images and the NSD maps.
+std::string thumbnails(const std::vector<metrics::ReportFigure>& figures, const fs::path& dir,
+                       const std::string& report) {
+  std::ostringstream html;
+  std::set<std::string> seen;
+  html << "<div class=\"thumbs\">";
+  for (const metrics::ReportFigure& f : figures) {
+    const bool wanted = f.group == "renderings" || f.title.rfind("NSD ", 0) == 0;
+    const std::string path = f.rainbow.lexically_relative(dir).generic_string();
+    if (!wanted || path.empty() || !seen.insert(path).second) continue;
+    html << "<figure><a href=\"" << html_escape(report) << "\"><img alt=\"" << html_escape(f.title) << "\" src=\""
+         << html_escape(path) << "\"></a><figcaption>" << html_escape(f.title) << "</figcaption></figure>";
+  }
+  html << "</div>\n";
+  return html.str();
+}
+
 bool wanted(const StudyRunArgs& a, const std::string& name) {
   return a.only.empty() || std::find(a.only.begin(), a.only.end(), name) != a.only.end();
 }
@@ -226,7 +244,9 @@ void write_study(const Study& study, const StudyRunArgs& a, const std::set<std::
   std::ostringstream index;
   index << "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>" << html_escape(study.title)
         << "</title><style>body{font-family:sans-serif;max-width:70em;margin:2em auto}"
-           "pre{background:#f4f4f4;padding:1em;overflow-x:auto}</style></head><body>\n"
+           "pre{background:#f4f4f4;padding:1em;overflow-x:auto}"
+           ".thumbs{display:flex;flex-wrap:wrap;gap:.5em}.thumbs figure{margin:0;font-size:.8em;max-width:10em}"
+           ".thumbs img{width:10em;image-rendering:pixelated}</style></head><body>\n"
         << "<h1>" << html_escape(study.title) << "</h1>\n";
   if (!study.paper.empty()) index << "<p>" << html_escape(study.paper) << "</p>\n";
   if (!study.notes.empty()) index << "<p>" << html_escape(study.notes) << "</p>\n";
@@ -272,13 +292,16 @@ void write_study(const Study& study, const StudyRunArgs& a, const std::set<std::
     args.output = (dir / c.name).string();
     args.command_line = "dvrdiff study run " + study.name + " (comparison " + c.name + ")";
     args.within = &folder;
+    std::vector<metrics::ReportFigure> figures;
+    args.figures = &figures;
     std::ostringstream out;
     run_compare(args, out);
     const std::string heading = c.name + (c.title.empty() ? "" : ": " + c.title);
     log << "== " << heading << "\n" << out.str() << "\n";
     tables << "\n== " << heading << "\n" << out.str();
     index << "<h3><a href=\"" << html_escape(c.name) << "/report.html\">" << html_escape(heading)
-          << "</a></h3>\n<pre>" << html_escape(out.str()) << "</pre>\n";
+          << "</a></h3>\n" << thumbnails(figures, dir, c.name + "/report.html") << "<pre>" << html_escape(out.str())
+          << "</pre>\n";
   }
   if (!study.maps.empty()) index << "<h2>Threshold maps</h2>\n";
   for (const StudyMaps& m : study.maps) {

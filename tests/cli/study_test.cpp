@@ -95,7 +95,22 @@ TEST(Study, RunWritesResolvedSpecsReportsAndTables) {
   EXPECT_NE(tables.find("== A-B"), std::string::npos);
   EXPECT_NE(tables.find("== C-D"), std::string::npos);
   EXPECT_NE(tables.find("NSD a=0.95"), std::string::npos);
-  EXPECT_NE(read(d.path / "index.html").find("A-B/report.html"), std::string::npos);
+  const std::string index = read(d.path / "index.html");
+  EXPECT_NE(index.find("A-B/report.html"), std::string::npos);
+  // The index shows each comparison's renderings, difference image and NSD maps, every
+  // picture it names being in the folder; the tables link nothing ("wrote ..." is the
+  // command's line, not the study's).
+  std::size_t shown = 0;
+  for (std::size_t at = index.find("src=\""); at != std::string::npos; at = index.find("src=\"", at + 1)) {
+    const std::size_t end = index.find('"', at + 5);
+    const std::string src = index.substr(at + 5, end - at - 5);
+    EXPECT_TRUE(fs::exists(d.path / src)) << src;
+    ++shown;
+  }
+  for (const char* pic : {"A-B/A.png", "A-B/B.png", "A-B/diff_rgb_scaled.png", "A-B/nsd_0.95_rainbow.png"})
+    EXPECT_NE(index.find(std::string("src=\"") + pic + "\""), std::string::npos) << pic;
+  EXPECT_GE(shown, 10u);
+  EXPECT_EQ(tables.find("wrote "), std::string::npos);
   // Binary surfaces at 127 and the RB transition 126..127 differ somewhere, and identical
   // inputs would not: the image tables carry a non-zero MAE for A - B.
   EXPECT_NE(tables.find("A - B"), std::string::npos);

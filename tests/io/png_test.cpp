@@ -70,7 +70,7 @@ TEST(Png, EmptySpecWritesNoText) {
 TEST(Png, EncodedInMemoryAreTheBytesOfTheFile) {
   ScratchDir dir;
   const Image image = test_image(37, 5);
-  for (const std::string spec : {std::string(), std::string("{\"a\": 1}"), std::string(3000, 'y')}) {
+  for (const std::string& spec : {std::string(), std::string("{\"a\": 1}"), std::string(3000, 'y')}) {
     write_png(image, {0.25f, 0.5f, 1}, dir / "a.png", spec);
     std::ifstream in(dir / "a.png", std::ios::binary);
     const std::string file((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

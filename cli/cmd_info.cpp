@@ -27,7 +27,7 @@ struct InfoOptions {
 
 // Mean, standard deviation, percentiles and a 16-bin histogram of the samples.
 void print_statistics(const Volume& v) {
-  const auto values = v.values();
+  const std::vector<float> values = v.float_values();
   double sum = 0, sum2 = 0;
   std::size_t nonfinite = 0;
   for (float x : values) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 namespace dvrdiff {
 namespace {
@@ -11,11 +12,13 @@ namespace {
 // padded with zero weights), so one pass over the samples serves all three components.
 constexpr int kMaxExtent = 2 * kMaxKernelPieces;
 
-// Reads inside the grid, no checks (the caller checked the whole block).
+// Reads inside the grid, no checks (the caller checked the whole block), in the samples'
+// stored type (every one exact as a double).
+template <class T>
 struct InteriorFetch {
-  const float* base;
+  const T* base;
   std::int64_t sy, sz;
-  double operator()(int a, int b, int c) const noexcept { return base[a + b * sy + c * sz]; }
+  double operator()(int a, int b, int c) const noexcept { return double(base[a + b * sy + c * sz]); }
 };
 
 // Reads that may leave the grid, answered by the boundary rule.
@@ -40,9 +43,12 @@ template <class Body>
 auto with_fetch(const Volume& v, const std::int64_t lo[3], int n, Boundary boundary,
                 Body&& body) noexcept {
   if (block_inside(v, lo, n)) {
-    const InteriorFetch f{v.values().data() + v.index(lo[0], lo[1], lo[2]), v.dims()[0],
-                          v.dims()[0] * v.dims()[1]};
-    return body(f);
+    return v.visit([&](auto samples) {
+      using T = typename decltype(samples)::value_type;
+      const InteriorFetch<std::remove_const_t<T>> f{samples.data() + v.index(lo[0], lo[1], lo[2]), v.dims()[0],
+                                                    v.dims()[0] * v.dims()[1]};
+      return body(f);
+    });
   }
   const BoundedFetch f{&v, lo[0], lo[1], lo[2], boundary};
   return body(f);

@@ -31,10 +31,10 @@ std::int64_t checked_sample_count(const Dims& dims, const std::string& what) {
   return count;
 }
 
-Volume::Volume(Dims dims, std::vector<float> values, std::array<double, 3> spacing,
+Volume::Volume(Dims dims, Samples values, std::array<double, 3> spacing,
                std::array<double, 3> origin, ScalarType source_type)
     : dims_(dims), spacing_(spacing), origin_(origin), source_type_(source_type),
-      values_(std::move(values)) {
+      samples_(std::make_shared<const Samples>(std::move(values))) {
   for (int a = 0; a < 3; ++a) {
     if (!(std::isfinite(spacing_[a]) && spacing_[a] > 0.0))
       throw_input_error("volume: spacing on axis " + std::to_string(a) + " is " +
@@ -45,13 +45,13 @@ Volume::Volume(Dims dims, std::vector<float> values, std::array<double, 3> spaci
   finish();
 }
 
-Volume Volume::rectilinear(Dims dims, std::vector<float> values,
-                           std::array<std::vector<double>, 3> coords, ScalarType source_type) {
+Volume Volume::rectilinear(Dims dims, Samples values, std::array<std::vector<double>, 3> coords,
+                           ScalarType source_type) {
   Volume v;
   v.dims_ = dims;
   v.grid_ = GridKind::Rectilinear;
   v.source_type_ = source_type;
-  v.values_ = std::move(values);
+  v.samples_ = std::make_shared<const Samples>(std::move(values));
   checked_sample_count(dims, "volume");
   for (int a = 0; a < 3; ++a) {
     const auto& c = coords[a];
@@ -80,18 +80,32 @@ double Volume::coordinate(int axis, std::int64_t i) const noexcept {
 }
 
 void Volume::finish() {
-  const std::int64_t count = checked_sample_count(dims_, "volume");
-  if (static_cast<std::int64_t>(values_.size()) != count)
-    throw_input_error("volume: " + std::to_string(values_.size()) + " values for " +
-                      std::to_string(count) + " samples");
+  count_ = checked_sample_count(dims_, "volume");
+  constexpr ScalarType kTypes[] = {ScalarType::F32, ScalarType::U8, ScalarType::U16, ScalarType::I16};
+  storage_ = kTypes[samples_->index()];
+  if (storage_ != ScalarType::F32) source_type_ = storage_;
+  std::size_t size = 0;
+  std::visit([&](const auto& v) {
+    size = v.size();
+    data_ = v.data();
+  }, *samples_);
+  if (static_cast<std::int64_t>(size) != count_)
+    throw_input_error("volume: " + std::to_string(size) + " values for " + std::to_string(count_) + " samples");
   // Non-finite samples (allowed only by a reader flag) do not enter the range.
   float lo = INFINITY, hi = -INFINITY;
-  for (float v : values_) {
-    if (!std::isfinite(v)) continue;
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
+  visit([&](auto samples) {
+    for (const auto s : samples) {
+      const float v = static_cast<float>(s);
+      if (!std::isfinite(v)) continue;
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+  });
   range_ = lo <= hi ? ValueRange{lo, hi} : ValueRange{0.0f, 0.0f};
+}
+
+std::vector<float> Volume::float_values() const {
+  return visit([](auto samples) { return std::vector<float>(samples.begin(), samples.end()); });
 }
 
 }  // namespace dvrdiff

@@ -1,19 +1,22 @@
-// A scalar field on a regular or rectilinear grid, stored as float32 whatever the file type.
+// A scalar field on a regular or rectilinear grid, its samples kept in the file's type (8- and
+// 16-bit integers as they are, a quarter or half of float32) or as float32.
 // Index space: sample (i,j,k) sits at integer position (i,j,k), x fastest in memory.
 // World position: origin + spacing * index (regular) or (x[i], y[j], z[k]) (rectilinear).
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "core/enum_table.hpp"
 
 namespace dvrdiff {
 
-// The sample type a volume was stored as in its file (samples are float32 in memory).
+// The sample type of a volume's file, and of its samples in memory (Volume::storage_type()).
 enum class ScalarType { U8, U16, I16, F32 };
 inline constexpr EnumEntry<ScalarType> kScalarTypes[] = {
     {ScalarType::U8, "uint8", "unsigned 8-bit integer", "uchar"},
@@ -56,28 +59,41 @@ struct ValueRange {
   float max = 0.0f;
 };
 
-// An immutable scalar volume: dims, float32 samples (x fastest), and the grid that places
-// them in world space. Constructed valid or not at all (constructors throw Input errors).
+// The samples of a volume as stored: float32, or unsigned 8-bit, unsigned 16-bit or signed
+// 16-bit integers (every one exact as a float32, which is what reads return).
+using Samples = std::variant<std::vector<float>, std::vector<std::uint8_t>, std::vector<std::uint16_t>,
+                             std::vector<std::int16_t>>;
+
+// An immutable scalar volume: dims, samples (x fastest) in their stored type, and the grid that
+// places them in world space. Constructed valid or not at all (constructors throw Input errors).
 class Volume {
  public:
   Volume() = default;  // an empty volume (dims 0): only to be assigned to
-  // A regular grid. `values` holds dims[0]*dims[1]*dims[2] samples, x fastest; `spacing`
-  // is the world distance between neighbouring samples per axis (finite, > 0); `origin`
-  // the world position of sample (0,0,0) (finite); `source_type` records the file's sample
-  // type (it does not convert the values). Throws an Input error when dims are < 1 or exceed
+  // A regular grid. `values` holds dims[0]*dims[1]*dims[2] samples, x fastest, kept in their
+  // type; `spacing` is the world distance between neighbouring samples per axis (finite, > 0);
+  // `origin` the world position of sample (0,0,0) (finite). `source_type` records the file's
+  // sample type for float32 samples (an integer file read with scaling, say); integer samples
+  // are their own source type. Throws an Input error when dims are < 1 or exceed
   // kMaxVolumeSamples, the number of values is off, or spacing/origin are invalid.
   // Non-finite samples are kept (readers reject them unless allowed) but not in range().
-  Volume(Dims dims, std::vector<float> values, std::array<double, 3> spacing = {1, 1, 1},
+  Volume(Dims dims, Samples values, std::array<double, 3> spacing = {1, 1, 1},
          std::array<double, 3> origin = {0, 0, 0}, ScalarType source_type = ScalarType::F32);
+  // The same for float32 samples (also from a braced list of numbers).
+  Volume(Dims dims, std::vector<float> values, std::array<double, 3> spacing = {1, 1, 1},
+         std::array<double, 3> origin = {0, 0, 0}, ScalarType source_type = ScalarType::F32)
+      : Volume(dims, Samples(std::move(values)), spacing, origin, source_type) {}
   // A rectilinear grid: coords[a] has dims[a] finite, strictly increasing world coordinates
   // of the sample planes on axis a. Throws an Input error otherwise (and as above).
-  static Volume rectilinear(Dims dims, std::vector<float> values,
-                            std::array<std::vector<double>, 3> coords,
+  static Volume rectilinear(Dims dims, Samples values, std::array<std::vector<double>, 3> coords,
                             ScalarType source_type = ScalarType::F32);
+  static Volume rectilinear(Dims dims, std::vector<float> values, std::array<std::vector<double>, 3> coords,
+                            ScalarType source_type = ScalarType::F32) {
+    return rectilinear(dims, Samples(std::move(values)), std::move(coords), source_type);
+  }
 
   const Dims& dims() const noexcept { return dims_; }
   // dims[0] * dims[1] * dims[2].
-  std::int64_t sample_count() const noexcept { return static_cast<std::int64_t>(values_.size()); }
+  std::int64_t sample_count() const noexcept { return count_; }
   GridKind grid() const noexcept { return grid_; }
   // World units per sample step. Regular: the spacing. Rectilinear: the mean spacing per
   // axis, (last - first) / (dims - 1), or 1 for an axis of one sample.
@@ -91,18 +107,44 @@ class Volume {
   const std::array<std::vector<double>, 3>& coordinates() const noexcept { return coords_; }
   // The sample type of the file the volume came from (F32 for generated volumes).
   ScalarType source_type() const noexcept { return source_type_; }
+  // The type the samples are stored as in memory: U8, U16, I16 or F32.
+  ScalarType storage_type() const noexcept { return storage_; }
+  // Bytes the samples take: sample_count() * scalar_type_size(storage_type()).
+  std::size_t sample_bytes() const noexcept { return std::size_t(count_) * scalar_type_size(storage_); }
   // The finite value range, computed once at construction.
   ValueRange range() const noexcept { return range_; }
 
-  // All samples, x fastest: value (i,j,k) is values()[index(i,j,k)].
-  std::span<const float> values() const noexcept { return values_; }
+  // Calls f(std::span<const T>) with every sample, x fastest, in the stored type T (float,
+  // std::uint8_t, std::uint16_t or std::int16_t): sample (i,j,k) is at index(i,j,k). Loops over
+  // the samples are written once this way and compiled for each type.
+  template <class F>
+  decltype(auto) visit(F&& f) const {
+    return std::visit([&](const auto& v) -> decltype(auto) {
+      using T = typename std::decay_t<decltype(v)>::value_type;
+      return f(std::span<const T>(v.data(), v.size()));
+    }, *samples_);
+  }
+  // The samples as float32, a copy (for writers and tests; engines read them in place).
+  std::vector<float> float_values() const;
+  // Sample number `index` (= index(i,j,k), < sample_count(), unchecked) as a float.
+  float value(std::size_t index) const noexcept {
+    switch (storage_) {
+      case ScalarType::U8: return static_cast<const std::uint8_t*>(data_)[index];
+      case ScalarType::U16: return static_cast<const std::uint16_t*>(data_)[index];
+      case ScalarType::I16: return static_cast<const std::int16_t*>(data_)[index];
+      case ScalarType::F32: break;
+    }
+    return static_cast<const float*>(data_)[index];
+  }
+  // The stored samples' first byte (of storage_type()), for views that keep the type.
+  const void* data() const noexcept { return data_; }
   // Linear index of sample (i,j,k): i + nx (j + ny k). Unchecked: 0 <= i < nx etc.
   std::size_t index(std::int64_t i, std::int64_t j, std::int64_t k) const noexcept {
     return static_cast<std::size_t>(i + dims_[0] * (j + dims_[1] * k));
   }
   // Sample (i,j,k); unchecked, the indices must lie inside the grid.
   float at(std::int64_t i, std::int64_t j, std::int64_t k) const noexcept {
-    return values_[index(i, j, k)];
+    return value(index(i, j, k));
   }
   // A read that may fall outside the grid, answered by the boundary rule: Zero gives 0,
   // Clamp the nearest edge sample (each index clamped to [0, dims - 1]).
@@ -117,7 +159,7 @@ class Volume {
   }
 
  private:
-  void finish();  // validates and caches the value range
+  void finish();  // validates, caches the value range and where the samples are
 
   Dims dims_{0, 0, 0};
   GridKind grid_ = GridKind::Regular;
@@ -126,7 +168,11 @@ class Volume {
   std::array<std::vector<double>, 3> coords_;
   ScalarType source_type_ = ScalarType::F32;
   ValueRange range_;
-  std::vector<float> values_;
+  // Shared by copies (a volume never changes), so that a copy is cheap and data_ stays valid.
+  std::shared_ptr<const Samples> samples_ = std::make_shared<const Samples>();
+  ScalarType storage_ = ScalarType::F32;
+  const void* data_ = nullptr;  // the first sample of *samples_
+  std::int64_t count_ = 0;
 };
 
 }  // namespace dvrdiff

@@ -165,15 +165,16 @@ void VolumeSampler::classify_voxels() {
     }
     // One code per grid point for the typed loops (a byte or two instead of a float); they
     // depend on the volume alone, so a cache keeps them across classifications.
-    const float* values = volume_.values().data();
     const auto count = static_cast<std::size_t>(volume_.sample_count());
     auto encode = [&](auto& codes) {
       if (codes.size() == count) return;
       using Code = typename std::decay_t<decltype(codes)>::value_type;
       codes.resize(count);
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1 << 16), [&](const auto& r) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i)
-          codes[i] = static_cast<Code>(std::int64_t(values[i]) - cv.table_lo);
+      volume_.visit([&](auto values) {
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, count, 1 << 16), [&](const auto& r) {
+          for (std::size_t i = r.begin(); i != r.end(); ++i)
+            codes[i] = static_cast<Code>(std::int64_t(values[i]) - cv.table_lo);
+        });
       });
     };
     if (cv.table.size() <= 256)

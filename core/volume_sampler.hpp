@@ -195,7 +195,7 @@ class VolumeSampler {
   // (integer data without gradients).
   std::array<float, 4> voxel(std::size_t index) const noexcept {
     if (!cv_->table.empty())
-      return cv_->table[static_cast<std::size_t>(std::int64_t(volume_.values()[index]) - cv_->table_lo)];
+      return cv_->table[static_cast<std::size_t>(std::int64_t(volume_.value(index)) - cv_->table_lo)];
     return cv_->voxels[index];
   }
   VoxelKey voxel_key(const Camera& camera) const;
@@ -247,9 +247,8 @@ inline std::array<float, 4> VolumeSampler::interpolate_voxels(const Vec3& p) con
       if (cv_->table.empty()) {
         for (int m = 0; m < 8; ++m) c[m] = &cv_->voxels[at[m]];
       } else {
-        const float* values = volume_.values().data();
         for (int m = 0; m < 8; ++m)
-          c[m] = &cv_->table[static_cast<std::size_t>(std::int64_t(values[at[m]]) - cv_->table_lo)];
+          c[m] = &cv_->table[static_cast<std::size_t>(std::int64_t(volume_.value(at[m])) - cv_->table_lo)];
       }
       return detail::trilinear4(c, u, v, w);
     }

@@ -24,17 +24,17 @@ const char* nrrd_type_name(ScalarType type) {
 
 // The samples as little-endian bytes of `type`; integer types need exact values.
 std::string encode_samples(const Volume& volume, ScalarType type, const std::string& what) {
-  const std::span<const float> values = volume.values();
+  const auto count = static_cast<std::size_t>(volume.sample_count());
   const std::size_t size = scalar_type_size(type);
-  std::string bytes(values.size() * size, '\0');
+  std::string bytes(count * size, '\0');
   auto* out = reinterpret_cast<unsigned char*>(bytes.data());
   double lo = 0, hi = 0;
   if (type == ScalarType::U8) hi = 255;
   if (type == ScalarType::U16) hi = 65535;
   if (type == ScalarType::I16) lo = -32768, hi = 32767;
   const Dims& dims = volume.dims();
-  for (std::size_t n = 0; n < values.size(); ++n) {
-    const float v = values[n];
+  for (std::size_t n = 0; n < count; ++n) {
+    const float v = volume.value(n);
     if (type == ScalarType::F32) {
       const auto w = std::bit_cast<std::uint32_t>(v);
       for (int b = 0; b < 4; ++b) out[4 * n + b] = static_cast<unsigned char>(w >> (8 * b));

@@ -61,7 +61,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     DVRDIFF_FUZZ_CHECK(v.sample_count() == h.dims[0] * h.dims[1] * h.dims[2]);
     DVRDIFF_FUZZ_CHECK(v.source_type() == h.type);
     if (!params.allow_nonfinite)
-      for (float f : v.values()) DVRDIFF_FUZZ_CHECK(std::isfinite(f));
+      for (float f : v.float_values()) DVRDIFF_FUZZ_CHECK(std::isfinite(f));
   } catch (const Error&) {
   }
   return 0;

@@ -68,7 +68,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       DVRDIFF_FUZZ_CHECK(std::isfinite(v.origin()[a]));
     }
     if (!p.allow_nonfinite)
-      for (float f : v.values()) DVRDIFF_FUZZ_CHECK(std::isfinite(f));
+      for (float f : v.float_values()) DVRDIFF_FUZZ_CHECK(std::isfinite(f));
   } catch (const Error&) {
   }
   return 0;

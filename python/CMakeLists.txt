@@ -27,16 +27,20 @@ install(FILES ${DVRDIFF_PYTHON_SOURCES} DESTINATION ${DVRDIFF_PYTHON_INSTALL_DIR
 
 # The Python tests (pytest, Debian's python3-pytest), one CTest test per file, against the
 # build tree's package and dvrdiff command. Under the sanitizers the interpreter is not
-# instrumented, so the sanitizer runtime is preloaded (python/tests/lsan.supp: the
-# interpreter's own allocations that live until exit).
+# instrumented: the sanitizer runtime and libstdc++ (which the interpreter does not load
+# itself, and ASan's exception interceptor needs) are preloaded, and leak checking is off
+# there, since every allocation of the interpreter would count as a leak at exit (the library's
+# own code is leak-checked by the C++ tests).
 if(DVRDIFF_BUILD_TESTS)
   set(env "PYTHONPATH=${PROJECT_BINARY_DIR}/python" "DVRDIFF_BIN=$<TARGET_FILE:dvrdiff>"
           "PYTHONDONTWRITEBYTECODE=1")
   if(DVRDIFF_SANITIZE)
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
                     OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
-    list(APPEND env "LD_PRELOAD=${asan_runtime}"
-         "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                    OUTPUT_VARIABLE cxx_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND env "LD_PRELOAD=${asan_runtime}:${cxx_runtime}"
+         "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1")
   endif()
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(test IN LISTS tests)

@@ -70,13 +70,23 @@ Volume volume_from_array(const py::handle& object, const std::array<double, 3>& 
                                       " dimensions (expected 3: x, y, z)");
   const ScalarType type = dtype_source_type(array.dtype(), "Volume");
   if (axes == "zyx") array = array.attr("transpose")();
-  // Fortran order of shape (nx, ny, nz) is our memory order: x fastest.
-  const auto f = py::array_t<float, py::array::f_style | py::array::forcecast>::ensure(array);
-  if (!f) throw py::error_already_set();
-  const Dims dims{f.shape(0), f.shape(1), f.shape(2)};
-  checked_sample_count(dims, "Volume");
-  std::vector<float> values(f.data(), f.data() + f.size());
-  return Volume(dims, std::move(values), spacing, origin, type);
+  // Fortran order of shape (nx, ny, nz) is our memory order, x fastest; 8- and 16-bit
+  // integers are kept as they are, anything else becomes float32.
+  auto take = [&](auto tag) {
+    using T = decltype(tag);
+    const auto f = py::array_t<T, py::array::f_style | py::array::forcecast>::ensure(array);
+    if (!f) throw py::error_already_set();
+    const Dims dims{f.shape(0), f.shape(1), f.shape(2)};
+    checked_sample_count(dims, "Volume");
+    return Volume(dims, std::vector<T>(f.data(), f.data() + f.size()), spacing, origin, type);
+  };
+  switch (type) {
+    case ScalarType::U8: return take(std::uint8_t{});
+    case ScalarType::U16: return take(std::uint16_t{});
+    case ScalarType::I16: return take(std::int16_t{});
+    case ScalarType::F32: break;
+  }
+  return take(float{});
 }
 
 }  // namespace
@@ -97,11 +107,15 @@ void bind_volume(py::module_& m) {
       .def_property_readonly("source_type", [](const Volume& v) { return scalar_name(v.source_type()); })
       .def_property_readonly("range", [](const Volume& v) { return std::make_pair(v.range().min, v.range().max); })
       .def_property_readonly("values", [](py::object self) {
+        // A view in the stored type (uint8, uint16, int16 or float32): no copy.
         const Volume& v = self.cast<const Volume&>();
         const auto& d = v.dims();
-        const py::ssize_t f = sizeof(float);
-        return view(v.values().data(), {d[0], d[1], d[2]}, {f, f * d[0], f * d[0] * d[1]}, self);
-      });
+        return v.visit([&](auto samples) {
+          const py::ssize_t f = sizeof(samples[0]);
+          return view(samples.data(), {d[0], d[1], d[2]}, {f, f * d[0], f * d[0] * d[1]}, self);
+        });
+      })
+      .def_property_readonly("nbytes", &Volume::sample_bytes);
 
   m.def("_load_volume",
         [](const std::string& path, const std::string& format, const std::optional<std::string>& type,

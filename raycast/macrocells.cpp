@@ -120,7 +120,7 @@ MacrocellGrid build_macrocells(const Volume& volume, const MacrocellOptions& opt
   g.lo.assign(n, 0.0f);
   g.hi.assign(n, 0.0f);
 
-  const std::span<const float> values = volume.values();
+  volume.visit([&](auto values) {
   for_each_macrocell(g, [&](std::int64_t i, std::int64_t j, std::int64_t k) {
     const ClampedWindow w = clamp_window(g.window(i, j, k), dims);
     float lo = std::numeric_limits<float>::infinity();
@@ -129,7 +129,7 @@ MacrocellGrid build_macrocells(const Volume& volume, const MacrocellOptions& opt
       for (std::int64_t y = w.lo[1]; y <= w.hi[1]; ++y) {
         const std::size_t row = volume.index(0, y, z);
         for (std::int64_t x = w.lo[0]; x <= w.hi[0]; ++x) {
-          const float v = values[row + static_cast<std::size_t>(x)];
+          const float v = static_cast<float>(values[row + static_cast<std::size_t>(x)]);
           lo = std::min(lo, v);
           hi = std::max(hi, v);
         }
@@ -152,6 +152,7 @@ MacrocellGrid build_macrocells(const Volume& volume, const MacrocellOptions& opt
     const std::size_t m = g.index(i, j, k);
     g.lo[m] = lo_f;
     g.hi[m] = hi_f;
+  });
   });
   return g;
 }

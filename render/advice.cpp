@@ -24,9 +24,11 @@ std::string ValueSummary::describe() const {
 
 ValueSummary summarize_values(const Volume& volume) {
   std::vector<float> v;
-  v.reserve(volume.values().size());
-  for (float x : volume.values())
-    if (std::isfinite(x)) v.push_back(x);
+  v.reserve(static_cast<std::size_t>(volume.sample_count()));
+  volume.visit([&](auto samples) {
+    for (const auto s : samples)
+      if (const float x = static_cast<float>(s); std::isfinite(x)) v.push_back(x);
+  });
   ValueSummary s;
   s.finite = v.size();
   if (v.empty()) return s;
@@ -88,17 +90,16 @@ std::vector<Advice> advise(const Spec& spec, const Volume& volume) {
     for (const IsoContour& k : c.surface.contours)
       if (k.opacity > 0 && (c.combine == SurfaceCombine::Replace || tf(k.value) > 0)) levels.push_back(k.value);
     const auto& d = volume.dims();
-    const auto samples = volume.values();
     const std::int64_t stride[3] = {1, d[0], d[0] * d[1]};
-    for (std::int64_t n = 0; n < std::int64_t(samples.size()) && double(visible) < enough; ++n) {
-      const double f = samples[std::size_t(n)];
+    for (std::int64_t n = 0; n < volume.sample_count() && double(visible) < enough; ++n) {
+      const double f = volume.value(std::size_t(n));
       if (!std::isfinite(f)) continue;
       ++total;
       const std::int64_t at[3] = {n % d[0], (n / d[0]) % d[1], n / (d[0] * d[1])};
       bool near = false;
       for (int a = 0; a < 3 && !near; ++a) {
         if (at[a] + 1 >= d[std::size_t(a)]) continue;
-        const double g = samples[std::size_t(n + stride[a])];
+        const double g = volume.value(std::size_t(n + stride[a]));
         const double lo = std::min(f, g), hi = std::max(f, g);
         for (double v : levels) near = near || (v >= lo && v <= hi);
       }
@@ -113,7 +114,8 @@ std::vector<Advice> advise(const Spec& spec, const Volume& volume) {
            " at every sample of the volume";
     float last = NAN;
     bool last_visible = false;
-    for (float f : volume.values()) {
+    for (std::int64_t n = 0; n < volume.sample_count(); ++n) {
+      const float f = volume.value(std::size_t(n));
       if (double(visible) >= enough) break;
       if (!std::isfinite(f)) continue;
       ++total;

@@ -62,9 +62,10 @@ void check_spec(const Spec& spec, const Volume& volume) {
   if (!(r.min >= 0.0f && r.max <= 255.0f))
     refuse("scene.volume", "values " + std::to_string(r.min) + " .. " + std::to_string(r.max),
            "8-bit values in 0 .. 255");
-  for (float v : volume.values())
-    if (v != std::nearbyint(v))
-      refuse("scene.volume", "the non-integer value " + std::to_string(v), "integer values 0 .. 255");
+  if (volume.storage_type() == ScalarType::F32)
+    for (std::int64_t n = 0; n < volume.sample_count(); ++n)
+      if (const float v = volume.value(std::size_t(n)); v != std::nearbyint(v))
+        refuse("scene.volume", "the non-integer value " + std::to_string(v), "integer values 0 .. 255");
 }
 
 // Row-major 4x4 product.
@@ -137,7 +138,7 @@ Frame render(const Spec& spec, const Volume& volume, Mode mode) {
   // vpClassifyVolume reads a few bytes past the last voxel (seen under AddressSanitizer):
   // the buffer has a zeroed scanline of slack that VolPack is not told about.
   std::vector<unsigned short> voxels(count + std::size_t(n[0]) + 8, 0);
-  for (std::size_t i = 0; i < count; ++i) voxels[i] = static_cast<unsigned short>(volume.values()[i]);
+  for (std::size_t i = 0; i < count; ++i) voxels[i] = static_cast<unsigned short>(volume.value(i));
   check(vpc, vpSetVoxelSize(vpc, 2, 1, 1, 1), "vpSetVoxelSize");
   check(vpc, vpSetVoxelField(vpc, 0, 2, 0, 255), "vpSetVoxelField");
   check(vpc, vpSetRawVoxels(vpc, voxels.data(), int(count * 2), 2, int(n[0] * 2), int(n[0] * n[1] * 2)),

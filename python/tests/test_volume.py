@@ -31,6 +31,9 @@ def test_sample_types(dtype, kept):
     v = dvrdiff.Volume(a)
     assert v.source_type == kept
     assert numpy.array_equal(v.values, a.astype(numpy.float32))
+    # 8- and 16-bit integers stay as they are in memory: the view has their dtype, no copy.
+    assert v.values.dtype == numpy.dtype(kept)
+    assert v.nbytes == 27 * numpy.dtype(kept).itemsize
 
 
 def test_bad_arrays_say_what_was_expected():

@@ -340,7 +340,8 @@ TEST(KernelTeem, OneDimensionalResampleMatchesEveryTmfKernel) {
 }
 
 std::vector<double> volume_values(const Volume& v) {
-  return std::vector<double>(v.values().begin(), v.values().end());
+  const std::vector<float> f = v.float_values();
+  return std::vector<double>(f.begin(), f.end());
 }
 
 TEST(ReconstructTeem, ValueMatchesUnuResample3D) {

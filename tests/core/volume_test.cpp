@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 
 namespace dvrdiff {
 namespace {
@@ -60,6 +61,51 @@ TEST(Volume, NonFiniteSamplesStayOutOfTheRange) {
   const Volume vol({3, 1, 1}, {NAN, 2.0f, -1.0f});
   EXPECT_EQ(vol.range().min, -1.0f);
   EXPECT_EQ(vol.range().max, 2.0f);
+}
+
+}  // namespace
+}  // namespace dvrdiff
+
+namespace dvrdiff {
+namespace {
+
+TEST(Volume, IntegerSamplesAreKeptInTheirType) {
+  const Volume u8({2, 2, 1}, std::vector<std::uint8_t>{0, 7, 200, 255});
+  EXPECT_EQ(u8.storage_type(), ScalarType::U8);
+  EXPECT_EQ(u8.source_type(), ScalarType::U8);  // integer samples are their own source type
+  EXPECT_EQ(u8.sample_bytes(), 4u);
+  EXPECT_EQ(u8.at(0, 1, 0), 200.0f);
+  EXPECT_EQ(u8.at(-1, 0, 0, Boundary::Clamp), 0.0f);
+  EXPECT_EQ(u8.float_values(), (std::vector<float>{0, 7, 200, 255}));
+  EXPECT_EQ(u8.range().min, 0.0f);
+  EXPECT_EQ(u8.range().max, 255.0f);
+  const Volume i16({3, 1, 1}, std::vector<std::int16_t>{-32768, 0, 32767});
+  EXPECT_EQ(i16.storage_type(), ScalarType::I16);
+  EXPECT_EQ(i16.sample_bytes(), 6u);
+  EXPECT_EQ(i16.range().min, -32768.0f);
+  EXPECT_EQ(i16.value(2), 32767.0f);
+  const Volume u16({1, 1, 2}, std::vector<std::uint16_t>{65535, 1});
+  EXPECT_EQ(u16.at(0, 0, 0), 65535.0f);
+  // visit() hands the samples over in their type.
+  EXPECT_EQ(u16.visit([](auto s) { return sizeof(s[0]); }), 2u);
+  // float32 samples keep the source type they are given.
+  const Volume f({1, 1, 1}, {3.0f}, {1, 1, 1}, {0, 0, 0}, ScalarType::U16);
+  EXPECT_EQ(f.storage_type(), ScalarType::F32);
+  EXPECT_EQ(f.source_type(), ScalarType::U16);
+  EXPECT_THROW(Volume({2, 2, 2}, std::vector<std::uint8_t>(7)), Error);
+}
+
+TEST(Volume, CopiesShareTheSamplesAndStayValid) {
+  std::optional<Volume> a(Volume({2, 1, 1}, std::vector<std::uint8_t>{5, 9}));
+  const Volume b = *a;
+  Volume c;
+  c = *a;
+  a.reset();  // the copies keep the samples alive
+  EXPECT_EQ(b.at(1, 0, 0), 9.0f);
+  EXPECT_EQ(c.at(0, 0, 0), 5.0f);
+  EXPECT_EQ(b.data(), c.data());
+  Volume d = std::move(c);
+  EXPECT_EQ(d.at(1, 0, 0), 9.0f);
 }
 
 }  // namespace

@@ -55,7 +55,7 @@ TEST(Checkerboard, ParitySumDivIsEq5Literally) {
 TEST(Checkerboard, RulesAgreeWhenDIsOne) {
   const Volume a = checkerboard(5, 1, 0, 255, CheckerRule::BlockParity);
   const Volume b = checkerboard(5, 1, 0, 255, CheckerRule::ParitySumDiv);
-  EXPECT_TRUE(std::equal(a.values().begin(), a.values().end(), b.values().begin()));
+  EXPECT_EQ(a.float_values(), b.float_values());
 }
 
 TEST(Ramp, EveryAxisFollowsEq6And7) {
@@ -310,7 +310,7 @@ TEST(MakeVolume, DispatchesAndNamesKeyPaths) {
   spec.generator.rule = CheckerRule::ParitySumDiv;
   const Volume c = make_volume(spec);
   const Volume direct = checkerboard(4, 2, 0, 255, CheckerRule::ParitySumDiv);
-  EXPECT_TRUE(std::equal(c.values().begin(), c.values().end(), direct.values().begin()));
+  EXPECT_EQ(c.float_values(), direct.float_values());
 
   spec.generator.generator = Generator::MarschnerLobb;
   spec.generator.n = 1;
@@ -338,7 +338,7 @@ TEST(MakeVolume, ReadsFiles) {
   spec.source = VolumeSource::File;
   spec.file.path = (dir / "ramp.nrrd").string();
   const Volume r = make_volume(spec);
-  EXPECT_TRUE(std::equal(r.values().begin(), r.values().end(), v.values().begin()));
+  EXPECT_EQ(r.float_values(), v.float_values());
   spec.file.path = (dir / "absent.nrrd").string();
   EXPECT_EQ(error_of([&] { make_volume(spec); }), spec.file.path + ": cannot open: no such file");
 }

@@ -54,10 +54,10 @@ TEST(NrrdTeem, UnuReadsWhatWeWrite) {
       const auto body = text.find("\n\n");
       ASSERT_NE(body, std::string::npos) << text;
       std::istringstream values(text.substr(body + 2));
-      for (std::size_t n = 0; n < v.values().size(); ++n) {
+      for (std::size_t n = 0; n < std::size_t(v.sample_count()); ++n) {
         double x = 0;
         ASSERT_TRUE(values >> x) << "sample " << n;
-        EXPECT_EQ(float(x), v.values()[n]) << "sample " << n;
+        EXPECT_EQ(float(x), v.value(n)) << "sample " << n;
       }
       const std::string head = run("teem-unu head " + path.string());
       EXPECT_NE(head.find("sizes: 5 4 3"), std::string::npos) << head;
@@ -78,9 +78,8 @@ TEST(NrrdTeem, WeReadWhatUnuWrites) {
       const Volume r = read(dir / name);
       ASSERT_EQ(r.dims(), v.dims());
       EXPECT_EQ(r.source_type(), type);
-      for (std::size_t n = 0; n < v.values().size(); ++n)
-        ASSERT_EQ(std::bit_cast<std::uint32_t>(r.values()[n]),
-                  std::bit_cast<std::uint32_t>(v.values()[n]));
+      for (std::size_t n = 0; n < std::size_t(v.sample_count()); ++n)
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(r.value(n)), std::bit_cast<std::uint32_t>(v.value(n)));
       for (int a = 0; a < 3; ++a) EXPECT_DOUBLE_EQ(r.spacing()[a], v.spacing()[a]);
     }
   }

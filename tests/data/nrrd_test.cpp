@@ -29,9 +29,9 @@ void expect_same(const Volume& a, const Volume& b) {
   EXPECT_EQ(a.spacing(), b.spacing());
   EXPECT_EQ(a.origin(), b.origin());
   EXPECT_EQ(a.source_type(), b.source_type());
-  for (std::size_t n = 0; n < a.values().size(); ++n)
-    ASSERT_EQ(std::bit_cast<std::uint32_t>(a.values()[n]),
-              std::bit_cast<std::uint32_t>(b.values()[n]))
+  ASSERT_EQ(a.sample_count(), b.sample_count());
+  for (std::size_t n = 0; n < std::size_t(a.sample_count()); ++n)
+    ASSERT_EQ(std::bit_cast<std::uint32_t>(a.value(n)), std::bit_cast<std::uint32_t>(b.value(n)))
         << "sample " << n;
 }
 

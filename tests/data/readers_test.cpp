@@ -207,7 +207,7 @@ TEST(Den, BrainsmallLoads) {
   EXPECT_EQ(v.range().max, float(*hi));
   EXPECT_LT(*lo, *hi);
   for (int idx : {0, 1000, 128 * 128 * 42 + 64 * 128 + 64, 128 * 128 * 84 - 1})
-    EXPECT_EQ(v.values()[idx], float(data[idx])) << idx;
+    EXPECT_EQ(v.value(std::size_t(idx)), float(data[idx])) << idx;
   EXPECT_EQ(describe_format(inspect_volume_file(p)),
             "VolPack .den, uint8, little endian, raw, 62 header bytes, 128x128x84, spacing 1 1 1, "
             "origin 0 0 0");

@@ -228,7 +228,7 @@ TEST(Raycast, EmptySpaceSkippingChangesNoPixelAndNoRecord) {
 // and the transfer function's abscissae scaled to match.
 Volume quantised_volume(double scale, ScalarType type) {
   const Volume f = sparse_volume();
-  std::vector<float> values(f.values().begin(), f.values().end());
+  std::vector<float> values = f.float_values();
   for (float& v : values) v = float(std::round(double(v) * scale));
   return Volume(f.dims(), std::move(values), f.spacing(), f.origin(), type);
 }

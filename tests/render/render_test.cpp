@@ -1,6 +1,8 @@
 // The one render entry point dispatches on algorithm.engine and builds the spec's volume.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include "core/presets.hpp"
 #include "data/generators.hpp"
 #include "raycast/raycaster.hpp"
@@ -71,6 +73,43 @@ TEST(Render, VolpackEngineIsASpecItem) {
   }
   EXPECT_GT(a, 0.0);
   EXPECT_NEAR(a / b, 1.0, 0.15);
+}
+
+}  // namespace
+}  // namespace dvrdiff
+
+namespace dvrdiff {
+namespace {
+
+// Integer samples are read in their stored type by every engine: a volume of bytes renders
+// the same bits (image, records, counters) as the same values stored as float32, for every
+// preset and the image-order kernels' fast paths alike.
+TEST(Render, IntegerStorageRendersTheSameBitsAsFloat) {
+  const Dims dims{12, 10, 9};
+  std::vector<std::uint8_t> bytes(std::size_t(dims[0] * dims[1] * dims[2]));
+  std::uint32_t x = 12345;
+  for (auto& b : bytes) {
+    x = x * 1664525u + 1013904223u;
+    b = std::uint8_t(x >> 24);
+  }
+  const Volume narrow(dims, bytes);
+  const Volume wide(dims, std::vector<float>(bytes.begin(), bytes.end()), {1, 1, 1}, {0, 0, 0}, ScalarType::U8);
+  ASSERT_EQ(narrow.storage_type(), ScalarType::U8);
+  ASSERT_EQ(wide.storage_type(), ScalarType::F32);
+  RenderOptions options;
+  options.records = true;
+  for (const PresetInfo& p : preset_infos()) {
+    SCOPED_TRACE(std::string(p.name));
+    const Spec spec = load_spec(std::string(p.name), {"image.width=20", "image.height=18"});
+    if (spec.algorithm.engine == Engine::Volpack && !volpack_available()) continue;
+    const Frame a = render(spec, narrow, options);
+    const Frame b = render(spec, wide, options);
+    ASSERT_EQ(a.image.pixel_count(), b.image.pixel_count());
+    EXPECT_EQ(0, std::memcmp(a.image.pixels().data(), b.image.pixels().data(), a.image.pixel_count() * sizeof(Rgba)));
+    if (a.records && b.records) EXPECT_TRUE(bitwise_equal(*a.records, *b.records));
+    EXPECT_EQ(a.stats.samples, b.stats.samples);
+    EXPECT_EQ(a.stats.kernel, b.stats.kernel);  // the same loop ran
+  }
 }
 
 }  // namespace

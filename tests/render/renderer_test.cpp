@@ -119,7 +119,7 @@ TEST(Renderer, RebuildsExactlyWhatASpecChangeInvalidates) {
 // volume alone.
 TEST(Renderer, ValueTableFramesMatchFreshOnes) {
   const Volume f = data::marschner_lobb(33);
-  std::vector<float> values(f.values().begin(), f.values().end());
+  std::vector<float> values = f.float_values();
   for (float& x : values) x = std::round(x * 255.0f);
   const Volume v(f.dims(), std::move(values), f.spacing(), f.origin(), ScalarType::U8);
   Renderer r;

@@ -36,7 +36,7 @@ std::vector<Data> volumes() {
   std::vector<Data> out;
   out.push_back({"ml33", data::marschner_lobb(33), 0.55, 1.0});
   const Volume& f = out.back().volume;
-  std::vector<float> values(f.values().begin(), f.values().end());
+  std::vector<float> values = f.float_values();
   for (float& v : values) v = float(std::round(double(v) * 255.0));
   out.push_back({"ml33-u8", Volume(f.dims(), std::move(values), f.spacing(), f.origin(), ScalarType::U8), 140, 255});
   return out;

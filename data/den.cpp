@@ -63,7 +63,7 @@ DenHeader read_den_header(const std::filesystem::path& path) {
 Volume read_den(const FileParams& params) {
   const DenHeader header = read_den_header(params.path);
   detail::SampleLayout layout;
-  layout.type = ScalarType::U8;
+  layout.type = detail::StoredType::U8;
   layout.endian = header.endian;
   layout.dims = header.dims;
   layout.count = checked_sample_count(header.dims, params.path);

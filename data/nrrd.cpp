@@ -91,7 +91,7 @@ std::string gzip(const std::string& bytes, const std::string& what) {
 Volume read_nrrd(const FileParams& params) {
   const NrrdHeader header = read_nrrd_header(params.path);
   detail::SampleLayout layout;
-  layout.type = header.type;
+  layout.type = detail::stored_type(header.type);
   layout.endian = header.endian;
   layout.gzip = header.encoding == NrrdEncoding::Gzip;
   layout.dims = header.dims;

@@ -15,7 +15,7 @@ Volume read_raw(const FileParams& params) {
     throw_spec_error(path + ": header_bytes is " + std::to_string(params.header_bytes) +
                      " (expected >= 0)");
   detail::SampleLayout layout;
-  layout.type = params.type;
+  layout.type = detail::stored_type(params.type);
   layout.endian = params.endian;
   layout.dims = params.dims;
   layout.count = checked_sample_count(params.dims, path);

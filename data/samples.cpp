@@ -1,5 +1,3 @@
-#include <zlib.h>
-
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -12,14 +10,11 @@
 #include "data/samples_impl.hpp"
 
 namespace dvrdiff::data::detail {
-namespace {
-
-constexpr std::size_t kChunk = std::size_t{1} << 16;
 
 std::string bytes_text(std::int64_t n) { return std::to_string(n) + (n == 1 ? " byte" : " bytes"); }
 
-[[noreturn]] void throw_truncated(const std::filesystem::path& path, std::int64_t expected,
-                                  std::int64_t found, const char* note = "") {
+void throw_truncated(const std::filesystem::path& path, std::int64_t expected,
+                     std::int64_t found, const char* note) {
   throw_input_error(path.string() + ": truncated data: expected " + bytes_text(expected) +
                     ", found " + std::to_string(found) + note);
 }
@@ -46,6 +41,8 @@ std::int64_t skip_lines(std::ifstream& in, const DataSource& source, std::int64_
   return offset;
 }
 
+namespace {
+
 std::string read_raw_source(const DataSource& source, std::int64_t expected) {
   const std::int64_t size = file_size_of(source.path);
   std::ifstream in = open_input(source.path);
@@ -67,74 +64,6 @@ std::string read_raw_source(const DataSource& source, std::int64_t expected) {
   in.read(bytes.data(), static_cast<std::streamsize>(expected));
   if (in.gcount() != expected) throw_truncated(source.path, expected, in.gcount());
   return bytes;
-}
-
-// Inflates at most byte_skip + expected + 1 bytes (the +1 detects excess data), growing the
-// output as data arrives so a forged header cannot make us allocate what is not there.
-std::string read_gzip_source(const DataSource& source, std::int64_t expected) {
-  if (source.byte_skip < 0)
-    throw_input_error(source.path.string() + ": byte skip -1 is allowed only with raw encoding");
-  const std::int64_t size = file_size_of(source.path);
-  std::ifstream in = open_input(source.path);
-  skip_lines(in, source, size);
-  // Deflate expands at most 1032:1, so a gzip file of `size` bytes inflates to no more than
-  // 1032 * size: a skip beyond that leaves nothing, and bounding it keeps want + 1 in range.
-  const std::int64_t int64_max = std::numeric_limits<std::int64_t>::max() - 1;
-  const std::int64_t inflated_max = size > int64_max / 1032 ? int64_max : size * 1032;
-  if (source.byte_skip > inflated_max - std::min(expected, inflated_max))
-    throw_truncated(source.path, expected, 0);
-  const std::int64_t want = source.byte_skip + expected;
-  const std::string where = source.path.string();
-
-  z_stream zs{};
-  if (inflateInit2(&zs, 15 + 32) != Z_OK) throw_input_error(where + ": cannot start zlib");
-  std::string out;
-  std::vector<unsigned char> input(kChunk);
-  bool stream_end = false, more = false;
-  int ret = Z_OK;
-  while (true) {
-    if (zs.avail_in == 0) {
-      in.read(reinterpret_cast<char*>(input.data()), static_cast<std::streamsize>(kChunk));
-      zs.next_in = input.data();
-      zs.avail_in = static_cast<uInt>(in.gcount());
-      if (zs.avail_in == 0) break;
-    }
-    if (stream_end) {  // another gzip member follows (gzip allows concatenation)
-      inflateReset(&zs);
-      stream_end = false;
-    }
-    const std::int64_t room = want + 1 - static_cast<std::int64_t>(out.size());
-    const std::size_t grow = static_cast<std::size_t>(std::min<std::int64_t>(room, kChunk));
-    const std::size_t old = out.size();
-    out.resize(old + grow);
-    zs.next_out = reinterpret_cast<unsigned char*>(out.data() + old);
-    zs.avail_out = static_cast<uInt>(grow);
-    ret = inflate(&zs, Z_NO_FLUSH);
-    out.resize(out.size() - zs.avail_out);
-    if (ret == Z_STREAM_END)
-      stream_end = true;
-    else if (ret != Z_OK && ret != Z_BUF_ERROR)
-      break;
-    if (static_cast<std::int64_t>(out.size()) > want) {
-      more = true;
-      break;
-    }
-  }
-  const std::string zmsg = zs.msg ? zs.msg : "";
-  inflateEnd(&zs);
-  if (more)
-    throw_input_error(where + ": too much data: expected " + bytes_text(expected) +
-                      " after decompression, found more");
-  if (ret != Z_OK && ret != Z_STREAM_END && ret != Z_BUF_ERROR)
-    throw_input_error(where + ": gzip data is corrupt (zlib: " +
-                      (zmsg.empty() ? std::to_string(ret) : zmsg) + ")");
-  const std::int64_t got = static_cast<std::int64_t>(out.size()) - source.byte_skip;
-  if (got < expected) {
-    const char* note =
-        stream_end ? " after decompression" : " after decompression (the gzip stream is cut short)";
-    throw_truncated(source.path, expected, got < 0 ? 0 : got, note);
-  }
-  return out.substr(static_cast<std::size_t>(source.byte_skip));
 }
 
 const char* nonfinite_name(float v) {
@@ -167,57 +96,145 @@ std::string format_number(double value) {
   return buf;
 }
 
-std::vector<float> decode_samples(const std::string& bytes, ScalarType type, Endian endian,
-                                  const Dims& dims, bool allow_nonfinite, const std::string& what) {
-  const std::size_t size = scalar_type_size(type);
+std::size_t stored_type_size(StoredType type) noexcept {
+  switch (type) {
+    case StoredType::U8:
+    case StoredType::I8: return 1;
+    case StoredType::U16:
+    case StoredType::I16: return 2;
+    case StoredType::U32:
+    case StoredType::I32:
+    case StoredType::F32: return 4;
+    case StoredType::F64: return 8;
+  }
+  return 1;
+}
+
+const char* stored_type_name(StoredType type) noexcept {
+  switch (type) {
+    case StoredType::U8: return "uint8";
+    case StoredType::I8: return "int8";
+    case StoredType::U16: return "uint16";
+    case StoredType::I16: return "int16";
+    case StoredType::U32: return "uint32";
+    case StoredType::I32: return "int32";
+    case StoredType::F32: return "float32";
+    case StoredType::F64: return "float64";
+  }
+  return "?";
+}
+
+StoredType stored_type(ScalarType type) noexcept {
+  switch (type) {
+    case ScalarType::U8: return StoredType::U8;
+    case ScalarType::U16: return StoredType::U16;
+    case ScalarType::I16: return StoredType::I16;
+    case ScalarType::F32: return StoredType::F32;
+  }
+  return StoredType::U8;
+}
+
+ScalarType volume_type(StoredType type) noexcept {
+  switch (type) {
+    case StoredType::U8: return ScalarType::U8;
+    case StoredType::I8:
+    case StoredType::I16: return ScalarType::I16;
+    case StoredType::U16: return ScalarType::U16;
+    default: return ScalarType::F32;
+  }
+}
+
+std::vector<float> decode_samples(const std::string& bytes, StoredType type, Endian endian,
+                                  const Dims& dims, bool allow_nonfinite, const std::string& what,
+                                  Scaling scaling) {
+  const std::size_t size = stored_type_size(type);
   const std::size_t count = bytes.size() / size;
   const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
   const bool big = endian == Endian::Big;
-  auto u16 = [&](std::size_t n) -> std::uint16_t {
-    const unsigned char* b = p + 2 * n;
-    return big ? std::uint16_t(b[0] << 8 | b[1]) : std::uint16_t(b[1] << 8 | b[0]);
+  auto word = [&](std::size_t n) {  // sample n's bytes as an unsigned integer
+    const unsigned char* b = p + size * n;
+    std::uint64_t w = 0;
+    for (std::size_t i = 0; i < size; ++i) w = w << 8 | b[big ? i : size - 1 - i];
+    return w;
+  };
+  auto position = [&](std::size_t n) {
+    const auto k = static_cast<std::int64_t>(n);
+    return "sample " + std::to_string(k) + " at (" + std::to_string(k % dims[0]) + "," +
+           std::to_string(k / dims[0] % dims[1]) + "," + std::to_string(k / dims[0] / dims[1]) +
+           ")";
   };
   std::vector<float> values(count);
+  std::size_t beyond = count;  // the first sample beyond the float32 range
+  double beyond_value = 0;
+  const bool direct = !scaling.applies() && (type == StoredType::U8 || type == StoredType::U16 ||
+                                             type == StoredType::I16 || type == StoredType::F32);
   for (std::size_t n = 0; n < count; ++n) {
-    switch (type) {
-      case ScalarType::U8: values[n] = p[n]; break;
-      case ScalarType::U16: values[n] = u16(n); break;
-      case ScalarType::I16: values[n] = static_cast<std::int16_t>(u16(n)); break;
-      case ScalarType::F32: {
-        const unsigned char* b = p + 4 * n;
-        const std::uint32_t w = big ? std::uint32_t(b[0]) << 24 | std::uint32_t(b[1]) << 16 |
-                                          std::uint32_t(b[2]) << 8 | b[3]
-                                    : std::uint32_t(b[3]) << 24 | std::uint32_t(b[2]) << 16 |
-                                          std::uint32_t(b[1]) << 8 | b[0];
-        values[n] = std::bit_cast<float>(w);
-        break;
+    const std::uint64_t w = word(n);
+    if (direct) {  // exact, and float32 bit patterns (NaN payloads too) are kept
+      switch (type) {
+        case StoredType::U16: values[n] = static_cast<float>(w); break;
+        case StoredType::I16: values[n] = static_cast<std::int16_t>(w); break;
+        case StoredType::F32: values[n] = std::bit_cast<float>(static_cast<std::uint32_t>(w)); break;
+        default: values[n] = static_cast<float>(w); break;
       }
+      continue;
     }
+    double x = 0;
+    switch (type) {
+      case StoredType::U8:
+      case StoredType::U16:
+      case StoredType::U32: x = static_cast<double>(w); break;
+      case StoredType::I8: x = static_cast<std::int8_t>(w); break;
+      case StoredType::I16: x = static_cast<std::int16_t>(w); break;
+      case StoredType::I32: x = static_cast<std::int32_t>(static_cast<std::uint32_t>(w)); break;
+      case StoredType::F32: x = std::bit_cast<float>(static_cast<std::uint32_t>(w)); break;
+      case StoredType::F64: x = std::bit_cast<double>(w); break;
+    }
+    const bool finite = std::isfinite(x);
+    if (scaling.applies()) x = x * scaling.slope + scaling.intercept;
+    if (finite && !(std::fabs(x) <= std::numeric_limits<float>::max())) {
+      if (beyond == count) beyond = n, beyond_value = x;
+      x = 0;
+    }
+    values[n] = static_cast<float>(x);
   }
-  if (type == ScalarType::F32 && !allow_nonfinite) {
+  if (beyond < count)
+    throw_input_error(what + ": " + position(beyond) + " is " + format_number(beyond_value) +
+                      (scaling.applies() ? " after scaling" : "") +
+                      ", beyond the float32 range (expected a magnitude of at most " +
+                      format_number(std::numeric_limits<float>::max()) + ")");
+  if ((type == StoredType::F32 || type == StoredType::F64) && !allow_nonfinite) {
     for (std::size_t n = 0; n < count; ++n) {
       if (std::isfinite(values[n])) continue;
-      const auto k = static_cast<std::int64_t>(n);
-      const std::int64_t i = k % dims[0], j = k / dims[0] % dims[1], kk = k / dims[0] / dims[1];
-      throw_input_error(what + ": sample " + std::to_string(k) + " at (" + std::to_string(i) + "," +
-                        std::to_string(j) + "," + std::to_string(kk) + ") is " +
-                        nonfinite_name(values[n]) +
+      throw_input_error(what + ": " + position(n) + " is " + nonfinite_name(values[n]) +
                         " (pass allow_nonfinite to accept non-finite samples)");
     }
   }
   return values;
 }
 
+std::string read_whole_file(const std::filesystem::path& path, std::int64_t limit) {
+  const std::int64_t size = file_size_of(path);
+  if (size > limit)
+    throw_input_error(path.string() + ": " + bytes_text(size) + " (expected at most " +
+                      bytes_text(limit) + ")");
+  std::ifstream in = open_input(path);
+  std::string bytes(static_cast<std::size_t>(size), '\0');
+  in.read(bytes.data(), static_cast<std::streamsize>(size));
+  bytes.resize(static_cast<std::size_t>(in.gcount()));
+  return bytes;
+}
+
 std::vector<float> load_samples(const SampleLayout& layout, bool allow_nonfinite) {
   const std::int64_t total =
-      layout.count * static_cast<std::int64_t>(scalar_type_size(layout.type));
+      layout.count * static_cast<std::int64_t>(stored_type_size(layout.type));
   const auto n = static_cast<std::int64_t>(layout.sources.size());
   DVRDIFF_DCHECK(n > 0 && total % n == 0);
   const std::int64_t share = total / n;
   std::string bytes;
   for (const DataSource& source : layout.sources) {
     std::string part =
-        layout.gzip ? read_gzip_source(source, share) : read_raw_source(source, share);
+        layout.gzip ? read_gzip_source(source, share, layout.codec) : read_raw_source(source, share);
     if (n == 1)
       bytes = std::move(part);
     else
@@ -226,7 +243,8 @@ std::vector<float> load_samples(const SampleLayout& layout, bool allow_nonfinite
   const std::string what = n == 1 ? layout.sources.front().path.string()
                                   : layout.sources.front().path.string() + " (and " +
                                         std::to_string(n - 1) + " more data files)";
-  return decode_samples(bytes, layout.type, layout.endian, layout.dims, allow_nonfinite, what);
+  return decode_samples(bytes, layout.type, layout.endian, layout.dims, allow_nonfinite, what,
+                        layout.scaling);
 }
 
 Volume finish_volume(const SampleLayout& layout, std::vector<float> values,
@@ -241,7 +259,9 @@ Volume finish_volume(const SampleLayout& layout, std::vector<float> values,
       throw_spec_error("scene.volume.origin: " + format_number(origin[a]) + " on axis " +
                        std::to_string(a) + " (expected a finite value)");
   }
-  return Volume(layout.dims, std::move(values), spacing, origin, layout.type);
+  const ScalarType source_type =
+      layout.scaling.applies() ? ScalarType::F32 : volume_type(layout.type);
+  return Volume(layout.dims, std::move(values), spacing, origin, source_type);
 }
 
 }  // namespace dvrdiff::data::detail

@@ -113,8 +113,9 @@ int run_info(const InfoOptions& o) {
   const auto info = data::inspect_volume_file(params);
   const Volume v = data::read_volume(params);
   std::cout << o.path << "\n"
-            << "format: " << data::describe_format(info) << "\n"
-            << "grid: " << enum_name<GridKind>(kGridKinds, v.grid()) << ", dims " << v.dims()[0]
+            << "format: " << data::describe_format(info) << "\n";
+  for (const std::string& note : info.notes) std::cout << "note: " << note << "\n";
+  std::cout << "grid: " << enum_name<GridKind>(kGridKinds, v.grid()) << ", dims " << v.dims()[0]
             << "x" << v.dims()[1] << "x" << v.dims()[2] << " (" << v.sample_count()
             << " samples)\n"
             << "spacing: " << v.spacing()[0] << " " << v.spacing()[1] << " " << v.spacing()[2]

@@ -9,11 +9,15 @@ namespace dvrdiff {
 
 VolumeFormat resolve_volume_format(const FileParams& file) {
   if (file.format != VolumeFormat::Auto) return file.format;
-  std::string ext = std::filesystem::path(file.path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
+  std::string name = std::filesystem::path(file.path).filename().string();
+  std::transform(name.begin(), name.end(), name.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  if (ext == ".nrrd" || ext == ".nhdr") return VolumeFormat::Nrrd;
-  if (ext == ".den") return VolumeFormat::Den;
+  auto ends = [&](std::string_view tail) {
+    return name.size() > tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
+  };
+  if (ends(".nrrd") || ends(".nhdr")) return VolumeFormat::Nrrd;
+  if (ends(".nii") || ends(".nii.gz") || ends(".hdr")) return VolumeFormat::Nifti;
+  if (ends(".den")) return VolumeFormat::Den;
   return VolumeFormat::Raw;
 }
 
@@ -24,7 +28,6 @@ std::string unread_volume_format(const std::string& path) {
   auto ends = [&](std::string_view tail) {
     return name.size() > tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
   };
-  if (ends(".nii") || ends(".nii.gz")) return "NIfTI";
   if (ends(".mha") || ends(".mhd")) return "MetaImage";
   if (ends(".vti")) return "VTK image data";
   if (ends(".vtk")) return "legacy VTK";

@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "data/den.hpp"
+#include "data/nifti.hpp"
 #include "data/nrrd.hpp"
 #include "data/raw.hpp"
 #include "data/samples_impl.hpp"
@@ -15,6 +16,7 @@ Volume read_volume(const FileParams& params) {
   if (params.path.empty()) throw_spec_error("scene.volume.file: empty (expected a file name)");
   switch (resolve_volume_format(params)) {
     case VolumeFormat::Nrrd: return read_nrrd(params);
+    case VolumeFormat::Nifti: return read_nifti(params);
     case VolumeFormat::Den: return read_den(params);
     case VolumeFormat::Raw:
     case VolumeFormat::Auto: break;
@@ -27,6 +29,7 @@ VolumeFileInfo inspect_volume_file(const FileParams& params) {
   info.path = params.path;
   info.format = resolve_volume_format(params);
   switch (info.format) {
+    case VolumeFormat::Nifti: info = inspect_nifti(params); break;
     case VolumeFormat::Nrrd: {
       const NrrdHeader h = read_nrrd_header(params.path);
       info.type = h.type;
@@ -75,7 +78,9 @@ std::string describe_format(const VolumeFileInfo& info) {
       out = info.detached ? "NRRD, detached header" : "NRRD, attached header";
       break;
     case VolumeFormat::Den: out = "VolPack .den"; break;
-    default: out = "raw"; break;
+    case VolumeFormat::Raw:
+    case VolumeFormat::Auto: out = "raw"; break;
+    default: out = info.variant; break;
   }
   if (info.detached && !info.data_files.empty()) {
     out += " (data in " + info.data_files.front().filename().string();
@@ -83,8 +88,16 @@ std::string describe_format(const VolumeFileInfo& info) {
       out += " and " + std::to_string(info.data_files.size() - 1) + " more files";
     out += ")";
   }
-  out += ", " + std::string(enum_name<ScalarType>(kScalarTypes, info.type));
-  if (scalar_type_size(info.type) > 1 || info.format == VolumeFormat::Den)
+  const std::string type(enum_name<ScalarType>(kScalarTypes, info.type));
+  out += ", " + (info.file_type.empty() ? type : info.file_type);
+  if (info.scaling)
+    out += " scaled to float32 (slope " + format_number((*info.scaling)[0]) + ", intercept " +
+           format_number((*info.scaling)[1]) + ")";
+  else if (!info.file_type.empty())
+    out += " read as " + type;
+  const bool one_byte = info.file_type.empty() ? scalar_type_size(info.type) == 1
+                                               : info.file_type == "int8";
+  if (!one_byte || info.format == VolumeFormat::Den)
     out += info.endian == Endian::Big ? ", big endian" : ", little endian";
   out += ", " + info.encoding;
   if (info.header_bytes > 0 && info.encoding == "raw")

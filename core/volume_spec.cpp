@@ -17,6 +17,7 @@ VolumeFormat resolve_volume_format(const FileParams& file) {
   };
   if (ends(".nrrd") || ends(".nhdr")) return VolumeFormat::Nrrd;
   if (ends(".nii") || ends(".nii.gz") || ends(".hdr")) return VolumeFormat::Nifti;
+  if (ends(".mha") || ends(".mhd")) return VolumeFormat::MetaImage;
   if (ends(".den")) return VolumeFormat::Den;
   return VolumeFormat::Raw;
 }
@@ -28,7 +29,6 @@ std::string unread_volume_format(const std::string& path) {
   auto ends = [&](std::string_view tail) {
     return name.size() > tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
   };
-  if (ends(".mha") || ends(".mhd")) return "MetaImage";
   if (ends(".vti")) return "VTK image data";
   if (ends(".vtk")) return "legacy VTK";
   if (ends(".dcm")) return "DICOM";

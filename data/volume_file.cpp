@@ -5,6 +5,7 @@
 
 #include "core/error.hpp"
 #include "data/den.hpp"
+#include "data/metaimage.hpp"
 #include "data/nifti.hpp"
 #include "data/nrrd.hpp"
 #include "data/raw.hpp"
@@ -17,6 +18,7 @@ Volume read_volume(const FileParams& params) {
   switch (resolve_volume_format(params)) {
     case VolumeFormat::Nrrd: return read_nrrd(params);
     case VolumeFormat::Nifti: return read_nifti(params);
+    case VolumeFormat::MetaImage: return read_metaimage(params);
     case VolumeFormat::Den: return read_den(params);
     case VolumeFormat::Raw:
     case VolumeFormat::Auto: break;
@@ -30,6 +32,7 @@ VolumeFileInfo inspect_volume_file(const FileParams& params) {
   info.format = resolve_volume_format(params);
   switch (info.format) {
     case VolumeFormat::Nifti: info = inspect_nifti(params); break;
+    case VolumeFormat::MetaImage: info = inspect_metaimage(params); break;
     case VolumeFormat::Nrrd: {
       const NrrdHeader h = read_nrrd_header(params.path);
       info.type = h.type;

@@ -133,30 +133,39 @@ TEST(VolumeInput, FilesOfNoFormatRead) {
       "not a NRRD (.nrrd, .nhdr), VolPack (.den), EXR or PNG file by its name; as raw data it needs "
       "--type and --dims (--endian and --header-bytes are optional)";
   const std::string not_read = " files are not read (dvrdiff reads NRRD (.nrrd, .nhdr), NIfTI (.nii, .nii.gz, "
-                               ".hdr/.img), VolPack (.den), or raw data given --type and --dims, and EXR and "
-                               "PNG images)";
+                               ".hdr/.img), MetaImage (.mha, .mhd), VolPack (.den), or raw data given --type "
+                               "and --dims, and EXR and PNG images)";
   const std::string not_nifti = "not a NIfTI file (sizeof_hdr is 67305985, expected 348 for NIfTI-1 or 540 for "
                                 "NIfTI-2, in either byte order)";
+  const std::string not_meta = "line 1: not a MetaImage header (binary data where a Key = Value line was expected)";
   run_cases({
       {"empty file without an extension", "empty", "", "info {f}", 2, raw_needs},
       {"1-byte file", "one.bin", "x", "info {f}", 2, raw_needs},
       {"not NIfTI", "sphere.nii", kEight, "info {f}", 3, not_nifti},
       {"not gzipped NIfTI", "sphere.nii.gz", kEight, "info {f}", 3, not_nifti},
-      {"MetaImage", "sphere.mha", kEight, "info {f}", 3, "MetaImage" + not_read},
-      {"MetaImage header", "sphere.MHD", kEight, "info {f}", 3, "MetaImage" + not_read},
+      {"not MetaImage", "sphere.mha", kEight, "info {f}", 3, not_meta},
+      {"not a MetaImage header", "sphere.MHD", kEight, "info {f}", 3, not_meta},
       {"VTK image data", "sphere.vti", kEight, "info {f}", 3, "VTK image data" + not_read},
+      {"legacy VTK", "sphere.vtk", kEight, "info {f}", 3, "legacy VTK" + not_read},
       {"NIfTI read as raw when asked", "sphere.nii", kEight, "info {f} --type uint8 --dims 2 2 2", 0,
        "range: 1 .. 8"},
   });
   // In a spec, a file of a format not read is a spec error naming the key.
   Scratch s;
-  const std::string f = s.in("sphere.mha");
+  const std::string f = s.in("sphere.vtk");
   write_file(f, kEight);
   const CliResult r = dvrdiff_cli(s, "render levoy --set scene.volume.file=" + quoted(f) + " -o " + quoted(s.out("x.exr")));
   EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("scene.volume.file: \"" + f + "\", a MetaImage file (expected a format dvrdiff reads: NRRD"),
+  EXPECT_NE(r.err.find("scene.volume.file: \"" + f + "\", a legacy VTK file (expected a format dvrdiff reads: NRRD"),
             std::string::npos)
       << r.err;
+  EXPECT_TRUE(s.left_in_out().empty());
+  // A file of a format read that is not what its name says fails as the reader says.
+  write_file(s.in("sphere.mha"), kEight);
+  const CliResult m = dvrdiff_cli(s, "render levoy --set scene.volume.file=" + quoted(s.in("sphere.mha")) + " -o " +
+                                         quoted(s.out("x.exr")));
+  EXPECT_EQ(m.code, 3) << m.err;
+  EXPECT_NE(m.err.find(s.in("sphere.mha") + ": " + not_meta), std::string::npos) << m.err;
   EXPECT_TRUE(s.left_in_out().empty());
 }
 

@@ -18,6 +18,7 @@ VolumeFormat resolve_volume_format(const FileParams& file) {
   if (ends(".nrrd") || ends(".nhdr")) return VolumeFormat::Nrrd;
   if (ends(".nii") || ends(".nii.gz") || ends(".hdr")) return VolumeFormat::Nifti;
   if (ends(".mha") || ends(".mhd")) return VolumeFormat::MetaImage;
+  if (ends(".vti")) return VolumeFormat::Vti;
   if (ends(".den")) return VolumeFormat::Den;
   return VolumeFormat::Raw;
 }
@@ -29,7 +30,6 @@ std::string unread_volume_format(const std::string& path) {
   auto ends = [&](std::string_view tail) {
     return name.size() > tail.size() && name.compare(name.size() - tail.size(), tail.size(), tail) == 0;
   };
-  if (ends(".vti")) return "VTK image data";
   if (ends(".vtk")) return "legacy VTK";
   if (ends(".dcm")) return "DICOM";
   if (ends(".tif") || ends(".tiff")) return "TIFF";

@@ -53,15 +53,16 @@ inline constexpr EnumEntry<Lattice> kLattices[] = {
 };
 
 // The file format of scene.volume.file.
-enum class VolumeFormat { Auto, Nrrd, Nifti, MetaImage, Den, Raw };
+enum class VolumeFormat { Auto, Nrrd, Nifti, MetaImage, Vti, Den, Raw };
 inline constexpr EnumEntry<VolumeFormat> kVolumeFormats[] = {
     {VolumeFormat::Auto, "auto",
-     "by extension: .nrrd/.nhdr NRRD, .nii/.nii.gz/.hdr NIfTI, .mha/.mhd MetaImage, .den "
-     "VolPack, else raw"},
+     "by extension: .nrrd/.nhdr NRRD, .nii/.nii.gz/.hdr NIfTI, .mha/.mhd MetaImage, .vti VTK "
+     "image data, .den VolPack, else raw"},
     {VolumeFormat::Nrrd, "nrrd", "NRRD, attached or detached header, raw or gzip encoding"},
     {VolumeFormat::Nifti, "nifti", "NIfTI-1 or NIfTI-2: .nii, .nii.gz, or a .hdr/.img pair"},
     {VolumeFormat::MetaImage, "metaimage",
      "MetaImage (ITK's MetaIO): .mha, or .mhd with separate data, raw or zlib"},
+    {VolumeFormat::Vti, "vti", "VTK XML image data (.vti): ascii, base64 or appended, zlib or none"},
     {VolumeFormat::Den, "den", "VolPack .den (UNC density file)"},
     {VolumeFormat::Raw, "raw", "headerless samples; type, dims and endianness given"},
 };
@@ -140,17 +141,18 @@ struct VolumeSpec {
 
 namespace dvrdiff {
 // The format a file is read as: `format` unless Auto, else by extension (.nrrd and .nhdr:
-// NRRD; .nii, .nii.gz and .hdr: NIfTI; .mha and .mhd: MetaImage; .den: VolPack; anything
-// else: raw; case-insensitive). Never returns Auto; does not open the file.
+// NRRD; .nii, .nii.gz and .hdr: NIfTI; .mha and .mhd: MetaImage; .vti: VTK image data;
+// .den: VolPack; anything else: raw; case-insensitive). Never returns Auto; does not open
+// the file.
 VolumeFormat resolve_volume_format(const FileParams& file);
 
 // The name of a volume format dvrdiff does not read, known by the extension of `path`
-// (".vti": "VTK image data"; ".vtk": "legacy VTK"; ".dcm": "DICOM"; ".tif", ".tiff": "TIFF"; ".h5", ".hdf5": "HDF5";
+// (".vtk": "legacy VTK"; ".dcm": "DICOM"; ".tif", ".tiff": "TIFF"; ".h5", ".hdf5": "HDF5";
 // ".mrc": "MRC"), or empty. Such a file would otherwise be taken for raw data.
 std::string unread_volume_format(const std::string& path);
 
 // What the readers accept, for messages.
 inline constexpr const char* kReadVolumeFormats =
-    "NRRD (.nrrd, .nhdr), NIfTI (.nii, .nii.gz, .hdr/.img), MetaImage (.mha, .mhd), VolPack "
-    "(.den), or raw data";
+    "NRRD (.nrrd, .nhdr), NIfTI (.nii, .nii.gz, .hdr/.img), MetaImage (.mha, .mhd), VTK image "
+    "data (.vti), VolPack (.den), or raw data";
 }  // namespace dvrdiff

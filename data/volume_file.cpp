@@ -9,6 +9,7 @@
 #include "data/nifti.hpp"
 #include "data/nrrd.hpp"
 #include "data/raw.hpp"
+#include "data/vti.hpp"
 #include "data/samples_impl.hpp"
 
 namespace dvrdiff::data {
@@ -19,6 +20,7 @@ Volume read_volume(const FileParams& params) {
     case VolumeFormat::Nrrd: return read_nrrd(params);
     case VolumeFormat::Nifti: return read_nifti(params);
     case VolumeFormat::MetaImage: return read_metaimage(params);
+    case VolumeFormat::Vti: return read_vti(params);
     case VolumeFormat::Den: return read_den(params);
     case VolumeFormat::Raw:
     case VolumeFormat::Auto: break;
@@ -33,6 +35,7 @@ VolumeFileInfo inspect_volume_file(const FileParams& params) {
   switch (info.format) {
     case VolumeFormat::Nifti: info = inspect_nifti(params); break;
     case VolumeFormat::MetaImage: info = inspect_metaimage(params); break;
+    case VolumeFormat::Vti: info = inspect_vti(params); break;
     case VolumeFormat::Nrrd: {
       const NrrdHeader h = read_nrrd_header(params.path);
       info.type = h.type;

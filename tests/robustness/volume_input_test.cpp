@@ -133,8 +133,8 @@ TEST(VolumeInput, FilesOfNoFormatRead) {
       "not a NRRD (.nrrd, .nhdr), VolPack (.den), EXR or PNG file by its name; as raw data it needs "
       "--type and --dims (--endian and --header-bytes are optional)";
   const std::string not_read = " files are not read (dvrdiff reads NRRD (.nrrd, .nhdr), NIfTI (.nii, .nii.gz, "
-                               ".hdr/.img), MetaImage (.mha, .mhd), VolPack (.den), or raw data given --type "
-                               "and --dims, and EXR and PNG images)";
+                               ".hdr/.img), MetaImage (.mha, .mhd), VTK image data (.vti), VolPack (.den), or "
+                               "raw data given --type and --dims, and EXR and PNG images)";
   const std::string not_nifti = "not a NIfTI file (sizeof_hdr is 67305985, expected 348 for NIfTI-1 or 540 for "
                                 "NIfTI-2, in either byte order)";
   const std::string not_meta = "line 1: not a MetaImage header (binary data where a Key = Value line was expected)";
@@ -145,7 +145,8 @@ TEST(VolumeInput, FilesOfNoFormatRead) {
       {"not gzipped NIfTI", "sphere.nii.gz", kEight, "info {f}", 3, not_nifti},
       {"not MetaImage", "sphere.mha", kEight, "info {f}", 3, not_meta},
       {"not a MetaImage header", "sphere.MHD", kEight, "info {f}", 3, not_meta},
-      {"VTK image data", "sphere.vti", kEight, "info {f}", 3, "VTK image data" + not_read},
+      {"not VTK image data", "sphere.vti", kEight, "info {f}", 3,
+       "not a VTK XML file (it does not begin with an XML tag)"},
       {"legacy VTK", "sphere.vtk", kEight, "info {f}", 3, "legacy VTK" + not_read},
       {"NIfTI read as raw when asked", "sphere.nii", kEight, "info {f} --type uint8 --dims 2 2 2", 0,
        "range: 1 .. 8"},

@@ -3,6 +3,7 @@
 // sample-count statistics.
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <map>
@@ -94,7 +95,9 @@ int run_info(const InfoOptions& o) {
   FileParams params;
   params.path = o.path;
   params.allow_nonfinite = o.allow_nonfinite;
-  if (!o.type.empty()) {
+  if (!o.type.empty() || !o.dims.empty()) {
+    if (o.type.empty())
+      throw Error(ErrorKind::Usage, "--dims: raw data also needs --type (uint8, uint16, int16 or float32)");
     params.format = VolumeFormat::Raw;
     params.type = parse_enum<ScalarType>(kScalarTypes, o.type, "--type");
     if (o.dims.size() != 3) throw Error(ErrorKind::Usage, "--dims: expected three integers");
@@ -102,13 +105,17 @@ int run_info(const InfoOptions& o) {
     params.endian = parse_enum<Endian>(kEndians, o.endian, "--endian");
     params.header_bytes = o.header_bytes;
   }
-  if (o.type.empty() && resolve_volume_format(params) == VolumeFormat::Raw) {
-    const std::string unread = unread_volume_format(o.path);
-    if (!unread.empty())
-      throw Error(ErrorKind::Input, o.path + ": " + unread + " files are not read (dvrdiff reads " +
-                                        kReadVolumeFormats + " given --type and --dims, and EXR and PNG images)");
-    throw Error(ErrorKind::Usage, o.path + ": not a NRRD (.nrrd, .nhdr), VolPack (.den), EXR or PNG file by its " +
-                                      "name; as raw data it needs --type and --dims (--endian and --header-bytes are optional)");
+  if (params.format == VolumeFormat::Auto && resolve_volume_format(params) == VolumeFormat::Raw) {
+    const std::string unknown = unknown_volume_format_message(params, "--type and --dims");
+    if (!unknown.empty()) throw Error(ErrorKind::Input, unknown);
+    std::error_code ec;
+    if (std::filesystem::is_directory(o.path, ec))
+      throw Error(ErrorKind::Input, o.path + ": cannot open: is a directory");
+    if (!std::filesystem::exists(o.path, ec))
+      throw Error(ErrorKind::Input, o.path + ": cannot open: no such file");
+    throw Error(ErrorKind::Usage, o.path + ": a raw file needs its sample type and dims: pass --type and --dims " +
+                                      "(--endian and --header-bytes are optional), or give a file with a header " +
+                                      "(NRRD, NIfTI, MetaImage, VTK image data)");
   }
   const auto info = data::inspect_volume_file(params);
   const Volume v = data::read_volume(params);
@@ -132,7 +139,8 @@ int run_info(const InfoOptions& o) {
 void add_info_command(CLI::App& app, Command& chosen) {
   auto o = std::make_shared<InfoOptions>();
   CLI::App* info = app.add_subcommand(
-      "info", "describe a volume (NRRD, .den, raw) or an image (EXR, deep EXR, PNG)");
+      "info", "describe a volume (NRRD, NIfTI, MetaImage, VTK image data, .den, raw) or an image "
+              "(EXR, deep EXR, PNG)");
   set_examples(info, {
                "dvrdiff info /usr/share/doc/libvolpack1-dev/examples/brainsmall.den",
                "dvrdiff info records.exr"});

@@ -95,11 +95,9 @@ void validate_volume(const VolumeSpec& v) {
     const FileParams& f = v.file;
     if (f.path.empty()) bad(p + ".file", "\"\"", "a file path");
     if (resolve_volume_format(f) == VolumeFormat::Raw) {
-      const std::string unread = unread_volume_format(f.path);
-      if (f.format == VolumeFormat::Auto && !unread.empty() && f.dims == Dims{0, 0, 0})
-        bad(p + ".file", "\"" + f.path + "\", a " + unread + " file",
-            std::string("a format dvrdiff reads: ") + kReadVolumeFormats +
-                " with scene.volume.type and scene.volume.dims");
+      const std::string unknown =
+          unknown_volume_format_message(f, "scene.volume.type and scene.volume.dims");
+      if (!unknown.empty()) throw_input_error(unknown);
       for (int a = 0; a < 3; ++a)
         if (f.dims[a] < 1)
           bad(p + ".dims[" + std::to_string(a) + "]", std::to_string(f.dims[a]),

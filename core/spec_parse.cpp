@@ -98,11 +98,12 @@ VolumeSpec read_volume_spec(const Json& j, const std::string& path) {
     f.path = o.string("file", "");
     f.format = o.enumeration<VolumeFormat>(kVolumeFormats, "format", f.format);
     if (resolve_volume_format(f) == VolumeFormat::Raw) {
-      const std::string unread = unread_volume_format(f.path);
-      if (f.format == VolumeFormat::Auto && !unread.empty() && !o.has("dims"))
-        throw_spec_error(o.key_path("file") + ": \"" + f.path + "\", a " + unread +
-                         " file (expected a format dvrdiff reads: " + kReadVolumeFormats +
-                         " with scene.volume.type and scene.volume.dims)");
+      // A file no reader takes is an input error, unless dims say it is raw data.
+      if (!o.has("dims")) {
+        const std::string unknown =
+            unknown_volume_format_message(f, "scene.volume.type and scene.volume.dims");
+        if (!unknown.empty()) throw_input_error(unknown);
+      }
       f.type = o.enumeration<ScalarType>(kScalarTypes, "type", f.type);
       f.endian = o.enumeration<Endian>(kEndians, "endian", f.endian);
       const auto dims = json_numbers(o.require("dims"), o.key_path("dims"), 3, 3);

@@ -5,6 +5,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "core/enum_table.hpp"
 #include "core/volume.hpp"
@@ -56,8 +57,9 @@ inline constexpr EnumEntry<Lattice> kLattices[] = {
 enum class VolumeFormat { Auto, Nrrd, Nifti, MetaImage, Vti, Den, Raw };
 inline constexpr EnumEntry<VolumeFormat> kVolumeFormats[] = {
     {VolumeFormat::Auto, "auto",
-     "by extension: .nrrd/.nhdr NRRD, .nii/.nii.gz/.hdr NIfTI, .mha/.mhd MetaImage, .vti VTK "
-     "image data, .den VolPack, else raw"},
+     "by content (NRRD, NIfTI, MetaImage and VTK XML headers), else by extension: .nrrd/.nhdr "
+     "NRRD, .nii/.nii.gz/.hdr NIfTI, .mha/.mhd MetaImage, .vti VTK image data, .den VolPack, "
+     "else raw"},
     {VolumeFormat::Nrrd, "nrrd", "NRRD, attached or detached header, raw or gzip encoding"},
     {VolumeFormat::Nifti, "nifti", "NIfTI-1 or NIfTI-2: .nii, .nii.gz, or a .hdr/.img pair"},
     {VolumeFormat::MetaImage, "metaimage",
@@ -140,19 +142,32 @@ struct VolumeSpec {
 }  // namespace dvrdiff
 
 namespace dvrdiff {
-// The format a file is read as: `format` unless Auto, else by extension (.nrrd and .nhdr:
-// NRRD; .nii, .nii.gz and .hdr: NIfTI; .mha and .mhd: MetaImage; .vti: VTK image data;
-// .den: VolPack; anything else: raw; case-insensitive). Never returns Auto; does not open
-// the file.
+// What the first bytes of `path` say it is, when they are a volume format dvrdiff reads:
+// NRRD (`NRRD000`), NIfTI (sizeof_hdr 348 with `n+1`/`ni1` at byte 344, or 540 with
+// `n+2`/`ni2` at byte 4, either byte order; a gzip stream named .nii.gz; an .img beside a
+// NIfTI .hdr), MetaImage (an `ObjectType` or `NDims` key among the first four lines), VTK
+// XML (`<VTKFile`, or `<?xml` with `<VTKFile` in the first 1024 bytes). Empty for anything
+// else, or when the path is not a readable regular file. Reads at most 1024 bytes.
+std::optional<VolumeFormat> volume_format_by_content(const std::string& path);
+
+// What the name of `path` says (case-insensitive): .nrrd and .nhdr NRRD; .nii, .nii.gz and
+// .hdr NIfTI; .mha and .mhd MetaImage; .vti VTK image data; .den VolPack; else empty.
+std::optional<VolumeFormat> volume_format_by_name(const std::string& path);
+
+// The format a file is read as: `format` unless Auto, else by content, else by name, else
+// raw. Never returns Auto. Opens the file (to read its first bytes) only for Auto.
 VolumeFormat resolve_volume_format(const FileParams& file);
 
-// The name of a volume format dvrdiff does not read, known by the extension of `path`
-// (".vtk": "legacy VTK"; ".dcm": "DICOM"; ".tif", ".tiff": "TIFF"; ".h5", ".hdf5": "HDF5";
-// ".mrc": "MRC"), or empty. Such a file would otherwise be taken for raw data.
-std::string unread_volume_format(const std::string& path);
+// A best guess at what a file is, from its first bytes, for messages: "a PNG image", "an
+// OpenEXR image", "a gzip stream", "HDF5", "DICOM", "a TIFF image", "legacy VTK", "MRC",
+// "an Analyze 7.5 header", "XML", "JSON text", "text", "an empty file", "unknown binary
+// data" (with ", DICOM by its name" and the like when only the name says more).
+std::string guess_file_kind(const std::string& path);
 
-// What the readers accept, for messages.
-inline constexpr const char* kReadVolumeFormats =
-    "NRRD (.nrrd, .nhdr), NIfTI (.nii, .nii.gz, .hdr/.img), MetaImage (.mha, .mhd), VTK image "
-    "data (.vti), VolPack (.den), or raw data";
+// The message for a file no reader takes, or empty: when `file.format` is Auto, its dims
+// are not given, neither content nor name says a format, the name is not one of raw data
+// (.raw, .vol, .bin, .dat, .img) and the file exists: "F: not a volume format dvrdiff reads
+// (it looks like X); it reads NRRD, NIfTI, MetaImage, VTK image data, VolPack .den and raw
+// with RAW_HOW" (RAW_HOW: "--type and --dims" for the command line, the spec keys in specs).
+std::string unknown_volume_format_message(const FileParams& file, std::string_view raw_how);
 }  // namespace dvrdiff

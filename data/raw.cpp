@@ -10,7 +10,8 @@ Volume read_raw(const FileParams& params) {
   if (params.dims[0] == 0 && params.dims[1] == 0 && params.dims[2] == 0)
     throw_spec_error(path +
                      ": a raw file needs its sample type and dims (scene.volume.type, "
-                     "scene.volume.dims), or use a NRRD header");
+                     "scene.volume.dims), or a file with a header (NRRD, NIfTI, MetaImage, VTK "
+                     "image data)");
   if (params.header_bytes < 0)
     throw_spec_error(path + ": header_bytes is " + std::to_string(params.header_bytes) +
                      " (expected >= 0)");

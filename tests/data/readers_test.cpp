@@ -103,7 +103,8 @@ TEST(Raw, Errors) {
                 ErrorKind::Spec),
             path.string() +
                 ": a raw file needs its sample type and dims (scene.volume.type, "
-                "scene.volume.dims), or use a NRRD header");
+                "scene.volume.dims), or a file with a header (NRRD, NIfTI, MetaImage, VTK "
+                "image data)");
   EXPECT_EQ(error_of([&] {
               read_raw(raw_params(dir / "none.raw", ScalarType::U8, {1, 1, 1}));
             }),

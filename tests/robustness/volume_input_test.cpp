@@ -126,48 +126,69 @@ TEST(VolumeInput, OversizedOverflowingAndZeroDims) {
   });
 }
 
-// Files whose name says neither a format dvrdiff reads nor raw data: info names its own
-// flags (not spec keys), and a format by name that is not read is said to be not read.
+// Files that no reader takes: info says what the file looks like and what dvrdiff reads,
+// naming its own flags (not spec keys); a file named as raw data is asked for them; a file
+// of a format read that is not what its name says fails as that reader says.
 TEST(VolumeInput, FilesOfNoFormatRead) {
-  const std::string raw_needs =
-      "not a NRRD (.nrrd, .nhdr), VolPack (.den), EXR or PNG file by its name; as raw data it needs "
-      "--type and --dims (--endian and --header-bytes are optional)";
-  const std::string not_read = " files are not read (dvrdiff reads NRRD (.nrrd, .nhdr), NIfTI (.nii, .nii.gz, "
-                               ".hdr/.img), MetaImage (.mha, .mhd), VTK image data (.vti), VolPack (.den), or "
-                               "raw data given --type and --dims, and EXR and PNG images)";
+  const std::string reads = "; it reads NRRD, NIfTI, MetaImage, VTK image data, VolPack .den and raw with "
+                            "--type and --dims";
+  const std::string raw_needs = "a raw file needs its sample type and dims: pass --type and --dims (--endian and "
+                                "--header-bytes are optional), or give a file with a header (NRRD, NIfTI, "
+                                "MetaImage, VTK image data)";
   const std::string not_nifti = "not a NIfTI file (sizeof_hdr is 67305985, expected 348 for NIfTI-1 or 540 for "
                                 "NIfTI-2, in either byte order)";
   const std::string not_meta = "line 1: not a MetaImage header (binary data where a Key = Value line was expected)";
+  const std::string looks = "not a volume format dvrdiff reads (it looks like ";
   run_cases({
-      {"empty file without an extension", "empty", "", "info {f}", 2, raw_needs},
-      {"1-byte file", "one.bin", "x", "info {f}", 2, raw_needs},
+      {"empty file without an extension", "empty", "", "info {f}", 3, looks + "an empty file)" + reads},
+      {"text", "notes.txt", "a few words\n", "info {f}", 3, looks + "text)" + reads},
+      {"gzip stream", "v.gz", "\x1f\x8b\x08\x00", "info {f}", 3, looks + "a gzip stream)" + reads},
+      {"HDF5", "v.h5", "\x89HDF\r\n\x1a\n", "info {f}", 3, looks + "HDF5)" + reads},
+      {"DICOM", "v.dcm", std::string(128, '\0') + "DICM", "info {f}", 3, looks + "DICOM)" + reads},
+      {"legacy VTK", "v.vtk", "# vtk DataFile Version 3.0\n", "info {f}", 3, looks + "legacy VTK)" + reads},
+      {"legacy VTK by name", "w.vtk", kEight, "info {f}", 3,
+       looks + "unknown binary data, legacy VTK by its name)" + reads},
+      {"named as raw", "one.bin", "x", "info {f}", 2, raw_needs},
       {"not NIfTI", "sphere.nii", kEight, "info {f}", 3, not_nifti},
       {"not gzipped NIfTI", "sphere.nii.gz", kEight, "info {f}", 3, not_nifti},
       {"not MetaImage", "sphere.mha", kEight, "info {f}", 3, not_meta},
       {"not a MetaImage header", "sphere.MHD", kEight, "info {f}", 3, not_meta},
       {"not VTK image data", "sphere.vti", kEight, "info {f}", 3,
        "not a VTK XML file (it does not begin with an XML tag)"},
-      {"legacy VTK", "sphere.vtk", kEight, "info {f}", 3, "legacy VTK" + not_read},
       {"NIfTI read as raw when asked", "sphere.nii", kEight, "info {f} --type uint8 --dims 2 2 2", 0,
        "range: 1 .. 8"},
+      {"unknown data read as raw when asked", "v.vtk", kEight, "info {f} --type uint8 --dims 2 2 2", 0,
+       "range: 1 .. 8"},
   });
-  // In a spec, a file of a format not read is a spec error naming the key.
   Scratch s;
-  const std::string f = s.in("sphere.vtk");
-  write_file(f, kEight);
+  write_file(s.in("two.raw"), kEight);
+  const CliResult no_type = dvrdiff_cli(s, "info " + quoted(s.in("two.raw")) + " --dims 2 2 2");
+  EXPECT_EQ(no_type.code, 2) << no_type.err;
+  EXPECT_EQ(no_type.err, "dvrdiff info: --dims: raw data also needs --type (uint8, uint16, int16 or float32)\n");
+  const CliResult missing = dvrdiff_cli(s, "info " + quoted(s.in("nothing")));
+  EXPECT_EQ(missing.code, 3) << missing.err;
+  EXPECT_NE(missing.err.find(s.in("nothing") + ": cannot open: no such file"), std::string::npos) << missing.err;
+  // In a spec, the same file is an input error naming the spec keys for raw data.
+  const std::string f = s.in("picture");
+  write_file(f, "\x89PNG\r\n\x1a\n" + std::string(64, '\0'));
   const CliResult r = dvrdiff_cli(s, "render levoy --set scene.volume.file=" + quoted(f) + " -o " + quoted(s.out("x.exr")));
-  EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("scene.volume.file: \"" + f + "\", a legacy VTK file (expected a format dvrdiff reads: NRRD"),
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find(f + ": " + looks + "a PNG image); it reads NRRD, NIfTI, MetaImage, VTK image data, VolPack "
+                       ".den and raw with scene.volume.type and scene.volume.dims"),
             std::string::npos)
       << r.err;
   EXPECT_TRUE(s.left_in_out().empty());
+  // With its dims the same bytes are raw data.
+  const CliResult raw = dvrdiff_cli(s, "render levoy --set scene.volume.file=" + quoted(f) +
+                                           " --set scene.volume.type=uint8 --set scene.volume.dims=[2,4,9] "
+                                           "--set image.width=8 --set image.height=8 -o " + quoted(s.out("x.exr")));
+  EXPECT_EQ(raw.code, 0) << raw.err;
   // A file of a format read that is not what its name says fails as the reader says.
   write_file(s.in("sphere.mha"), kEight);
   const CliResult m = dvrdiff_cli(s, "render levoy --set scene.volume.file=" + quoted(s.in("sphere.mha")) + " -o " +
-                                         quoted(s.out("x.exr")));
+                                         quoted(s.out("y.exr")));
   EXPECT_EQ(m.code, 3) << m.err;
   EXPECT_NE(m.err.find(s.in("sphere.mha") + ": " + not_meta), std::string::npos) << m.err;
-  EXPECT_TRUE(s.left_in_out().empty());
 }
 
 TEST(VolumeInput, ZeroNegativeAndNonFiniteSpacing) {

@@ -7,6 +7,7 @@ packages=(
   libpng-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
   clang-14 libclang-rt-14-dev llvm-14
   libvolpack1-dev teem-apps
+  python3-nibabel python3-vtk9
   chromium
 )
 missing=()

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
 
 #include "core/error.hpp"
@@ -288,7 +289,12 @@ MetaFile Parser::parse() {
   if (detail::stored_type(info.type) != layout.type) info.file_type = detail::stored_type_name(layout.type);
   info.endian = layout.endian;
   info.encoding = layout.gzip ? "zlib" : "raw";
-  info.header_bytes = info.detached ? header_size : header_end_ + header_size;
+  // Bytes before the samples; a HeaderSize near 2^63 must not overflow the sum.
+  const std::int64_t skip = std::max<std::int64_t>(header_size, 0);
+  info.header_bytes = info.detached ? header_size
+                      : skip > std::numeric_limits<std::int64_t>::max() - header_end_
+                          ? std::numeric_limits<std::int64_t>::max()
+                          : header_end_ + skip;
   for (const auto& s : layout.sources) info.data_files.push_back(s.path);
   return out;
 }

@@ -263,6 +263,9 @@ VtiFile Reader::parse(const FileParams& params, bool decode) {
       fail("Spacing " + detail::format_number(spacing[a]) + " on axis " + std::to_string(a) + " (expected a finite value > 0)");
     info.spacing[a] = spacing[a];
     info.origin[a] = origin[a] + spacing[a] * extent[2 * a];
+    if (!std::isfinite(info.origin[a]))
+      fail("Origin + Spacing * the WholeExtent's first index is " + detail::format_number(info.origin[a]) +
+           " on axis " + std::to_string(a) + " (expected a finite position)");
   }
   if (image->attribute("Direction")) {
     const std::vector<double> d = numbers(*image, "Direction", 9);

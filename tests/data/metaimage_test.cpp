@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "data/metaimage.hpp"
 #include "data/volume_file.hpp"
@@ -140,6 +141,15 @@ TEST(MetaImage, ReadsAliasesHeaderSizeListsAndNotesTransforms) {
   EXPECT_EQ(read_with(f, "12345" + data).values()[11], 4099.0f);
   set(f, "HeaderSize", "-1");
   EXPECT_EQ(read_with(f, "some header of any length" + data).values()[1], 32767.0f);
+  // A skip beyond the file, attached: nothing is left, and the header's length does not
+  // overflow when the skip is added to it.
+  Fields local = fields_of("int16", false, "LOCAL");
+  set(local, "HeaderSize", "9223372036854775807");
+  write_bytes(dir / "s.mha", testing::metaimage_header(local) + data);
+  EXPECT_EQ(inspect_volume_file(params_of(dir / "s.mha")).header_bytes,
+            std::numeric_limits<std::int64_t>::max());
+  EXPECT_EQ(error_of([&] { read_volume(params_of(dir / "s.mha")); }),
+            (dir / "s.mha").string() + ": truncated data: expected 24 bytes, found 0");
   drop(f, "HeaderSize");
   set(f, "TransformMatrix", "0 1 0 1 0 0 0 0 1");
   write_bytes(path, testing::metaimage_header(f));

@@ -187,6 +187,11 @@ TEST(Vti, RefusalsNameTheElementAndWhatWasExpected) {
             f + "the Piece's Extent is not the WholeExtent (expected one piece covering the image)");
   EXPECT_EQ(edit("Spacing=\"1 1 1\"", "Spacing=\"1 0 1\""),
             f + "Spacing 0 on axis 1 (expected a finite value > 0)");
+  VtiFile shifted;
+  shifted.extent = {2, 4, 0, 1, 0, 1};
+  EXPECT_EQ(error_in(edited(shifted, data, "Spacing=\"1 1 1\"", "Spacing=\"1e308 1 1\"")),
+            f + "Origin + Spacing * the WholeExtent's first index is inf on axis 0 (expected a "
+                "finite position)");
   EXPECT_EQ(edit("Origin=\"0 0 0\"", "Origin=\"0 inf 0\""),
             f + "<ImageData> Origin: \"inf\" is not a finite number");
   EXPECT_EQ(edit("type=\"UInt8\"", "type=\"Int64\""),

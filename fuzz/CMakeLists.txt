@@ -21,6 +21,9 @@ endfunction()
 dvrdiff_fuzzer(nrrd DEPS dvrdiff::data ZLIB::ZLIB)
 dvrdiff_fuzzer(raw DEPS dvrdiff::data)
 dvrdiff_fuzzer(den DEPS dvrdiff::data)
+dvrdiff_fuzzer(nifti DEPS dvrdiff::data)
+dvrdiff_fuzzer(metaimage DEPS dvrdiff::data ZLIB::ZLIB)
+dvrdiff_fuzzer(vti DEPS dvrdiff::data)
 dvrdiff_fuzzer(spec DEPS dvrdiff::core)
 dvrdiff_fuzzer(exr DEPS dvrdiff::io)
 dvrdiff_fuzzer(deep DEPS dvrdiff::io)
@@ -28,7 +31,9 @@ dvrdiff_fuzzer(png DEPS dvrdiff::io)
 # The study parsers are part of the command, not of a library; they need only core.
 dvrdiff_fuzzer(study DEPS dvrdiff::core SOURCES ${PROJECT_SOURCE_DIR}/cli/study_file.cpp)
 
-add_executable(make_seeds make_seeds.cpp)
+# The NIfTI, MetaImage and VTK seeds are written by the readers' test writers.
+add_executable(make_seeds make_seeds.cpp volume_seeds.cpp
+               ${PROJECT_SOURCE_DIR}/tests/data/volume_writers.cpp)
 target_link_libraries(make_seeds PRIVATE dvrdiff::core dvrdiff::data dvrdiff::io ZLIB::ZLIB
                                          dvrdiff_warnings)
 target_include_directories(make_seeds PRIVATE ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,6 @@
 // Writes the seed corpora and dictionaries of the fuzz targets (nothing of them is committed):
-//   make_seeds DIR  ->  DIR/{nrrd,raw,den,spec,exr,deep,study,png}/seed-NNN and DIR/*.dict
+//   make_seeds DIR  ->  DIR/{nrrd,raw,den,nifti,metaimage,vti,spec,exr,deep,study,png}/seed-NNN
+//   and DIR/*.dict
 // The seeds are valid files of every kind the readers accept plus near misses of each
 // check; the dictionaries hold the NRRD field and type names, every spec key and enum
 // value that the presets spell, EXR attribute names and types, PNG chunk types and the keys
@@ -23,6 +24,7 @@
 #include "data/den.hpp"
 #include "data/generators.hpp"
 #include "data/nrrd.hpp"
+#include "fuzz/volume_seeds.hpp"
 #include "io/deep_exr.hpp"
 #include "io/exr.hpp"
 #include "io/png.hpp"
@@ -443,6 +445,9 @@ int main(int argc, char** argv) {
   nrrd_seeds(out / "nrrd");
   raw_seeds(out / "raw");
   den_seeds(out / "den");
+  fuzz::nifti_seeds(out / "nifti", out / "nifti.dict");
+  fuzz::metaimage_seeds(out / "metaimage", out / "metaimage.dict");
+  fuzz::vti_seeds(out / "vti", out / "vti.dict");
   spec_seeds(out / "spec", out / "spec.dict");
   const fs::path scratch = out / "scratch";
   fs::create_directories(scratch);

@@ -6,7 +6,8 @@
 #
 # Usage: scripts/fuzz.sh [--build-dir DIR] [--keep-going] [--long] [SECONDS] [TARGET...]
 #   SECONDS      fuzzing time per target (default 60; 600 with --long)
-#   TARGET       nrrd, raw, den, spec, exr, deep, study, png (default: all of them)
+#   TARGET       nrrd, raw, den, nifti, metaimage, vti, spec, exr, deep, study, png
+#                (default: all of them)
 #   --build-dir  the clang build tree (default build-fuzz)
 #   --keep-going keep fuzzing after a finding (libFuzzer fork mode), to collect several
 #   --long       the long run: 600 s per target unless SECONDS says otherwise, and a table
@@ -17,7 +18,7 @@ cd "$(dirname "$0")/.."
 dir=build-fuzz
 keep_going=0
 long=0
-all_targets=(nrrd raw den spec exr deep study png)
+all_targets=(nrrd raw den nifti metaimage vti spec exr deep study png)
 while [ $# -gt 0 ]; do
   case "$1" in
     --build-dir) dir=$2; shift 2 ;;
@@ -103,7 +104,7 @@ for t in "${targets[@]}"; do
   args=(-max_total_time="$seconds" -timeout=20 -rss_limit_mb=2560 -malloc_limit_mb=2048
         -print_final_stats=1 -artifact_prefix="$findings/")
   [ -f "$seeds/$t.dict" ] && args+=(-dict="$seeds/$t.dict")
-  case "$t" in spec|study|exr|deep|png) args+=(-max_len=16384) ;; *) args+=(-max_len=4096) ;; esac
+  case "$t" in spec|study|exr|deep|png|vti) args+=(-max_len=16384) ;; *) args+=(-max_len=4096) ;; esac
   [ $keep_going -eq 1 ] && args+=(-fork=1 -ignore_crashes=1 -ignore_ooms=1 -ignore_timeouts=1)
   echo "== fuzz $t: ${seconds}s, corpus $corpus, findings $findings"
   before=$(find "$findings" -type f | wc -l)

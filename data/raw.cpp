@@ -10,12 +10,13 @@ Volume read_raw(const FileParams& params) {
   if (params.dims[0] == 0 && params.dims[1] == 0 && params.dims[2] == 0)
     throw_spec_error(path +
                      ": a raw file needs its sample type and dims (scene.volume.type, "
-                     "scene.volume.dims), or use a NRRD header");
+                     "scene.volume.dims), or a file with a header (NRRD, NIfTI, MetaImage, VTK "
+                     "image data)");
   if (params.header_bytes < 0)
     throw_spec_error(path + ": header_bytes is " + std::to_string(params.header_bytes) +
                      " (expected >= 0)");
   detail::SampleLayout layout;
-  layout.type = params.type;
+  layout.type = detail::stored_type(params.type);
   layout.endian = params.endian;
   layout.dims = params.dims;
   layout.count = checked_sample_count(params.dims, path);

@@ -9,6 +9,7 @@ packages=(
   libvolpack1-dev teem-apps
   pybind11-dev python3-dev python3-numpy python3-pytest
   jupyter-nbconvert python3-ipykernel python3-matplotlib
+  python3-nibabel python3-vtk9
   chromium
 )
 missing=()

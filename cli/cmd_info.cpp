@@ -8,9 +8,11 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <span>
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "core/sample_records.hpp"
 #include "data/volume_file.hpp"
 #include "io/inspect.hpp"
 
@@ -26,29 +28,30 @@ struct InfoOptions {
   bool allow_nonfinite = false;
 };
 
-// Mean, standard deviation, percentiles and a 16-bin histogram of the samples.
-void print_statistics(const Volume& v) {
-  const std::vector<float> values = v.float_values();
+// Mean, standard deviation, percentiles and a 16-bin histogram of the samples, sorted in their
+// stored type (an 8-bit volume takes one more byte per sample here, not eight).
+template <class T>
+void print_statistics_of(const Volume& v, std::span<const T> values) {
   double sum = 0, sum2 = 0;
   std::size_t nonfinite = 0;
-  for (float x : values) {
+  std::vector<T> sorted;
+  sorted.reserve(values.size());
+  for (const T s : values) {
+    const float x = static_cast<float>(s);
     if (!std::isfinite(x)) {
       ++nonfinite;
       continue;
     }
     sum += x;
     sum2 += double(x) * x;
+    sorted.push_back(s);
   }
   const std::size_t n = values.size() - nonfinite;
   const double mean = n ? sum / double(n) : 0.0;
   const double var = n ? std::max(0.0, sum2 / double(n) - mean * mean) : 0.0;
-  std::vector<float> sorted;
-  sorted.reserve(n);
-  for (float x : values)
-    if (std::isfinite(x)) sorted.push_back(x);
   std::sort(sorted.begin(), sorted.end());
   auto quantile = [&](double q) {
-    return sorted.empty() ? 0.0f : sorted[static_cast<std::size_t>(q * double(sorted.size() - 1))];
+    return sorted.empty() ? 0.0f : static_cast<float>(sorted[static_cast<std::size_t>(q * double(sorted.size() - 1))]);
   };
   std::cout << "range: " << v.range().min << " .. " << v.range().max << "\n"
             << "mean: " << mean << ", std: " << std::sqrt(var) << "\n"
@@ -56,9 +59,9 @@ void print_statistics(const Volume& v) {
             << quantile(0.99) << "\n";
   if (nonfinite) std::cout << "non-finite samples: " << nonfinite << "\n";
   std::map<float, std::size_t> distinct;
-  for (float x : sorted) {
+  for (const T x : sorted) {
     if (distinct.size() > 16) break;
-    ++distinct[x];
+    ++distinct[static_cast<float>(x)];
   }
   if (distinct.size() <= 16) {
     std::cout << "distinct values: " << distinct.size() << " (";
@@ -73,7 +76,8 @@ void print_statistics(const Volume& v) {
   constexpr int kBins = 16;
   std::size_t bins[kBins] = {};
   const double lo = v.range().min, hi = v.range().max;
-  for (float x : sorted) {
+  for (const T s : sorted) {
+    const float x = static_cast<float>(s);
     const int b = hi > lo ? std::min(kBins - 1, int((x - lo) / (hi - lo) * kBins)) : 0;
     ++bins[b];
   }
@@ -85,6 +89,10 @@ void print_statistics(const Volume& v) {
     std::cout << "  " << std::setw(12) << from << " " << std::setw(10) << bins[b] << " "
               << std::string(static_cast<std::size_t>(bar), '#') << "\n";
   }
+}
+
+void print_statistics(const Volume& v) {
+  v.visit([&](auto values) { print_statistics_of(v, values); });
 }
 
 int run_info(const InfoOptions& o) {
@@ -128,8 +136,9 @@ int run_info(const InfoOptions& o) {
             << "spacing: " << v.spacing()[0] << " " << v.spacing()[1] << " " << v.spacing()[2]
             << ", origin: " << v.origin()[0] << " " << v.origin()[1] << " " << v.origin()[2]
             << "\n"
-            << "type: " << enum_name<ScalarType>(kScalarTypes, v.source_type())
-            << " (stored as float32)\n";
+            << "type: " << enum_name<ScalarType>(kScalarTypes, v.source_type()) << " (in memory as "
+            << enum_name<ScalarType>(kScalarTypes, v.storage_type()) << ", " << format_bytes(v.sample_bytes())
+            << ")\n";
   print_statistics(v);
   return 0;
 }

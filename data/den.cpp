@@ -68,7 +68,7 @@ Volume read_den(const FileParams& params) {
   layout.dims = header.dims;
   layout.count = checked_sample_count(header.dims, params.path);
   layout.sources.push_back({params.path, 0, 0, kDenHeaderBytes});
-  std::vector<float> values = detail::load_samples(layout, params.allow_nonfinite);
+  Samples values = detail::load_samples(layout, params.allow_nonfinite);
   return detail::finish_volume(layout, std::move(values), params);
 }
 

@@ -305,7 +305,7 @@ VolumeFileInfo inspect_metaimage(const FileParams& params) { return Parser(param
 
 Volume read_metaimage(const FileParams& params) {
   const MetaFile file = Parser(params).parse();
-  std::vector<float> values = detail::load_samples(file.layout, params.allow_nonfinite);
+  Samples values = detail::load_samples(file.layout, params.allow_nonfinite);
   return detail::finish_volume(file.layout, std::move(values), params);
 }
 

@@ -302,7 +302,7 @@ VolumeFileInfo inspect_nifti(const FileParams& params) { return Parser(params).p
 
 Volume read_nifti(const FileParams& params) {
   const NiftiFile file = Parser(params).parse();
-  std::vector<float> values = detail::load_samples(file.layout, params.allow_nonfinite);
+  Samples values = detail::load_samples(file.layout, params.allow_nonfinite);
   return detail::finish_volume(file.layout, std::move(values), params);
 }
 

@@ -100,7 +100,7 @@ Volume read_nrrd(const FileParams& params) {
   layout.origin = header.origin;
   for (const auto& file : header.data_files)
     layout.sources.push_back({file, header.data_start, header.line_skip, header.byte_skip});
-  std::vector<float> values = detail::load_samples(layout, params.allow_nonfinite);
+  Samples values = detail::load_samples(layout, params.allow_nonfinite);
   return detail::finish_volume(layout, std::move(values), params);
 }
 

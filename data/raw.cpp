@@ -21,7 +21,7 @@ Volume read_raw(const FileParams& params) {
   layout.dims = params.dims;
   layout.count = checked_sample_count(params.dims, path);
   layout.sources.push_back({path, 0, 0, params.header_bytes});
-  std::vector<float> values = detail::load_samples(layout, params.allow_nonfinite);
+  Samples values = detail::load_samples(layout, params.allow_nonfinite);
   return detail::finish_volume(layout, std::move(values), params);
 }
 

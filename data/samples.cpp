@@ -225,7 +225,35 @@ std::string read_whole_file(const std::filesystem::path& path, std::int64_t limi
   return bytes;
 }
 
-std::vector<float> load_samples(const SampleLayout& layout, bool allow_nonfinite) {
+Samples decode_stored(const std::string& bytes, StoredType type, Endian endian, const Dims& dims,
+                      bool allow_nonfinite, const std::string& what, Scaling scaling) {
+  if (scaling.applies() || !(type == StoredType::U8 || type == StoredType::I8 || type == StoredType::U16 ||
+                             type == StoredType::I16))
+    return decode_samples(bytes, type, endian, dims, allow_nonfinite, what, scaling);
+  const auto* p = reinterpret_cast<const unsigned char*>(bytes.data());
+  if (type == StoredType::U8) return std::vector<std::uint8_t>(p, p + bytes.size());
+  if (type == StoredType::I8) {
+    std::vector<std::int16_t> v(bytes.size());
+    for (std::size_t n = 0; n < v.size(); ++n) v[n] = static_cast<std::int8_t>(p[n]);
+    return v;
+  }
+  const bool big = endian == Endian::Big;
+  auto word = [&](std::size_t n) {
+    const unsigned char* b = p + 2 * n;
+    return static_cast<std::uint16_t>(big ? (b[0] << 8 | b[1]) : (b[1] << 8 | b[0]));
+  };
+  const std::size_t count = bytes.size() / 2;
+  if (type == StoredType::U16) {
+    std::vector<std::uint16_t> v(count);
+    for (std::size_t n = 0; n < count; ++n) v[n] = word(n);
+    return v;
+  }
+  std::vector<std::int16_t> v(count);
+  for (std::size_t n = 0; n < count; ++n) v[n] = static_cast<std::int16_t>(word(n));
+  return v;
+}
+
+Samples load_samples(const SampleLayout& layout, bool allow_nonfinite) {
   const std::int64_t total =
       layout.count * static_cast<std::int64_t>(stored_type_size(layout.type));
   const auto n = static_cast<std::int64_t>(layout.sources.size());
@@ -243,12 +271,10 @@ std::vector<float> load_samples(const SampleLayout& layout, bool allow_nonfinite
   const std::string what = n == 1 ? layout.sources.front().path.string()
                                   : layout.sources.front().path.string() + " (and " +
                                         std::to_string(n - 1) + " more data files)";
-  return decode_samples(bytes, layout.type, layout.endian, layout.dims, allow_nonfinite, what,
-                        layout.scaling);
+  return decode_stored(bytes, layout.type, layout.endian, layout.dims, allow_nonfinite, what, layout.scaling);
 }
 
-Volume finish_volume(const SampleLayout& layout, std::vector<float> values,
-                     const FileParams& params) {
+Volume finish_volume(const SampleLayout& layout, Samples values, const FileParams& params) {
   std::array<double, 3> spacing = params.spacing.value_or(layout.spacing);
   std::array<double, 3> origin = params.origin.value_or(layout.origin);
   for (int a = 0; a < 3; ++a) {

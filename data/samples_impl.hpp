@@ -1,6 +1,6 @@
 // Internal to data/: where a file's samples are and how they are laid out, and the one
 // loader that reads them (raw or gzip/zlib, any endianness, any stored type, optionally
-// scaled) into float32 for every reader. Nothing is half-loaded: the loader returns whole,
+// scaled) for every reader: 8- and 16-bit integers as they are, everything else as float32. Nothing is half-loaded: the loader returns whole,
 // checked samples or throws.
 #pragma once
 
@@ -59,8 +59,14 @@ struct SampleLayout {
   std::vector<DataSource> sources;  // split evenly, in order
 };
 
-// Reads and decodes the samples of `layout`. Errors start with the data file's path.
-std::vector<float> load_samples(const SampleLayout& layout, bool allow_nonfinite);
+// Reads and decodes the samples of `layout` (decode_stored). Errors start with the data
+// file's path.
+Samples load_samples(const SampleLayout& layout, bool allow_nonfinite);
+
+// The samples as a Volume keeps them: unscaled uint8, uint16 and int16 in their type, int8 as
+// int16 (exact), everything else decode_samples() (float32).
+Samples decode_stored(const std::string& bytes, StoredType type, Endian endian, const Dims& dims,
+                      bool allow_nonfinite, const std::string& what, Scaling scaling = {});
 
 // Decodes `bytes` (count * size of type) into floats, scaled by `scaling`. With
 // !allow_nonfinite a NaN or Inf sample throws "<what>: sample K at (i,j,k) is NaN (...)";
@@ -97,8 +103,7 @@ std::ifstream open_input(const std::filesystem::path& path);
 std::int64_t skip_lines(std::ifstream& in, const DataSource& source, std::int64_t size);
 
 // The Volume of a layout and its samples, with FileParams' spacing/origin overrides.
-Volume finish_volume(const SampleLayout& layout, std::vector<float> values,
-                     const FileParams& params);
+Volume finish_volume(const SampleLayout& layout, Samples values, const FileParams& params);
 
 // Size of a file, or an Input error "<path>: cannot open (reason)".
 std::int64_t file_size_of(const std::filesystem::path& path);

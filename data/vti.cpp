@@ -370,7 +370,7 @@ VolumeFileInfo inspect_vti(const FileParams& params) { return Reader(params).par
 
 Volume read_vti(const FileParams& params) {
   const VtiFile file = Reader(params).parse(params, true);
-  std::vector<float> values = detail::decode_samples(file.bytes, file.layout.type, file.layout.endian,
+  Samples values = detail::decode_stored(file.bytes, file.layout.type, file.layout.endian,
                                                      file.layout.dims, params.allow_nonfinite, params.path);
   return detail::finish_volume(file.layout, std::move(values), params);
 }

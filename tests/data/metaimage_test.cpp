@@ -94,7 +94,7 @@ TEST(MetaImage, ReadsEveryTypeByteOrderAndCompressionAttachedAndDetached) {
           const Volume v = read_volume(params_of(path));
           ASSERT_EQ(v.dims(), (Dims{3, 2, 2}));
           for (std::size_t n = 0; n < values.size(); ++n)
-            EXPECT_EQ(v.values()[n], static_cast<float>(values[n])) << n;
+            EXPECT_EQ(v.value(std::size_t(n)), static_cast<float>(values[n])) << n;
           EXPECT_EQ(v.spacing(), (std::array<double, 3>{0.5, 1.25, 3}));
           EXPECT_EQ(v.origin(), (std::array<double, 3>{-1, 0.1, 7}));
           const VolumeFileInfo info = inspect_volume_file(params_of(path));
@@ -136,11 +136,11 @@ TEST(MetaImage, ReadsAliasesHeaderSizeListsAndNotesTransforms) {
   Volume v = read_with(f, data);
   EXPECT_EQ(v.spacing(), (std::array<double, 3>{2, 2, 2}));
   EXPECT_EQ(v.origin(), (std::array<double, 3>{1, 2, 3}));
-  EXPECT_EQ(v.values()[0], -32768.0f);
+  EXPECT_EQ(v.value(std::size_t(0)), -32768.0f);
   set(f, "HeaderSize", "5");
-  EXPECT_EQ(read_with(f, "12345" + data).values()[11], 4099.0f);
+  EXPECT_EQ(read_with(f, "12345" + data).value(std::size_t(11)), 4099.0f);
   set(f, "HeaderSize", "-1");
-  EXPECT_EQ(read_with(f, "some header of any length" + data).values()[1], 32767.0f);
+  EXPECT_EQ(read_with(f, "some header of any length" + data).value(std::size_t(1)), 32767.0f);
   // A skip beyond the file, attached: nothing is left, and the header's length does not
   // overflow when the skip is added to it.
   Fields local = fields_of("int16", false, "LOCAL");
@@ -164,12 +164,12 @@ TEST(MetaImage, ReadsAliasesHeaderSizeListsAndNotesTransforms) {
   write_bytes(dir / "s0.raw", data.substr(0, 12));
   write_bytes(dir / "s1.raw", data.substr(12));
   v = read_volume(params_of(dir / "l.mhd"));
-  for (std::size_t n = 0; n < values.size(); ++n) EXPECT_EQ(v.values()[n], float(values[n]));
+  for (std::size_t n = 0; n < values.size(); ++n) EXPECT_EQ(v.value(std::size_t(n)), float(values[n]));
   EXPECT_EQ(inspect_volume_file(params_of(dir / "l.mhd")).data_files.size(), 2u);
   set(list, "ElementDataFile", "LIST 3D");
   write_bytes(dir / "l.mhd", testing::metaimage_header(list) + "h.raw\n");
   write_bytes(dir / "h.raw", data);
-  EXPECT_EQ(read_volume(params_of(dir / "l.mhd")).values()[11], 4099.0f);
+  EXPECT_EQ(read_volume(params_of(dir / "l.mhd")).value(std::size_t(11)), 4099.0f);
 }
 
 TEST(MetaImage, HeaderErrorsNameTheLineAndWhatWasExpected) {

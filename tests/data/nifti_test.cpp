@@ -73,8 +73,9 @@ TEST(Nifti, ReadsEveryTypeInBothVersionsAndByteOrders) {
         const Volume v = read_volume(params_of(path));
         ASSERT_EQ(v.dims(), (Dims{3, 2, 2}));
         for (std::size_t n = 0; n < values.size(); ++n)
-          EXPECT_EQ(v.values()[n], static_cast<float>(values[n])) << n;
+          EXPECT_EQ(v.value(std::size_t(n)), static_cast<float>(values[n])) << n;
         EXPECT_EQ(v.source_type(), source_of(type));
+        EXPECT_EQ(v.storage_type(), source_of(type));  // in memory as the source type
         EXPECT_EQ(v.spacing(), (std::array<double, 3>{0.5, 1.25, 3}));
         EXPECT_EQ(v.origin()[0], -1.0);
         EXPECT_EQ(v.origin()[1], version == 1 ? double(0.1f) : 0.1);  // NIfTI-1 stores floats
@@ -99,8 +100,8 @@ TEST(Nifti, ReadsGzipAndHeaderImagePairs) {
   NiftiHeader h = placed("int16", 1, false);
   write_bytes(dir / "v.nii.gz", testing::gzip_bytes(testing::nifti_header(h) + data));
   const Volume gz = read_volume(params_of(dir / "v.nii.gz"));
-  EXPECT_EQ(gz.values()[0], -32768.0f);
-  EXPECT_EQ(gz.values()[11], 4099.0f);
+  EXPECT_EQ(gz.value(std::size_t(0)), -32768.0f);
+  EXPECT_EQ(gz.value(std::size_t(11)), 4099.0f);
   EXPECT_EQ(inspect_volume_file(params_of(dir / "v.nii.gz")).encoding, "gzip");
 
   h.pair = true;
@@ -110,7 +111,7 @@ TEST(Nifti, ReadsGzipAndHeaderImagePairs) {
     FileParams p = params_of(dir / name);
     p.format = VolumeFormat::Nifti;
     const Volume v = read_volume(p);
-    EXPECT_EQ(v.values()[1], 32767.0f) << name;
+    EXPECT_EQ(v.value(std::size_t(1)), 32767.0f) << name;
     EXPECT_EQ(describe_format(inspect_volume_file(p)),
               "NIfTI-1, header and image pair (data in p.img), int16, little endian, raw, "
               "3x2x2, spacing 0.5 1.25 3, origin -1 0.10000000149011612 7")
@@ -119,7 +120,7 @@ TEST(Nifti, ReadsGzipAndHeaderImagePairs) {
   h.vox_offset = 4;  // a pair's vox_offset is the offset into the .img
   write_bytes(dir / "p.hdr", testing::nifti_header(h));
   write_bytes(dir / "p.img", "skip" + data);
-  EXPECT_EQ(read_volume(params_of(dir / "p.hdr")).values()[11], 4099.0f);
+  EXPECT_EQ(read_volume(params_of(dir / "p.hdr")).value(std::size_t(11)), 4099.0f);
 }
 
 TEST(Nifti, AppliesSlopeAndInterceptUnlessTheyAreTheIdentity) {
@@ -132,8 +133,9 @@ TEST(Nifti, AppliesSlopeAndInterceptUnlessTheyAreTheIdentity) {
   write_bytes(path, testing::nifti_header(h) + testing::encode_values(values, "int16", false));
   const Volume v = read_volume(params_of(path));
   for (std::size_t n = 0; n < values.size(); ++n)
-    EXPECT_EQ(v.values()[n], static_cast<float>(values[n] * 0.5 - 3)) << n;
+    EXPECT_EQ(v.value(std::size_t(n)), static_cast<float>(values[n] * 0.5 - 3)) << n;
   EXPECT_EQ(v.source_type(), ScalarType::F32);
+  EXPECT_EQ(v.storage_type(), ScalarType::F32);  // scaled samples are float32
   EXPECT_NE(describe_format(inspect_volume_file(params_of(path)))
                 .find("int16 scaled to float32 (slope 0.5, intercept -3)"),
             std::string::npos);
@@ -148,7 +150,7 @@ TEST(Nifti, AppliesSlopeAndInterceptUnlessTheyAreTheIdentity) {
     write_bytes(path, testing::nifti_header(h) + testing::encode_values(values, "int16", false));
     const Volume s = read_volume(params_of(path));
     EXPECT_EQ(s.source_type(), expect_scaled ? ScalarType::F32 : ScalarType::I16) << slope;
-    EXPECT_EQ(s.values()[1], expect_scaled ? 65534.0f : 32767.0f) << slope;
+    EXPECT_EQ(s.value(std::size_t(1)), expect_scaled ? 65534.0f : 32767.0f) << slope;
   }
   h.scl_slope = 1e35;
   h.scl_inter = 0;

@@ -48,6 +48,11 @@ TEST(Raw, ReadsEveryTypeAndByteOrder) {
   const Volume i16 = read_raw(raw_params(path, ScalarType::I16, {3, 1, 1}, Endian::Big, 3));
   EXPECT_EQ(i16.at(2, 0, 0), -32768.0f);
   EXPECT_EQ(i16.source_type(), ScalarType::I16);
+  // Integer samples stay in their type in memory, whatever the file's byte order.
+  EXPECT_EQ(u8.storage_type(), ScalarType::U8);
+  EXPECT_EQ(u8.sample_bytes(), 6u);
+  EXPECT_EQ(be.storage_type(), ScalarType::U16);
+  EXPECT_EQ(i16.storage_type(), ScalarType::I16);
 
   const float f[2] = {1.5f, -2.25f};
   std::string le_bytes(8, '\0'), be_bytes;
@@ -199,6 +204,8 @@ TEST(Den, BrainsmallLoads) {
   const Volume v = read_volume(p);
   EXPECT_EQ(v.dims(), (Dims{128, 128, 84}));
   EXPECT_EQ(v.source_type(), ScalarType::U8);
+  EXPECT_EQ(v.storage_type(), ScalarType::U8);  // a quarter of float32's memory
+  EXPECT_EQ(v.sample_bytes(), std::size_t(128 * 128 * 84));
   // Independently: the samples are the last 128*128*84 bytes, after a 62-byte header.
   const std::string bytes = testing::read_bytes(path);
   ASSERT_EQ(bytes.size(), 62u + 128 * 128 * 84);

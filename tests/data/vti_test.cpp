@@ -92,7 +92,7 @@ TEST(Vti, ReadsEveryTypeEncodingCompressionHeaderAndByteOrder) {
               const Volume vol = read_volume(params_of(path));
               ASSERT_EQ(vol.dims(), (Dims{3, 2, 2}));
               for (std::size_t n = 0; n < t.values.size(); ++n)
-                EXPECT_EQ(vol.values()[n], static_cast<float>(t.values[n])) << n;
+                EXPECT_EQ(vol.value(std::size_t(n)), static_cast<float>(t.values[n])) << n;
               EXPECT_EQ(vol.spacing(), (std::array<double, 3>{0.5, 1.25, 3}));
               EXPECT_EQ(vol.origin(), (std::array<double, 3>{-1, 0.1, 7}));
               const VolumeFileInfo info = inspect_volume_file(params_of(path));
@@ -111,7 +111,7 @@ TEST(Vti, ReadsEveryTypeEncodingCompressionHeaderAndByteOrder) {
   // Exactly two full blocks: VTK writes the last block's size as 0.
   v.block_size = 24;
   write_bytes(path, testing::vti_file(v, testing::encode_values(kTypes[5].values, "int32", false)));
-  EXPECT_EQ(read_volume(params_of(path)).values()[1], 2147483647.0f);
+  EXPECT_EQ(read_volume(params_of(path)).value(std::size_t(1)), 2147483647.0f);
 }
 
 TEST(Vti, PlacesTheExtentAndPicksTheScalarsArray) {
@@ -130,7 +130,7 @@ TEST(Vti, PlacesTheExtentAndPicksTheScalarsArray) {
   ASSERT_EQ(info.notes.size(), 1u);
   EXPECT_EQ(info.notes[0], "the Direction is not the identity (a rotation or a flip): the grid is "
                            "placed axis-aligned at its Origin, the rotation ignored");
-  EXPECT_EQ(read_volume(params_of(path)).values()[1], 255.0f);
+  EXPECT_EQ(read_volume(params_of(path)).value(std::size_t(1)), 255.0f);
 
   // Scalars names our array after another; without Scalars the first array is read.
   v = VtiFile{};
@@ -138,10 +138,10 @@ TEST(Vti, PlacesTheExtentAndPicksTheScalarsArray) {
   v.extra_arrays = "        <DataArray type=\"Float32\" Name=\"other\" format=\"ascii\">"
                    "9 9 9 9 9 9 9 9 9 9 9 9</DataArray>\n";
   write_bytes(path, testing::vti_file(v, "", "1 2 3 4 5 6 7 8 9 10 11 12"));
-  EXPECT_EQ(read_volume(params_of(path)).values()[0], 1.0f);
+  EXPECT_EQ(read_volume(params_of(path)).value(std::size_t(0)), 1.0f);
   v.scalars = "";
   write_bytes(path, testing::vti_file(v, "", "1 2 3 4 5 6 7 8 9 10 11 12"));
-  EXPECT_EQ(read_volume(params_of(path)).values()[0], 9.0f);
+  EXPECT_EQ(read_volume(params_of(path)).value(std::size_t(0)), 9.0f);
   v.scalars = "missing";
   write_bytes(path, testing::vti_file(v, "", "1 2 3 4 5 6 7 8 9 10 11 12"));
   EXPECT_EQ(error_of([&] { read_vti(params_of(path)); }),

@@ -24,6 +24,7 @@
 #include "data/den.hpp"
 #include "data/generators.hpp"
 #include "data/nrrd.hpp"
+#include "fuzz/seed_corpus.hpp"
 #include "fuzz/volume_seeds.hpp"
 #include "io/deep_exr.hpp"
 #include "io/exr.hpp"
@@ -34,40 +35,8 @@ using namespace dvrdiff;
 
 namespace {
 
-class Corpus {
- public:
-  Corpus(const fs::path& dir) : dir_(dir) { fs::create_directories(dir); }
-  void add(const std::string& bytes) {
-    char name[32];
-    std::snprintf(name, sizeof name, "seed-%03d", n_++);
-    std::ofstream(dir_ / name, std::ios::binary) << bytes;
-  }
-  int size() const { return n_; }
-
- private:
-  fs::path dir_;
-  int n_ = 0;
-};
-
-void write_dict(const fs::path& path, const std::set<std::string>& words) {
-  std::ofstream out(path);
-  for (const std::string& w : words) {
-    out << '"';
-    for (char c : w) {
-      const auto u = static_cast<unsigned char>(c);
-      if (c == '"' || c == '\\') {
-        out << '\\' << c;
-      } else if (u < 0x20 || u >= 0x7f) {
-        char hex[8];
-        std::snprintf(hex, sizeof hex, "\\x%02X", u);
-        out << hex;
-      } else {
-        out << c;
-      }
-    }
-    out << "\"\n";
-  }
-}
+using fuzz::Corpus;
+using fuzz::write_dict;
 
 // nrrd_file_bytes without its comment lines (the harness skips headers naming paths).
 std::string strip_comments(const std::string& file) {

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "fuzz/seed_corpus.hpp"
 #include "tests/data/volume_writers.hpp"
 
 namespace dvrdiff::fuzz {
@@ -14,41 +15,6 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace w = data::testing;
-
-class Corpus {
- public:
-  explicit Corpus(const fs::path& dir) : dir_(dir) { fs::create_directories(dir); }
-  void add(const std::string& bytes) {
-    char name[32];
-    std::snprintf(name, sizeof name, "seed-%03d", n_++);
-    std::ofstream(dir_ / name, std::ios::binary) << bytes;
-  }
-  int size() const { return n_; }
-
- private:
-  fs::path dir_;
-  int n_ = 0;
-};
-
-void write_dict(const fs::path& path, const std::set<std::string>& words) {
-  std::ofstream out(path);
-  for (const std::string& word : words) {
-    out << '"';
-    for (const char c : word) {
-      const auto u = static_cast<unsigned char>(c);
-      if (c == '"' || c == '\\') {
-        out << '\\' << c;
-      } else if (u < 0x20 || u >= 0x7f) {
-        char hex[8];
-        std::snprintf(hex, sizeof hex, "\\x%02X", u);
-        out << hex;
-      } else {
-        out << c;
-      }
-    }
-    out << "\"\n";
-  }
-}
 
 const char* const kTypes[] = {"uint8", "int8", "uint16", "int16", "uint32", "int32", "float32", "float64"};
 

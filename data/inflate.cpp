@@ -16,10 +16,22 @@ namespace {
 
 constexpr std::size_t kChunk = std::size_t{1} << 16;
 
+// One inflate() call into `out`, grown by at most kChunk bytes and never past limit + 1 bytes
+// (one more than wanted, to see a stream that is too long); returns inflate()'s code.
+int inflate_into(z_stream& zs, std::string& out, std::int64_t limit) {
+  const std::int64_t room = limit + 1 - static_cast<std::int64_t>(out.size());
+  const std::size_t grow = static_cast<std::size_t>(std::min<std::int64_t>(room, kChunk));
+  const std::size_t old = out.size();
+  out.resize(old + grow);
+  zs.next_out = reinterpret_cast<unsigned char*>(out.data() + old);
+  zs.avail_out = static_cast<uInt>(grow);
+  const int ret = inflate(&zs, Z_NO_FLUSH);
+  out.resize(out.size() - zs.avail_out);
+  return ret;
+}
+
 }  // namespace
 
-// Inflates at most byte_skip + expected + 1 bytes (the +1 detects excess data), growing the
-// output as data arrives so a forged header cannot make us allocate what is not there.
 std::string read_gzip_source(const DataSource& source, std::int64_t expected, const char* codec) {
   if (source.byte_skip < 0)
     throw_input_error(source.path.string() + ": byte skip -1 is allowed only with raw encoding");
@@ -52,14 +64,7 @@ std::string read_gzip_source(const DataSource& source, std::int64_t expected, co
       inflateReset(&zs);
       stream_end = false;
     }
-    const std::int64_t room = want + 1 - static_cast<std::int64_t>(out.size());
-    const std::size_t grow = static_cast<std::size_t>(std::min<std::int64_t>(room, kChunk));
-    const std::size_t old = out.size();
-    out.resize(old + grow);
-    zs.next_out = reinterpret_cast<unsigned char*>(out.data() + old);
-    zs.avail_out = static_cast<uInt>(grow);
-    ret = inflate(&zs, Z_NO_FLUSH);
-    out.resize(out.size() - zs.avail_out);
+    ret = inflate_into(zs, out, want);
     if (ret == Z_STREAM_END)
       stream_end = true;
     else if (ret != Z_OK && ret != Z_BUF_ERROR)
@@ -101,14 +106,7 @@ std::string inflate_exactly(const unsigned char* data, std::size_t size, std::in
       zs.avail_in = static_cast<uInt>(chunk);
       in_left -= chunk;
     }
-    const std::int64_t room = expected + 1 - static_cast<std::int64_t>(out.size());
-    const std::size_t grow = static_cast<std::size_t>(std::min<std::int64_t>(room, kChunk));
-    const std::size_t old = out.size();
-    out.resize(old + grow);
-    zs.next_out = reinterpret_cast<unsigned char*>(out.data() + old);
-    zs.avail_out = static_cast<uInt>(grow);
-    ret = inflate(&zs, Z_NO_FLUSH);
-    out.resize(out.size() - zs.avail_out);
+    ret = inflate_into(zs, out, expected);
     if (ret == Z_BUF_ERROR && zs.avail_in == 0 && in_left == 0) break;  // input used up
     if (ret == Z_BUF_ERROR) ret = Z_OK;
   }

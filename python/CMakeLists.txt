@@ -4,7 +4,9 @@
 # `cmake --install` puts the package into that interpreter's site directory under the prefix
 # (/usr/local/lib/python3.X/dist-packages for the prefix /usr/local).
 set(DVRDIFF_PYTHON_DIR ${PROJECT_BINARY_DIR}/python/dvrdiff)
-pybind11_add_module(dvrdiff_python MODULE
+# NO_EXTRAS: no link-time optimisation of the bindings (the library they call is optimised
+# already; LTO only slowed the link and warned of a bound it cannot prove).
+pybind11_add_module(dvrdiff_python MODULE NO_EXTRAS
   module.cpp bind_spec.cpp bind_frame.cpp bind_compare.cpp bind_io.cpp bind_explain.cpp bind_workflow.cpp)
 target_link_libraries(dvrdiff_python PRIVATE dvrdiff::dvrdiff dvrdiff_warnings)
 target_include_directories(dvrdiff_python PRIVATE ${DVRDIFF_INCLUDE_ROOT})

@@ -17,7 +17,10 @@ namespace {
 
 std::string join(const std::vector<double>& values) {
   std::string s;
-  for (double v : values) s += (s.empty() ? "" : ",") + json_dump(Json(v));
+  for (double v : values) {
+    if (!s.empty()) s += ',';
+    s += json_dump(Json(v));
+  }
   return s;
 }
 

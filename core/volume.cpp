@@ -93,14 +93,20 @@ void Volume::finish() {
     throw_input_error("volume: " + std::to_string(size) + " values for " + std::to_string(count_) + " samples");
   // Non-finite samples (allowed only by a reader flag) do not enter the range.
   float lo = INFINITY, hi = -INFINITY;
+  bool integral = true;
   visit([&](auto samples) {
     for (const auto s : samples) {
       const float v = static_cast<float>(s);
-      if (!std::isfinite(v)) continue;
+      if (!std::isfinite(v)) {
+        integral = false;
+        continue;
+      }
       lo = std::min(lo, v);
       hi = std::max(hi, v);
+      integral = integral && v == std::nearbyint(v);
     }
   });
+  integral_ = integral;
   range_ = lo <= hi ? ValueRange{lo, hi} : ValueRange{0.0f, 0.0f};
 }
 

@@ -113,6 +113,10 @@ class Volume {
   std::size_t sample_bytes() const noexcept { return std::size_t(count_) * scalar_type_size(storage_); }
   // The finite value range, computed once at construction.
   ValueRange range() const noexcept { return range_; }
+  // Whether every sample is a finite integer (always for integer storage; for float32 samples
+  // found at construction): the engines may then classify each value once instead of each
+  // sample.
+  bool integral() const noexcept { return integral_; }
 
   // Calls f(std::span<const T>) with every sample, x fastest, in the stored type T (float,
   // std::uint8_t, std::uint16_t or std::int16_t): sample (i,j,k) is at index(i,j,k). Loops over
@@ -168,6 +172,7 @@ class Volume {
   std::array<std::vector<double>, 3> coords_;
   ScalarType source_type_ = ScalarType::F32;
   ValueRange range_;
+  bool integral_ = true;
   // Shared by copies (a volume never changes), so that a copy is cheap and data_ stays valid.
   std::shared_ptr<const Samples> samples_ = std::make_shared<const Samples>();
   ScalarType storage_ = ScalarType::F32;

@@ -142,10 +142,11 @@ void VolumeSampler::classify_voxels() {
   const bool weighted = spec_.pipeline_order == PipelineOrder::ColorOpacityWeighted;
   const bool associated = classifier_.output_associated();
   const double scale = spec_.gradient.centdiff_scale;
-  // Integer data without gradients or shading: every grid point of one value classifies
-  // the same, so classify each value once (the same function, the same result).
+  // Integer data without gradients or shading (integer samples, or float32 ones that are all
+  // integers): every grid point of one value classifies the same, so classify each value once
+  // (the same function, the same result).
   const ValueRange range = volume_.range();
-  if (!plan_.gradients && volume_.source_type() != ScalarType::F32 && range.max - range.min <= 65535.0f) {
+  if (!plan_.gradients && volume_.integral() && range.max - range.min <= 65535.0f) {
     // Grid points are then looked up through the table instead of being stored.
     ClassifiedVoxels& cv = *cv_;
     cv.voxels.clear();

@@ -1,6 +1,7 @@
 // The one render entry point dispatches on algorithm.engine and builds the spec's volume.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "core/presets.hpp"
@@ -110,6 +111,33 @@ TEST(Render, IntegerStorageRendersTheSameBitsAsFloat) {
     EXPECT_EQ(a.stats.samples, b.stats.samples);
     EXPECT_EQ(a.stats.kernel, b.stats.kernel);  // the same loop ran
   }
+}
+
+// Float32 samples that are all integers classify each value once, as integer samples do (the
+// same bits, the same loop); one non-integer sample among them turns that off, and the value
+// is not truncated.
+TEST(Render, IntegralFloatSamplesTakeTheValueTable) {
+  const Dims dims{10, 9, 8};
+  std::vector<std::uint8_t> bytes(std::size_t(dims[0] * dims[1] * dims[2]));
+  for (std::size_t n = 0; n < bytes.size(); ++n) bytes[n] = std::uint8_t((n * 37) % 251);
+  const Volume narrow(dims, bytes);
+  std::vector<float> floats(bytes.begin(), bytes.end());
+  const Volume integral(dims, floats);  // float32 source type
+  floats[17] += 0.5f;
+  const Volume fractional(dims, floats);
+  EXPECT_TRUE(narrow.integral());
+  EXPECT_TRUE(integral.integral());
+  EXPECT_FALSE(fractional.integral());
+  EXPECT_FALSE(Volume({2, 1, 1}, {1.0f, NAN}).integral());
+  const Spec spec = load_spec("levoy", {"image.width=24", "image.height=20", "classification.surface.type=NONE"});
+  const Frame a = render(spec, narrow);
+  const Frame b = render(spec, integral);
+  const Frame c = render(spec, fractional);
+  EXPECT_EQ(0, std::memcmp(a.image.pixels().data(), b.image.pixels().data(), a.image.pixel_count() * sizeof(Rgba)));
+  EXPECT_EQ(a.stats.kernel, b.stats.kernel);
+  EXPECT_NE(b.stats.kernel.find("voxels_u8"), std::string::npos) << b.stats.kernel;
+  EXPECT_EQ(c.stats.kernel.find("voxels_u8"), std::string::npos) << c.stats.kernel;
+  EXPECT_NE(0, std::memcmp(b.image.pixels().data(), c.image.pixels().data(), b.image.pixel_count() * sizeof(Rgba)));
 }
 
 }  // namespace

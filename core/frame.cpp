@@ -1,6 +1,16 @@
 #include "core/frame.hpp"
 
+#include "core/error.hpp"
+
 namespace dvrdiff {
+
+void check_render_options(const RenderOptions& options) {
+  if (options.threads < 0)
+    throw Error(ErrorKind::Usage, "RenderOptions::threads: " + std::to_string(options.threads) + " (expected >= 0)");
+  if (!(options.records_alpha > 0 && options.records_alpha <= 1))
+    throw Error(ErrorKind::Usage, "RenderOptions::records_alpha: " + json_brief(Json(options.records_alpha)) +
+                                      " (expected a number in (0, 1])");
+}
 
 Json FrameStats::to_json() const {
   Json j = {{"render_ms", render_ms},

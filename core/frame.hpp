@@ -39,6 +39,10 @@ struct RenderOptions {
   std::function<void(std::size_t, std::size_t)> progress;
 };
 
+// Throws a Usage error naming the field when `options` cannot be honoured: threads < 0, or
+// records_alpha outside (0, 1]. Every engine checks its options so before rendering.
+void check_render_options(const RenderOptions& options);
+
 // What one render computed. Counters are exact and deterministic; times are wall clock.
 // The counters prove the Plan: gradient_evaluations is 0 when nothing needs gradients.
 struct FrameStats {

@@ -7,6 +7,7 @@
 namespace dvrdiff {
 
 Plan make_plan(const Spec& spec, const RenderOptions& options) {
+  check_render_options(options);
   Plan p;
   p.engine = spec.algorithm.engine;
   const Classifier classifier(spec);

@@ -455,8 +455,10 @@ Spec default_spec();
 
 // Checks value ranges and combinations and returns normally when the spec is valid. Throws
 // a Spec error naming the first bad key path, its value and what is allowed, e.g.
-// "reconstruction.sampling.step: -1 (expected a finite number > 0)". Does not read files:
-// a file volume is checked for a path (and raw dims) only.
+// "reconstruction.sampling.step: -1 (expected a finite number > 0)". Reads no samples: a
+// file volume is checked for a path and, read as raw, for dims; its first bytes decide its
+// format (resolve_volume_format), and a file no reader takes is an Input error saying what it
+// looks like.
 void validate(const Spec& spec);
 
 }  // namespace dvrdiff

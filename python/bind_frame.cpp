@@ -33,9 +33,6 @@ namespace {
 std::shared_ptr<PyFrame> render_frame(const Spec& spec, const std::shared_ptr<Volume>& volume,
                                       bool records, double records_alpha, int threads,
                                       std::uint64_t max_record_bytes, const std::string& source) {
-  if (!(records_alpha > 0 && records_alpha <= 1))
-    throw Error(ErrorKind::Usage, "records_alpha: " + std::to_string(records_alpha) + " (expected a number in (0, 1])");
-  if (threads < 0) throw Error(ErrorKind::Usage, "threads: " + std::to_string(threads) + " (expected >= 0)");
   auto out = std::make_shared<PyFrame>();
   RenderOptions options;
   options.records = records;

@@ -142,3 +142,28 @@ TEST(Render, IntegralFloatSamplesTakeTheValueTable) {
 
 }  // namespace
 }  // namespace dvrdiff
+
+namespace dvrdiff {
+namespace {
+
+TEST(Render, OptionsItCannotHonourAreUsageErrorsNamingTheField) {
+  const Spec spec = load_spec("levoy", {"image.width=8", "image.height=8"});
+  for (const double alpha : {0.0, -0.5, 1.5, double(NAN)}) {
+    RenderOptions o;
+    o.records = true;
+    o.records_alpha = alpha;
+    try {
+      render(spec, o);
+      ADD_FAILURE() << "records_alpha " << alpha << " was accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Usage);
+      EXPECT_NE(std::string(e.what()).find("records_alpha"), std::string::npos) << e.what();
+    }
+  }
+  RenderOptions o;
+  o.threads = -1;
+  EXPECT_THROW(render(spec, o), Error);
+}
+
+}  // namespace
+}  // namespace dvrdiff

@@ -24,6 +24,18 @@ std::string join(const std::vector<double>& values) {
   return s;
 }
 
+// Runs `run(out)` without the GIL and returns what it printed: text, or with `json` the JSON
+// it printed (--format json) as Python objects.
+template <class Run>
+py::object printed(Run&& run, bool json, const std::string& what) {
+  std::ostringstream out;
+  {
+    py::gil_scoped_release release;
+    run(out);
+  }
+  return json ? to_python(parse_json_text(out.str(), what)) : py::object(py::str(out.str()));
+}
+
 }  // namespace
 
 void bind_workflow(py::module_& m) {
@@ -51,12 +63,7 @@ void bind_workflow(py::module_& m) {
         a.report = report;
         a.no_maps = no_maps;
         a.command_line = "dvrdiff.run_compare (Python)";
-        std::ostringstream out;
-        {
-          py::gil_scoped_release release;
-          workflow::run_compare(a, out);
-        }
-        return to_python(parse_json_text(out.str(), "compare"));
+        return printed([&](std::ostream& out) { workflow::run_compare(a, out); }, true, "compare");
       },
       py::arg("inputs"), py::arg("labels"), py::arg("reference"), py::arg("alphas"), py::arg("output"),
       py::arg("sets"), py::arg("sets_a"), py::arg("sets_b"), py::arg("pairing"), py::arg("threads"),
@@ -95,10 +102,7 @@ void bind_workflow(py::module_& m) {
         a.max_memory = max_memory;
         a.fit = fit;
         a.report = report;
-        std::ostringstream out;
-        py::gil_scoped_release release;
-        workflow::run_study(a, out);
-        return out.str();
+        return printed([&](std::ostream& out) { workflow::run_study(a, out); }, false, "study run");
       },
       py::arg("study"), py::arg("output"), py::arg("scale"), py::arg("only"), py::arg("threads"),
       py::arg("max_memory"), py::arg("fit"), py::arg("report"));
@@ -126,12 +130,7 @@ void bind_workflow(py::module_& m) {
         a.max_memory = max_memory;
         a.format = "json";
         a.alphas = alphas;
-        std::ostringstream out;
-        {
-          py::gil_scoped_release release;
-          workflow::run_accuracy(a, out);
-        }
-        return to_python(parse_json_text(out.str(), "study accuracy"));
+        return printed([&](std::ostream& out) { workflow::run_accuracy(a, out); }, true, "study accuracy");
       },
       py::arg("spec"), py::arg("vary"), py::arg("reference"), py::arg("sets"), py::arg("output"), py::arg("repeats"),
       py::arg("threads"), py::arg("max_memory"), py::arg("alphas"));

@@ -51,13 +51,13 @@ def _frame_save(f, path, *, png=None, records=None):
     """Writes the image as EXR to ``path``, and optionally a PNG preview and the records
     (deep EXR); each file atomically, with the spec embedded."""
     import os
+    if records is not None and f.records is None:  # refused before anything is written
+        from ._errors import UsageError
+        raise UsageError("records: the frame has none (render with records=True)")
     _core._write_exr(f, os.fspath(path))
     if png is not None:
         _core._write_png(f, os.fspath(png), None)
     if records is not None:
-        if f.records is None:
-            from ._errors import UsageError
-            raise UsageError("records: the frame has none (render with records=True)")
         _core._write_records(f.records, os.fspath(records), f.spec_json)
 
 

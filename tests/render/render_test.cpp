@@ -107,7 +107,9 @@ TEST(Render, IntegerStorageRendersTheSameBitsAsFloat) {
     const Frame b = render(spec, wide, options);
     ASSERT_EQ(a.image.pixel_count(), b.image.pixel_count());
     EXPECT_EQ(0, std::memcmp(a.image.pixels().data(), b.image.pixels().data(), a.image.pixel_count() * sizeof(Rgba)));
-    if (a.records && b.records) EXPECT_TRUE(bitwise_equal(*a.records, *b.records));
+    if (a.records && b.records) {
+      EXPECT_TRUE(bitwise_equal(*a.records, *b.records));
+    }
     EXPECT_EQ(a.stats.samples, b.stats.samples);
     EXPECT_EQ(a.stats.kernel, b.stats.kernel);  // the same loop ran
   }

@@ -31,18 +31,6 @@ std::string trim(const std::string& s) {
   return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
 }
 
-std::vector<std::string> words(const std::string& s) {
-  std::vector<std::string> out;
-  std::size_t i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && (s[i] == ' ' || s[i] == '\t')) ++i;
-    const std::size_t b = i;
-    while (i < s.size() && s[i] != ' ' && s[i] != '\t') ++i;
-    if (i > b) out.push_back(s.substr(b, i - b));
-  }
-  return out;
-}
-
 struct MetaFile {
   VolumeFileInfo info;
   detail::SampleLayout layout;
@@ -107,7 +95,7 @@ void Parser::read_lines(std::int64_t file_size) {
     fields_[key] = {number, trim(line.substr(eq + 1))};
     if (key == "ElementDataFile") {
       header_end_ = static_cast<std::int64_t>(pos);
-      const std::vector<std::string> w = words(fields_[key].value);
+      const std::vector<std::string> w = detail::split_words(fields_[key].value);
       if (w.empty() || w.front() != "LIST") return;
       in_list = true;
     }
@@ -134,19 +122,7 @@ const Field* Parser::alias(std::initializer_list<const char*> keys) const {
 }
 
 std::vector<double> Parser::numbers(const char* key, const Field& f, std::size_t n) const {
-  const std::vector<std::string> w = words(f.value);
-  if (w.size() != n)
-    fail(f.line, std::string(key) + " has " + std::to_string(w.size()) + " values (expected " +
-                     std::to_string(n) + ")");
-  std::vector<double> out;
-  for (const std::string& s : w) {
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (*end != '\0' || !std::isfinite(v))
-      fail(f.line, std::string(key) + ": \"" + s + "\" is not a finite number");
-    out.push_back(v);
-  }
-  return out;
+  return detail::finite_numbers(f.value, n, [&](const std::string& what) { fail(f.line, key + what); });
 }
 
 std::int64_t Parser::integer(const char* key, const Field& f) const {
@@ -193,7 +169,7 @@ MetaFile Parser::parse() {
   if (integer("NDims", ndims) != 3)
     fail(ndims.line, "NDims " + ndims.value + " (expected 3: dvrdiff reads 3-D scalar volumes)");
   const Field& dim_size = *get("DimSize");
-  const std::vector<std::string> sizes = words(dim_size.value);
+  const std::vector<std::string> sizes = detail::split_words(dim_size.value);
   if (sizes.size() != 3)
     fail(dim_size.line, "DimSize has " + std::to_string(sizes.size()) + " values (expected 3)");
   for (int a = 0; a < 3; ++a) {
@@ -245,7 +221,7 @@ MetaFile Parser::parse() {
   }
 
   const Field& file = *get("ElementDataFile");
-  const std::vector<std::string> w = words(file.value);
+  const std::vector<std::string> w = detail::split_words(file.value);
   const std::filesystem::path folder = path_.parent_path();
   if (w.empty()) fail(file.line, "ElementDataFile names no file (expected LOCAL, a file or LIST)");
   const bool local = file.value == "LOCAL" || file.value == "Local" || file.value == "local";

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <bit>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -272,6 +273,32 @@ Samples load_samples(const SampleLayout& layout, bool allow_nonfinite) {
                                   : layout.sources.front().path.string() + " (and " +
                                         std::to_string(n - 1) + " more data files)";
   return decode_stored(bytes, layout.type, layout.endian, layout.dims, allow_nonfinite, what, layout.scaling);
+}
+
+std::vector<std::string> split_words(std::string_view text) {
+  std::vector<std::string> out;
+  std::size_t i = 0;
+  while (i < text.size()) {
+    while (i < text.size() && std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+    const std::size_t b = i;
+    while (i < text.size() && !std::isspace(static_cast<unsigned char>(text[i]))) ++i;
+    if (i > b) out.emplace_back(text.substr(b, i - b));
+  }
+  return out;
+}
+
+std::vector<double> finite_numbers(std::string_view text, std::size_t n,
+                                   const std::function<void(const std::string&)>& fail) {
+  const std::vector<std::string> w = split_words(text);
+  if (w.size() != n) fail(" has " + std::to_string(w.size()) + " values (expected " + std::to_string(n) + ")");
+  std::vector<double> out;
+  for (const std::string& s : w) {
+    char* end = nullptr;
+    const double v = std::strtod(s.c_str(), &end);
+    if (*end != '\0' || !std::isfinite(v)) fail(": \"" + s + "\" is not a finite number");
+    out.push_back(v);
+  }
+  return out;
 }
 
 Volume finish_volume(const SampleLayout& layout, Samples values, const FileParams& params) {

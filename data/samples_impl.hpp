@@ -8,7 +8,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/volume.hpp"
@@ -104,6 +106,14 @@ std::int64_t skip_lines(std::ifstream& in, const DataSource& source, std::int64_
 
 // The Volume of a layout and its samples, with FileParams' spacing/origin overrides.
 Volume finish_volume(const SampleLayout& layout, Samples values, const FileParams& params);
+
+// The words of a header value, split at white space.
+std::vector<std::string> split_words(std::string_view text);
+// Exactly `n` finite numbers, the words of `text`. Otherwise calls `fail` (which throws) with
+// the end of a message for the caller to put its key in front of: " has K values (expected N)"
+// or ": \"WORD\" is not a finite number".
+std::vector<double> finite_numbers(std::string_view text, std::size_t n,
+                                   const std::function<void(const std::string&)>& fail);
 
 // Size of a file, or an Input error "<path>: cannot open (reason)".
 std::int64_t file_size_of(const std::filesystem::path& path);

@@ -24,18 +24,6 @@ using detail::XmlElement;
 
 constexpr const char* kReadTypes = "Int8, UInt8, Int16, UInt16, Int32, UInt32, Float32 or Float64";
 
-std::vector<std::string> words(std::string_view s) {
-  std::vector<std::string> out;
-  std::size_t i = 0;
-  while (i < s.size()) {
-    while (i < s.size() && std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-    const std::size_t b = i;
-    while (i < s.size() && !std::isspace(static_cast<unsigned char>(s[i]))) ++i;
-    if (i > b) out.emplace_back(s.substr(b, i - b));
-  }
-  return out;
-}
-
 // Base64 from `text` until its end or a '<'; whitespace is skipped, and a padded group may be
 // followed by another stream (VTK encodes a compressed array's header and data separately).
 std::string decode_base64(std::string_view text, const std::string& what) {
@@ -104,19 +92,7 @@ const XmlElement* Reader::child(int parent, const char* name, bool required, boo
 std::vector<double> Reader::numbers(const XmlElement& e, const char* key, std::size_t n) const {
   const std::string* value = e.attribute(key);
   if (!value) fail("<" + e.name + "> has no " + key + " attribute");
-  const std::vector<std::string> w = words(*value);
-  if (w.size() != n)
-    fail("<" + e.name + "> " + key + " has " + std::to_string(w.size()) + " values (expected " +
-         std::to_string(n) + ")");
-  std::vector<double> out;
-  for (const std::string& s : w) {
-    char* end = nullptr;
-    const double v = std::strtod(s.c_str(), &end);
-    if (*end != '\0' || !std::isfinite(v))
-      fail("<" + e.name + "> " + key + ": \"" + s + "\" is not a finite number");
-    out.push_back(v);
-  }
-  return out;
+  return detail::finite_numbers(*value, n, [&](const std::string& what) { fail("<" + e.name + "> " + key + what); });
 }
 
 // The samples' bytes from an array's binary payload (its header, then data or blocks).

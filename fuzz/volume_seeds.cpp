@@ -16,7 +16,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace w = data::testing;
 
-const char* const kTypes[] = {"uint8", "int8", "uint16", "int16", "uint32", "int32", "float32", "float64"};
 
 std::vector<double> eight_values() { return {0, 1, 2, 3, 100, 5, 6, 7}; }
 
@@ -26,7 +25,7 @@ void nifti_seeds(const fs::path& dir, const fs::path& dict) {
   Corpus c(dir);
   for (int version : {1, 2})
     for (bool big : {false, true})
-      for (const std::string type : kTypes) {
+      for (const std::string type : w::kSampleTypes) {
         w::NiftiHeader h;
         h.version = version;
         h.big = big;
@@ -83,7 +82,7 @@ void metaimage_seeds(const fs::path& dir, const fs::path& dict) {
         {"DimSize", "2 2 2"},              {"ElementType", w::met_type(type)},
         {"ElementDataFile", file}};
   };
-  for (const std::string type : kTypes)
+  for (const std::string type : w::kSampleTypes)
     for (bool msb : {false, true})
       c.add(w::metaimage_header(fields(type, msb, "LOCAL")) +
             w::encode_values(eight_values(), type, msb));
@@ -138,7 +137,7 @@ void vti_seeds(const fs::path& dir, const fs::path& dict) {
         v.header_type = t % 2 ? "UInt64" : "UInt32";
         v.big = t % 3 == 0;
         v.encoding = t % 2 ? "base64" : "raw";
-        c.add(w::vti_file(v, w::encode_values(eight_values(), kTypes[t], v.big), "0 1 2 3 100 5 6 7"));
+        c.add(w::vti_file(v, w::encode_values(eight_values(), w::kSampleTypes[t], v.big), "0 1 2 3 100 5 6 7"));
       }
   w::VtiFile v;
   v.extent = {3, 4, -1, 0, 7, 8};

@@ -20,21 +20,9 @@ using testing::NiftiHeader;
 using testing::TempDir;
 using testing::write_bytes;
 
-const char* const kTypes[] = {"uint8",  "int8",  "uint16",  "int16",
-                              "uint32", "int32", "float32", "float64"};
+using testing::kSampleTypes;
+using testing::values_of;
 
-// Twelve values of `type` (3x2x2) with its extremes; uint32/int32/float64 ones that
-// float32 rounds.
-std::vector<double> values_of(const std::string& type) {
-  if (type == "uint8") return {0, 255, 1, 2, 100, 7, 8, 9, 10, 11, 128, 254};
-  if (type == "int8") return {-128, 127, 0, -1, 5, 6, 7, 8, 9, 10, 11, -12};
-  if (type == "uint16") return {0, 65535, 1, 2, 300, 7, 8, 9, 10, 11, 32768, 4099};
-  if (type == "int16") return {-32768, 32767, 0, -1, 300, 7, 8, 9, 10, 11, -300, 4099};
-  if (type == "uint32") return {0, 4294967295.0, 16777217, 2, 3, 4, 5, 6, 7, 8, 9, 10};
-  if (type == "int32") return {-2147483648.0, 2147483647, -16777217, 2, 3, 4, 5, 6, 7, 8, 9, 10};
-  if (type == "float32") return {-0.0, 1e-42, 3.4e38, 1.5, -2.25, 6, 7, 8, 9, 10, 11, 12};
-  return {0.1, 1e-300, -3e38, 1.5, 1e-40, 6, 7, 8, 9, 10, 11, 1.0 / 3};
-}
 
 ScalarType source_of(const std::string& type) {
   if (type == "uint8") return ScalarType::U8;
@@ -64,7 +52,7 @@ TEST(Nifti, ReadsEveryTypeInBothVersionsAndByteOrders) {
   TempDir dir;
   for (int version : {1, 2})
     for (bool big : {false, true})
-      for (const std::string type : kTypes) {
+      for (const std::string type : kSampleTypes) {
         SCOPED_TRACE("NIfTI-" + std::to_string(version) + (big ? " big " : " little ") + type);
         const auto path = dir / "v.nii";
         const std::vector<double> values = values_of(type);

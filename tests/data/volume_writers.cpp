@@ -229,4 +229,15 @@ std::string vti_file(const VtiFile& v, const std::string& data, const std::strin
   return x + "</VTKFile>\n";
 }
 
+std::vector<double> values_of(const std::string& type) {
+  if (type == "uint8") return {0, 255, 1, 2, 100, 7, 8, 9, 10, 11, 128, 254};
+  if (type == "int8") return {-128, 127, 0, -1, 5, 6, 7, 8, 9, 10, 11, -12};
+  if (type == "uint16") return {0, 65535, 1, 2, 300, 7, 8, 9, 10, 11, 32768, 4099};
+  if (type == "int16") return {-32768, 32767, 0, -1, 300, 7, 8, 9, 10, 11, -300, 4099};
+  if (type == "uint32") return {0, 4294967295.0, 16777217, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+  if (type == "int32") return {-2147483648.0, 2147483647, -16777217, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+  if (type == "float32") return {-0.0, 1e-42, 3.4e38, 1.5, -2.25, 6, 7, 8, 9, 10, 11, 12};
+  return {0.1, 1e-300, -3e38, 1.5, 1e-40, 6, 7, 8, 9, 10, 11, 1.0 / 3};
+}
+
 }  // namespace dvrdiff::data::testing

@@ -14,6 +14,12 @@ namespace dvrdiff::data::testing {
 // Samples of a named type ("uint8", "int8", "uint16", "int16", "uint32", "int32", "int64",
 // "float32", "float64") as bytes, little endian unless `big`. Values are converted with
 // static_cast; the caller keeps them in range.
+// The file sample types the readers take, and twelve values of each (3x2x2) with its
+// extremes; uint32/int32/float64 ones that float32 rounds.
+inline const char* const kSampleTypes[] = {"uint8",  "int8",  "uint16",  "int16",
+                                           "uint32", "int32", "float32", "float64"};
+std::vector<double> values_of(const std::string& type);
+
 std::string encode_values(const std::vector<double>& values, const std::string& type, bool big);
 
 // A gzip (RFC 1952) or zlib (RFC 1950) stream of `bytes`.

@@ -10,7 +10,21 @@ Vec3f normalized(double x, double y, double z) {
 
 }  // namespace
 
-Shader::Shader(const Spec& spec, const std::array<double, 3>& view_direction) {
+double zero_gradient_floor(const Volume& volume) noexcept {
+  const ValueRange r = volume.range();
+  const std::array<double, 3>& s = volume.spacing();
+  double h = std::min({s[0], s[1], s[2]});
+  if (volume.grid() == GridKind::Rectilinear)
+    for (int a = 0; a < 3; ++a) {
+      const std::vector<double>& c = volume.coordinates()[std::size_t(a)];
+      for (std::size_t i = 1; i < c.size(); ++i) h = std::min(h, c[i] - c[i - 1]);
+    }
+  const double range = double(r.max) - double(r.min);
+  return range > 0 && h > 0 ? kZeroGradientRelative * range / h : 0.0;
+}
+
+Shader::Shader(const Spec& spec, const std::array<double, 3>& view_direction, double gradient_floor)
+    : gradient_floor_(gradient_floor) {
   const LightingSpec& l = spec.color_lighting.lighting;
   enabled_ = l.model == LightingModel::Phong;
   ka_ = l.ambient;
@@ -37,7 +51,7 @@ Material Shader::shade(const Material& m, bool associated, const Vec3f& g,
   const double c[3] = {m.r * inv, m.g * inv, m.b * inv};
   double out[3] = {c[0] * ka_, c[1] * ka_, c[2] * ka_};
   const double gn = std::sqrt(double(g[0]) * g[0] + double(g[1]) * g[1] + double(g[2]) * g[2]);
-  if (gn > 0) {
+  if (gn > gradient_floor_) {
     const double nx = g[0] / gn, ny = g[1] / gn, nz = g[2] / gn;
     const double cue = 1.0 / (k1_ + k2_ * depth);
     for (std::size_t i = 0; i < lights_.size(); ++i) {

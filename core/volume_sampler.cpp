@@ -34,7 +34,8 @@ bool visible(const Material& m, bool with_color) noexcept {
 VolumeSampler::VolumeSampler(const Spec& spec, const Volume& volume, const Camera& camera,
                              const Plan& plan, VoxelCache* cache)
     : spec_(spec), volume_(volume), plan_(plan), classifier_(spec),
-      shader_(spec, camera.forward()), kernel_(reconstruction_kernel(spec.reconstruction.interpolation)),
+      shader_(spec, camera.forward(), zero_gradient_floor(volume)),
+      kernel_(reconstruction_kernel(spec.reconstruction.interpolation)),
       gradient_method_(spec.gradient.method), boundary_(spec.reconstruction.boundary),
       gradient_boundary_(spec.gradient.boundary),
       world_gradient_units_(spec.gradient.units == GradientUnits::World),

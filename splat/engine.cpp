@@ -149,7 +149,8 @@ void Compositor::finish(Pixel& p) const {
 }
 
 MaterialModel::MaterialModel(const Spec& spec, const Volume& volume, const Camera& camera, const Plan& plan)
-    : volume_(volume), spec_(spec), plan_(plan), classifier_(spec), shader_(spec, camera.forward()),
+    : volume_(volume), spec_(spec), plan_(plan), classifier_(spec),
+      shader_(spec, camera.forward(), zero_gradient_floor(volume)),
       kernel_(reconstruction_kernel(spec.reconstruction.interpolation)), eye_(camera.eye()),
       forward_(camera.forward()) {
   if (spec.gradient.method == GradientMethod::Filter) derivative_ = derivative_kernel(spec.gradient, kernel_);

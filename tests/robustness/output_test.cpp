@@ -205,14 +205,17 @@ TEST(Output, CompareBeyondTheMemoryLimitMakesNoFolder) {
 
 // --- interrupted renders -----------------------------------------------------------------
 
-// A render that takes a while (minutes): Marschner-Lobb 41^3, 1024 x 1024, a step of 0.01.
+// A render that takes a while (a minute or more): Marschner-Lobb 41^3, 512 x 512, a step of
+// 0.01. Its records would come to about 7 GiB; --max-memory lets the record budget allow
+// them whatever the machine has free, so that the render is still running when the signal
+// comes (the budget's estimate is made early, after 64 tiles).
 std::vector<std::string> long_render(const Scratch& s) {
   return {"render", "levoy", "--set", "scene.volume={\"generator\": \"marschner-lobb\", \"n\": 41}",
           "--set", "classification.surface.contours=[{\"value\": 0.5, \"thickness\": 1, \"opacity\": 0.8}]",
           "--set", "classification.opacity=[[0, 0.1], [1, 0.8]]",
           "--set", "classification.color=[[0, 1, 1, 1], [1, 1, 0, 0]]",
-          "--set", "image.width=1024", "--set", "image.height=1024",
-          "--set", "reconstruction.sampling.step=0.01",
+          "--set", "image.width=512", "--set", "image.height=512",
+          "--set", "reconstruction.sampling.step=0.01", "--max-memory", "16G",
           "-o", s.out("x.exr"), "--png", s.out("x.png"), "--records", s.out("r.exr")};
 }
 

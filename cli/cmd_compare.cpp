@@ -43,6 +43,10 @@ void add_compare_command(CLI::App& app, Command& chosen) {
   c->add_option("--pairing", a->pairing, "how Corr pairs the sample vectors")
       ->check(CLI::IsMember({"auto", "index", "registered"}))
       ->default_val("auto");
+  c->add_option("--corr", a->corr,
+                "the reading of Corr, KEY=VALUE,...: values=composited|classified|accumulated, "
+                "form=pearson|cosine, leading=keep|drop (docs/metrics.md); default "
+                "values=composited,form=pearson,leading=keep");
   c->add_option("--threads", a->threads, "worker threads (0: all)")->default_val(0)->check(CLI::Range(0, 1024));
   add_max_memory_option(c, a->max_memory);
   add_fit_option(c, a->fit);
@@ -66,6 +70,7 @@ void add_compare_command(CLI::App& app, Command& chosen) {
     for (const auto& s : a->sets_a) line += " --set-a " + s;
     for (const auto& s : a->sets_b) line += " --set-b " + s;
     if (a->pairing != "auto") line += " --pairing " + a->pairing;
+    if (!a->corr.empty()) line += " --corr " + a->corr;
     if (a->report != "folder") line += " --report " + a->report;
     a->command_line = line;
     chosen.run = [a] {

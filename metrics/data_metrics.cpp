@@ -45,6 +45,37 @@ std::array<double, kChannelCount> values_of(const SampleRecord& r) noexcept {
   return {double(r.r), double(r.g), double(r.b), double(r.alpha), grey(r.r, r.g, r.b)};
 }
 
+using Values = std::array<double, kChannelCount>;
+
+// The values Corr correlates for each record of one side, under a reading.
+void reading_values(std::span<const SampleRecord> r, CorrValues how, std::vector<Values>& out) {
+  out.resize(r.size());
+  double cr = 0, cg = 0, cb = 0, ca = 0;  // accumulated front to back ("over")
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const SampleRecord& x = r[i];
+    switch (how) {
+      case CorrValues::Composited: out[i] = values_of(x); break;
+      case CorrValues::Classified: {
+        // Unassociated: the associated colour over its opacity; an emission-only record
+        // (opacity 0) keeps its colour.
+        const double k = x.alpha > 0 ? 1.0 / double(x.alpha) : 1.0;
+        const double r0 = x.r * k, g0 = x.g * k, b0 = x.b * k;
+        out[i] = {r0, g0, b0, double(x.alpha_raw), grey(r0, g0, b0)};
+        break;
+      }
+      case CorrValues::Accumulated: {
+        const double keep = 1.0 - ca;
+        cr += keep * x.r;
+        cg += keep * x.g;
+        cb += keep * x.b;
+        ca += keep * x.alpha;
+        out[i] = {cr, cg, cb, ca, grey(cr, cg, cb)};
+        break;
+      }
+    }
+  }
+}
+
 // Whether a side's records may stop before its contributions did.
 bool is_cut(std::span<const SampleRecord> recs, double cut_alpha) noexcept {
   return !recs.empty() && recs.back().accumulated_alpha >= float(cut_alpha);
@@ -112,8 +143,6 @@ void check_alpha(double alpha) {
                 "alpha " + std::to_string(alpha) + " (expected an opacity in (0, 1])");
 }
 
-using Values = std::array<double, kChannelCount>;
-
 // Pearson correlation of every channel over n value tuples; same zero-variance rule as
 // pearson(). Two passes, all channels together.
 std::array<std::optional<double>, kChannelCount> pearson_all(const Values* v, const Values* w,
@@ -148,10 +177,30 @@ std::array<std::optional<double>, kChannelCount> pearson_all(const Values* v, co
   return out;
 }
 
+// The uncentred form: sum v w / sqrt(sum v^2 sum w^2), the inner product of the
+// length-normalised vectors; undefined where a vector is 0 (or has fewer than 2 entries,
+// as Pearson).
+std::array<std::optional<double>, kChannelCount> cosine_all(const Values* v, const Values* w,
+                                                            std::size_t n) noexcept {
+  std::array<std::optional<double>, kChannelCount> out{};
+  if (n < 2) return out;
+  Values svv{}, sww{}, svw{};
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t c = 0; c < kChannelCount; ++c) {
+      svv[c] += v[i][c] * v[i][c];
+      sww[c] += w[i][c] * w[i][c];
+      svw[c] += v[i][c] * w[i][c];
+    }
+  for (std::size_t c = 0; c < kChannelCount; ++c)
+    if (svv[c] > 0 && sww[c] > 0) out[c] = std::clamp(svw[c] / std::sqrt(svv[c] * sww[c]), -1.0, 1.0);
+  return out;
+}
+
 struct Scratch {
   bool force_general = false;  // tests: the general registration even where the fast one applies
   std::vector<double> tmp_a, tmp_b;
   std::vector<std::array<double, kChannelCount>> va, vb;
+  std::vector<Values> xa, xb;  // per record, the values of the reading
   std::vector<std::uint32_t> sources;
   RegisteredVectors reg;
   std::vector<double> bounds;
@@ -181,9 +230,11 @@ std::ptrdiff_t simple_window(std::span<const SampleRecord> r, double end, double
 
 // The same registration as the general algorithm below, in linear time: merge the two sorted
 // boundary lists, then walk the sub-intervals with one cursor per side.
+// xa, xb: each record's values; `carry`: a side that covers no part of a sub-interval keeps
+// the value of its last record before it (accumulated values) instead of 0.
 void register_simple(std::span<const SampleRecord> a, std::size_t na, std::span<const SampleRecord> b,
                      std::size_t nb, double end, double tol, Scratch& s, RegisteredVectors& out,
-                     bool with_depths) {
+                     bool with_depths, const Values* xa, const Values* xb, bool carry) {
   auto& bd = s.bounds;
   auto& ta = s.tmp_a;
   auto& tb = s.tmp_b;
@@ -215,13 +266,23 @@ void register_simple(std::span<const SampleRecord> a, std::size_t na, std::span<
       out.t0.push_back(bd[k]);
       out.t1.push_back(bd[k + 1]);
     }
-    out.a.push_back(ca ? values_of(a[ia]) : Values{});
-    out.b.push_back(cb ? values_of(b[ib]) : Values{});
+    out.a.push_back(ca ? xa[ia] : carry && ia > 0 ? xa[ia - 1] : Values{});
+    out.b.push_back(cb ? xb[ib] : carry && ib > 0 ? xb[ib - 1] : Values{});
   }
 }
 
+// xa, xb: each record's values (values_of when null); `carry` as in register_simple, and
+// where records overlap, a sub-interval takes the value of the latest covering record in
+// the side's order instead of the sum.
 void register_into(std::span<const SampleRecord> a, std::span<const SampleRecord> b, double end,
-                   double tol, Scratch& s, RegisteredVectors& out, bool with_depths = true) {
+                   double tol, Scratch& s, RegisteredVectors& out, bool with_depths = true,
+                   const Values* xa = nullptr, const Values* xb = nullptr, bool carry = false) {
+  if (!xa || !xb) {
+    reading_values(a, CorrValues::Composited, s.xa);
+    reading_values(b, CorrValues::Composited, s.xb);
+    xa = s.xa.data();
+    xb = s.xb.data();
+  }
   out.t0.clear();
   out.t1.clear();
   out.a.clear();
@@ -229,7 +290,7 @@ void register_into(std::span<const SampleRecord> a, std::span<const SampleRecord
   const double end_tol = tol * std::max(1.0, std::abs(end));
   const std::ptrdiff_t na = simple_window(a, end, end_tol, tol), nb = simple_window(b, end, end_tol, tol);
   if (na >= 0 && nb >= 0 && !s.force_general) {
-    register_simple(a, std::size_t(na), b, std::size_t(nb), end, tol, s, out, with_depths);
+    register_simple(a, std::size_t(na), b, std::size_t(nb), end, tol, s, out, with_depths, xa, xb, carry);
     return;
   }
   auto in_window = [&](const SampleRecord& r) { return double(r.t0) < end - end_tol; };
@@ -264,45 +325,65 @@ void register_into(std::span<const SampleRecord> a, std::span<const SampleRecord
     if (i > 0 && std::abs(bd[i - 1] - t) < std::abs(bd[i] - t)) --i;
     return i;
   };
-  auto add_side = [&](std::span<const SampleRecord> side, std::vector<int>& cover,
+  auto add_side = [&](std::span<const SampleRecord> side, const Values* x, std::vector<int>& cover,
                       std::vector<std::array<double, kChannelCount>>& sum, std::vector<int>& point,
                       std::vector<std::array<double, kChannelCount>>& psum) {
-    for (const auto& r : side) {
+    for (std::size_t q = 0; q < side.size(); ++q) {
+      const SampleRecord& r = side[q];
       if (!in_window(r)) continue;
-      const auto v = values_of(r);
+      const Values& v = x[q];
       const std::size_t i0 = index_of(r.t0), i1 = index_of(std::min(double(r.t1), end));
       if (i1 <= i0) {
         point[i0] += 1;
-        for (std::size_t c = 0; c < kChannelCount; ++c) psum[i0][c] += v[c];
+        if (carry) psum[i0] = v;  // the latest in order
+        else
+          for (std::size_t c = 0; c < kChannelCount; ++c) psum[i0][c] += v[c];
         continue;
       }
       for (std::size_t k = i0; k < i1; ++k) {
         cover[k] += 1;
-        for (std::size_t c = 0; c < kChannelCount; ++c) sum[k][c] += v[c];
+        if (carry) sum[k] = v;
+        else
+          for (std::size_t c = 0; c < kChannelCount; ++c) sum[k][c] += v[c];
       }
     }
   };
-  add_side(a, s.cover_a, s.sum_a, s.point_a, s.psum_a);
-  add_side(b, s.cover_b, s.sum_b, s.point_b, s.psum_b);
+  add_side(a, xa, s.cover_a, s.sum_a, s.point_a, s.psum_a);
+  add_side(b, xb, s.cover_b, s.sum_b, s.point_b, s.psum_b);
+  Values last_a{}, last_b{};  // carried values
   for (std::size_t k = 0; k < m; ++k) {
     if (s.point_a[k] || s.point_b[k]) {
       out.t0.push_back(bd[k]);
       out.t1.push_back(bd[k]);
-      out.a.push_back(s.psum_a[k]);
-      out.b.push_back(s.psum_b[k]);
+      if (carry) {
+        if (s.point_a[k]) last_a = s.psum_a[k];
+        if (s.point_b[k]) last_b = s.psum_b[k];
+        out.a.push_back(last_a);
+        out.b.push_back(last_b);
+      } else {
+        out.a.push_back(s.psum_a[k]);
+        out.b.push_back(s.psum_b[k]);
+      }
     }
     if (k < segs && (s.cover_a[k] || s.cover_b[k])) {
       out.t0.push_back(bd[k]);
       out.t1.push_back(bd[k + 1]);
-      out.a.push_back(s.sum_a[k]);
-      out.b.push_back(s.sum_b[k]);
+      if (carry) {
+        if (s.cover_a[k]) last_a = s.sum_a[k];
+        if (s.cover_b[k]) last_b = s.sum_b[k];
+        out.a.push_back(last_a);
+        out.b.push_back(last_b);
+      } else {
+        out.a.push_back(s.sum_a[k]);
+        out.b.push_back(s.sum_b[k]);
+      }
     }
   }
 }
 
 PixelCorr pixel_corr_impl(std::span<const SampleRecord> a, std::span<const SampleRecord> b,
                           std::int32_t ns_a, std::int32_t ns_b, Pairing pairing, const SideCut& cut_a,
-                          const SideCut& cut_b, double tol, Scratch& s) {
+                          const SideCut& cut_b, double tol, Scratch& s, const CorrReading& reading) {
   PixelCorr pc;
   pc.ns_a = ns_a;
   pc.ns_b = ns_b;
@@ -323,11 +404,16 @@ PixelCorr pixel_corr_impl(std::span<const SampleRecord> a, std::span<const Sampl
       pc.status = CorrStatus::RecordsCut;
       return pc;
     }
+    reading_values(a.first(std::min(n, a.size())), reading.values, s.xa);
+    reading_values(b.first(std::min(n, b.size())), reading.values, s.xb);
+    const bool carry = reading.values == CorrValues::Accumulated;
     s.va.assign(n, {});
     s.vb.assign(n, {});
     for (std::size_t i = 0; i < n; ++i) {
-      if (i < a.size()) s.va[i] = values_of(a[i]);
-      if (i < b.size()) s.vb[i] = values_of(b[i]);
+      if (i < a.size()) s.va[i] = s.xa[i];
+      else if (carry && i > 0) s.va[i] = s.va[i - 1];
+      if (i < b.size()) s.vb[i] = s.xb[i];
+      else if (carry && i > 0) s.vb[i] = s.vb[i - 1];
     }
     v = &s.va;
     w = &s.vb;
@@ -349,12 +435,27 @@ PixelCorr pixel_corr_impl(std::span<const SampleRecord> a, std::span<const Sampl
       pc.status = CorrStatus::RecordsCut;
       return pc;
     }
-    register_into(a, b, end, tol, s, s.reg, false);
+    reading_values(a, reading.values, s.xa);
+    reading_values(b, reading.values, s.xb);
+    register_into(a, b, end, tol, s, s.reg, false, s.xa.data(), s.xb.data(),
+                  reading.values == CorrValues::Accumulated);
     v = &s.reg.a;
     w = &s.reg.b;
   }
-  pc.entries = v->size();
-  pc.corr = pearson_all(v->data(), w->data(), v->size());
+  // Leading entries in which one side has not begun (all of its channels 0).
+  std::size_t first = 0;
+  if (reading.drop_leading) {
+    auto started = [](const Values& x) {
+      for (double c : x)
+        if (c != 0) return true;
+      return false;
+    };
+    while (first < v->size() && !(started((*v)[first]) && started((*w)[first]))) ++first;
+  }
+  const std::size_t count = v->size() - first;
+  pc.entries = count;
+  pc.corr = reading.form == CorrForm::Cosine ? cosine_all(v->data() + first, w->data() + first, count)
+                                             : pearson_all(v->data() + first, w->data() + first, count);
   bool any = false;
   for (const auto& c : pc.corr) any = any || c.has_value();
   pc.status = any ? CorrStatus::Defined : CorrStatus::ZeroVariance;
@@ -457,6 +558,48 @@ const char* corr_status_name(CorrStatus s) noexcept {
   return "?";
 }
 
+std::string corr_reading_string(const CorrReading& r) {
+  const char* values = r.values == CorrValues::Composited   ? "composited"
+                       : r.values == CorrValues::Classified ? "classified"
+                                                            : "accumulated";
+  return std::string("values=") + values + ",form=" + (r.form == CorrForm::Pearson ? "pearson" : "cosine") +
+         ",leading=" + (r.drop_leading ? "drop" : "keep");
+}
+
+CorrReading parse_corr_reading(std::string_view text, const std::string& where) {
+  CorrReading r;
+  if (text.empty() || text == "default") return r;
+  auto bad = [&](std::string_view part, const char* expected) {
+    throw Error(ErrorKind::Usage, where + ": \"" + std::string(part) + "\" (expected " + expected + ")");
+  };
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    const std::size_t comma = std::min(text.find(',', pos), text.size());
+    const std::string_view part = text.substr(pos, comma - pos);
+    const std::size_t eq = part.find('=');
+    if (eq == std::string_view::npos) bad(part, "key=value with the keys values, form and leading");
+    const std::string_view key = part.substr(0, eq), value = part.substr(eq + 1);
+    if (key == "values") {
+      if (value == "composited") r.values = CorrValues::Composited;
+      else if (value == "classified") r.values = CorrValues::Classified;
+      else if (value == "accumulated") r.values = CorrValues::Accumulated;
+      else bad(part, "values=composited, classified or accumulated");
+    } else if (key == "form") {
+      if (value == "pearson") r.form = CorrForm::Pearson;
+      else if (value == "cosine") r.form = CorrForm::Cosine;
+      else bad(part, "form=pearson or cosine");
+    } else if (key == "leading") {
+      if (value == "keep") r.drop_leading = false;
+      else if (value == "drop") r.drop_leading = true;
+      else bad(part, "leading=keep or drop");
+    } else {
+      bad(part, "the keys values, form and leading");
+    }
+    pos = comma + 1;
+  }
+  return r;
+}
+
 std::optional<double> pearson(std::span<const double> v, std::span<const double> w) {
   if (v.size() != w.size()) throw std::invalid_argument("pearson: vectors of different sizes");
   std::vector<Values> a(v.size()), b(w.size());
@@ -485,13 +628,13 @@ RegisteredVectors register_pixel(std::span<const SampleRecord> a, std::span<cons
 }
 
 PixelCorr pixel_corr(std::span<const SampleRecord> a, std::span<const SampleRecord> b, double alpha,
-                     Pairing pairing, double cut_alpha_a, double cut_alpha_b, double tolerance) {
+                     Pairing pairing, double cut_alpha_a, double cut_alpha_b, double tolerance, const CorrReading& reading) {
   check_alpha(alpha);
   if (pairing == Pairing::Auto)
     throw Error(ErrorKind::Usage, "pixel_corr: pairing must be index or registered");
   Scratch s;
   return pixel_corr_impl(a, b, ns_alpha(a, alpha), ns_alpha(b, alpha), pairing, side_cut(cut_alpha_a, {}, {}, 0),
-                         side_cut(cut_alpha_b, {}, {}, 0), tolerance, s);
+                         side_cut(cut_alpha_b, {}, {}, 0), tolerance, s, reading);
 }
 
 std::vector<float> AlphaComparison::nsd_float() const {
@@ -542,6 +685,7 @@ DataComparison compare_records(const SampleRecords& a, const SampleRecords& b,
   d.width = a.width();
   d.height = a.height();
   d.requested = o.pairing;
+  d.corr = o.corr;
   const std::size_t n = a.pixel_count(), na = o.alphas.size();
   d.records_a.resize(n);
   d.records_b.resize(n);
@@ -565,7 +709,7 @@ DataComparison compare_records(const SampleRecords& a, const SampleRecords& b,
     const PixelCorr pc = pixel_corr_impl(a.pixel(p), b.pixel(p), ac.a.ns[p], ac.b.ns[p], pairing,
                                          side_cut(o.cut_alpha_a, o.complete_to_a, o.prefix_a, p),
                                          side_cut(o.cut_alpha_b, o.complete_to_b, o.prefix_b, p),
-                                         o.depth_tolerance, s);
+                                         o.depth_tolerance, s, o.corr);
     status[ai][p] = std::uint8_t(pc.status);
     for (std::size_t c = 0; c < kChannelCount; ++c)
       ac.corr[c].map[p] = pc.corr[c] ? float(*pc.corr[c]) : kNaN;

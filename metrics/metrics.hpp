@@ -191,6 +191,37 @@ enum class Pairing {
 };
 const char* pairing_name(Pairing p) noexcept;  // "auto", "index", "registered"
 
+// The paper leaves open what Corr correlates (Eq. 8: "the normalized sample color vectors
+// along the viewing direction"); each reading is named (docs/metrics.md, "Readings of Corr").
+enum class CorrValues {
+  Composited,   // each record's contribution as composited: associated colour, opacity after
+                // the interval-length correction (the default)
+  Classified,   // each sample's classified colour (unassociated: colour / opacity) and its
+                // opacity before the correction (SampleRecord::alpha_raw)
+  Accumulated,  // the pixel's colour and opacity accumulated front to back after each record
+};
+enum class CorrForm {
+  Pearson,  // Eq. 8, centred: undefined where a vector is constant (the default)
+  Cosine,   // uncentred, E[V W] of the length-normalised vectors: defined where neither is 0
+};
+struct CorrReading {
+  CorrValues values = CorrValues::Composited;
+  CorrForm form = CorrForm::Pearson;
+  // Drop the leading entries in which one side is still empty (all channels 0), so that
+  // the vectors start where both renderings have begun to contribute.
+  bool drop_leading = false;
+  bool is_default() const noexcept {
+    return values == CorrValues::Composited && form == CorrForm::Pearson && !drop_leading;
+  }
+  friend bool operator==(const CorrReading&, const CorrReading&) = default;
+};
+// "values=composited,form=pearson,leading=keep": every part named.
+std::string corr_reading_string(const CorrReading& r);
+// Parses "key=value,..." with keys values (composited|classified|accumulated), form
+// (pearson|cosine) and leading (keep|drop), each optional; "" or "default" is the default.
+// A Usage error names `where`, the part and what was expected.
+CorrReading parse_corr_reading(std::string_view text, const std::string& where = "--corr");
+
 // Pearson's correlation cov(V, W) / (sigma_V sigma_W), computed in double with two passes.
 // Empty (undefined) when n < 2 or either vector has zero variance: sum (v - mean)^2 <=
 // n (1e-6 max|v|)^2, i.e. a spread below single-precision resolution, which includes an
@@ -236,6 +267,7 @@ const char* corr_status_name(CorrStatus s) noexcept;
 struct DataMetricsOptions {
   std::vector<double> alphas{0.75, 0.95};  // thresholds, each in (0, 1]
   Pairing pairing = Pairing::Auto;
+  CorrReading corr;  // what Corr correlates, and how
   double depth_tolerance = 1e-5;  // relative, for same_depths and register_pixel
   // The opacity at which each side's records stop (RenderOptions::records_alpha, or the
   // spec's early-termination threshold when lower): a pixel whose last record's accumulated
@@ -281,6 +313,7 @@ struct DataComparison {
   Pairing pairing = Pairing::Index;  // what was used: Index or Registered, never Auto
   Pairing requested = Pairing::Auto;
   std::string pairing_reason;        // one sentence saying why, for every report
+  CorrReading corr;                  // the reading Corr was computed under
   std::vector<AlphaComparison> alphas;  // in the order of options.alphas
   std::vector<std::int32_t> records_a, records_b;  // records per pixel
   std::vector<std::int32_t> cells_a, cells_b;      // distinct cells over all records per pixel
@@ -312,6 +345,6 @@ struct PixelCorr {
 };
 PixelCorr pixel_corr(std::span<const SampleRecord> a, std::span<const SampleRecord> b,
                      double alpha, Pairing pairing, double cut_alpha_a = 1.0,
-                     double cut_alpha_b = 1.0, double tolerance = 1e-5);
+                     double cut_alpha_b = 1.0, double tolerance = 1e-5, const CorrReading& reading = {});
 
 }  // namespace dvrdiff::metrics

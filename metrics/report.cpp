@@ -422,6 +422,8 @@ std::string format_text(const std::vector<PairResult>& pairs, const std::vector<
     if (!p.has_data) continue;
     o << "\n" << p.label() << ": pairing " << pairing_name(p.data.pairing) << ": "
       << p.data.pairing_reason << "\n";
+    o << "  Corr reading: " << corr_reading_string(p.data.corr) << (p.data.corr.is_default() ? " (the default)" : "")
+      << "\n";
     for (const auto& ac : p.data.alphas) {
       if (ac.reached_both == 0) {
         o << "  a=" << alpha_text(ac.alpha) << ": " << none_reached_reason(p, ac) << "\n";
@@ -491,6 +493,7 @@ Json to_json(const std::vector<PairResult>& pairs, const std::vector<double>& al
       dj["pairing"] = pairing_name(p.data.pairing);
       dj["pairing_requested"] = pairing_name(p.data.requested);
       dj["pairing_reason"] = p.data.pairing_reason;
+      dj["corr_reading"] = corr_reading_string(p.data.corr);
       Json as = Json::array();
       for (const auto& ac : p.data.alphas) {
         Json aj;
@@ -594,7 +597,8 @@ std::string data_table(const PairResult& p) {
     return o.str();
   }
   o << "<p class=\"pairing\"><b>Pairing: " << pairing_name(p.data.pairing) << ".</b> "
-    << html_escape(p.data.pairing_reason) << ".</p>";
+    << html_escape(p.data.pairing_reason) << ". <b>Corr reading:</b> " << corr_reading_string(p.data.corr)
+    << (p.data.corr.is_default() ? " (the default)" : "") << ".</p>";
   // A column per alpha that some pixel reaches in both; one line each for the others.
   std::vector<const AlphaComparison*> reached;
   for (const auto& ac : p.data.alphas)

@@ -51,7 +51,8 @@ ReportInput report_input(const PyFrame& f, const std::string& label) {
 
 std::shared_ptr<PyComparison> compare_frames(std::shared_ptr<PyFrame> a, std::shared_ptr<PyFrame> b,
                                              std::vector<double> alphas, const std::string& pairing,
-                                             int threads, const std::string& label_a, const std::string& label_b) {
+                                             int threads, const std::string& label_a, const std::string& label_b,
+                                             const std::string& corr) {
   if (!a || !b) throw Error(ErrorKind::Usage, "compare: both frames are needed");
   const Image& ia = a->frame.image;
   const Image& ib = b->frame.image;
@@ -74,6 +75,7 @@ std::shared_ptr<PyComparison> compare_frames(std::shared_ptr<PyFrame> a, std::sh
   DataMetricsOptions options;
   options.alphas = c->alphas;
   options.pairing = parse_pairing(pairing);
+  options.corr = parse_corr_reading(corr, "corr");
   options.threads = threads;
   py::gil_scoped_release release;
   c->pair.image = compare_images(ia, ib);
@@ -167,7 +169,7 @@ void bind_compare(py::module_& m) {
       });
 
   m.def("_compare", &compare_frames, py::arg("a"), py::arg("b"), py::arg("alphas"), py::arg("pairing"),
-        py::arg("threads"), py::arg("label_a"), py::arg("label_b"));
+        py::arg("threads"), py::arg("label_a"), py::arg("label_b"), py::arg("corr"));
 }
 
 }  // namespace dvrdiff::python

@@ -45,7 +45,7 @@ void bind_workflow(py::module_& m) {
          const std::vector<double>& alphas, const std::string& output, const std::vector<std::string>& sets,
          const std::vector<std::string>& sets_a, const std::vector<std::string>& sets_b, const std::string& pairing,
          int threads, const std::string& max_memory, const std::string& fit, const std::string& report,
-         bool no_maps) {
+         bool no_maps, const std::string& corr) {
         workflow::CompareArgs a;
         a.inputs = inputs;
         a.labels = labels;
@@ -57,6 +57,7 @@ void bind_workflow(py::module_& m) {
         a.sets_a = sets_a;
         a.sets_b = sets_b;
         a.pairing = pairing;
+        a.corr = corr;
         a.threads = threads;
         a.max_memory = max_memory;
         a.fit = fit;
@@ -67,7 +68,7 @@ void bind_workflow(py::module_& m) {
       },
       py::arg("inputs"), py::arg("labels"), py::arg("reference"), py::arg("alphas"), py::arg("output"),
       py::arg("sets"), py::arg("sets_a"), py::arg("sets_b"), py::arg("pairing"), py::arg("threads"),
-      py::arg("max_memory"), py::arg("fit"), py::arg("report"), py::arg("no_maps"));
+      py::arg("max_memory"), py::arg("fit"), py::arg("report"), py::arg("no_maps"), py::arg("corr"));
 
   m.def("_studies", []() {
     py::list out;

@@ -372,6 +372,7 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
   Pairing pairing = Pairing::Auto;
   if (args.pairing == "index") pairing = Pairing::Index;
   else if (args.pairing == "registered") pairing = Pairing::Registered;
+  const metrics::CorrReading corr = metrics::parse_corr_reading(args.corr);
   if (args.reference.empty() && args.inputs.size() != 2)
     throw Error(ErrorKind::Usage, "give two inputs A B, or any number with --reference R (got " +
                                       std::to_string(args.inputs.size()) + ")");
@@ -508,6 +509,7 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
       DataMetricsOptions o;
       o.alphas = alphas;
       o.pairing = pairing;
+      o.corr = corr;
       o.cut_alpha_a = t->cut_alpha;
       o.cut_alpha_b = r->cut_alpha;
       o.complete_to_a = t->complete_to;

@@ -21,6 +21,7 @@ struct CompareArgs {
   std::vector<std::string> fail_above;
   std::vector<std::string> sets, sets_a, sets_b;
   std::string pairing = "auto";
+  std::string corr;                 // --corr: the Corr reading (metrics::parse_corr_reading); empty: default
   int threads = 0;
   std::string max_memory;           // --max-memory as given (parse_record_limit); empty: default
   std::string fit;                  // --fit-tf: range, percentiles or empty

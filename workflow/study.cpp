@@ -287,6 +287,7 @@ void write_study(const Study& study, const StudyRunArgs& a, const std::set<std::
     }
     args.alphas = c.alphas;
     args.pairing = c.pairing;
+    args.corr = c.corr;
     args.threads = a.threads;
     args.max_memory = a.max_memory;
     args.output = (dir / c.name).string();

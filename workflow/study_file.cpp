@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/spec_json.hpp"
+#include "metrics/metrics.hpp"
 
 namespace dvrdiff::workflow {
 namespace {
@@ -101,12 +102,18 @@ Study parse_study(const std::string& text, const std::string& source) {
     const Json& o = comparisons[i];
     const std::string where = source + ".comparisons[" + std::to_string(i) + "]";
     if (!o.is_object()) bad(where, "expected an object");
-    only_keys(o, where, {"name", "title", "inputs", "reference", "alphas", "pairing"});
+    only_keys(o, where, {"name", "title", "inputs", "reference", "alphas", "pairing", "corr"});
     StudyComparison c;
     c.name = text_of(o, where, "name", true);
     c.title = text_of(o, where, "title", false);
     c.reference = text_of(o, where, "reference", false);
     c.pairing = text_of(o, where, "pairing", false, "auto");
+    c.corr = text_of(o, where, "corr", false, "");
+    try {  // checked when the study is read, as a spec error of the file
+      metrics::parse_corr_reading(c.corr, where + ".corr");
+    } catch (const Error& e) {
+      throw Error(ErrorKind::Spec, e.what());
+    }
     c.inputs = ids_of(o.value("inputs", Json()), where + ".inputs", ids);
     if (!c.reference.empty() && !ids.count(c.reference))
       bad(where + ".reference", "\"" + c.reference + "\" (expected one of the images' ids)");

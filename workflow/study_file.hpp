@@ -27,6 +27,7 @@ struct StudyComparison {
   std::string reference;            // image id, or empty for a pair
   std::string alphas = "0.75,0.95";
   std::string pairing = "auto";
+  std::string corr;  // the Corr reading, as `compare --corr` takes it; empty: the default
 };
 
 // NS maps of single renderings at several thresholds (the paper's Fig. 5).

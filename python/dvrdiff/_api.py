@@ -83,16 +83,17 @@ def render(spec_or_source, volume=None, *, records=False, records_alpha=1.0, thr
                          int(max_record_bytes), source)
 
 
-def compare(a, b, alphas=(0.75, 0.95), *, pairing="auto", volume=None, threads=0,
+def compare(a, b, alphas=(0.75, 0.95), *, pairing="auto", corr="", volume=None, threads=0,
             labels=("A", "B")):
     """Compares two renderings as ``dvrdiff compare`` does: ``a`` and ``b`` are Frames (data-level
     metrics when both carry records), or specs / preset names, which are rendered here with every
-    sample record (over ``volume`` when given). Returns a Comparison: ``to_dict()`` (the JSON of
-    ``dvrdiff compare --format json``), ``text()``, ``maps(alpha)``, ``difference()``."""
+    sample record (over ``volume`` when given). ``corr`` is the Corr reading as ``--corr`` takes it
+    (``"values=accumulated,form=cosine"``; empty: the default). Returns a Comparison: ``to_dict()``
+    (the JSON of ``dvrdiff compare --format json``), ``text()``, ``maps(alpha)``, ``difference()``."""
     fa = a if isinstance(a, _core.Frame) else render(a, volume, records=True, threads=threads)
     fb = b if isinstance(b, _core.Frame) else render(b, volume, records=True, threads=threads)
     alphas = [float(x) for x in (alphas if not isinstance(alphas, (int, float)) else [alphas])]
-    return _core._compare(fa, fb, alphas, pairing, int(threads), labels[0], labels[1])
+    return _core._compare(fa, fb, alphas, pairing, int(threads), labels[0], labels[1], corr)
 
 
 def explain(a, b, metrics=("grey.mae", "nsd.0.95"), *, budget=256, max_exact_groups=8, seed=1,
@@ -180,7 +181,7 @@ class _SpecFiles:
 
 
 def run_compare(inputs, output=None, *, reference=None, labels=None, alphas=(0.75, 0.95),
-                overrides=None, overrides_a=None, overrides_b=None, pairing="auto", threads=0,
+                overrides=None, overrides_a=None, overrides_b=None, pairing="auto", corr="", threads=0,
                 max_memory="", fit_tf=None, report="folder", maps=True):
     """``dvrdiff compare`` as a call: ``inputs`` are presets, spec files, EXR files (``"a.exr+a-rec.exr"``
     for an image with its records), Specs or dicts; each spec is rendered once with the records
@@ -193,7 +194,7 @@ def run_compare(inputs, output=None, *, reference=None, labels=None, alphas=(0.7
         return _core._run_compare(names, list(labels or []), ref, [float(a) for a in alphas],
                                   "" if output is None else os.fspath(output), _assignments(overrides),
                                   _assignments(overrides_a), _assignments(overrides_b), pairing, int(threads),
-                                  str(max_memory), fit_tf or "", report, not maps)
+                                  str(max_memory), fit_tf or "", report, not maps, corr)
     finally:
         files.close()
 

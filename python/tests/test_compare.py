@@ -83,3 +83,30 @@ def test_image_level_only_and_bad_pairs():
         dvrdiff.compare(a, b, pairing="diagonal")
     with pytest.raises(dvrdiff.UsageError, match="alphas"):
         dvrdiff.compare(a, b, alphas=[1.5])
+
+
+def test_the_corr_reading_matches_the_command(tmp_path, dvrdiff_bin):
+    # A binary surface of one colour and opacity (Fig. 11): Pearson's Corr is undefined on
+    # its constant vectors; the accumulated reading gives a value, the same as the command's.
+    sets = {"scene.volume": {"generator": "ramp", "n": 4, "axis": "x", "low": 0, "high": 255},
+            "classification.combine": "replace", "color_lighting.opacity_correction.convention": "none",
+            "reconstruction.sampling.pattern": "REG", "reconstruction.sampling.step": 0.1,
+            "classification.surface": {"type": "BIN", "range": [127, 255], "color": [1, 1, 1], "opacity": 0.45}}
+    a = dvrdiff.render(small("levoy", 16, **sets), records=True)
+    b = dvrdiff.render(small("levoy", 16, **dict(sets, **{"classification.surface.opacity": 0.3})), records=True)
+    plain = dvrdiff.compare(a, b, alphas=[0.75]).to_dict()["pairs"][0]["data"]
+    assert plain["corr_reading"] == "values=composited,form=pearson,leading=keep"
+    assert plain["alphas"][0]["corr"]["A"]["mean"] is None
+    acc = dvrdiff.compare(a, b, alphas=[0.75], corr="values=accumulated").to_dict()["pairs"][0]["data"]
+    assert acc["corr_reading"] == "values=accumulated,form=pearson,leading=keep"
+    assert 0.5 < acc["alphas"][0]["corr"]["A"]["mean"] < 1.0
+    a.save(str(tmp_path / "a.exr"), records=str(tmp_path / "a-rec.exr"))
+    b.save(str(tmp_path / "b.exr"), records=str(tmp_path / "b-rec.exr"))
+    out = subprocess.run([dvrdiff_bin, "compare", str(tmp_path / "a.exr") + "+" + str(tmp_path / "a-rec.exr"),
+                          str(tmp_path / "b.exr") + "+" + str(tmp_path / "b-rec.exr"), "--alpha", "0.75",
+                          "--corr", "values=accumulated", "--format", "json"],
+                         check=True, capture_output=True, text=True).stdout
+    cmd = json.loads(out[out.index("{"):])["pairs"][0]["data"]
+    assert cmd["alphas"][0]["corr"]["A"]["mean"] == acc["alphas"][0]["corr"]["A"]["mean"]
+    with pytest.raises(dvrdiff.UsageError, match="corr: \"form=spearman\""):
+        dvrdiff.compare(a, b, corr="form=spearman")

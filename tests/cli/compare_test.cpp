@@ -363,3 +363,43 @@ TEST(Compare, ProgressOnATerminalOnly) {
 
 }  // namespace
 }  // namespace dvrdiff
+
+namespace dvrdiff {
+namespace {
+
+// The Ramp of Fig. 11 under a binary surface of one colour and opacity: constant sample
+// vectors, so Pearson's Corr is undefined everywhere and the accumulated reading is not.
+TEST(Compare, TheCorrReadingIsChosenAndStated) {
+  const std::string ramp =
+      " --set 'scene.volume={\"generator\":\"ramp\",\"n\":4,\"axis\":\"x\",\"low\":0,\"high\":255}'"
+      " --set image.width=24 --set image.height=24 --set classification.combine=replace"
+      " --set color_lighting.opacity_correction.convention=none"
+      " --set reconstruction.sampling.pattern=REG --set reconstruction.sampling.step=0.1"
+      " --set 'classification.surface={\"type\":\"BIN\",\"range\":[127,255],\"color\":[1,1,1],\"opacity\":0.45}'"
+      " --set-b classification.surface.opacity=0.3 --alpha 0.75 --format json";
+  const auto plain = run_command(kCli + " compare levoy levoy" + ramp);
+  ASSERT_EQ(plain.code, 0) << plain.out;
+  const auto pj = json_of(plain.out)["pairs"][0]["data"];
+  EXPECT_EQ(pj["corr_reading"], "values=composited,form=pearson,leading=keep");
+  EXPECT_TRUE(pj["alphas"][0]["corr"]["grey"]["mean"].is_null()) << pj.dump();
+  const auto acc = run_command(kCli + " compare levoy levoy" + ramp + " --corr values=accumulated");
+  ASSERT_EQ(acc.code, 0) << acc.out;
+  const auto aj = json_of(acc.out)["pairs"][0]["data"];
+  EXPECT_EQ(aj["corr_reading"], "values=accumulated,form=pearson,leading=keep");
+  const double mean = aj["alphas"][0]["corr"]["A"]["mean"].get<double>();
+  EXPECT_GT(mean, 0.5);
+  EXPECT_LT(mean, 1.0);
+  // The text output states the reading too.
+  const auto text = run_command(kCli + " compare levoy levoy" + ramp.substr(0, ramp.find(" --format")) +
+                                " --corr values=accumulated,form=cosine");
+  EXPECT_NE(text.out.find("Corr reading: values=accumulated,form=cosine,leading=keep\n"), std::string::npos) << text.out;
+  // A wrong reading is a usage error naming the part and what was expected.
+  const auto bad = run_command(kCli + " compare levoy levoy" + ramp + " --corr values=opacity 2>&1");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--corr: \"values=opacity\" (expected values=composited, classified or accumulated)"),
+            std::string::npos)
+      << bad.out;
+}
+
+}  // namespace
+}  // namespace dvrdiff

@@ -371,3 +371,110 @@ TEST(CompareRecords, RejectsBadInput) {
 
 }  // namespace
 }  // namespace dvrdiff::metrics
+
+namespace dvrdiff::metrics {
+namespace {
+
+CorrReading reading(const char* text) { return parse_corr_reading(text); }
+
+TEST(CorrReading, ParsesPrintsAndNamesWhatIsWrong) {
+  EXPECT_TRUE(parse_corr_reading("").is_default());
+  EXPECT_TRUE(parse_corr_reading("default").is_default());
+  EXPECT_EQ(corr_reading_string({}), "values=composited,form=pearson,leading=keep");
+  const CorrReading r = reading("values=accumulated,form=cosine,leading=drop");
+  EXPECT_EQ(r.values, CorrValues::Accumulated);
+  EXPECT_EQ(r.form, CorrForm::Cosine);
+  EXPECT_TRUE(r.drop_leading);
+  EXPECT_EQ(parse_corr_reading(corr_reading_string(r)), r);
+  EXPECT_EQ(reading("form=cosine").values, CorrValues::Composited);  // parts are optional
+  for (const char* bad : {"values=opacity", "form=spearman", "leading=yes", "colour=grey", "values"}) {
+    try {
+      parse_corr_reading(bad, "comparisons[0].corr");
+      ADD_FAILURE() << bad;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Usage);
+      EXPECT_NE(std::string(e.what()).find("comparisons[0].corr: \"" + std::string(bad) + "\""), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+// The paper's Fig. 11 case: a surface of one colour and opacity makes constant sample
+// vectors, where Pearson's form is undefined and the other readings are not.
+TEST(CorrReading, ConstantVectorsAreDefinedUnderCosineAndAccumulated) {
+  const auto a = chain({rec(0, 1, 0.45f, 0.45f), rec(1, 2, 0.45f, 0.45f), rec(2, 3, 0.45f, 0.45f),
+                        rec(3, 4, 0.45f, 0.45f)});
+  const auto b = chain({rec(0, 1, 0.3f, 0.3f), rec(1, 2, 0.3f, 0.3f), rec(2, 3, 0.3f, 0.3f),
+                        rec(3, 4, 0.3f, 0.3f)});
+  EXPECT_EQ(pixel_corr(a, b, 0.75, Pairing::Index).status, CorrStatus::ZeroVariance);
+  const PixelCorr cos = pixel_corr(a, b, 0.75, Pairing::Index, 1, 1, 1e-5, reading("form=cosine"));
+  ASSERT_EQ(cos.status, CorrStatus::Defined);
+  EXPECT_NEAR(*cos.corr[std::size_t(Channel::A)], 1.0, 1e-12);  // parallel vectors
+  // Accumulated: 1 - (1 - a)^k, by hand, then Pearson of the two.
+  const PixelCorr acc = pixel_corr(a, b, 0.75, Pairing::Index, 1, 1, 1e-5, reading("values=accumulated"));
+  ASSERT_EQ(acc.status, CorrStatus::Defined);
+  std::vector<double> va, vb;
+  for (int k = 1; k <= int(acc.entries); ++k) {
+    va.push_back(1 - std::pow(1 - double(0.45f), k));
+    vb.push_back(1 - std::pow(1 - double(0.3f), k));
+  }
+  EXPECT_NEAR(*acc.corr[std::size_t(Channel::A)], *pearson(va, vb), 1e-6);
+  EXPECT_LT(*acc.corr[std::size_t(Channel::A)], 1.0);
+}
+
+TEST(CorrReading, ClassifiedValuesAreTheUnassociatedColourAndTheRawOpacity) {
+  // A's associated colour follows its opacity (colour 0.5 unassociated), B's does not.
+  std::vector<SampleRecord> a = chain({rec(0, 1, 0.1f, 0.2f), rec(1, 2, 0.2f, 0.4f), rec(2, 3, 0.3f, 0.6f)});
+  const auto b = chain({rec(0, 1, 0.3f, 0.3f), rec(1, 2, 0.1f, 0.5f), rec(2, 3, 0.2f, 0.9f)});
+  for (auto& r : a) r.alpha_raw = 1.5f * r.alpha;  // before the correction
+  const PixelCorr composited = pixel_corr(a, b, 0.8, Pairing::Index);
+  ASSERT_TRUE(composited.corr[0].has_value());
+  const PixelCorr classified = pixel_corr(a, b, 0.8, Pairing::Index, 1, 1, 1e-5, reading("values=classified"));
+  EXPECT_FALSE(classified.corr[0].has_value());  // A's unassociated colour is constant
+  // The opacity channel reads alpha_raw: a multiple of alpha, so the same correlation.
+  ASSERT_TRUE(classified.corr[std::size_t(Channel::A)].has_value());
+  EXPECT_NEAR(*classified.corr[std::size_t(Channel::A)], *composited.corr[std::size_t(Channel::A)], 1e-6);
+}
+
+TEST(CorrReading, RegisteredAccumulatedValuesCarryOverGaps) {
+  // A has a gap at [1, 2]; B covers it. A's accumulated opacity there is still its first
+  // record's (0.5), not 0.
+  const auto a = chain({rec(0, 1, 0.1f, 0.5f), rec(2, 3, 0.2f, 0.5f)});
+  const auto b = chain({rec(0, 1, 0.1f, 0.2f), rec(1, 2, 0.1f, 0.3f), rec(2, 3, 0.1f, 0.9f)});
+  const PixelCorr pc = pixel_corr(a, b, 0.75, Pairing::Registered, 1, 1, 1e-5, reading("values=accumulated"));
+  ASSERT_EQ(pc.status, CorrStatus::Defined);
+  EXPECT_EQ(pc.entries, 3u);
+  const std::vector<double> va{0.5, 0.5, 0.75};
+  const std::vector<double> vb{0.2, 1 - 0.8 * 0.7, 1 - 0.8 * 0.7 * 0.1};
+  EXPECT_NEAR(*pc.corr[std::size_t(Channel::A)], *pearson(va, vb), 1e-6);
+}
+
+TEST(CorrReading, DroppingTheLeadingEntriesStartsWhereBothHaveBegun) {
+  // B begins one interval later: its first registered entry is 0.
+  const auto a = chain({rec(0, 1, 0.1f, 0.3f), rec(1, 2, 0.4f, 0.4f), rec(2, 3, 0.2f, 0.5f), rec(3, 4, 0.3f, 0.6f)});
+  const auto b = chain({rec(1, 2, 0.3f, 0.2f), rec(2, 3, 0.1f, 0.6f), rec(3, 4, 0.2f, 0.8f)});
+  const PixelCorr keep = pixel_corr(a, b, 0.8, Pairing::Registered);
+  const PixelCorr drop = pixel_corr(a, b, 0.8, Pairing::Registered, 1, 1, 1e-5, reading("leading=drop"));
+  EXPECT_EQ(keep.entries, 4u);
+  EXPECT_EQ(drop.entries, 3u);
+  const std::vector<double> va{0.4, 0.5, 0.6}, vb{0.2, 0.6, 0.8};
+  EXPECT_NEAR(*drop.corr[std::size_t(Channel::A)], *pearson(va, vb), 1e-6);
+}
+
+// "Normalized" vectors (Eq. 8): scaling a side's vector by a constant, by its length or by
+// its mean, does not change either form, which is why normalisation is not a reading.
+TEST(CorrReading, ScalingASideChangesNeitherForm) {
+  const auto a = chain({rec(0, 1, 0.1f, 0.2f), rec(1, 2, 0.4f, 0.3f), rec(2, 3, 0.2f, 0.5f), rec(3, 4, 0.3f, 0.6f)});
+  auto b = chain({rec(0, 1, 0.3f, 0.1f), rec(1, 2, 0.1f, 0.5f), rec(2, 3, 0.2f, 0.3f), rec(3, 4, 0.25f, 0.9f)});
+  for (const char* form : {"form=pearson", "form=cosine"}) {
+    const PixelCorr before = pixel_corr(a, b, 0.8, Pairing::Index, 1, 1, 1e-5, reading(form));
+    auto scaled = b;
+    for (auto& r : scaled) r.r = r.g = r.b = r.r * 0.25f;  // exact in float
+    const PixelCorr after = pixel_corr(a, scaled, 0.8, Pairing::Index, 1, 1, 1e-5, reading(form));
+    ASSERT_TRUE(before.corr[0] && after.corr[0]) << form;
+    EXPECT_NEAR(*before.corr[0], *after.corr[0], 1e-12) << form;
+  }
+}
+
+}  // namespace
+}  // namespace dvrdiff::metrics

@@ -312,13 +312,21 @@ void write_study(const Study& study, const StudyRunArgs& a, const std::set<std::
     const std::string heading = m.name + (m.title.empty() ? "" : ": " + m.title);
     log << "== " << heading << "\n" << out << "\n";
     tables << "\n== " << heading << "\n" << out;
-    index << "<h3>" << html_escape(heading) << "</h3>\n<pre>" << html_escape(out) << "</pre>\n<p>";
-    for (const auto& id : m.images)
+    // The renderings and their NS maps, as a comparison's thumbnails (each picture links to itself:
+    // a map set has no report).
+    index << "<h3>" << html_escape(heading) << "</h3>\n<div class=\"thumbs\">";
+    auto figure = [&](const std::string& path, const std::string& caption) {
+      index << "<figure><a href=\"" << html_escape(path) << "\"><img alt=\"" << html_escape(caption) << "\" src=\""
+            << html_escape(path) << "\"></a><figcaption>" << html_escape(caption) << "</figcaption></figure>";
+    };
+    for (const auto& id : m.images) {
+      figure(m.name + "/" + id + ".png", id);
       for (const double alpha : m.alphas) {
-        const std::string stem = "ns_" + id + "_" + metrics::alpha_text(alpha) + "_rainbow.png";
-        index << "<img alt=\"NS " << html_escape(id) << "\" src=\"" << html_escape(m.name + "/" + stem) << "\"> ";
+        const std::string a = metrics::alpha_text(alpha);
+        figure(m.name + "/ns_" + id + "_" + a + "_rainbow.png", "NS " + id + " a=" + a);
       }
-    index << "</p>\n";
+    }
+    index << "</div>\n<pre>" << html_escape(out) << "</pre>\n";
   }
   index << "</body></html>\n";
   write_file_atomically(dir / "tables.txt", tables.str());

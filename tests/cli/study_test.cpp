@@ -403,6 +403,14 @@ TEST(Study, Fig5NsIsMonotoneInTheThreshold) {
   expect_ns_monotone(d.path / "marschner-lobb", "ml");
   EXPECT_TRUE(fs::exists(d.path / "marschner-lobb" / "ns_ml_0.15_rainbow.png"));
   EXPECT_NE(read(d.path / "tables.txt").find("== marschner-lobb"), std::string::npos);
+  // The index shows the map set's rendering and its NS maps, each picture on disk.
+  const std::string index = read(d.path / "index.html");
+  for (const char* pic : {"marschner-lobb/ml.png", "marschner-lobb/ns_ml_0.15_rainbow.png"})
+    EXPECT_NE(index.find(std::string("src=\"") + pic + "\""), std::string::npos) << pic;
+  for (std::size_t at = index.find("src=\""); at != std::string::npos; at = index.find("src=\"", at + 1)) {
+    const std::size_t end = index.find('"', at + 5);
+    EXPECT_TRUE(fs::exists(d.path / index.substr(at + 5, end - at - 5))) << index.substr(at + 5, end - at - 5);
+  }
   if (!have_brain()) GTEST_SKIP() << kBrain << " is absent (Debian's libvolpack1-dev): the MRI head was not checked";
   run_study("fig5", d.path / "head", {"brainsmall"});
   expect_ns_monotone(d.path / "head" / "brainsmall", "head");

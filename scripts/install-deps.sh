@@ -8,9 +8,9 @@ packages=(
   clang-14 libclang-rt-14-dev llvm-14
   libvolpack1-dev teem-apps
   pybind11-dev python3-dev python3-numpy python3-pytest
-  jupyter-nbconvert python3-ipykernel python3-matplotlib
+  jupyter-nbconvert python3-ipykernel python3-matplotlib python3-pil
   python3-nibabel python3-vtk9
-  chromium
+  chromium xvfb xauth
 )
 missing=()
 for p in "${packages[@]}"; do

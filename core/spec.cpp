@@ -285,7 +285,17 @@ void validate(const Spec& s) {
     int_range("reconstruction.interpolation.continuity", r.interpolation.continuity, -1, 3);
     int_range("reconstruction.interpolation.ef", r.interpolation.ef, 1, 4);
   }
-  if (r.sampling.pattern == SamplingPattern::Regular) positive("reconstruction.sampling.step", r.sampling.step);
+  if (r.sampling.pattern == SamplingPattern::Regular) {
+    positive("reconstruction.sampling.step", r.sampling.step);
+    if (!(r.sampling.jitter >= 0 && r.sampling.jitter <= 1))
+      bad("reconstruction.sampling.jitter", num(r.sampling.jitter),
+          "a fraction of the step in [0, 1]; 0 = no jitter");
+    if (r.sampling.jitter_seed < 0)
+      bad("reconstruction.sampling.jitter_seed", std::to_string(r.sampling.jitter_seed), "an integer >= 0");
+    if (r.sampling.jitter > 0 && s.algorithm.engine == Engine::Volpack)
+      bad("reconstruction.sampling.jitter", num(r.sampling.jitter),
+          "0 with algorithm.engine volpack: shear-warp has no per-ray sampling start");
+  }
   if (r.sampling.pattern == SamplingPattern::VolumeSlicing)
     positive("reconstruction.sampling.spacing", r.sampling.spacing);
   if (!(r.termination > 0 && r.termination <= 1))

@@ -162,6 +162,10 @@ struct SamplingSpec {
   SamplingPattern pattern = SamplingPattern::Regular;
   double step = 1.0;  // REG: voxel units (multiples of the smallest spacing), > 0
   RegularOrigin origin = RegularOrigin::Entry;
+  // REG: a deterministic per-ray offset of the lattice, jitter * u * step with u in [0, 1)
+  // a hash of (jitter_seed, pixel, subpixel): against wood-grain artefacts. 0 = off.
+  double jitter = 0.0;                                     // in [0, 1]
+  int jitter_seed = 0;                                     // >= 0
   CellFaces faces = CellFaces::All;                        // CF
   double spacing = 1.0;                                    // VS: voxel units, > 0
   SliceOrientation orientation = SliceOrientation::View;   // VS

@@ -93,6 +93,8 @@ Json sampling_json(const SamplingSpec& s) {
     case SamplingPattern::Regular:
       j["step"] = s.step;
       j["origin"] = name_of<RegularOrigin>(kRegularOrigins, s.origin);
+      j["jitter"] = s.jitter;
+      j["jitter_seed"] = s.jitter_seed;
       break;
     case SamplingPattern::CellFace: j["faces"] = name_of<CellFaces>(kCellFaces, s.faces); break;
     case SamplingPattern::VolumeSlicing:
@@ -163,7 +165,7 @@ const SpecVariant kSpecVariants[] = {
     {"view", "projection", {"parallel_extent", "fov"}},
     {"reconstruction.interpolation", "filter", {"continuity", "ef", "interpolating", "parameter"}},
     {"reconstruction.sampling", "pattern",
-     {"step", "origin", "faces", "spacing", "orientation", "first_slice"}},
+     {"step", "origin", "jitter", "jitter_seed", "faces", "spacing", "orientation", "first_slice"}},
     {"reconstruction.footprint", "profile",
      {"radius", "sigma", "table_size", "sheet_buffer", "low_pass"}},
     {"classification.surface", "type", {"range", "color", "opacity", "contours", "boundaries"}},

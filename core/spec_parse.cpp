@@ -194,6 +194,8 @@ SamplingSpec read_sampling(const Json& j, const SamplingSpec& base) {
     case SamplingPattern::Regular:
       s.step = o.number("step", s.step);
       s.origin = o.enumeration<RegularOrigin>(kRegularOrigins, "origin", s.origin);
+      s.jitter = o.number("jitter", s.jitter);
+      s.jitter_seed = o.integer("jitter_seed", s.jitter_seed);
       break;
     case SamplingPattern::CellFace:
       s.faces = o.enumeration<CellFaces>(kCellFaces, "faces", s.faces);

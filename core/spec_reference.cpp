@@ -200,6 +200,10 @@ void reconstruction_keys(KeyList& l) {
   l.number(r + "sampling.step", above(0), kNone,
            "distance between samples, voxel units (multiples of the smallest grid spacing)");
   l.enumeration(r + "sampling.origin", kRegularOrigins, "where the first sample sits");
+  l.number(r + "sampling.jitter", at_least(0), at_most(1),
+           "per-ray offset of the lattice, jitter x u x step, u in [0, 1) a hash of the seed, the "
+           "pixel and the subpixel (deterministic; against wood-grain); 0 = off");
+  l.integer(r + "sampling.jitter_seed", at_least(0), at_most(2147483647), "the seed of the jitter");
   l.variant("pattern CF", R"({"reconstruction": {"sampling": {"pattern": "CF"}}})");
   l.enumeration(r + "sampling.faces", kCellFaces, "which cell-face crossings are samples");
   l.variant("pattern VS", R"({"reconstruction": {"sampling": {"pattern": "VS"}}})");

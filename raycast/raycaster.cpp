@@ -54,6 +54,10 @@ struct RayStart {
   // Keep recording past records_alpha until a record ends at or beyond this depth
   // (RenderOptions::records_until; -inf: no).
   double record_until = -INFINITY;
+  // REG's jitter (reconstruction.sampling.jitter): the lattice starts at t_in + offset
+  // (world units along the ray; 0 without jitter).
+  double offset = 0;
+  double lattice_start() const noexcept { return offset != 0 ? t_in + offset : t_in; }
 };
 
 // Per-thread scratch buffers (reused from ray to ray).
@@ -101,6 +105,10 @@ class RayCaster {
     point_mode_ = mip_ || (!integrated && spec.color_lighting.composite_color == CompositeColor::Single);
     with_ends_ = integrated;
     back_to_front_ = spec.color_lighting.direction == CompositingDirection::BackToFront;
+    if (spec.reconstruction.sampling.pattern == SamplingPattern::Regular) {
+      jitter_ = spec.reconstruction.sampling.jitter;
+      jitter_seed_ = spec.reconstruction.sampling.jitter_seed;
+    }
     if (volume.grid() == GridKind::Rectilinear && plan_.empty_space) {
       plan_.empty_space = false;
       plan_.empty_space_reason = "rectilinear grids are not mapped into the Embree scene yet";
@@ -206,6 +214,12 @@ class RayCaster {
  private:
   using TileFn = void (*)(const RayCaster&, int, int, Image&, TileOutput&, Scratch&);
   void choose_kernel(bool specialise);
+  // Whether positions_near() may make the ray's positions: REG from the entry, and with
+  // jitter only without the chord's ends (positions_near() does not add the ray's entry
+  // before a moved lattice).
+  bool near_lattice(const RayStart& r) const noexcept {
+    return sampler_.random_access() && (r.offset == 0 || !with_ends_);
+  }
   template <class T, bool Quantize>
   void choose_typed();
   template <class T, bool Quantize, class Source>
@@ -258,6 +272,8 @@ class RayCaster {
   RecordBudget* budget_ = nullptr;
   SourceIndex source_index_;
   std::string kernel_ = "general";
+  double jitter_ = 0;  // REG's jitter and seed (reconstruction.sampling)
+  int jitter_seed_ = 0;
   // The typed loop's stages, made once per frame (one of each is used).
   std::variant<std::monostate, stages::VoxelSource<stages::CodedVoxels<std::uint8_t>, true>,
                stages::VoxelSource<stages::CodedVoxels<std::uint16_t>, true>,
@@ -315,10 +331,10 @@ RayCaster::Accumulated RayCaster::trace(const RayStart& start, bool record, Scra
   const std::vector<Interval>& ray_intervals = start.intervals;
   // With a REG lattice from the entry only the positions near the intervals are made (the
   // same values; runs separated by NaN); otherwise all of them.
-  if (skipping && !mip_ && sampler_.random_access())
-    stats.samples_skipped += sampler_.positions_near(t_in, t_out, with_ends_, ray_intervals, s.t);
+  if (skipping && !mip_ && near_lattice(start))
+    stats.samples_skipped += sampler_.positions_near(start.lattice_start(), t_out, with_ends_, ray_intervals, s.t);
   else
-    sampler_.positions(ray, t_in, t_out, with_ends_, s.t);
+    sampler_.positions(ray, t_in, t_out, with_ends_, s.t, start.offset);
   const std::size_t n = s.t.size();
   if (n == 0) return {};
   s.points.resize(n);
@@ -479,7 +495,7 @@ RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record
 
   if constexpr (Lattice) {
     static_assert(!Rule::kSegments, "the lattice walk is the point mode's");
-    stages::lattice_walk(t_in, t_out, sampler_.nominal_step(), intervals, interval_count, skipping,
+    stages::lattice_walk(start.lattice_start(), t_out, sampler_.nominal_step(), intervals, interval_count, skipping,
                          stats, [&](double t0, double t1) __attribute__((always_inline)) {
                            bool skippable;
                            const PointSample p = source.at(ray, t0, position(t0), stats, skippable);
@@ -511,10 +527,10 @@ RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record
                            }
                          });
   } else {
-    if (skipping && sampler_.random_access())
-      stats.samples_skipped += sampler_.positions_near(t_in, t_out, with_ends_, ray_intervals, s.t);
+    if (skipping && near_lattice(start))
+      stats.samples_skipped += sampler_.positions_near(start.lattice_start(), t_out, with_ends_, ray_intervals, s.t);
     else
-      sampler_.positions(ray, t_in, t_out, with_ends_, s.t);
+      sampler_.positions(ray, t_in, t_out, with_ends_, s.t, start.offset);
     const std::size_t n = s.t.size();
     const double* t = s.t.data();
     const std::size_t segments = Rule::kSegments ? (n == 0 ? 0 : n - 1) : n;
@@ -579,6 +595,8 @@ void RayCaster::render_tile(int tx, int ty, Image& image, TileOutput& out, Scrat
       for (int sy = 0; sy < ss; ++sy)
         for (int sx = 0; sx < ss; ++sx, ++i) {
           s.row[std::size_t(i)].ray = camera_.ray(x, y, sx, sy, ss);
+          s.row[std::size_t(i)].offset =
+              jitter_ > 0 ? jitter_ * jitter_unit(jitter_seed_, x, y, sx, sy) * sampler_.nominal_step() : 0.0;
           s.row[std::size_t(i)].record_until =
               until.empty() ? -INFINITY : double(until[std::size_t(y) * std::size_t(w) + std::size_t(x)]);
         }

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace dvrdiff::raycast {
@@ -150,8 +151,20 @@ std::size_t Sampler::positions_near(double t_in, double t_out, bool with_ends,
   return std::size_t(last + 1.0) - emitted;
 }
 
+double jitter_unit(int seed, int x, int y, int sx, int sy) noexcept {
+  auto mix = [](std::uint64_t z) {
+    z += 0x9e3779b97f4a7c15ULL;
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  };
+  std::uint64_t h = mix(std::uint64_t(std::uint32_t(seed)));
+  for (const int v : {x, y, sx, sy}) h = mix(h ^ std::uint64_t(std::uint32_t(v)));
+  return double(h >> 11) * 0x1.0p-53;  // 53 bits: [0, 1)
+}
+
 void Sampler::positions(const dvrdiff::Ray& ray, double t_in, double t_out, bool with_ends,
-                        std::vector<double>& out) const {
+                        std::vector<double>& out, double offset) const {
   out.clear();
   const double z_origin = dot({ray.origin[0] - eye_[0], ray.origin[1] - eye_[1], ray.origin[2] - eye_[2]},
                               forward_);
@@ -168,13 +181,14 @@ void Sampler::positions(const dvrdiff::Ray& ray, double t_in, double t_out, bool
   switch (sampling_.pattern) {
     case SamplingPattern::Regular:
       if (sampling_.origin == RegularOrigin::Entry) {
+        const double start = offset != 0 ? t_in + offset : t_in;
         for (double k = 0;; k += 1.0) {
-          const double t = t_in + k * nominal_step_;
+          const double t = start + k * nominal_step_;
           if (t > t_out) break;
           out.push_back(t);
         }
       } else {
-        depth_lattice(0.0, nominal_step_);
+        depth_lattice(offset, nominal_step_);
       }
       break;
     case SamplingPattern::CellFace:

@@ -13,6 +13,10 @@
 
 namespace dvrdiff::raycast {
 
+// REG's jitter: u in [0, 1) for one ray, a hash (splitmix64, chained) of the seed, the
+// pixel (x, y) and the subpixel (sx, sy); the ray's lattice moves jitter * u * step.
+double jitter_unit(int seed, int x, int y, int sx, int sy) noexcept;
+
 // Per-frame sampling geometry.
 class Sampler {
  public:
@@ -25,8 +29,10 @@ class Sampler {
   bool clip(const dvrdiff::Ray& ray, double& t_in, double& t_out) const noexcept;
   // The sorted sample positions of the ray on [t_in, t_out] (appended to `out`, cleared
   // first). `with_ends` adds t_in and t_out (interval integration needs the whole chord).
+  // `offset` (REG's jitter, >= 0) moves the lattice: from the entry it starts at
+  // t_in + offset; on global planes every plane moves `offset` deeper.
   void positions(const dvrdiff::Ray& ray, double t_in, double t_out, bool with_ends,
-                 std::vector<double>& out) const;
+                 std::vector<double>& out, double offset = 0.0) const;
   // REG from the entry: positions are t_in + k step, so the ones near given intervals can be
   // produced without the others. positions_near() emits, for each interval, the runs of
   // lattice positions whose intervals can touch it (with a margin), separated by NaN; every

@@ -2,14 +2,21 @@
 """The pictures of docs/reproduction.md, from study outputs.
 
 Usage: scripts/doc_images.py STUDIES_DIR OUT_DIR NAME...
+       scripts/doc_images.py --jitter DIR OUT.png
 
 For each study NAME, reads STUDIES_DIR/NAME/index.html (written by `dvrdiff study run NAME
 -o STUDIES_DIR/NAME`), takes the pictures it shows -- the renderings, the difference images
 and the NS / NSD maps, each once, in the index's order -- and writes one contact sheet,
 OUT_DIR/repro-NAME.png: a row of renderings, a row of differences, a row of maps (at most
 MAX_MAPS: NSD at the first threshold of each comparison, NS at every one), each picture THUMB pixels wide with its
-label below, in a 256-colour palette so that the sheets stay small. Needs Pillow (Debian's
-python3-pil). Exit codes: 0 ok, 2 usage or a missing study output.
+label below, in a 256-colour palette so that the sheets stay small.
+
+With --jitter, DIR holds step1.png, step1-jitter.png and step01.png (the MRI head of fig1's
+br-A at REG step 1 without and with reconstruction.sampling.jitter 1, and at step 0.1):
+OUT.png shows the three, cropped to the head, and each step-1 picture's difference from the
+step-0.1 one, 8 times brighter.
+
+Needs Pillow (Debian's python3-pil) and NumPy. Exit codes: 0 ok, 2 usage or a missing input.
 """
 import html
 import os
@@ -118,7 +125,35 @@ def compose(rows, out_path):
     out.quantize(colors=256).save(out_path, optimize=True)
 
 
+def jitter_sheet(d, out_path):
+    import numpy as np
+    names = ["step1.png", "step1-jitter.png", "step01.png"]
+    for n in names:
+        if not os.path.isfile(os.path.join(d, n)):
+            print("doc_images.py: %s: missing (scripts/doc-images.sh renders it)" % os.path.join(d, n), file=sys.stderr)
+            return 2
+    rgb = [np.asarray(Image.open(os.path.join(d, n)).convert("RGB"), dtype=np.float64) / 255 for n in names]
+    tiles = rgb + [np.clip(np.abs(rgb[0] - rgb[2]) * 8, 0, 1), np.clip(np.abs(rgb[1] - rgb[2]) * 8, 0, 1)]
+    labels = ["step 1", "step 1, jitter 1", "step 0.1", "|step 1 - 0.1| x8", "|jitter - 0.1| x8"]
+    h, w = tiles[0].shape[:2]
+    y0, x0, size = h * 40 // 256, w * 30 // 256, min(h, w) * 160 // 256  # the head
+    font = ImageFont.load_default()
+    out = Image.new("RGB", (5 * (size + GAP) + GAP, size + LABEL + 2 * GAP), BACKGROUND)
+    draw = ImageDraw.Draw(out)
+    for i, (t, label) in enumerate(zip(tiles, labels)):
+        im = Image.fromarray((t[y0:y0 + size, x0:x0 + size] * 255 + 0.5).astype(np.uint8))
+        out.paste(im, (GAP + i * (size + GAP), GAP))
+        draw.text((GAP + i * (size + GAP), GAP + size + 2), label, fill=(0, 0, 0), font=font)
+    tmp = out_path + ".tmp.png"
+    out.quantize(colors=256).save(tmp, optimize=True)
+    os.replace(tmp, out_path)
+    print("%s: %d bytes" % (out_path, os.path.getsize(out_path)))
+    return 0
+
+
 def main(argv):
+    if len(argv) == 4 and argv[1] == "--jitter":
+        return jitter_sheet(argv[2], argv[3])
     if len(argv) < 4:
         print(__doc__.strip().splitlines()[2], file=sys.stderr)
         return 2

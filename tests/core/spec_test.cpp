@@ -241,3 +241,29 @@ TEST(SpecErrors, BadSetSyntax) {
 
 }  // namespace
 }  // namespace dvrdiff
+
+namespace dvrdiff {
+namespace {
+
+TEST(SpecJitter, IsAnRegItemInRangeRecordedInTheSpecAndRefusedWhereNothingReadsIt) {
+  const Spec plain = with({});
+  EXPECT_EQ(plain.reconstruction.sampling.jitter, 0.0);  // off by default
+  const Json j = to_json(with({"reconstruction.sampling.jitter=0.5", "reconstruction.sampling.jitter_seed=9"}));
+  EXPECT_EQ(j["reconstruction"]["sampling"]["jitter"], 0.5);
+  EXPECT_EQ(j["reconstruction"]["sampling"]["jitter_seed"], 9);
+  EXPECT_EQ(spec_from_json(j).reconstruction.sampling.jitter_seed, 9);  // round trip
+  EXPECT_EQ(error_of([] { with({"reconstruction.sampling.jitter=1.5"}); }),
+            "preset levoy with --set overrides: reconstruction.sampling.jitter: 1.5 (expected a fraction of the "
+            "step in [0, 1]; 0 = no jitter)");
+  EXPECT_EQ(error_of([] { with({"reconstruction.sampling.jitter_seed=-2"}); }),
+            "preset levoy with --set overrides: reconstruction.sampling.jitter_seed: -2 (expected an integer >= 0)");
+  EXPECT_NE(error_of([] { with({"reconstruction.sampling.pattern=CF", "reconstruction.sampling.jitter=0.5"}); })
+                .find("reconstruction.sampling: unknown key \"jitter\""),
+            std::string::npos);
+  EXPECT_NE(error_of([] { with({"algorithm.engine=volpack", "reconstruction.sampling.jitter=0.5"}); })
+                .find("reconstruction.sampling.jitter: 0.5 (expected 0 with algorithm.engine volpack"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace dvrdiff

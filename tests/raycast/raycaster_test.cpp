@@ -7,12 +7,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <set>
 
 #include "core/camera.hpp"
 #include "core/composite.hpp"
 #include "core/presets.hpp"
 #include "data/generators.hpp"
 #include "raycast/raycaster.hpp"
+#include "raycast/sampling.hpp"
 
 namespace dvrdiff::raycast {
 namespace {
@@ -473,6 +475,107 @@ TEST(Raycast, RecordsStopAtTheRecordsAlpha) {
     EXPECT_GE(recs.back().accumulated_alpha, 0.5f);
     EXPECT_LT(recs[0].accumulated_alpha, 0.5f);
   }
+}
+
+}  // namespace
+}  // namespace dvrdiff::raycast
+
+namespace dvrdiff::raycast {
+namespace {
+
+// REG's jitter (reconstruction.sampling.jitter): each ray's lattice moves by jitter * u *
+// step, u = jitter_unit(seed, pixel, subpixel). Typed and general loops take the same
+// positions (bit for bit, with and without empty-space bounds, point and interval rules,
+// from the entry and on global planes), any thread count gives the same frame, and the
+// records show the move ray by ray.
+TEST(RaycastJitter, MovesEachRaysLatticeTheSameInEveryLoop) {
+  RenderOptions options;
+  options.records = true;
+  std::vector<Spec> specs;
+  for (Spec s : {variant_specs(20)[0], variant_specs(20)[4], variant_specs(20)[5]}) {  // levoy, INTEG, AVERAGING
+    s.reconstruction.sampling.jitter = 1.0;
+    s.reconstruction.sampling.jitter_seed = 7;
+    specs.push_back(s);
+    s.algorithm.empty_space_bounds = false;
+    specs.push_back(s);
+    s.reconstruction.sampling.origin = RegularOrigin::Global;
+    specs.push_back(s);
+  }
+  const Volume v = sparse_volume();
+  for (Spec spec : specs) {
+    sparse_transfer_function(spec);
+    const Frame fast = render(spec, v, options);
+    const Frame general = detail::render_general_loop(spec, v, options);
+    const std::string what = fast.stats.kernel + " " + dump_spec(spec);
+    EXPECT_TRUE(same_bits(fast.image, general.image)) << what;
+    EXPECT_TRUE(bitwise_equal(*fast.records, *general.records)) << what;
+    EXPECT_EQ(fast.stats.samples, general.stats.samples) << what;
+    EXPECT_EQ(fast.stats.samples_skipped, general.stats.samples_skipped) << what;
+    RenderOptions one = options, two = options;
+    one.threads = 1;
+    two.threads = 2;
+    EXPECT_TRUE(same_bits(render(spec, v, one).image, render(spec, v, two).image)) << what;
+    Spec plain = spec;
+    plain.reconstruction.sampling.jitter = 0;
+    EXPECT_FALSE(same_bits(render(plain, v, options).image, fast.image)) << what;
+    Spec reseeded = spec;
+    reseeded.reconstruction.sampling.jitter_seed = 8;
+    EXPECT_FALSE(same_bits(render(reseeded, v, options).image, fast.image)) << what;
+  }
+}
+
+TEST(RaycastJitter, TheFirstSampleOfEveryRayMovesByItsOwnOffset) {
+  // Straight onto a face of a constant cube: every ray enters at the same t, so without
+  // jitter every pixel's first record starts there, and with it at that t + jitter u step.
+  // Point samples (DISC, SINGLE), so that a record starts at each lattice position (an
+  // interval rule's first record would run from the entry to the moved lattice).
+  Spec s = base_spec(16);
+  s.color_lighting.integration = ColorIntegration::Discrete;
+  s.color_lighting.composite_color = CompositeColor::Single;
+  s.classification.opacity = {{0, 0.1}, {255, 0.1}};
+  s.reconstruction.sampling.step = 0.5;
+  s.algorithm.empty_space_bounds = false;
+  const Volume v = constant_volume(5, 100.0f);
+  RenderOptions o;
+  o.records = true;
+  const Frame plain = render(s, v, o);
+  s.reconstruction.sampling.jitter = 0.8;
+  s.reconstruction.sampling.jitter_seed = 3;
+  const Frame jittered = render(s, v, o);
+  const double step = 0.5 * v.spacing()[0];
+  std::set<float> starts;
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) {
+      const std::size_t p = std::size_t(y) * 16 + std::size_t(x);
+      ASSERT_FALSE(plain.records->pixel(p).empty());
+      const double t_in = plain.records->pixel(p).front().t0;
+      const double t0 = jittered.records->pixel(p).front().t0;
+      const double offset = 0.8 * jitter_unit(3, x, y, 0, 0) * step;
+      EXPECT_NEAR(t0 - t_in, offset, 1e-6) << x << ", " << y;
+      EXPECT_GE(t0 - t_in, 0.0);
+      EXPECT_LT(t0 - t_in, 0.8 * step + 1e-6);
+      starts.insert(jittered.records->pixel(p).front().t0);
+    }
+  EXPECT_GT(starts.size(), 200u);  // per pixel, not one offset for the frame
+}
+
+TEST(RaycastJitter, JitterUnitIsInTheUnitIntervalAndSpreadsOverIt) {
+  double lo = 1, hi = 0, sum = 0;
+  const int n = 4096;
+  for (int i = 0; i < n; ++i) {
+    const double u = jitter_unit(1, i % 64, i / 64, 0, 0);
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    lo = std::min(lo, u);
+    hi = std::max(hi, u);
+    sum += u;
+  }
+  EXPECT_LT(lo, 0.01);
+  EXPECT_GT(hi, 0.99);
+  EXPECT_NEAR(sum / n, 0.5, 0.02);
+  EXPECT_EQ(jitter_unit(1, 2, 3, 0, 0), jitter_unit(1, 2, 3, 0, 0));
+  EXPECT_NE(jitter_unit(1, 2, 3, 0, 0), jitter_unit(2, 2, 3, 0, 0));
+  EXPECT_NE(jitter_unit(1, 2, 3, 0, 0), jitter_unit(1, 3, 2, 0, 0));
 }
 
 }  // namespace

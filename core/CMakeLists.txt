@@ -1,6 +1,6 @@
 # core: volumes, specs and presets, enum tables, images, sample records.
 dvrdiff_module(core
-  SOURCES error.cpp enum_table.cpp volume.cpp volume_spec.cpp image.cpp sample_records.cpp
+  SOURCES error.cpp enum_table.cpp spec_reads.cpp volume.cpp volume_spec.cpp image.cpp sample_records.cpp
     atomic_file.cpp json_reader.cpp spec.cpp spec_parse.cpp spec_emit.cpp spec_reference.cpp presets.cpp
     filters.cpp tmf_kernels.cpp reconstruct.cpp
     classify.cpp composite.cpp preintegrate.cpp shading.cpp camera.cpp frame.cpp plan.cpp volume_sampler.cpp

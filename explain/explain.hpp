@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -119,9 +120,21 @@ struct ExplainResult {
 // renders; sampling: 2 permutations), and what rendering throws.
 ExplainResult explain(const Spec& a, const Spec& b, const ExplainOptions& options = {});
 
+// The fewest groups that carry `fraction` of a metric: the first groups of m.groups (by
+// decreasing share) whose Shapley values add up to at least fraction * total. Empty when the
+// metric is undefined or 0, or when no such prefix exists (large shares of opposite sign).
+std::vector<std::size_t> carrying(const MetricResult& m, double fraction = 0.9);
+
 // The text tables (one per metric) and the JSON of a result (docs/explain.md).
 std::string format_text(const ExplainResult& result);
 Json to_json(const ExplainResult& result);
+// The pictures of the path as a folder holds them: j["path"][i]["png"] = "A.png", "path-K.png"
+// for the steps that resolve, "B.png" (j: to_json(result)).
+void name_path_pictures(const ExplainResult& result, Json& j);
+// Writes the result into the existing folder `dir`: A.png, B.png, path-K.png, explain.json
+// (`j`, with the pictures named), explain.txt (`text`) and explain.html titled `title`.
+void write_folder(const ExplainResult& result, const Json& j, const std::string& text, const std::string& title,
+                  const std::filesystem::path& dir);
 // An HTML page of the result: the groups, per metric a bar chart of the Shapley values (with
 // ± one standard error when sampled, the total dashed) and the table, and the renderings along
 // the path from A to B, path_pngs[i] being the picture of result.path[i] (relative to the

@@ -138,6 +138,32 @@ std::string format_html(const ExplainResult& r, const std::string& title, const 
   return h.str();
 }
 
+std::vector<std::size_t> carrying(const MetricResult& m, double fraction) {
+  if (!m.defined || !(m.total != 0)) return {};
+  std::vector<std::size_t> out;
+  double sum = 0;
+  for (const GroupValue& gv : m.groups) {
+    out.push_back(gv.group);
+    sum += gv.shapley;
+    if (m.total > 0 ? sum >= fraction * m.total : sum <= fraction * m.total) return out;
+  }
+  return {};
+}
+
+namespace {
+// "group 2 (classification.surface.type + 3 more)", for the carrying line.
+std::string carrying_text(const ExplainResult& r, const MetricResult& m) {
+  const std::vector<std::size_t> c = carrying(m);
+  if (c.empty())
+    return m.total == 0 ? "nothing to carry: the total is 0"
+                        : "no few groups carry 90 % of it: the largest Shapley values have opposite signs";
+  std::string s = c.size() == 1 ? "carried to 90 % by group " : "carried to 90 % by groups ";
+  for (std::size_t i = 0; i < c.size(); ++i)
+    s += (i ? ", " : "") + std::to_string(c[i] + 1) + " (" + r.groups[c[i]].label() + ")";
+  return s;
+}
+}  // namespace
+
 std::string format_text(const ExplainResult& r) {
   std::ostringstream o;
   o << r.groups.size() << " groups of differing items";
@@ -179,7 +205,7 @@ std::string format_text(const ExplainResult& r) {
       o << line << item_paths(r.groups[gv.group]) << "\n";
     }
     o << "interaction (total - sum of alone from A): " << fixed(m.interaction) << "\n";
-    o << "total: " << fixed(m.total) << "\n";
+    o << "total: " << fixed(m.total) << "; " << carrying_text(r, m) << "\n";
   }
   o << "\nrenders: " << r.renders << " of a budget of " << r.budget << "\n";
   return o.str();
@@ -211,6 +237,7 @@ Json to_json(const ExplainResult& r) {
       mj["total"] = nullptr;
       mj["groups"] = Json::array();
       mj["interaction"] = nullptr;
+      mj["carry_90"] = nullptr;
       metrics[m.name] = mj;
       continue;
     }
@@ -231,6 +258,15 @@ Json to_json(const ExplainResult& r) {
     }
     mj["groups"] = gs;
     mj["interaction"] = m.interaction;
+    // The fewest groups (by decreasing share) carrying 90 % of the total; null when none.
+    const std::vector<std::size_t> c = carrying(m);
+    if (c.empty()) {
+      mj["carry_90"] = nullptr;
+    } else {
+      Json cj = Json::array();
+      for (std::size_t g : c) cj.push_back(g + 1);
+      mj["carry_90"] = cj;
+    }
     metrics[m.name] = mj;
   }
   j["metrics"] = metrics;

@@ -1,13 +1,15 @@
 // The items that differ between two resolved specs, grouped so that each group switches
 // alone: a variant selector takes the keys that exist only under one of its variants, an item
-// that is an object on one side and a value on the other switches whole, and a volume given
-// a new generator or file switches whole (as merge_spec_patch replaces it).
+// only one side reads (core/spec_reads.hpp) goes with the item that decides it, an item that
+// is an object on one side and a value on the other switches whole, and a volume given a new
+// generator or file switches whole (as merge_spec_patch replaces it).
 #include <algorithm>
 #include <map>
 #include <string_view>
 #include <vector>
 
 #include "core/spec_json.hpp"
+#include "core/spec_reads.hpp"
 #include "explain/explain.hpp"
 
 namespace dvrdiff::explain {
@@ -86,6 +88,18 @@ std::pair<std::string, std::string> group_key(const std::string& path, const Jso
     const std::string v(kVolumePath);
     for (const char* key : {"generator", "file"})
       if (compact(at(a, v + "." + key)) != compact(at(b, v + "." + key))) return {"whole:" + v, v};
+  }
+  // An item one side does not read (core/spec_reads.hpp) switches with the item that
+  // decides whether it is read, when that differs: alone it would be read on one side only,
+  // an intermediate no renderer of either kind makes.
+  for (const ReadCondition& c : read_conditions()) {
+    const std::string reader(c.reader);
+    if (path == reader) return {"selector:" + reader, path};
+  }
+  if (const ReadCondition* c = read_condition(path)) {
+    const std::string reader(c->reader);
+    if (compact(at(a, reader)) != compact(at(b, reader)) && !(spec_reads(a, *c) && spec_reads(b, *c)))
+      return {"selector:" + reader, path};
   }
   const std::string parent = parent_of(path);
   for (const Selector& s : selectors()) {

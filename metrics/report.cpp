@@ -15,6 +15,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "core/spec_reads.hpp"
 #include "core/version.hpp"
 #include "metrics/report_impl.hpp"
 #include "metrics/report_rays.hpp"
@@ -197,13 +198,13 @@ std::optional<ItemValue> item_value(const Json& spec, const MeaningItem& item) {
   if (item.use == ItemUse::Always) return ItemValue{*v, value_text(*v)};
   const Json* integration = find_item(spec, "color_lighting.integration");
   if (!integration || !integration->is_string()) return std::nullopt;
-  const std::string name = integration->get<std::string>();
-  const bool discrete = name == "DISC" || name == "CONST";
+  const ReadCondition* condition = read_condition(item.key);  // core/spec_reads.hpp
+  const bool read = !condition || spec_reads(spec, *condition);
   if (item.use == ItemUse::Discrete) {
-    if (!discrete) return std::nullopt;
+    if (!read) return std::nullopt;
     return ItemValue{*v, value_text(*v)};
   }
-  if (discrete) return ItemValue{Json{{"convention", "none"}}, "per sample (" + name + ")"};
+  if (!read) return ItemValue{Json{{"convention", "none"}}, "per sample (" + integration->get<std::string>() + ")"};
   return ItemValue{*v, value_text(*v)};
 }
 

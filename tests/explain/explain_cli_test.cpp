@@ -39,6 +39,7 @@ TEST(ExplainCli, JsonHasEachMetricWithItsGroupsAndTheRenders) {
     ASSERT_TRUE(m.is_object()) << name;
     EXPECT_GT(m["total"].get<double>(), 0);
     EXPECT_TRUE(m["interaction"].is_number());
+    EXPECT_TRUE(m["carry_90"].is_array() || m["carry_90"].is_null());
     ASSERT_EQ(m["groups"].size(), 2u);
     double sum = 0;
     for (const auto& g : m["groups"]) {

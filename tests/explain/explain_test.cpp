@@ -248,3 +248,77 @@ TEST(Explain, UnknownMetricIsAUsageErrorNamingIt) {
 
 }  // namespace
 }  // namespace dvrdiff
+
+namespace dvrdiff {
+namespace {
+
+// The group of the item at `path`, or -1.
+int group_of(const std::vector<explain::Group>& groups, const std::string& path) {
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    for (const auto& i : groups[g].items)
+      if (i.path == path) return int(g);
+  return -1;
+}
+
+// levoy (DISC, the NAS equation, no opacity correction, an ISO surface multiplied onto the
+// transfer function) against coherent projection (INTEG, AS, the power correction, no
+// surface): the equation is read only under DISC and the correction only under INTEG, so
+// each switches with the integration; combine is read only with a surface, so it switches
+// with the surface type. An item both sides read stays its own group.
+TEST(Explain, AnItemOnlyOneSideReadsSwitchesWithTheItemThatDecidesIt) {
+  const auto groups = explain::difference_groups(levoy(), preset("coherent-projection"));
+  const int integration = group_of(groups, "color_lighting.integration");
+  ASSERT_GE(integration, 0);
+  EXPECT_EQ(group_of(groups, "color_lighting.equation"), integration);
+  EXPECT_EQ(group_of(groups, "color_lighting.opacity_correction.convention"), integration);
+  const int surface = group_of(groups, "classification.surface.type");
+  ASSERT_GE(surface, 0);
+  EXPECT_EQ(group_of(groups, "classification.combine"), surface);
+  const int composite = group_of(groups, "color_lighting.composite_color");
+  ASSERT_GE(composite, 0);
+  EXPECT_NE(composite, integration);  // read under DISC and INTEG alike
+  // Both sides DISC: the equation is read by both and switches alone.
+  const auto both = explain::difference_groups(levoy(), levoy({"color_lighting.equation=AS"}));
+  ASSERT_EQ(both.size(), 1u);
+  EXPECT_EQ(both.front().items.size(), 1u);
+  EXPECT_EQ(both.front().items.front().path, "color_lighting.equation");
+  // Neither side reads it (both INTEG): its own group again, with exactly no effect.
+  const Spec integ = levoy({"color_lighting.integration=INTEG"});
+  const auto neither = explain::difference_groups(integ, levoy({"color_lighting.integration=INTEG",
+                                                                "color_lighting.equation=AS"}));
+  ASSERT_EQ(neither.size(), 1u);
+  EXPECT_EQ(neither.front().items.front().path, "color_lighting.equation");
+}
+
+}  // namespace
+}  // namespace dvrdiff
+
+namespace dvrdiff {
+namespace {
+
+TEST(Explain, TheGroupsCarryingNinetyPercentAreTheShortestPrefixByShare) {
+  MetricResult m;
+  m.total = 10;
+  auto gv = [](std::size_t g, double v) {
+    explain::GroupValue x;
+    x.group = g;
+    x.shapley = v;
+    x.share = v / 10;
+    return x;
+  };
+  m.groups = {gv(2, 6), gv(0, 3.5), gv(1, 0.5)};
+  EXPECT_EQ(explain::carrying(m), (std::vector<std::size_t>{2, 0}));
+  EXPECT_EQ(explain::carrying(m, 0.5), (std::vector<std::size_t>{2}));
+  m.groups = {gv(0, 30), gv(1, -25), gv(2, 5)};  // one group past the total: it carries it
+  EXPECT_EQ(explain::carrying(m), (std::vector<std::size_t>{0}));
+  m.groups = {gv(0, 5), gv(1, 3), gv(2, -1), gv(3, 3)};  // 5, 8, 7, 10: reached at the fourth
+  EXPECT_EQ(explain::carrying(m), (std::vector<std::size_t>{0, 1, 2, 3}));
+  m.total = -10;  // a negative total: the prefix must reach -9
+  m.groups = {gv(0, -8), gv(1, -1.5), gv(2, -0.5)};
+  EXPECT_EQ(explain::carrying(m), (std::vector<std::size_t>{0, 1}));
+  m.total = 0;
+  EXPECT_TRUE(explain::carrying(m).empty());
+}
+
+}  // namespace
+}  // namespace dvrdiff

@@ -18,7 +18,6 @@
 #include "core/spec_json.hpp"
 #include "data/generators.hpp"
 #include "explain/explain.hpp"
-#include "io/png.hpp"
 
 namespace dvrdiff::cli {
 
@@ -50,11 +49,6 @@ std::vector<std::string> split_metrics(const std::vector<std::string>& given) {
       if (!item.empty()) out.push_back(item);
   }
   return out;
-}
-
-std::array<float, 3> background_of(const std::string& spec_json) {
-  const Spec s = spec_from_json(Json::parse(spec_json));
-  return {float(s.scene.background[0]), float(s.scene.background[1]), float(s.scene.background[2])};
 }
 
 int run_explain(const ExplainArgs& args, std::ostream& out) {
@@ -95,28 +89,9 @@ int run_explain(const ExplainArgs& args, std::ostream& out) {
   j["a"] = args.inputs[0];
   j["b"] = args.inputs[1];
   if (folder) {
-    for (std::size_t i = 0; i + 1 < result.path.size(); ++i)
-      if (i > 0 && result.path[i].invalid.empty()) j["path"][i]["png"] = "path-" + std::to_string(i) + ".png";
-    if (!result.path.empty()) {
-      j["path"][0]["png"] = "A.png";
-      j["path"][result.path.size() - 1]["png"] = "B.png";
-    }
+    explain::name_path_pictures(result, j);
     folder->build([&](const fs::path& dir) {
-      io::write_png(result.image_a, result.background_a, dir / "A.png", result.spec_a_json);
-      io::write_png(result.image_b, result.background_b, dir / "B.png", result.spec_b_json);
-      for (std::size_t i = 1; i + 1 < result.path.size(); ++i) {
-        const explain::PathStep& step = result.path[i];
-        if (!step.invalid.empty()) continue;
-        io::write_png(step.image, background_of(step.spec_json), dir / ("path-" + std::to_string(i) + ".png"),
-                      step.spec_json);
-      }
-      write_file_atomically(dir / "explain.json", json_dump(j, 2) + "\n");
-      write_file_atomically(dir / "explain.txt", text);
-      std::vector<std::string> pngs(result.path.size());
-      for (std::size_t i = 0; i < result.path.size(); ++i)
-        if (j["path"][i].contains("png")) pngs[i] = j["path"][i]["png"].get<std::string>();
-      write_file_atomically(dir / "explain.html",
-                            explain::format_html(result, "dvrdiff explain " + args.inputs[0] + " " + args.inputs[1], pngs));
+      explain::write_folder(result, j, text, "dvrdiff explain " + args.inputs[0] + " " + args.inputs[1], dir);
     });
     folder->commit();
   }

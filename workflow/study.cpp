@@ -5,6 +5,8 @@
 // Fig. 5), and writes one folder per comparison or map set plus an index.
 #include "workflow/study.hpp"
 
+#include "explain/explain.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -26,6 +28,7 @@
 #include "core/enum_table.hpp"
 #include "core/presets.hpp"
 #include "core/spec_json.hpp"
+#include "explain/explain.hpp"
 #include "data/generators.hpp"
 #include "io/exr.hpp"
 #include "io/png.hpp"
@@ -198,6 +201,8 @@ std::set<std::string> needed_images(const Study& study, const StudyRunArgs& a) {
     }
   for (const auto& m : study.maps)
     if (wanted(a, m.name)) needed.insert(m.images.begin(), m.images.end());
+  for (const auto& e : study.explanations)
+    if (wanted(a, e.name)) needed.insert(e.inputs.begin(), e.inputs.end());
   return needed;
 }
 
@@ -264,6 +269,7 @@ void write_study(const Study& study, const StudyRunArgs& a, const std::set<std::
   std::size_t steps = 0, step = 0;
   for (const auto& c : study.comparisons) steps += wanted(a, c.name);
   for (const auto& m : study.maps) steps += wanted(a, m.name);
+  for (const auto& e : study.explanations) steps += wanted(a, e.name);
   auto progress = [&](const std::string& what) {
     const std::string line = "dvrdiff study run: " + std::to_string(++step) + " of " + std::to_string(steps) + ", " + what;
     progress_line(line);
@@ -328,6 +334,43 @@ void write_study(const Study& study, const StudyRunArgs& a, const std::set<std::
     }
     index << "</div>\n<pre>" << html_escape(out) << "</pre>\n";
   }
+  // Which items cause the differences (explain/explain.hpp): each explanation renders the
+  // intermediate specs between its two images and writes what `dvrdiff explain -o` writes.
+  if (!study.explanations.empty()) index << "<h2>Which spec items cause the differences</h2>\n";
+  for (const StudyExplanation& e : study.explanations) {
+    if (!wanted(a, e.name)) continue;
+    explain::ExplainOptions o;
+    o.metrics = e.metrics;
+    o.budget = e.budget;
+    o.threads = a.threads;
+    o.keep_images = true;
+    o.progress = progress_bar(progress("explanation " + e.name) + " rendering the intermediate specs:");
+    const Spec spec_a = load_spec(spec_files.at(e.inputs[0]).string());
+    const Spec spec_b = load_spec(spec_files.at(e.inputs[1]).string());
+    const explain::ExplainResult result = explain::explain(spec_a, spec_b, o);
+    const std::string heading = e.name + (e.title.empty() ? "" : ": " + e.title);
+    const std::string text = "explain " + e.inputs[0] + " " + e.inputs[1] + ": " + explain::format_text(result);
+    Json j = explain::to_json(result);
+    j["a"] = e.inputs[0];
+    j["b"] = e.inputs[1];
+    explain::name_path_pictures(result, j);
+    std::error_code made;
+    fs::create_directories(dir / e.name, made);
+    if (made) throw Error(ErrorKind::Output, (dir / e.name).string() + ": cannot create the folder (" + made.message() + ")");
+    explain::write_folder(result, j, text, study.title + ": " + heading, dir / e.name);
+    log << "== " << heading << "\n" << text << "\n";
+    tables << "\n== " << heading << "\n" << text;
+    index << "<h3><a href=\"" << html_escape(e.name) << "/explain.html\">" << html_escape(heading)
+          << "</a></h3>\n<div class=\"thumbs\">";
+    for (std::size_t i = 0; i < result.path.size(); ++i) {
+      if (!j["path"][i].contains("png")) continue;
+      const std::string src = e.name + "/" + j["path"][i]["png"].get<std::string>();
+      const std::string caption = i == 0 ? e.inputs[0] : i + 1 == result.path.size() ? e.inputs[1] : "step " + std::to_string(i);
+      index << "<figure><a href=\"" << html_escape(e.name) << "/explain.html\"><img alt=\"" << html_escape(caption)
+            << "\" src=\"" << html_escape(src) << "\"></a><figcaption>" << html_escape(caption) << "</figcaption></figure>";
+    }
+    index << "</div>\n<pre>" << html_escape(text) << "</pre>\n";
+  }
   index << "</body></html>\n";
   write_file_atomically(dir / "tables.txt", tables.str());
   write_file_atomically(dir / "index.html", index.str());
@@ -344,7 +387,9 @@ int run_study(const StudyRunArgs& a, std::ostream& out) {
     bool known = false;
     for (const auto& c : study.comparisons) known = known || c.name == name;
     for (const auto& m : study.maps) known = known || m.name == name;
-    if (!known) throw Error(ErrorKind::Usage, "--only " + name + ": no such comparison or map set in " + study.name);
+    for (const auto& e : study.explanations) known = known || e.name == name;
+    if (!known)
+      throw Error(ErrorKind::Usage, "--only " + name + ": no such comparison, map set or explanation in " + study.name);
   }
   const std::set<std::string> needed = needed_images(study, a);
   for (const StudyImage& im : study.images)

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/spec_json.hpp"
+#include "explain/explain.hpp"
 #include "metrics/metrics.hpp"
 
 namespace dvrdiff::workflow {
@@ -67,7 +68,7 @@ std::vector<std::string> ids_of(const Json& o, const std::string& where, const s
 Study parse_study(const std::string& text, const std::string& source) {
   const Json j = parse_json_text(text, source);  // line and column; depth and duplicates checked
   if (!j.is_object()) bad(source, "a study is a JSON object");
-  only_keys(j, source, {"name", "title", "paper", "notes", "base", "images", "comparisons", "maps"});
+  only_keys(j, source, {"name", "title", "paper", "notes", "base", "images", "comparisons", "maps", "explanations"});
   Study s;
   s.source = source;
   s.name = text_of(j, source, "name", true);
@@ -153,8 +154,48 @@ Study parse_study(const std::string& text, const std::string& source) {
       s.maps.push_back(std::move(m));
     }
   }
-  if (s.comparisons.empty() && s.maps.empty())
-    bad(source, "a study needs at least one comparison or map set");
+  if (j.contains("explanations")) {
+    if (!j["explanations"].is_array())
+      bad(source + ".explanations", "expected an array of {\"name\", \"inputs\", \"metrics\", \"budget\"}");
+    for (std::size_t i = 0; i < j["explanations"].size(); ++i) {
+      const Json& o = j["explanations"][i];
+      const std::string where = source + ".explanations[" + std::to_string(i) + "]";
+      if (!o.is_object()) bad(where, "expected an object");
+      only_keys(o, where, {"name", "title", "inputs", "metrics", "budget"});
+      StudyExplanation e;
+      e.name = text_of(o, where, "name", true);
+      if (e.name.empty() || e.name.find_first_of("/\\. ") != std::string::npos)
+        bad(where + ".name", "\"" + e.name + "\" (expected a folder name without / \\ . or spaces)");
+      e.title = text_of(o, where, "title", false);
+      e.inputs = ids_of(o.value("inputs", Json()), where + ".inputs", ids);
+      if (e.inputs.size() != 2) bad(where + ".inputs", "two images: A and B");
+      if (o.contains("metrics")) {
+        const Json& m = o["metrics"];
+        if (!m.is_array() || m.empty()) bad(where + ".metrics", "a non-empty array of metric names");
+        e.metrics.clear();
+        for (std::size_t k = 0; k < m.size(); ++k) {
+          if (!m[k].is_string()) bad(where + ".metrics[" + std::to_string(k) + "]", json_dump(m[k]) + " (expected a string)");
+          try {
+            explain::check_metric(m[k].get<std::string>());
+          } catch (const Error& err) {
+            bad(where + ".metrics[" + std::to_string(k) + "]", err.what());
+          }
+          e.metrics.push_back(m[k].get<std::string>());
+        }
+      }
+      if (o.contains("budget")) {
+        const Json& b = o["budget"];
+        if (!b.is_number_integer() || b.get<long long>() < 4 || b.get<long long>() > 65536)
+          bad(where + ".budget", json_dump(b) + " (expected an integer in [4, 65536])");
+        e.budget = std::size_t(b.get<long long>());
+      }
+      if (!names.insert(e.name).second)
+        bad(where + ".name", "\"" + e.name + "\" is given twice (comparisons, maps and explanations share folder names)");
+      s.explanations.push_back(std::move(e));
+    }
+  }
+  if (s.comparisons.empty() && s.maps.empty() && s.explanations.empty())
+    bad(source, "a study needs at least one comparison, map set or explanation");
   return s;
 }
 

@@ -38,12 +38,23 @@ struct StudyMaps {
   std::vector<double> alphas;
 };
 
+// Which spec items make two of the study's renderings differ (`dvrdiff explain`): the
+// Shapley values of each group of differing items for each metric.
+struct StudyExplanation {
+  std::string name;                 // folder name, e.g. "I-explained"
+  std::string title;
+  std::vector<std::string> inputs;  // two image ids: A, B (the values are differences from A)
+  std::vector<std::string> metrics{"grey.mae", "nsd.0.5"};
+  std::size_t budget = 256;         // renders at most
+};
+
 struct Study {
   std::string name, title, paper, notes, source;
   Json base = Json::object();
   std::vector<StudyImage> images;
   std::vector<StudyComparison> comparisons;
   std::vector<StudyMaps> maps;
+  std::vector<StudyExplanation> explanations;
 };
 
 // Parses a comparison study; `source` names it in messages ("study fig9" or the file).

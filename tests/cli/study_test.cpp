@@ -527,7 +527,52 @@ TEST(Study, BadMapsNameTheKeyAndExit2) {
   EXPECT_NE(r6.out.find("image.supersampling"), std::string::npos) << r6.out;
   const auto r4 = run(R"([])");
   EXPECT_EQ(r4.code, 2);
-  EXPECT_NE(r4.out.find("at least one comparison or map set"), std::string::npos) << r4.out;
+  EXPECT_NE(r4.out.find("at least one comparison, map set or explanation"), std::string::npos) << r4.out;
+}
+
+// A study's explanations: checked when the file is read (errors name the key, exit 2), and a
+// run writes each into its folder as `explain -o` does, with the text in tables.txt and the
+// path from A to B on the index.
+TEST(Study, ExplanationsAreCheckedAndWrittenLikeExplainsOwn) {
+  StudyDir d("explanations");
+  auto write = [&](const std::string& explanations) {
+    std::ofstream(d.path / "s.json") << R"({"name": "s", "title": "t",
+        "base": {"image": {"width": 16, "height": 16}, "scene": {"volume": {"n": 9, "d": 2}}},
+        "images": [{"id": "A", "spec": {"algorithm": {"preset": "levoy"}}},
+                   {"id": "B", "spec": {"algorithm": {"preset": "levoy"}, "color_lighting": {"integration": "INTEG"}}}],
+        "explanations": )" + explanations + "}";
+  };
+  auto run = [&](const std::string& out) {
+    return run_command(kCli + " study run '" + (d.path / "s.json").string() + "' -o '" + (d.path / out).string() + "' 2>&1");
+  };
+  write(R"([{"name": "e", "inputs": ["A"]}])");
+  auto r = run("o1");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("explanations[0].inputs: two images"), std::string::npos) << r.out;
+  write(R"([{"name": "e", "inputs": ["A", "B"], "metrics": ["grey.median"]}])");
+  r = run("o2");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("explanations[0].metrics[0]"), std::string::npos) << r.out;
+  write(R"([{"name": "e", "inputs": ["A", "B"], "budget": 2}])");
+  r = run("o3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.out.find("explanations[0].budget: 2 (expected an integer in [4, 65536])"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(d.path / "o1") || fs::exists(d.path / "o2") || fs::exists(d.path / "o3"));
+  // DISC -> INTEG, the only difference: one group, carrying all of it.
+  write(R"([{"name": "e", "inputs": ["A", "B"], "metrics": ["grey.mae"]}])");
+  r = run("ok");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"e/explain.json", "e/explain.txt", "e/explain.html", "e/A.png", "e/B.png"})
+    EXPECT_TRUE(fs::exists(d.path / "ok" / f)) << f;
+  const auto j = nlohmann::json::parse(read(d.path / "ok" / "e" / "explain.json"));
+  EXPECT_EQ(j["a"], "A");
+  EXPECT_EQ(j["metrics"]["grey.mae"]["carry_90"], nlohmann::json::array({1}));
+  const std::string tables = read(d.path / "ok" / "tables.txt");
+  EXPECT_NE(tables.find("== e\nexplain A B: "), std::string::npos) << tables;
+  EXPECT_NE(tables.find("carried to 90 % by group 1 (color_lighting.integration"), std::string::npos) << tables;
+  const std::string index = read(d.path / "ok" / "index.html");
+  EXPECT_NE(index.find("src=\"e/A.png\""), std::string::npos);
+  EXPECT_NE(index.find("src=\"e/B.png\""), std::string::npos);
 }
 
 }  // namespace

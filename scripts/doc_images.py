@@ -85,6 +85,10 @@ def sheet(study_dir):
     rows = {"renderings": [], "differences": [], "maps": []}
     seen_labels, seen_src, first_alpha = set(), set(), {}
     for src, caption in parser.figures:
+        # An explanation's path from A to B (a folder with explain.html) is not a figure of
+        # the paper: left out.
+        if os.path.isfile(os.path.join(study_dir, os.path.dirname(src), "explain.html")):
+            continue
         k, label = kind(caption), short_label(caption)
         if src in seen_src or (k != "maps" and label in seen_labels):
             continue

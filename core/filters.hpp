@@ -72,8 +72,8 @@ struct Kernel {
 
 // ---- Teem's TMF table ---------------------------------------------------------------------
 
-// What the reference appendix (tmf_kernels.md) documents for one table entry, verified there
-// symbolically against libteem. Properties are those at Teem's default a = 0.
+// What scripts/tmf_kernels.json records for one table entry (docs/filters.md: derived from
+// Teem's source, checked against libteem). Properties are those at Teem's default a = 0.
 struct TmfInfo {
   int d, c, a;             // the request tmf:D,C,A (D, C: -1 = "n")
   int radius;              // support [-R, R), 2R pieces

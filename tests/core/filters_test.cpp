@@ -1,6 +1,6 @@
 // Property tests over every kernel of core/filters.hpp: sum rules, polynomial reproduction
 // to the documented degree (and no further), symmetry, continuity at the piece joints, the
-// exact weights and Nyquist responses of formulas.md 2.3, aliases and the spec mapping.
+// exact weights and Nyquist responses of docs/formulas.md §2.3, aliases and the spec mapping.
 #include "core/filters.hpp"
 
 #include <gtest/gtest.h>
@@ -143,7 +143,7 @@ TEST(KernelTmf, SumRules) {
 }
 
 // Each kernel reproduces the D-th derivative of polynomials exactly up to the degree that
-// tmf_kernels.md documents (A - 1 + D, or more for aliases), and not beyond.
+// scripts/tmf_kernels.json records (A - 1 + D, or more for aliases), and not beyond.
 TEST(KernelTmf, PolynomialReproductionToDocumentedDegree) {
   for (const Dca& r : all_tmf()) {
     const TmfInfo& info = tmf_info(r.d, r.c, r.a);
@@ -179,7 +179,7 @@ TEST(KernelTmf, ContinuityAtPieceJoints) {
     EXPECT_EQ(measured_continuity(k), tmf_info(r.d, r.c, r.a).continuity) << k.name;
     EXPECT_GE(measured_continuity(k), r.c) << k.name;  // Moller's C is a lower bound
   }
-  // The free parameters' special values (formulas.md 2.4).
+  // The free parameters' special values (docs/formulas.md §2.4).
   EXPECT_EQ(measured_continuity(tmf_kernel(-1, -1, 3, 0.3)), -1);
   EXPECT_EQ(measured_continuity(tmf_kernel(1, -1, 2, 0.3)), -1);
   EXPECT_EQ(measured_continuity(tmf_kernel(1, 0, 3, 0.0)), 0);
@@ -217,7 +217,7 @@ TEST(KernelTmf, ZeroOutsideSupportAndHalfOpenPieces) {
     EXPECT_EQ(k.eval(-R - 0.01), 0.0) << k.name;
     EXPECT_EQ(k.eval(1e9), 0.0) << k.name;
   }
-  // tmf:n,n,1 is 1/2 on [-1, 1): 1/2 at -1, 0 at +1 (formulas.md 2.1).
+  // tmf:n,n,1 is 1/2 on [-1, 1): 1/2 at -1, 0 at +1 (docs/formulas.md §2.1).
   const Kernel box = tmf_kernel(-1, -1, 1);
   EXPECT_EQ(box.eval(-1.0), 0.5);
   EXPECT_EQ(box.eval(1.0), 0.0);
@@ -245,7 +245,7 @@ TEST(KernelTmf, WeightsAgreeWithEval) {
   }
 }
 
-// formulas.md 2.3: exact weights w_j = k(0.3 - j).
+// docs/formulas.md §2.3: exact weights w_j = k(0.3 - j).
 void expect_weights(const Kernel& k, int j0, const std::vector<double>& want) {
   double w[kMaxKernelPieces];
   ASSERT_EQ(k.weights(0.3, w), j0) << k.name;
@@ -265,7 +265,7 @@ TEST(KernelTmf, SelfCheckWeightsAtPointThree) {
   expect_weights(tmf_kernel(1, -1, 1), 0, {-1.0, 1.0});
 }
 
-// formulas.md 2.3: sum_j (-1)^j k(x - j), which predicts [KWP] Sec. 7.3.
+// docs/formulas.md §2.3: sum_j (-1)^j k(x - j), which predicts [KWP] Sec. 7.3.
 double nyquist(const Kernel& k, double x) {
   return convolve(k, x, [](double j) { return std::fmod(std::fabs(j), 2.0) == 0 ? 1.0 : -1.0; });
 }
@@ -354,7 +354,7 @@ TEST(KernelNamed, Definitions) {
   // The B-spline is (2 - |x|)^3 / 6 on [1, 2).
   for (double x : {1.0, 1.3, 1.75}) EXPECT_NEAR(bspline_kernel().eval(x), std::pow(2 - x, 3) / 6, 1e-15);
 
-  // InterDiff, formulas.md 3.2.
+  // InterDiff, docs/formulas.md §3.2.
   const Kernel id = interdiff_kernel();
   EXPECT_EQ(id.radius(), 1.5);
   for (double x : {-1.4, -1.0, -0.6, -0.5, -0.2, 0.0, 0.2, 0.5, 0.7, 1.0, 1.49}) {

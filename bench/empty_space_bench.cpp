@@ -129,7 +129,7 @@ void BM_Intervals(benchmark::State& state) {
                  kOccupancyNames[state.range(2)]);
 }
 
-// The baseline: march the macrocell grid cell by cell (formulas.md 11, with macrocells
+// The baseline: march the macrocell grid cell by cell (docs/formulas.md §11, with macrocells
 // for cells) and join runs of occupied macrocells. Not part of the library: it has no
 // epsilon and no tie rules, it is here only for the speed ratio.
 void dda(const MacrocellGrid& g, const std::vector<std::uint8_t>& occ, const Ray& r,

@@ -25,8 +25,8 @@ Volume checkerboard(int n, int d, double low, double high,
 // origin 0. Throws a Spec error unless n >= 2 and low, high are finite.
 Volume ramp(int n, RampAxis axis, double low, double high);
 
-// Marschner & Lobb's test function rho(x,y,z) at a point of [-1,1]^3 (formulas.md section
-// 10): rho = (1 - sin(pi z/2) + alpha (1 + cos(2 pi fm cos(pi r/2)))) / (2 (1 + alpha)),
+// Marschner & Lobb's test function rho(x,y,z) at a point of [-1,1]^3 (docs/formulas.md
+// §10): rho = (1 - sin(pi z/2) + alpha (1 + cos(2 pi fm cos(pi r/2)))) / (2 (1 + alpha)),
 // r = sqrt(x^2 + y^2), values in [0, 1]. fm > 0 is the modulation frequency, alpha >= 0 its
 // weight (unchecked here).
 double marschner_lobb_value(double x, double y, double z, double fm = 6.0, double alpha = 0.25);
@@ -40,7 +40,7 @@ Volume marschner_lobb(int n, double fm = 6.0, double alpha = 0.25, Lattice latti
 
 // The quantized triangle wave of one axis of the varying-frequency checkerboard at sample
 // i >= 0: period 2d samples, values in [0,1] rising then falling in steps of step/d
-// (formulas.md section 12 DEFAULT). Needs 1 <= step <= d (unchecked here).
+// (docs/formulas.md §12). Needs 1 <= step <= d (unchecked here).
 double vf_triangle_wave(int i, int d, int step);
 
 // The varying-frequency checkerboard of Fig. 19: 3x3 blocks of block_size^3 in x and y

@@ -63,7 +63,7 @@ std::vector<ProjectedPolygon> project_cell(const Camera& camera, const Box& cell
                                            const std::array<float, 8>& corner_scalars);
 
 // The number of regions W&VG's classification gives a parallel view along `direction` of a
-// cell with edge lengths `extent` (formulas.md Sec. 7, there for a cube). With m_a =
+// cell with edge lengths `extent` (docs/formulas.md §7, there for a cube). With m_a =
 // |direction_a| / extent_a: 1 when two m_a are zero (an axis view); 3 when one is (2 if the
 // other two tie); 6 when the two largest tie; 7 otherwise. An m_a below 1e-12 of the largest
 // counts as zero, and m_a within 1e-9 as tied. project_cell gives this many polygons.

@@ -2,7 +2,7 @@
 // Gross, "EWA volume splatting", Vis 2001). The screen covariance is V = J W Sigma W^T J^T
 // with W the world->eye rotation and J the local affine approximation of the projection at
 // the voxel. The low-pass term follows the 3DGS convention (+0.3 px^2 on the diagonal)
-// rather than Zwicker's unit-variance V^h = I; the variance is a parameter. formulas.md 6.2.
+// rather than Zwicker's unit-variance V^h = I; the variance is a parameter. docs/formulas.md §6.2.
 #pragma once
 
 #include "core/spec.hpp"

@@ -1,6 +1,6 @@
 // What a footprint is. A splat's footprint is the line integral of a 3-D reconstruction kernel
 // along the viewing direction, as a function of the 2-D offset q of the ray from the kernel's
-// projected centre (Westover 1990; formulas.md 6.1). The kinds live beside this file:
+// projected centre (Westover 1990; docs/formulas.md §6.1). The kinds live beside this file:
 //   gaussian.*         truncated isotropic and anisotropic Gaussians, closed forms
 //   line_integral.*    any separable piecewise-polynomial core Kernel, exact quadrature
 //   table.*            footprints tabulated (radial by r^2, or 2-D) and their lookup error

@@ -1,4 +1,4 @@
-// Gaussian reconstruction kernels and their footprints in closed form (formulas.md 6.1-6.2):
+// Gaussian reconstruction kernels and their footprints in closed form (docs/formulas.md §6.1-6.2):
 // the truncated isotropic Gaussian of splatting (Westover 1990) and the anisotropic Gaussian
 // of EWA (Zwicker et al. 2001). Kernels here are unnormalised (peak 1); divide by integral()
 // or by the lattice mean for reconstruction. Index (voxel) units throughout.

@@ -101,7 +101,7 @@ class EmptySpaceBounds {
   std::unique_ptr<Impl> impl_;
 };
 
-// The closed-box slab test of formulas.md section 11 (d_a == 0 tested exactly, so -0.0 is
+// The closed-box slab test of docs/formulas.md §11 (d_a == 0 tested exactly, so -0.0 is
 // parallel too). Returns whether the line meets the box, with its [t0, t1].
 bool slab_interval(const Box& box, const Vec3& origin, const Vec3& direction, double& t0,
                    double& t1) noexcept;

@@ -26,7 +26,7 @@ TEST(PiecewiseLinear, InterpolatesStepsAndClampsAtTheEnds) {
   EXPECT_FALSE(PiecewiseLinear({0, 5, 5, 9}, {0, 0, 1, 1}).zero_on(4, 6));
 }
 
-// Table 13 on the n = 4 ramp (gradient magnitude 85 in index units): formulas.md 1.6.
+// Table 13 on the n = 4 ramp (gradient magnitude 85 in index units): docs/formulas.md §1.6.
 TEST(Classify, IsoValueContourMatchesLevoy) {
   SurfaceSpec iso;
   iso.type = SurfaceType::IsoValue;

@@ -164,7 +164,7 @@ TEST(ReconstructGradient, ExactForLinearFieldsInTheInterior) {
   }
 }
 
-// formulas.md 3.1a / 2.2: CENTDIFF at the grid points, blended trilinearly, is tmf:1,0,2 on
+// docs/formulas.md §3.1 (a) and §2.2: CENTDIFF at the grid points, blended trilinearly, is tmf:1,0,2 on
 // the derivative axis with tents across (2s * tmf:1,0,2 for scale s), boundaries included.
 TEST(ReconstructCentdiff, TrilinearCentdiffEqualsTmf102WithTentCrossFilters) {
   const Volume vol = random_volume({7, 6, 8}, 21);
@@ -181,7 +181,7 @@ TEST(ReconstructCentdiff, TrilinearCentdiffEqualsTmf102WithTentCrossFilters) {
       }
 }
 
-// formulas.md 3.2: InterDiff on the staggered lattice is D_ID on the derivative axis with
+// docs/formulas.md §3.2: InterDiff on the staggered lattice is D_ID on the derivative axis with
 // tents across.
 TEST(ReconstructInterdiff, StaggeredInterDiffEqualsDidKernelWithTentCrossFilters) {
   const Volume vol = random_volume({6, 8, 7}, 31);
@@ -228,7 +228,7 @@ TEST(ReconstructInterdiff, CheckerboardGradientIsMaximalAndAlternating) {
       EXPECT_EQ(g, reconstruct_gradient(vol, interdiff_kernel(), tent_kernel(), p,
                                         Boundary::Clamp));
     }
-  // Between, the InterDiff Nyquist response of formulas.md 2.3 (0 at the samples, magnitude 1
+  // Between, the InterDiff Nyquist response of docs/formulas.md §2.3 (0 at the samples, magnitude 1
   // at the quarter points, 2 half-way) times the checkerboard's amplitude 127.5.
   EXPECT_EQ(interdiff_gradient(vol, {3.0, 3.0, 3.0}, Boundary::Clamp)[0], 0.0f);
   EXPECT_NEAR(std::fabs(interdiff_gradient(vol, {3.25, 3.0, 3.0}, Boundary::Clamp)[0]), 127.5f, 1e-4);

@@ -1,5 +1,5 @@
 // Generators against their definitions (docs/data.md): Eq. 5-7 of Kim, Wittenbrink & Pang,
-// the Fig. 19 varying-frequency checkerboard, and Marschner-Lobb (formulas.md section 10).
+// the Fig. 19 varying-frequency checkerboard, and Marschner-Lobb (docs/formulas.md §10).
 #include "data/generators.hpp"
 
 #include <gtest/gtest.h>

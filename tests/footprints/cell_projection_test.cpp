@@ -1,4 +1,4 @@
-// Cell projection against independent oracles: the slab test (formulas.md Sec. 11) for depths,
+// Cell projection against independent oracles: the slab test (docs/formulas.md §11) for depths,
 // trilinear evaluation for scalars, a gift-wrapping hull for the silhouette area, and the cell
 // volume for the integral of thickness.
 #include "footprints/cell_projection.hpp"

@@ -105,7 +105,7 @@ TEST(Gaussian, LatticeMeanIsTheIntegral) {
 
 TEST(Gaussian, NormalisedKernelReconstructsAConstant) {
   // sigma = 0.7, R = 3 (the recommended default): divided by the lattice mean, a constant
-  // field is reproduced within 0.1 % everywhere; R = 2 within 2 % (formulas.md 6.2).
+  // field is reproduced within 0.1 % everywhere; R = 2 within 2 % (docs/formulas.md §6.2).
   const struct {
     double sigma, radius, tolerance;
   } cases[] = {{0.7, 3.0, 1e-3}, {0.6, 2.0, 1e-2}, {0.7, 2.0, 2e-2}};

@@ -15,7 +15,7 @@ inline double tent(double x) {
   return x < 1.0 ? 1.0 - x : 0.0;
 }
 
-// Catmull-Rom (tmf:0,1,3), formulas.md 2.2.
+// Catmull-Rom (tmf:0,1,3), docs/formulas.md §2.2.
 inline double catmull_rom(double x) {
   x = std::abs(x);
   if (x < 1.0) return 1.5 * x * x * x - 2.5 * x * x + 1.0;

@@ -187,6 +187,54 @@ void validate_preintegrated(const Spec& s) {
         "emission_absorption or absorption" + why);
 }
 
+}  // namespace
+
+void check_engine_rules(const Spec& s, Engine engine) {
+  switch (engine) {
+    case Engine::Raycast: return;
+    case Engine::Splat: {
+      const std::string why = " with algorithm.engine splat";
+      if (s.optical_model == OpticalModel::Mip)
+        bad("optical_model", "mip", "emission_absorption, emission or absorption" + why + ": the object-order "
+                                    "engine composites, it takes no maximum");
+      if (s.image.supersampling != 1)
+        bad("image.supersampling", std::to_string(s.image.supersampling), "1" + why + ": the object-order "
+                                                                            "engine samples pixel centres");
+      const FootprintSpec& fp = s.reconstruction.footprint;
+      if (fp.profile == FootprintProfile::Gaussian && fp.sheet_buffer) {
+        const ColorLightingSpec& c = s.color_lighting;
+        if (c.integration != ColorIntegration::Integrated)
+          bad("color_lighting.integration", std::string(enum_name<ColorIntegration>(kColorIntegrations, c.integration)),
+              "INTEG with reconstruction.footprint.sheet_buffer: sheet buffers add optical depths");
+        if (c.opacity_correction == OpacityCorrection::None)
+          bad("color_lighting.opacity_correction.convention", "none",
+              "power or exponential with reconstruction.footprint.sheet_buffer: sheet buffers add optical depths");
+      }
+      return;
+    }
+    case Engine::Volpack: {
+      const std::string why = " with algorithm.engine volpack";
+      if (s.view.projection != Projection::Parallel)
+        bad("view.projection", "perspective", "parallel" + why + ": the shear-warp here renders parallel views");
+      if (s.classification.surface.type != SurfaceType::None)
+        bad("classification.surface.type",
+            std::string(enum_name<SurfaceType>(kSurfaceTypes, s.classification.surface.type)),
+            "none" + why + ": VolPack classifies by value through one table");
+      if (!s.classification.gradient_scaling.empty())
+        bad("classification.gradient_scaling", "a table", "[]" + why + ": VolPack classifies by value only");
+      if (s.color_lighting.lighting.model != LightingModel::None)
+        bad("color_lighting.lighting.model",
+            std::string(enum_name<LightingModel>(kLightingModels, s.color_lighting.lighting.model)), "none" + why);
+      if (s.optical_model != OpticalModel::EmissionAbsorption)
+        bad("optical_model", std::string(enum_name<OpticalModel>(kOpticalModels, s.optical_model)),
+            "emission_absorption" + why);
+      return;
+    }
+  }
+}
+
+namespace {
+
 void validate_combinations(const Spec& s) {
   const ReconstructionSpec& r = s.reconstruction;
   const auto pattern = enum_name<SamplingPattern>(kSamplingPatterns, r.sampling.pattern);
@@ -328,6 +376,7 @@ void validate(const Spec& s) {
     positive("color_lighting.opacity_correction.unit", c.correction_unit);
   if (!s.algorithm.preset.empty()) find_preset(s.algorithm.preset);  // throws if unknown
   validate_combinations(s);
+  check_engine_rules(s);
 }
 
 }  // namespace dvrdiff

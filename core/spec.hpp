@@ -465,4 +465,15 @@ Spec default_spec();
 // looks like.
 void validate(const Spec& spec);
 
+// The rules an engine puts on the spec alone (validate() applies them; each engine applies
+// them again at render time, for specs that did not pass through validate()): the splat
+// engine composites (no MIP) at pixel centres (no supersampling), and its sheet buffers add
+// optical depths (INTEG with an opacity correction); VolPack's shear-warp renders parallel
+// views classified by value alone, unlit, with emission and absorption. What depends on the
+// volume (a regular grid, VolPack's 8-bit values) is checked at render time only. Throws a
+// Spec error naming the key. `engine`: the engine that is to render the spec (by default the
+// one it names).
+void check_engine_rules(const Spec& spec, Engine engine);
+inline void check_engine_rules(const Spec& spec) { check_engine_rules(spec, spec.algorithm.engine); }
+
 }  // namespace dvrdiff

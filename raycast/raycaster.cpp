@@ -770,7 +770,8 @@ void check_pilot_estimate(const RecordBudget& budget, const std::vector<std::siz
 Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& options,
                   bool specialise, RaycastCache* cache) {
   if (spec.algorithm.engine != Engine::Raycast)
-    throw Error(ErrorKind::Spec, "algorithm.engine: splat (expected raycast for the ray caster)");
+    throw Error(ErrorKind::Spec, "algorithm.engine: " + std::string(enum_name<Engine>(kEngines, spec.algorithm.engine)) +
+                                     " (expected raycast for the ray caster)");
   if (options.records && spec.image.supersampling != 1)
     throw Error(ErrorKind::Spec, "image.supersampling: " + std::to_string(spec.image.supersampling) +
                                      " (expected 1 when sample records are kept: a record "

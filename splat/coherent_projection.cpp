@@ -842,8 +842,7 @@ Frame detail::render_coherent_projection(const Spec& spec, const Volume& volume,
       throw Error(ErrorKind::Input, "coherent projection needs at least 2 samples per axis (dims " +
                                         std::to_string(volume.dims()[0]) + "x" + std::to_string(volume.dims()[1]) +
                                         "x" + std::to_string(volume.dims()[2]) + ")");
-  if (spec.optical_model == OpticalModel::Mip)
-    throw Error(ErrorKind::Spec, "optical_model: mip (expected a compositing model for coherent projection)");
+  check_engine_rules(spec, Engine::Splat);  // core/spec.hpp: as validate() applies them
   Projector projector(spec, volume, options, skip);
   return projector.render(counts);
 }

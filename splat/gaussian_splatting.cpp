@@ -502,21 +502,10 @@ class Splatter {
 
 Frame detail::render_gaussian_splatting(const Spec& spec, const Volume& volume, const RenderOptions& options,
                                         bool skip) {
-  const FootprintSpec& fp = spec.reconstruction.footprint;
-  if (spec.optical_model == OpticalModel::Mip)
-    throw Error(ErrorKind::Spec, "optical_model: mip (expected a compositing model for Gaussian splatting)");
+  check_engine_rules(spec, Engine::Splat);  // core/spec.hpp: as validate() applies them
   if (volume.grid() != GridKind::Regular)
     throw Error(ErrorKind::Spec, "scene.volume: a rectilinear grid (Gaussian splatting needs a regular grid: "
                                  "the Gaussians are no partition of unity on uneven spacings)");
-  if (fp.sheet_buffer) {
-    const ColorLightingSpec& c = spec.color_lighting;
-    if (c.integration != ColorIntegration::Integrated)
-      throw Error(ErrorKind::Spec, "color_lighting.integration: sheet buffers add optical depths (expected "
-                                   "INTEG with reconstruction.footprint.sheet_buffer)");
-    if (c.opacity_correction == OpacityCorrection::None)
-      throw Error(ErrorKind::Spec, "color_lighting.opacity_correction: none (sheet buffers add optical depths: "
-                                   "expected power or exponential with reconstruction.footprint.sheet_buffer)");
-  }
   Splatter splatter(spec, volume, options, skip);
   return splatter.render();
 }

@@ -10,13 +10,9 @@ namespace {
 
 Frame render_engine(const Spec& spec, const Volume& volume, const RenderOptions& options, bool skip) {
   if (spec.algorithm.engine != Engine::Splat)
-    throw Error(ErrorKind::Spec, "algorithm.engine: raycast (expected splat for the object-order engine)");
-  if (options.records && spec.image.supersampling != 1)
-    throw Error(ErrorKind::Spec, "image.supersampling: " + std::to_string(spec.image.supersampling) +
-                                     " (expected 1 when sample records are kept)");
-  if (spec.image.supersampling != 1)
-    throw Error(ErrorKind::Spec, "image.supersampling: " + std::to_string(spec.image.supersampling) +
-                                     " (expected 1: the object-order engine samples pixel centres)");
+    throw Error(ErrorKind::Spec, "algorithm.engine: " + std::string(enum_name<Engine>(kEngines, spec.algorithm.engine)) +
+                                     " (expected splat for the object-order engine)");
+  check_engine_rules(spec, Engine::Splat);  // core/spec.hpp: as validate() applies them
   switch (spec.reconstruction.footprint.profile) {
     case FootprintProfile::CellProjection:
       return detail::render_coherent_projection(spec, volume, options, nullptr, skip);

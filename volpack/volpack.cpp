@@ -45,17 +45,7 @@ void refuse(const std::string& key, const std::string& value, const std::string&
 }
 
 void check_spec(const Spec& spec, const Volume& volume) {
-  if (spec.view.projection != Projection::Parallel)
-    refuse("view.projection", "perspective", "parallel: the shear-warp here renders parallel views");
-  if (spec.classification.surface.type != SurfaceType::None)
-    refuse("classification.surface.type", "a surface classification",
-           "NONE: VolPack classifies by value through one table");
-  if (!spec.classification.gradient_scaling.empty())
-    refuse("classification.gradient_scaling", "a table", "none: VolPack classifies by value only");
-  if (spec.color_lighting.lighting.model != LightingModel::None)
-    refuse("color_lighting.lighting", "phong", "none");
-  if (spec.optical_model != OpticalModel::EmissionAbsorption)
-    refuse("optical_model", "another model", "emission_absorption");
+  check_engine_rules(spec, Engine::Volpack);  // core/spec.hpp: the rules on the spec alone, as validate() applies them
   if (volume.grid() != GridKind::Regular)
     refuse("scene.volume", "a rectilinear grid", "a regular grid");
   const ValueRange r = volume.range();

@@ -267,3 +267,43 @@ TEST(SpecJitter, IsAnRegItemInRangeRecordedInTheSpecAndRefusedWhereNothingReadsI
 
 }  // namespace
 }  // namespace dvrdiff
+
+namespace dvrdiff {
+namespace {
+
+// The engines' rules on the spec alone are validation rules: `spec check` and `plan` refuse
+// what a render would, naming the key, before anything is rendered.
+TEST(SpecErrors, EngineRulesAreCheckedBeforeARender) {
+  const std::string splat = "preset splatting with --set overrides: ";
+  EXPECT_EQ(error_of([] { with({"optical_model=mip"}, "splatting"); }),
+            splat + "optical_model: mip (expected emission_absorption, emission or absorption with algorithm.engine "
+                    "splat: the object-order engine composites, it takes no maximum)");
+  EXPECT_EQ(error_of([] { with({"image.supersampling=2"}, "coherent-projection"); }),
+            "preset coherent-projection with --set overrides: image.supersampling: 2 (expected 1 with "
+            "algorithm.engine splat: the object-order engine samples pixel centres)");
+  EXPECT_EQ(error_of([] {
+              with({"reconstruction.footprint.sheet_buffer=true", "color_lighting.opacity_correction.convention=none"},
+                   "splatting");
+            }),
+            splat + "color_lighting.opacity_correction.convention: none (expected power or exponential with "
+                    "reconstruction.footprint.sheet_buffer: sheet buffers add optical depths)");
+  const std::string levoy = "preset levoy with --set overrides: ";
+  EXPECT_EQ(error_of([] { with({"algorithm.engine=volpack"}); }),
+            levoy + "classification.surface.type: ISO (expected none with algorithm.engine volpack: VolPack "
+                    "classifies by value through one table)");
+  EXPECT_EQ(error_of([] {
+              with({"algorithm.engine=volpack", "classification.surface.type=none", "view.projection=perspective"});
+            }),
+            levoy + "view.projection: perspective (expected parallel with algorithm.engine volpack: the "
+                    "shear-warp here renders parallel views)");
+  EXPECT_EQ(error_of([] {
+              with({"algorithm.engine=volpack", "classification.surface.type=none", "color_lighting.lighting=phong"});
+            }),
+            levoy + "color_lighting.lighting.model: phong (expected none with algorithm.engine volpack)");
+  // What the engines render stays valid.
+  for (const char* p : {"splatting", "coherent-projection", "levoy"}) EXPECT_EQ(error_of([p] { with({}, p); }), "(no error)");
+  EXPECT_EQ(error_of([] { with({"algorithm.engine=volpack", "classification.surface.type=none"}); }), "(no error)");
+}
+
+}  // namespace
+}  // namespace dvrdiff

@@ -169,3 +169,26 @@ TEST(Render, OptionsItCannotHonourAreUsageErrorsNamingTheField) {
 
 }  // namespace
 }  // namespace dvrdiff
+
+namespace dvrdiff {
+namespace {
+
+// An engine handed a spec for another engine names the engine the spec asks for.
+TEST(Render, AnEngineGivenAnotherEnginesSpecNamesIt) {
+  Spec s = preset_spec("levoy");
+  s.image.width = s.image.height = 8;
+  s.algorithm.engine = Engine::Volpack;
+  const Volume v({4, 4, 4}, std::vector<float>(64, 1.0f));
+  for (auto engine : {+[](const Spec& sp, const Volume& vol) { return raycast::render(sp, vol, {}); },
+                      +[](const Spec& sp, const Volume& vol) { return splat::render(sp, vol, {}); }}) {
+    try {
+      engine(s, v);
+      ADD_FAILURE() << "accepted";
+    } catch (const Error& e) {
+      EXPECT_EQ(std::string(e.what()).rfind("algorithm.engine: volpack (expected ", 0), 0u) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace dvrdiff

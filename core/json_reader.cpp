@@ -8,6 +8,20 @@
 
 namespace dvrdiff {
 
+const Json* find_dotted(const Json& j, std::string_view path) {
+  const Json* at = &j;
+  while (!path.empty()) {
+    const std::size_t dot = path.find('.');
+    const std::string part(path.substr(0, dot));
+    if (!at->is_object()) return nullptr;
+    const auto it = at->find(part);
+    if (it == at->end()) return nullptr;
+    at = &*it;
+    path = dot == std::string_view::npos ? std::string_view() : path.substr(dot + 1);
+  }
+  return at;
+}
+
 std::string json_dump(const Json& value, int indent, bool ascii) {
   return value.dump(indent, ' ', ascii, nlohmann::json::error_handler_t::replace);
 }

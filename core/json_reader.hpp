@@ -28,6 +28,9 @@ std::string json_brief(const Json& value);
 // UTF-8 (a Latin-1 file name, a byte of a --set value) are written with U+FFFD in place of
 // each invalid byte instead of failing; `ascii` escapes every non-ASCII character.
 std::string json_dump(const Json& value, int indent = -1, bool ascii = false);
+// The value at a dotted path of objects ("color_lighting.integration"), or null when a part is
+// missing or not an object on the way.
+const Json* find_dotted(const Json& j, std::string_view path);
 
 // The deepest nesting of arrays and objects a spec, study or --set value may have: far
 // beyond any real file, well within the stack of the recursive copies and dumps.

@@ -14,20 +14,6 @@ constexpr ReadCondition kConditions[] = {
     {"classification.gradient_scaling_target", "classification.surface.type", {"none", ""}, true},
 };
 
-const Json* find(const Json& j, std::string_view path) {
-  const Json* at = &j;
-  while (!path.empty()) {
-    const std::size_t dot = path.find('.');
-    const std::string part(path.substr(0, dot));
-    if (!at->is_object()) return nullptr;
-    const auto it = at->find(part);
-    if (it == at->end()) return nullptr;
-    at = &*it;
-    path = dot == std::string_view::npos ? std::string_view() : path.substr(dot + 1);
-  }
-  return at;
-}
-
 }  // namespace
 
 std::span<const ReadCondition> read_conditions() noexcept { return kConditions; }
@@ -40,7 +26,7 @@ const ReadCondition* read_condition(std::string_view path) noexcept {
 }
 
 bool spec_reads(const Json& spec, const ReadCondition& c) {
-  const Json* r = find(spec, c.reader);
+  const Json* r = find_dotted(spec, c.reader);
   if (!r || !r->is_string()) return true;
   const std::string value = r->get<std::string>();
   const bool listed = std::any_of(c.values.begin(), c.values.end(),

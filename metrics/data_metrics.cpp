@@ -351,33 +351,25 @@ void register_into(std::span<const SampleRecord> a, std::span<const SampleRecord
   add_side(a, xa, s.cover_a, s.sum_a, s.point_a, s.psum_a);
   add_side(b, xb, s.cover_b, s.sum_b, s.point_b, s.psum_b);
   Values last_a{}, last_b{};  // carried values
+  // One entry over [t0, t1]: each side's value there (summed, or with `carry` the latest, and
+  // the side's last value where it has none).
+  auto entry = [&](double t0, double t1, bool has_a, bool has_b, const Values& va, const Values& vb) {
+    out.t0.push_back(t0);
+    out.t1.push_back(t1);
+    if (carry) {
+      if (has_a) last_a = va;
+      if (has_b) last_b = vb;
+      out.a.push_back(last_a);
+      out.b.push_back(last_b);
+    } else {
+      out.a.push_back(va);
+      out.b.push_back(vb);
+    }
+  };
   for (std::size_t k = 0; k < m; ++k) {
-    if (s.point_a[k] || s.point_b[k]) {
-      out.t0.push_back(bd[k]);
-      out.t1.push_back(bd[k]);
-      if (carry) {
-        if (s.point_a[k]) last_a = s.psum_a[k];
-        if (s.point_b[k]) last_b = s.psum_b[k];
-        out.a.push_back(last_a);
-        out.b.push_back(last_b);
-      } else {
-        out.a.push_back(s.psum_a[k]);
-        out.b.push_back(s.psum_b[k]);
-      }
-    }
-    if (k < segs && (s.cover_a[k] || s.cover_b[k])) {
-      out.t0.push_back(bd[k]);
-      out.t1.push_back(bd[k + 1]);
-      if (carry) {
-        if (s.cover_a[k]) last_a = s.sum_a[k];
-        if (s.cover_b[k]) last_b = s.sum_b[k];
-        out.a.push_back(last_a);
-        out.b.push_back(last_b);
-      } else {
-        out.a.push_back(s.sum_a[k]);
-        out.b.push_back(s.sum_b[k]);
-      }
-    }
+    if (s.point_a[k] || s.point_b[k]) entry(bd[k], bd[k], s.point_a[k], s.point_b[k], s.psum_a[k], s.psum_b[k]);
+    if (k < segs && (s.cover_a[k] || s.cover_b[k]))
+      entry(bd[k], bd[k + 1], s.cover_a[k], s.cover_b[k], s.sum_a[k], s.sum_b[k]);
   }
 }
 

@@ -170,19 +170,6 @@ constexpr MeaningItem kMeaningItems[] = {
      "are on different scales"},
 };
 
-const Json* find_item(const Json& spec, std::string_view key) {
-  const Json* j = &spec;
-  while (!key.empty()) {
-    const std::size_t dot = key.find('.');
-    const std::string part(key.substr(0, dot));
-    if (!j->is_object()) return nullptr;
-    const auto it = j->find(part);
-    if (it == j->end()) return nullptr;
-    j = &*it;
-    key = dot == std::string_view::npos ? std::string_view() : key.substr(dot + 1);
-  }
-  return j;
-}
 
 std::string value_text(const Json& v) { return v.is_string() ? v.get<std::string>() : json_dump(v); }
 
@@ -193,10 +180,10 @@ struct ItemValue {
 };
 
 std::optional<ItemValue> item_value(const Json& spec, const MeaningItem& item) {
-  const Json* v = find_item(spec, item.key);
+  const Json* v = find_dotted(spec, item.key);
   if (!v) return std::nullopt;
   if (item.use == ItemUse::Always) return ItemValue{*v, value_text(*v)};
-  const Json* integration = find_item(spec, "color_lighting.integration");
+  const Json* integration = find_dotted(spec, "color_lighting.integration");
   if (!integration || !integration->is_string()) return std::nullopt;
   const ReadCondition* condition = read_condition(item.key);  // core/spec_reads.hpp
   const bool read = !condition || spec_reads(spec, *condition);

@@ -29,6 +29,14 @@ std::string text_of(const Json& o, const std::string& where, const char* key, bo
   return it->get<std::string>();
 }
 
+// A map set's or an explanation's "name": a folder of the study's output.
+std::string folder_name_of(const Json& o, const std::string& where) {
+  std::string name = text_of(o, where, "name", true);
+  if (name.empty() || name.find_first_of("/\\. ") != std::string::npos)
+    bad(where + ".name", "\"" + name + "\" (expected a folder name without / \\ . or spaces)");
+  return name;
+}
+
 void only_keys(const Json& o, const std::string& where, std::initializer_list<const char*> keys) {
   for (const auto& [k, v] : o.items()) {
     bool known = false;
@@ -143,9 +151,7 @@ Study parse_study(const std::string& text, const std::string& source) {
       if (!o.is_object()) bad(where, "expected an object");
       only_keys(o, where, {"name", "title", "images", "alphas"});
       StudyMaps m;
-      m.name = text_of(o, where, "name", true);
-      if (m.name.empty() || m.name.find_first_of("/\\. ") != std::string::npos)
-        bad(where + ".name", "\"" + m.name + "\" (expected a folder name without / \\ . or spaces)");
+      m.name = folder_name_of(o, where);
       m.title = text_of(o, where, "title", false);
       m.images = ids_of(o.value("images", Json()), where + ".images", ids);
       if (!o.contains("alphas")) bad(where, "missing key \"alphas\"");
@@ -163,9 +169,7 @@ Study parse_study(const std::string& text, const std::string& source) {
       if (!o.is_object()) bad(where, "expected an object");
       only_keys(o, where, {"name", "title", "inputs", "metrics", "budget"});
       StudyExplanation e;
-      e.name = text_of(o, where, "name", true);
-      if (e.name.empty() || e.name.find_first_of("/\\. ") != std::string::npos)
-        bad(where + ".name", "\"" + e.name + "\" (expected a folder name without / \\ . or spaces)");
+      e.name = folder_name_of(o, where);
       e.title = text_of(o, where, "title", false);
       e.inputs = ids_of(o.value("inputs", Json()), where + ".inputs", ids);
       if (e.inputs.size() != 2) bad(where + ".inputs", "two images: A and B");

@@ -76,9 +76,10 @@ void reading_values(std::span<const SampleRecord> r, CorrValues how, std::vector
   }
 }
 
-// Whether a side's records may stop before its contributions did.
+// Whether a side's records may stop before its contributions did: never when they were not
+// cut (cut_alpha 1, DataMetricsOptions: complete), even where a pixel saturates at 1.
 bool is_cut(std::span<const SampleRecord> recs, double cut_alpha) noexcept {
-  return !recs.empty() && recs.back().accumulated_alpha >= float(cut_alpha);
+  return cut_alpha < 1.0 && !recs.empty() && recs.back().accumulated_alpha >= float(cut_alpha);
 }
 
 // What is known of one side's records at one pixel: how they were cut (cut_alpha), and,

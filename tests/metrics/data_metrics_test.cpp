@@ -478,3 +478,23 @@ TEST(CorrReading, ScalingASideChangesNeitherForm) {
 
 }  // namespace
 }  // namespace dvrdiff::metrics
+
+namespace dvrdiff::metrics {
+namespace {
+
+// Records that were not cut (cut alpha 1: complete) are complete even where a pixel's
+// accumulated opacity saturates at 1, as splats over dense data do: such a pixel is compared,
+// not counted as "records cut" (a deep EXR of a complete render read back is this case).
+TEST(PixelCorr, CompleteRecordsThatSaturateAreNotCut) {
+  const auto saturated = chain({rec(0, 1, 0.1f, 0.5f), rec(1, 2, 0.2f, 1.0f)});  // reaches 1
+  ASSERT_EQ(saturated.back().accumulated_alpha, 1.0f);
+  const auto slow = chain({rec(0, 1, 0.3f, 0.2f), rec(1, 2, 0.2f, 0.3f), rec(2, 3, 0.1f, 0.9f)});
+  for (Pairing p : {Pairing::Index, Pairing::Registered}) {
+    EXPECT_NE(pixel_corr(saturated, slow, 0.8, p, 1.0).status, CorrStatus::RecordsCut) << int(p);
+    // Cut at 0.95 they may have stopped early: then the window past them is refused.
+    EXPECT_EQ(pixel_corr(saturated, slow, 0.8, p, 0.95).status, CorrStatus::RecordsCut);
+  }
+}
+
+}  // namespace
+}  // namespace dvrdiff::metrics

@@ -435,10 +435,11 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
   // * then the ray casts that would be cut, with every record (a ray's records are one per
   //   sample: complete they cost little more than cut);
   // * then the object-order inputs, which keep their records past alpha_max as deep as their
-  //   partners reach the alphas (RenderOptions::records_until); one rendered before an
-  //   object-order partner keeps its own window, and is rendered again where the partner
-  //   reaches deeper (below, said on stderr). An input compared with several (the
-  //   reference) renders after them.
+  //   partners reach the alphas (RenderOptions::records_until). Of two object-order inputs cut
+  //   at alpha_max, the first (cell projection, whose records are one per cell and pixel, when
+  //   there is one) renders with every record, since neither can know how deep the other
+  //   will reach; the second then keeps what the first's crossings need. No input is
+  //   rendered twice. An input compared with several (the reference) renders after them.
   auto partners_of = [&](const Loaded* l) {
     std::vector<const Loaded*> out;
     for (const auto& [t, r] : pair_ptrs) {
@@ -477,10 +478,17 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
     for (const Loaded* partner : partners_of(&l))
       if (partner->done && partner->records) deepen_records_until(l.until, *partner->records, alphas);
   };
+  // An object-order input cut at alpha_max with an object-order partner still to render.
+  auto before_object_order_partner = [&](const Loaded& l) {
+    if (!cut_at_alpha(l) || ray_cast(l)) return false;
+    for (const Loaded* partner : partners_of(&l))
+      if (!partner->done && cut_at_alpha(*partner) && !ray_cast(*partner)) return true;
+    return false;
+  };
   for (std::size_t k = 0; k < order.size(); ++k) {
     Loaded& l = *order[k];
     l.progress_note = ", " + std::to_string(k + 1) + " of " + std::to_string(order.size());
-    if (cut_at_alpha(l) && ray_cast(l)) {
+    if ((cut_at_alpha(l) && ray_cast(l)) || before_object_order_partner(l)) {
       render_loaded(l, 1.0, settings);
       continue;
     }
@@ -492,9 +500,10 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
     return ia != order.end() && ib != order.end() && ia < ib;
   };
 
-  // Metrics. Two object-order inputs that both stop recording at alpha_max while rendering
-  // on cannot both be planned ahead: where the second reaches an alpha deeper than the
-  // first's window, the first is rendered again as deep as the second (said on stderr).
+  // Metrics. A pair whose records turn out cut where Corr reads them has the side rendered
+  // first rendered again as deep as the other (said on stderr). The plan above leaves no
+  // such pair (the first of two object-order inputs keeps every record); this stays as the
+  // net for inputs it does not foresee.
   std::vector<PairResult> pairs(pair_ptrs.size());
   std::vector<ReportInput> report_inputs;
   report_inputs.reserve(loaded.size());

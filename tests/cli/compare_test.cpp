@@ -346,6 +346,37 @@ TEST(Compare, RendersEachInputOnceWithTheRecordsTheAlphasNeed) {
   }
 }
 
+// Two object-order inputs, both cut at the largest alpha: the first renders with every
+// record, the second as deep as the first's crossings need, and neither is rendered again.
+// The data-level metrics are those of the two renderings' complete records (rendered to deep
+// EXR files and compared as files), value for value.
+TEST(Compare, TwoObjectOrderInputsAreEachRenderedOnce) {
+  const TempDir tmp("object-order");
+  const auto r = run_command(kCli + " compare splatting coherent-projection" + kSmall +
+                             " --set-a classification.color_domain=NAS --format json 2>&1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_EQ(r.out.find("again"), std::string::npos) << r.out;
+  const fs::path& d = tmp.path;
+  ASSERT_EQ(run_command(kCli + " render splatting" + kSmall + " --set classification.color_domain=NAS -o " +
+                        (d / "a.exr").string() + " --records " + (d / "a-rec.exr").string() + " 2>&1").code, 0);
+  ASSERT_EQ(run_command(kCli + " render coherent-projection" + kSmall + " -o " + (d / "b.exr").string() +
+                        " --records " + (d / "b-rec.exr").string() + " 2>&1").code, 0);
+  const auto files = run_command(kCli + " compare " + (d / "a.exr").string() + "+" + (d / "a-rec.exr").string() + " " +
+                                 (d / "b.exr").string() + "+" + (d / "b-rec.exr").string() + " --format json 2>&1");
+  ASSERT_EQ(files.code, 0) << files.out;
+  const auto planned = json_of(r.out)["pairs"][0]["data"], complete = json_of(files.out)["pairs"][0]["data"];
+  ASSERT_EQ(planned["alphas"].size(), complete["alphas"].size());
+  std::size_t compared = 0;
+  for (std::size_t i = 0; i < planned["alphas"].size(); ++i) {
+    const auto &p = planned["alphas"][i], &c = complete["alphas"][i];
+    EXPECT_EQ(p["records_cut"], 0);
+    EXPECT_EQ(p["nsd"], c["nsd"]);
+    EXPECT_EQ(p["corr"], c["corr"]);
+    compared += p["corr"]["grey"]["count"].get<std::size_t>();
+  }
+  EXPECT_GT(compared, 0u) << "Corr is compared somewhere";
+}
+
 // Progress goes to a terminal only: under script(1) (a pseudo-terminal) study accuracy names
 // each combination "k of n"; in a pipe it prints none of it.
 TEST(Compare, ProgressOnATerminalOnly) {

@@ -1,17 +1,24 @@
 #include "cli/commands.hpp"
 
+#include <string>
+#include <string_view>
+
+#include "core/error.hpp"
+
 namespace dvrdiff::cli {
 
 std::string exit_code_help() {
-  return "Exit codes:\n"
-         "  0    success\n"
-         "  1    dvrdiff compare: a --fail-above bound was exceeded\n"
-         "  2    usage error or invalid spec (message names the key path)\n"
-         "  3    input or data error: unreadable or invalid file, unwritable output,\n"
-         "       an output folder that dvrdiff did not write\n"
-         "  4    internal error\n"
-         "  130  interrupted (SIGINT/SIGTERM); no partial output file or folder is left\n"
-         "Errors go to stderr as one line, \"dvrdiff COMMAND: FILE-OR-KEY: problem\".";
+  std::string text = "Exit codes:\n";
+  for (const ExitCodeInfo& e : kExitCodes) {
+    std::string code = std::to_string(static_cast<int>(e.code));
+    code.resize(5, ' ');
+    std::string_view meaning = e.meaning;
+    text += "  " + code;
+    for (std::size_t nl; (nl = meaning.find('\n')) != std::string_view::npos; meaning.remove_prefix(nl + 1))
+      text += std::string(meaning.substr(0, nl)) + "\n       ";
+    text += std::string(meaning) + "\n";
+  }
+  return text + "Errors go to stderr as one line, \"dvrdiff COMMAND: FILE-OR-KEY: problem\".";
 }
 
 void set_examples(CLI::App* command, std::initializer_list<std::string> examples) {

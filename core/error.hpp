@@ -28,6 +28,22 @@ enum class ExitCode : int {
   Interrupted = 130,  // SIGINT; no partial output is left behind
 };
 
+// What each exit code means, as every command's --help prints it (one table: the codes and
+// their text cannot drift apart).
+struct ExitCodeInfo {
+  ExitCode code;
+  std::string_view meaning;  // may hold "\n" for a continued line
+};
+inline constexpr ExitCodeInfo kExitCodes[] = {
+    {ExitCode::Ok, "success"},
+    {ExitCode::BoundExceeded, "dvrdiff compare: a --fail-above bound was exceeded"},
+    {ExitCode::UsageOrSpec, "usage error or invalid spec (message names the key path)"},
+    {ExitCode::InputOrData,
+     "input or data error: unreadable or invalid file, unwritable output,\nan output folder that dvrdiff did not write"},
+    {ExitCode::Internal, "internal error"},
+    {ExitCode::Interrupted, "interrupted (SIGINT/SIGTERM); no partial output file or folder is left"},
+};
+
 // The exception every dvrdiff function throws for a problem it can name. what() is one
 // line without a trailing newline: "<where>: <value> (expected <what is allowed>)".
 class Error : public std::runtime_error {

@@ -214,6 +214,9 @@ void check_engine_rules(const Spec& s, Engine engine) {
     }
     case Engine::Volpack: {
       const std::string why = " with algorithm.engine volpack";
+      if (s.reconstruction.sampling.jitter > 0)
+        bad("reconstruction.sampling.jitter", num(s.reconstruction.sampling.jitter),
+            "0" + why + ": shear-warp has no per-ray sampling start");
       if (s.view.projection != Projection::Parallel)
         bad("view.projection", "perspective", "parallel" + why + ": the shear-warp here renders parallel views");
       if (s.classification.surface.type != SurfaceType::None)
@@ -340,9 +343,6 @@ void validate(const Spec& s) {
           "a fraction of the step in [0, 1]; 0 = no jitter");
     if (r.sampling.jitter_seed < 0)
       bad("reconstruction.sampling.jitter_seed", std::to_string(r.sampling.jitter_seed), "an integer >= 0");
-    if (r.sampling.jitter > 0 && s.algorithm.engine == Engine::Volpack)
-      bad("reconstruction.sampling.jitter", num(r.sampling.jitter),
-          "0 with algorithm.engine volpack: shear-warp has no per-ray sampling start");
   }
   if (r.sampling.pattern == SamplingPattern::VolumeSlicing)
     positive("reconstruction.sampling.spacing", r.sampling.spacing);

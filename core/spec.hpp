@@ -469,7 +469,8 @@ void validate(const Spec& spec);
 // them again at render time, for specs that did not pass through validate()): the splat
 // engine composites (no MIP) at pixel centres (no supersampling), and its sheet buffers add
 // optical depths (INTEG with an opacity correction); VolPack's shear-warp renders parallel
-// views classified by value alone, unlit, with emission and absorption. What depends on the
+// views classified by value alone, unlit, with emission and absorption, and has no ray to
+// jitter. What depends on the
 // volume (a regular grid, VolPack's 8-bit values) is checked at render time only. Throws a
 // Spec error naming the key. `engine`: the engine that is to render the spec (by default the
 // one it names).

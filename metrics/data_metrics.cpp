@@ -397,16 +397,12 @@ PixelCorr pixel_corr_impl(std::span<const SampleRecord> a, std::span<const Sampl
       pc.status = CorrStatus::RecordsCut;
       return pc;
     }
-    reading_values(a.first(std::min(n, a.size())), reading.values, s.xa);
-    reading_values(b.first(std::min(n, b.size())), reading.values, s.xb);
+    // A side with fewer than n records gives 0 for the missing entries, or with accumulated
+    // values keeps its last one.
     const bool carry = reading.values == CorrValues::Accumulated;
-    s.va.assign(n, {});
-    s.vb.assign(n, {});
-    for (std::size_t i = 0; i < n; ++i) {
-      if (i < a.size()) s.va[i] = s.xa[i];
-      else if (carry && i > 0) s.va[i] = s.va[i - 1];
-      if (i < b.size()) s.vb[i] = s.xb[i];
-      else if (carry && i > 0) s.vb[i] = s.vb[i - 1];
+    for (auto [side, vec] : {std::pair{a, &s.va}, std::pair{b, &s.vb}}) {
+      reading_values(side.first(std::min(n, side.size())), reading.values, *vec);
+      vec->resize(n, carry && !vec->empty() ? vec->back() : Values{});
     }
     v = &s.va;
     w = &s.vb;

@@ -12,7 +12,6 @@ Frame render_engine(const Spec& spec, const Volume& volume, const RenderOptions&
   if (spec.algorithm.engine != Engine::Splat)
     throw Error(ErrorKind::Spec, "algorithm.engine: " + std::string(enum_name<Engine>(kEngines, spec.algorithm.engine)) +
                                      " (expected splat for the object-order engine)");
-  check_engine_rules(spec, Engine::Splat);  // core/spec.hpp: as validate() applies them
   switch (spec.reconstruction.footprint.profile) {
     case FootprintProfile::CellProjection:
       return detail::render_coherent_projection(spec, volume, options, nullptr, skip);

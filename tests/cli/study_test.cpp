@@ -530,6 +530,20 @@ TEST(Study, BadMapsNameTheKeyAndExit2) {
   EXPECT_NE(r4.out.find("at least one comparison, map set or explanation"), std::string::npos) << r4.out;
 }
 
+// A comparison's Corr reading is checked when the study is read: exit 2 naming the key and
+// what it takes, and nothing written.
+TEST(Study, ABadCorrReadingNamesTheComparison) {
+  StudyDir d("badcorr");
+  std::ofstream(d.path / "s.json") << R"({"name": "s", "title": "t", "images": [{"id": "A"}, {"id": "B"}],
+      "comparisons": [{"name": "A-B", "inputs": ["A", "B"], "corr": "form=spearman"}]})";
+  const auto r = run_command(kCli + " study run '" + (d.path / "s.json").string() + "' -o '" + (d.path / "o").string() +
+                             "' 2>&1");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("comparisons[0].corr: \"form=spearman\" (expected form=pearson or cosine)"), std::string::npos)
+      << r.out;
+  EXPECT_FALSE(fs::exists(d.path / "o"));
+}
+
 // A study's explanations: checked when the file is read (errors name the key, exit 2), and a
 // run writes each into its folder as `explain -o` does, with the text in tables.txt and the
 // path from A to B on the index.

@@ -48,6 +48,9 @@ endif()
 add_library(dvrdiff_warnings INTERFACE)
 target_compile_options(dvrdiff_warnings INTERFACE
   $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-Wall -Wextra -Wpedantic>)
+# No fused multiply-add anywhere: a kernel rounds the same on every CPU and instruction set
+# (the SIMD kernels are checked bit for bit against their scalar forms).
+add_compile_options($<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-ffp-contract=off>)
 if(DVRDIFF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

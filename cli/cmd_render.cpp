@@ -44,6 +44,7 @@ struct RenderArgs {
   std::string max_memory;  // --max-memory, as given
   std::string fit;         // --fit-tf
   int threads = 0;
+  int simd_lanes = 0;
   int repeat = 1;
   bool stats = false;
   bool plan_records = false;  // dvrdiff plan --records
@@ -63,6 +64,7 @@ int run_render(const RenderArgs& a) {
   fit_and_advise(spec, volume, a.fit, "dvrdiff render");
   RenderOptions options;
   options.threads = a.threads;
+  options.simd_lanes = a.simd_lanes;
   options.records = !a.records.empty();
   options.records_alpha = a.records_alpha;
   options.max_record_bytes = record_limit;
@@ -125,6 +127,11 @@ void add_render_command(CLI::App& app, Command& chosen) {
   r->add_option("--threads", a->threads, "worker threads (0: all)")
       ->default_val(0)
       ->check(CLI::Range(0, 1024));
+  r->add_option("--simd-lanes", a->simd_lanes,
+                "SIMD lanes of the kernels that have them (0: the widest this CPU runs; 1, 2 or 4); "
+                "the image is the same bits for every choice")
+      ->default_val(0)
+      ->check(CLI::IsMember({0, 1, 2, 4}));
   r->add_flag("--stats", a->stats, "print the frame stats as one JSON object on stdout");
   r->add_option("--repeat", a->repeat,
                 "render N frames in one process, reusing what the first built; keep the last "

@@ -4,6 +4,7 @@ dvrdiff_module(core
     atomic_file.cpp json_reader.cpp spec.cpp spec_parse.cpp spec_emit.cpp spec_reference.cpp presets.cpp
     filters.cpp tmf_kernels.cpp reconstruct.cpp
     classify.cpp composite.cpp preintegrate.cpp shading.cpp camera.cpp frame.cpp plan.cpp volume_sampler.cpp
+    lane_math.cpp
   DEPS nlohmann_json::nlohmann_json glm::glm TBB::tbb)
 
 # core/version.hpp is generated from the project version.

@@ -10,6 +10,10 @@ void check_render_options(const RenderOptions& options) {
   if (!(options.records_alpha > 0 && options.records_alpha <= 1))
     throw Error(ErrorKind::Usage, "RenderOptions::records_alpha: " + json_brief(Json(options.records_alpha)) +
                                       " (expected a number in (0, 1])");
+  const int lanes = options.simd_lanes;
+  if (lanes != 0 && lanes != 1 && lanes != 2 && lanes != 4)
+    throw Error(ErrorKind::Usage, "RenderOptions::simd_lanes: " + std::to_string(lanes) +
+                                      " (expected 0 for the widest, or 1, 2 or 4)");
 }
 
 Json FrameStats::to_json() const {

@@ -34,6 +34,10 @@ struct RenderOptions {
   // The memory the records may take, in bytes (RecordBudget): a frame whose records would
   // need more stops with an Input error as soon as they pass it. 0: no limit.
   std::uint64_t max_record_bytes = 0;
+  // SIMD lanes of the kernels that have them (Gaussian splatting, composite every splat):
+  // 0 the widest this CPU runs well, or 1, 2 or 4 (4 with AVX2 where the CPU has it). The
+  // output is the same bits for every choice; FrameStats::kernel names the one that ran.
+  int simd_lanes = 0;
   // Called after each finished tile with (tiles done, tiles in all), from worker threads,
   // so it must be thread-safe and quick; may be empty.
   std::function<void(std::size_t, std::size_t)> progress;

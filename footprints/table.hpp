@@ -31,6 +31,11 @@ class RadialTable {
   double radius() const noexcept { return radius_; }
   int size() const noexcept { return static_cast<int>(entries_.size()) - 1; }
   double entry(int i) const noexcept { return entries_[static_cast<std::size_t>(i)]; }
+  // What lookup_r2 reads, for kernels that do its arithmetic themselves: the entries
+  // (size + 1, the last repeated), the index scale and R^2.
+  const double* data() const noexcept { return entries_.data(); }
+  double index_scale() const noexcept { return scale_; }
+  double radius2() const noexcept { return radius2_; }
 
  private:
   double radius_, radius2_, scale_;  // scale_ = (size - 1) / R^2

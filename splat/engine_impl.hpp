@@ -27,6 +27,7 @@
 #include "core/composite.hpp"
 #include "core/filters.hpp"
 #include "core/frame.hpp"
+#include "core/lane_math.hpp"
 #include "core/plan.hpp"
 #include "core/shading.hpp"
 #include "core/spec.hpp"
@@ -248,9 +249,11 @@ class Compositor {
 };
 
 // IntervalRule's INTEG contribution of one material over many lengths (a splat at many
-// pixels), with the per-material logarithm of the power law taken once: bit for bit the
-// IntervalRule result (the same operations on the same values), one expm1 per length.
-// Other integrations and corrections fall back to the rule itself.
+// pixels), with the per-material logarithm of the power law taken once: IntervalRule's
+// operations on the same values, except that 1 - e^x comes from one_minus_exp
+// (core/lane_math.hpp, within 2 ulp of -expm1) so that the SIMD kernels of Gaussian
+// splatting (splat/every_splat_lanes.hpp) give the same bits as this rule. Other
+// integrations and corrections fall back to the rule itself.
 class SplatRule {
  public:
   SplatRule(const IntervalRule& rule, const Material& m) noexcept
@@ -265,10 +268,10 @@ class SplatRule {
     const double ratio = length / rule_->unit;
     double ac;  // corrected_opacity
     if (!(a_ > 0.0) || !(ratio > 0.0)) ac = 0.0;
-    else if (!power_) ac = -std::expm1(-a_ * ratio);
+    else if (!power_) ac = one_minus_exp(-a_ * ratio);
     else if (a_ >= 1.0) ac = 1.0;
     else if (ratio == 1.0) ac = a_;
-    else ac = -std::expm1(ratio * log_keep_);
+    else ac = one_minus_exp(ratio * log_keep_);
     double k = ac;
     if (rule_->colors_associated) {  // opacity_ratio
       if (power_ && ratio == 1.0) k = 1.0;

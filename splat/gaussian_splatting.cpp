@@ -16,6 +16,7 @@
 #include "footprints/splat_footprint.hpp"
 #include "footprints/table.hpp"
 #include "splat/engine_impl.hpp"
+#include "splat/every_splat_lanes.hpp"
 
 namespace dvrdiff::splat {
 namespace {
@@ -56,6 +57,9 @@ struct TileState {
   std::vector<SheetPixel> sheet;
   std::vector<std::uint32_t> touched;
   std::int64_t current_sheet = -1;
+  // The lane kernels' colour and opacity, plane by plane (lanes::Planes: r, g, b, a, each
+  // kTile x kTile), written into `pixels` when the frame is done; empty otherwise.
+  std::vector<double> planes;
   std::size_t culled = 0;  // pixels past the termination threshold
   bool done = false;       // all of them: the tile takes no more splats
   FrameStats stats;
@@ -79,7 +83,8 @@ class Splatter {
     radius2_ = kernel_.radius * kernel_.radius;
     if (camera_.perspective()) {
       // The exact direction factor of each pixel's ray (footprints/splat_footprint.hpp).
-      inverse_ray_norm_.resize(std::size_t(grid_.width) * std::size_t(grid_.height));
+      // (kTile more: the lane kernels read whole groups of a tile's row past the image's edge.)
+      inverse_ray_norm_.resize(std::size_t(grid_.width) * std::size_t(grid_.height) + std::size_t(kTile));
       for (int y = 0; y < grid_.height; ++y)
         for (int x = 0; x < grid_.width; ++x)
           inverse_ray_norm_[std::size_t(y) * std::size_t(grid_.width) + std::size_t(x)] =
@@ -174,6 +179,8 @@ class Splatter {
       parallel(arena, tiles.size(), [&](std::size_t t) {
         if (!tiles[t].pixels.empty()) resolve_sheet(tiles[t]);
       });
+    if (lanes_.kernel)
+      parallel(arena, tiles.size(), [&](std::size_t t) { planes_to_pixels(t, tiles[t]); });
 
     for (const TileState& tile : tiles) totals.tiles_terminated += tile.done;
     Frame frame = gather_frame(grid_, compositor_, tiles, totals, threads, options_.records);
@@ -323,10 +330,10 @@ class Splatter {
           const double ratio = unit_one ? length : length / unit;  // x / 1 is x
           double ac;
           if (!(a > 0.0) || !(ratio > 0.0)) ac = 0.0;
-          else if constexpr (!Power) ac = -std::expm1(-a * ratio);
+          else if constexpr (!Power) ac = one_minus_exp(-a * ratio);
           else if (a >= 1.0) ac = 1.0;
           else if (ratio == 1.0) ac = a;
-          else ac = -std::expm1(ratio * log_keep);
+          else ac = one_minus_exp(ratio * log_keep);
           double k = ac;
           if constexpr (Associated) {
             if (Power && ratio == 1.0) k = 1.0;
@@ -348,6 +355,63 @@ class Splatter {
       }
     }
     tile.stats.intervals_composited += composited;
+  }
+
+  // splat_tile_typed without records, the pixels of each footprint row in SIMD lanes
+  // (splat/every_splat_lanes.hpp): the same bits, with the tile's colour and opacity kept
+  // in planes until the frame is done (planes_to_pixels).
+  void splat_tile_lanes(std::size_t t, TileState& tile, const std::vector<VoxelItem>& items,
+                        const std::vector<std::uint32_t>& bin) const {
+    const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
+    const int x1 = std::min(x0 + kTile, grid_.width), y1 = std::min(y0 + kTile, grid_.height);
+    if (tile.planes.empty()) {
+      compositor_.make_pixels(tile.pixels, x0, y0, x1, y1);
+      tile.planes.assign(4 * std::size_t(kTile) * std::size_t(kTile), 0.0);
+    }
+    double* const p = tile.planes.data();
+    const std::size_t plane = std::size_t(kTile) * std::size_t(kTile);
+    const lanes::Planes planes{p, p + plane, p + 2 * plane, p + 3 * plane};
+    const std::size_t pixel_count = tile.pixels.size();
+    lanes::Counts counts;
+    for (std::uint32_t q : bin) {
+      if (tile.done) break;
+      const VoxelItem& it = items[q];
+      const auto& s = it.shape;
+      const Span xs = pixel_span(s.x - s.half_width, s.x + s.half_width, x0, x1 - 1);
+      const Span ys = pixel_span(s.y - s.half_height, s.y + s.half_height, y0, y1 - 1);
+      if (xs.empty() || ys.empty()) continue;
+      lanes::SplatTerms terms;
+      terms.a = std::clamp(double(it.m.a), 0.0, 1.0);
+      terms.log_keep = power_ && terms.a > 0.0 && terms.a < 1.0 ? std::log1p(-terms.a) : 0.0;
+      terms.mr = it.m.r, terms.mg = it.m.g, terms.mb = it.m.b;
+      const double m00 = s.form[0][0], m01 = 0.5 * (s.form[0][1] + s.form[1][0]), m11 = s.form[1][1];
+      terms.sx = s.x, terms.sy = s.y;
+      terms.m00 = m00, terms.cross = s.form[0][1] + s.form[1][0], terms.m11 = m11;
+      terms.scale = s.scale, terms.ray_norm = s.ray_norm;
+      terms.m01 = m01, terms.ellipse_r2 = radius2_;
+      terms.x0 = x0, terms.y0 = y0, terms.x_lo = xs.lo, terms.x_hi = xs.hi, terms.y_lo = ys.lo, terms.y_hi = ys.hi;
+      lanes_.kernel(lane_frame_, terms, planes, counts);
+      tile.culled += std::size_t(counts.culled);
+      counts.culled = 0;
+      tile.done = tile.culled == pixel_count;
+    }
+    tile.stats.intervals_composited += counts.composited;
+  }
+
+  // The lane kernels' planes written into the tile's pixels.
+  void planes_to_pixels(std::size_t t, TileState& tile) const {
+    if (tile.planes.empty()) return;
+    const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
+    const int tw = std::min(x0 + kTile, grid_.width) - x0, th = std::min(y0 + kTile, grid_.height) - y0;
+    const std::size_t plane = std::size_t(kTile) * std::size_t(kTile);
+    const double* const p = tile.planes.data();
+    for (int y = 0; y < th; ++y)
+      for (int x = 0; x < tw; ++x) {
+        const std::size_t q = std::size_t(y) * std::size_t(kTile) + std::size_t(x);
+        Pixel& px = tile.pixels[std::size_t(y) * std::size_t(tw) + std::size_t(x)];
+        px.r = p[q], px.g = p[plane + q], px.b = p[2 * plane + q], px.a = p[3 * plane + q];
+      }
+    tile.planes.clear();
   }
 
   using TileLoop = void (Splatter::*)(std::size_t, TileState&, const std::vector<VoxelItem>&,
@@ -376,6 +440,14 @@ class Splatter {
     loop_name_ = std::string("every_splat/") + (perspective ? "perspective" : "parallel") + "/" +
               (power_ ? "integ_power" : "integ_exponential") + "/" + (associated ? "as" : "nas") + "/over" +
               (records ? "/records" : "");
+    // Without records, the same loop in SIMD lanes.
+    if (records) return;
+    lanes_ = lanes::choose(options_.simd_lanes, perspective, power_, associated);
+    tile_loop_ = &Splatter::splat_tile_lanes;
+    loop_name_ += "/lanes" + std::to_string(lanes_.lanes) + "_" + lanes_.isa;
+    const double table_r2 = table_.radius2();
+    lane_frame_ = {table_.data(), table_.index_scale(), std::min(radius2_, table_r2), rule_.unit,
+                   compositor_.cull_threshold(), perspective ? inverse_ray_norm_.data() : nullptr, grid_.width};
   }
 
   SampleRecord record(const VoxelItem& it, int x, int y, double r2) const {
@@ -495,6 +567,8 @@ class Splatter {
   bool sheets_ = false, power_ = true, scalar_ = true;
   bool skip_ = true;  // skip what adds nothing (empty voxels, macrocells, finished tiles)
   TileLoop tile_loop_ = nullptr;
+  lanes::Choice lanes_;          // the lane kernel, when it runs
+  lanes::FrameTerms lane_frame_{};
   std::string loop_name_;  // FrameStats::kernel
 };
 

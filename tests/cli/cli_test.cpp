@@ -6,12 +6,14 @@
 
 #include <array>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 #include "core/presets.hpp"
 #include "core/spec_json.hpp"
 #include "data/nrrd.hpp"
+#include "io/exr.hpp"
 #include "tests/support/process.hpp"
 
 namespace fs = std::filesystem;
@@ -212,7 +214,20 @@ TEST_F(Cli, RenderSplatting) {
   ASSERT_EQ(r.code, 0) << r.out;
   const auto stats = dvrdiff::Json::parse(r.out);
   EXPECT_GT(stats["intervals_composited"].get<int>(), 0);
-  EXPECT_EQ(stats["kernel"], "every_splat/parallel/integ_power/as/over");
+  // The per-pixel loop in SIMD lanes: the widest this CPU runs, or as many as asked for,
+  // the same image either way.
+  EXPECT_EQ(stats["kernel"].get<std::string>().rfind("every_splat/parallel/integ_power/as/over/lanes", 0), 0u)
+      << stats["kernel"];
+  const std::string one = "render splatting --set image.width=16 --set image.height=16 --simd-lanes 1 -o " + path("sp1.exr");
+  const Result r1 = dvrdiff::test::run_command(std::string(DVRDIFF_CLI_PATH) + " " + one + " --stats 2>/dev/null");
+  ASSERT_EQ(r1.code, 0) << r1.out;
+  EXPECT_EQ(dvrdiff::Json::parse(r1.out)["kernel"], "every_splat/parallel/integ_power/as/over/lanes1_baseline");
+  const dvrdiff::Image a = dvrdiff::io::read_exr(path("sp.exr")).image, b = dvrdiff::io::read_exr(path("sp1.exr")).image;
+  ASSERT_EQ(a.pixels().size(), b.pixels().size());
+  EXPECT_EQ(std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(dvrdiff::Rgba)), 0);
+  const Result three = run(args + " --simd-lanes 3");
+  EXPECT_EQ(three.code, 2);
+  EXPECT_NE(three.out.find("--simd-lanes"), std::string::npos) << three.out;
   const Result warned = run(args);
   EXPECT_NE(warned.out.find("warning: classification.color: an associated (AS) colour 1 above its opacity 0.1"),
             std::string::npos)

@@ -199,9 +199,13 @@ TEST(SplatPipelines, CoherentProjectionLightingMatchesCellFaceRayCasting) {
   }
 }
 
-// The splat renderer's per-voxel rule (the power law's logarithm taken once) is bit for bit
-// IntervalRule, for both corrections, both colour associations and lengths around the unit.
+// The splat renderer's per-voxel rule (the power law's logarithm taken once, 1 - e^x from
+// one_minus_exp) is IntervalRule to within the exponential's 2 ulp (and what follows from
+// them: colour products, the opacity's ratio), for both corrections, both colour
+// associations and lengths around the unit; most results are the same bits.
 TEST(SplatPipelines, SplatRuleIsTheIntervalRule) {
+  auto near = [](double x, double y) { return x == y || std::fabs(x - y) <= 8 * 0x1p-52 * std::fabs(y); };
+  std::size_t same = 0, all = 0;
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(0, 1);
   for (OpacityCorrection correction : {OpacityCorrection::Power, OpacityCorrection::Exponential, OpacityCorrection::None})
@@ -216,14 +220,17 @@ TEST(SplatPipelines, SplatRuleIsTheIntervalRule) {
         const detail::SplatRule fast(rule, m);
         for (double length : {0.0, 1e-12, 0.75, 0.3 * u(rng), 5 * u(rng)}) {
           const Contribution x = fast(length), y = rule(m, m, length);
-          EXPECT_EQ(x.r, y.r);
-          EXPECT_EQ(x.g, y.g);
-          EXPECT_EQ(x.b, y.b);
-          EXPECT_EQ(x.alpha, y.alpha);
+          EXPECT_TRUE(near(x.r, y.r)) << x.r << " " << y.r;
+          EXPECT_TRUE(near(x.g, y.g)) << x.g << " " << y.g;
+          EXPECT_TRUE(near(x.b, y.b)) << x.b << " " << y.b;
+          EXPECT_TRUE(near(x.alpha, y.alpha)) << x.alpha << " " << y.alpha;
           EXPECT_EQ(x.alpha_raw, y.alpha_raw);
+          same += x.r == y.r && x.g == y.g && x.b == y.b && x.alpha == y.alpha;
+          ++all;
         }
       }
     }
+  EXPECT_GT(double(same), 0.8 * double(all));
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "core/presets.hpp"
 #include "core/spec_json.hpp"
 #include "data/generators.hpp"
+#include "splat/every_splat_lanes.hpp"
 #include "splat/splat.hpp"
 
 namespace dvrdiff::splat {
@@ -220,6 +221,38 @@ TEST(SplatSkipping, GaussianSplattingChangesNoPixelAndNoRecord) {
   int typed = 0;
   EXPECT_EQ(compare_with_and_without_skipping("splatting", &typed), 2 * 43);  // volumes x variants
   EXPECT_EQ(typed, 2 * 19);  // the variants it applies to
+}
+
+// Without records, composite-every-splat runs its per-pixel loop in SIMD lanes
+// (splat/every_splat_lanes.hpp). Each lane count (1 and 2 for the x86-64 baseline, 4 with
+// AVX2 where the CPU has it) gives the general loop's image, bit for bit, and its counters.
+TEST(SplatSkipping, EverySplatLanesGiveTheGeneralLoopsImage) {
+  const bool avx2 = lanes::avx2_available();
+  int checked = 0;
+  for (const Data& d : volumes())
+    for (Variant& v : variants("splatting")) {
+      transfer_function(v.spec, d);
+      RenderOptions options;
+      options.threads = 2;
+      const Frame without = detail::render_without_skipping(v.spec, d.volume, options);
+      ASSERT_EQ(without.stats.kernel, "general");
+      for (int count : {1, 2, 4, 0}) {
+        options.simd_lanes = count;
+        const Frame with = render(v.spec, d.volume, options);
+        const std::string what = d.name + " " + v.name + " lanes " + std::to_string(count) + " " + with.stats.kernel;
+        if (with.stats.kernel.find("/lanes") == std::string::npos) {
+          EXPECT_EQ(with.stats.kernel, "general") << what;  // not a variant the lanes apply to
+          break;
+        }
+        const int ran = count == 0 ? (avx2 ? 4 : 2) : count;
+        const std::string isa = ran == 4 && avx2 ? "avx2" : "baseline";
+        EXPECT_NE(with.stats.kernel.find("/lanes" + std::to_string(ran) + "_" + isa), std::string::npos) << what;
+        EXPECT_TRUE(same_bits(with.image, without.image)) << what;
+        EXPECT_EQ(with.stats.intervals_composited, without.stats.intervals_composited) << what;
+        if (count == 0) ++checked;
+      }
+    }
+  EXPECT_EQ(checked, 2 * 19);  // the variants the typed loop applies to, on both volumes
 }
 
 TEST(SplatSkipping, CoherentProjectionChangesNoPixelAndNoRecord) {

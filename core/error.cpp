@@ -15,6 +15,7 @@ int exit_code(ErrorKind kind) noexcept {
     case ErrorKind::Spec: return static_cast<int>(ExitCode::UsageOrSpec);
     case ErrorKind::Input:
     case ErrorKind::Output: return static_cast<int>(ExitCode::InputOrData);
+    case ErrorKind::Size: return static_cast<int>(ExitCode::DifferentSize);
     case ErrorKind::Internal: break;
   }
   return static_cast<int>(ExitCode::Internal);

@@ -16,6 +16,7 @@ enum class ErrorKind {
   Input,     // an input file or its data is bad (truncated, malformed, NaN, ...)
   Output,    // an output could not be written
   Internal,  // a bug or a library failure that should not happen
+  Size,      // two inputs that must have one size (images, sample records, vectors) do not
 };
 
 // Documented process exit codes. Changing a value is a breaking change.
@@ -25,6 +26,7 @@ enum class ExitCode : int {
   UsageOrSpec = 2,    // bad command line or invalid spec
   InputOrData = 3,    // unreadable or invalid input file, or unwritable output
   Internal = 4,       // internal error
+  DifferentSize = 5,  // two inputs that must have one size do not (as OpenImageIO's idiff)
   Interrupted = 130,  // SIGINT; no partial output is left behind
 };
 
@@ -41,6 +43,7 @@ inline constexpr ExitCodeInfo kExitCodes[] = {
     {ExitCode::InputOrData,
      "input or data error: unreadable or invalid file, unwritable output,\nan output folder that dvrdiff did not write"},
     {ExitCode::Internal, "internal error"},
+    {ExitCode::DifferentSize, "the inputs differ in size (images or sample records; the message names both)"},
     {ExitCode::Interrupted, "interrupted (SIGINT/SIGTERM); no partial output file or folder is left"},
 };
 

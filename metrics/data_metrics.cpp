@@ -590,7 +590,9 @@ CorrReading parse_corr_reading(std::string_view text, const std::string& where) 
 }
 
 std::optional<double> pearson(std::span<const double> v, std::span<const double> w) {
-  if (v.size() != w.size()) throw std::invalid_argument("pearson: vectors of different sizes");
+  if (v.size() != w.size())
+    throw Error(ErrorKind::Size, "pearson: vectors of different sizes (" + std::to_string(v.size()) + " and " +
+                                     std::to_string(w.size()) + ")");
   std::vector<Values> a(v.size()), b(w.size());
   for (std::size_t i = 0; i < v.size(); ++i) {
     a[i][0] = v[i];
@@ -664,7 +666,7 @@ Summary summarize_nsd(const std::vector<std::int32_t>& nsd) noexcept {
 DataComparison compare_records(const SampleRecords& a, const SampleRecords& b,
                                const DataMetricsOptions& o) {
   if (a.width() != b.width() || a.height() != b.height())
-    throw Error(ErrorKind::Input, "the sample records differ in size: " +
+    throw Error(ErrorKind::Size, "the sample records differ in size: " +
                                       std::to_string(a.width()) + "x" + std::to_string(a.height()) +
                                       " and " + std::to_string(b.width()) + "x" +
                                       std::to_string(b.height()));

@@ -53,7 +53,7 @@ namespace {
 
 void check_sizes(const Image& a, const Image& b) {
   if (a.width() != b.width() || a.height() != b.height())
-    throw Error(ErrorKind::Input, "the images differ in size: " + std::to_string(a.width()) + "x" +
+    throw Error(ErrorKind::Size, "the images differ in size: " + std::to_string(a.width()) + "x" +
                                       std::to_string(a.height()) + " and " +
                                       std::to_string(b.width()) + "x" +
                                       std::to_string(b.height()));

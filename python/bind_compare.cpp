@@ -57,7 +57,7 @@ std::shared_ptr<PyComparison> compare_frames(std::shared_ptr<PyFrame> a, std::sh
   const Image& ia = a->frame.image;
   const Image& ib = b->frame.image;
   if (ia.width() != ib.width() || ia.height() != ib.height())
-    throw Error(ErrorKind::Usage, "compare: the images are " + std::to_string(ia.width()) + "x" +
+    throw Error(ErrorKind::Size, "compare: the images are " + std::to_string(ia.width()) + "x" +
                                       std::to_string(ia.height()) + " and " + std::to_string(ib.width()) + "x" +
                                       std::to_string(ib.height()) + " (expected the same size)");
   if (alphas.empty()) throw Error(ErrorKind::Usage, "alphas: empty (expected thresholds in (0, 1])");

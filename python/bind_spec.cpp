@@ -30,7 +30,7 @@ void bind_errors(py::module_& m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const Error& e) {
-      const char* names[] = {"UsageError", "SpecError", "InputError", "OutputError", "InternalError"};
+      const char* names[] = {"UsageError", "SpecError", "InputError", "OutputError", "InternalError", "SizeError"};
       const py::object cls =
           py::module_::import("dvrdiff._errors").attr(names[static_cast<int>(e.kind())]);
       PyErr_SetObject(cls.ptr(), cls(e.what()).ptr());

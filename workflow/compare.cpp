@@ -423,7 +423,7 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
   for (const auto& [t, r] : pair_ptrs) {
     auto text = [&](const Loaded& l) { return std::to_string(size_of(l)[0]) + "x" + std::to_string(size_of(l)[1]); };
     if (size_of(*t) != size_of(*r))
-      throw Error(ErrorKind::Input, "the images differ in size: " + t->label + " (" + t->source + ") is " +
+      throw Error(ErrorKind::Size, "the images differ in size: " + t->label + " (" + t->source + ") is " +
                                         text(*t) + ", " + r->label + " (" + r->source + ") is " + text(*r));
   }
 

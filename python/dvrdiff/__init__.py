@@ -11,7 +11,7 @@ The library of the ``dvrdiff`` command from Python, with NumPy arrays in and out
 docs/python.md describes the whole API.
 """
 
-from ._errors import Error, UsageError, SpecError, InputError, OutputError, InternalError
+from ._errors import Error, UsageError, SpecError, InputError, OutputError, InternalError, SizeError
 from . import _core
 from ._core import Volume, Spec, Frame, Records, Comparison, Explanation
 from ._api import (spec, presets, load_volume, make_volume, render, compare, explain,
@@ -23,7 +23,7 @@ from . import _display
 __version__ = _core.__version__
 
 __all__ = [
-    "Error", "UsageError", "SpecError", "InputError", "OutputError", "InternalError",
+    "Error", "UsageError", "SpecError", "InputError", "OutputError", "InternalError", "SizeError",
     "Volume", "Spec", "Frame", "Records", "Comparison", "Explanation",
     "spec", "presets", "load_volume", "make_volume", "render", "compare", "explain",
     "load_frame", "frame_from_image", "read_records", "write_records", "read_png",

@@ -4,8 +4,8 @@ one-line message and the exit code the command line gives for it (docs/python.md
 
 class Error(Exception):
     """A problem dvrdiff can name. ``str(e)`` is the one-line message the command prints;
-    ``e.kind`` is ``"usage"``, ``"spec"``, ``"input"``, ``"output"`` or ``"internal"`` and
-    ``e.exit_code`` the exit code of the command line for it (2, 2, 3, 3, 4)."""
+    ``e.kind`` is ``"usage"``, ``"spec"``, ``"input"``, ``"output"``, ``"internal"`` or
+    ``"size"`` and ``e.exit_code`` the exit code of the command line for it (2, 2, 3, 3, 4, 5)."""
 
     kind = "internal"
     exit_code = 4
@@ -44,3 +44,11 @@ class InternalError(Error, RuntimeError):
 
     kind = "internal"
     exit_code = 4
+
+
+class SizeError(Error, ValueError):
+    """Two inputs that must have one size do not: images or sample records of different sizes
+    (the message names both)."""
+
+    kind = "size"
+    exit_code = 5

@@ -77,8 +77,9 @@ def test_image_level_only_and_bad_pairs():
     assert not c.has_data and c.metric("nsd_abs_0.95") is None
     with pytest.raises(dvrdiff.UsageError, match="no data-level metrics"):
         c.maps(0.95)
-    with pytest.raises(dvrdiff.UsageError, match="16x16 and 8x8"):
+    with pytest.raises(dvrdiff.SizeError, match="16x16 and 8x8") as e:
         dvrdiff.compare(a, dvrdiff.render(small("levoy", 8)))
+    assert e.value.exit_code == 5 and e.value.kind == "size" and isinstance(e.value, ValueError)
     with pytest.raises(dvrdiff.UsageError, match="pairing"):
         dvrdiff.compare(a, b, pairing="diagonal")
     with pytest.raises(dvrdiff.UsageError, match="alphas"):

@@ -13,6 +13,7 @@
 #include "io/deep_exr.hpp"
 #include "metrics/report_rays.hpp"
 #include "tests/support/process.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace dvrdiff {
 namespace {
@@ -27,17 +28,9 @@ const std::string kLow = " --alpha 0.5,0.75";
 
 // A fresh folder for one test, removed afterwards (the process id keeps runs apart).
 struct TempDir {
+  test::TempDir dir;  // tests/support/temp_dir.hpp
   fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() /
-             ("dvrdiff-compare-test-" + std::to_string(::getpid()) + "-" + name)) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
+  explicit TempDir(const std::string& name) : dir("dvrdiff-compare-test", name), path(dir.path()) {}
 };
 
 std::string read(const fs::path& p) {
@@ -197,7 +190,7 @@ TEST(Compare, UsageErrors) {
   EXPECT_EQ(run_command(kCli + " compare levoy 2>&1").code, 2);
   // Repeatable options take one value each, so inputs may follow them.
   const auto sizes = run_command(kCli + " compare --set-b image.width=16 --fail-above mae=1000 levoy levoy 2>&1");
-  EXPECT_EQ(sizes.code, 3) << "two sizes: the images differ in size";
+  EXPECT_EQ(sizes.code, 5) << "two sizes: the images differ in size";
   EXPECT_NE(sizes.out.find("the images differ in size: A (levoy) is 256x256, B (levoy) is 16x256"),
             std::string::npos)
       << sizes.out;

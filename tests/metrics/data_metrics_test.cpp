@@ -108,7 +108,14 @@ TEST(Pearson, ByHand) {
   // A spread below single-precision resolution counts as zero variance.
   const std::vector<double> noise{0.5, 0.5 + 1e-9, 0.5};
   EXPECT_FALSE(pearson(up, noise).has_value());
-  EXPECT_THROW(pearson(up, v), std::invalid_argument);
+  try {
+    pearson(up, v);
+    ADD_FAILURE() << "vectors of different sizes were taken";
+  } catch (const Error& e) {  // a Size error (exit 5), not an internal one
+    EXPECT_EQ(e.kind(), ErrorKind::Size);
+    EXPECT_EQ(exit_code(e.kind()), 5);
+    EXPECT_NE(std::string(e.what()).find("pearson: vectors of different sizes"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Registration, UnionOfBoundariesWithColoursHeld) {

@@ -83,7 +83,7 @@ TEST(ImageMetrics, SizesMustMatch) {
     compare_images(Image(2, 2), Image(2, 3));
     FAIL();
   } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::Input);
+    EXPECT_EQ(e.kind(), ErrorKind::Size);
     EXPECT_NE(std::string(e.what()).find("2x2 and 2x3"), std::string::npos);
   }
 }

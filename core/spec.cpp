@@ -189,6 +189,12 @@ void validate_preintegrated(const Spec& s) {
 
 }  // namespace
 
+void check_volume_rules(const Spec& s, const Volume& volume) {
+  if (s.reconstruction.geometry == GeometryRule::Regular && volume.grid() == GridKind::Rectilinear)
+    bad("reconstruction.geometry", "R",
+        "RL or auto: the volume's grid is rectilinear, its spacing varies along an axis");
+}
+
 void check_engine_rules(const Spec& s, Engine engine) {
   switch (engine) {
     case Engine::Raycast: return;

@@ -193,9 +193,21 @@ struct FootprintSpec {
   friend bool operator==(const FootprintSpec&, const FootprintSpec&) = default;
 };
 
+// reconstruction.geometry: the grid the spec asks of its volume (the paper's "grid
+// geometry", Table 2). A regular grid is a rectilinear one whose coordinates are evenly
+// spaced, so RL takes either; R refuses a volume with uneven spacing.
+enum class GeometryRule { Auto, Regular, Rectilinear };
+inline constexpr EnumEntry<GeometryRule> kGeometryRules[] = {
+    {GeometryRule::Auto, "auto", "the volume's own grid, regular or rectilinear"},
+    {GeometryRule::Regular, "R", "regular grid (origin and one spacing per axis); a rectilinear volume is refused",
+     "REGULAR"},
+    {GeometryRule::Rectilinear, "RL", "rectilinear grid (one coordinate array per axis); takes a regular one too",
+     "RECTILINEAR"},
+};
+
 // Table 2, reconstruction.
 struct ReconstructionSpec {
-  GridKind geometry = GridKind::Regular;  // must match the volume's grid
+  GeometryRule geometry = GeometryRule::Auto;  // checked against the volume (check_volume_rules)
   DataLocation data_location = DataLocation::Cell;
   Boundary boundary = Boundary::Clamp;  // reads outside the grid
   FilterSpec interpolation;
@@ -475,6 +487,9 @@ void validate(const Spec& spec);
 // Spec error naming the key. `engine`: the engine that is to render the spec (by default the
 // one it names).
 void check_engine_rules(const Spec& spec, Engine engine);
+// The rules a spec sets its volume: reconstruction.geometry R refuses a rectilinear volume.
+// Throws a Spec error naming the key and the volume's grid. render() and Renderer apply it.
+void check_volume_rules(const Spec& spec, const Volume& volume);
 inline void check_engine_rules(const Spec& spec) { check_engine_rules(spec, spec.algorithm.engine); }
 
 }  // namespace dvrdiff

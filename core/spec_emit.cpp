@@ -256,7 +256,7 @@ Json to_json(const Spec& s) {
   j["image"] = {{"width", s.image.width},
                 {"height", s.image.height},
                 {"supersampling", s.image.supersampling}};
-  j["reconstruction"] = {{"geometry", name_of<GridKind>(kGridKinds, r.geometry)},
+  j["reconstruction"] = {{"geometry", name_of<GeometryRule>(kGeometryRules, r.geometry)},
                          {"data_location", name_of<DataLocation>(kDataLocations, r.data_location)},
                          {"boundary", name_of<Boundary>(kBoundaries, r.boundary)},
                          {"interpolation", filter_json(r.interpolation)},

@@ -232,7 +232,7 @@ FootprintSpec read_footprint(const Json& j, const FootprintSpec& base) {
 ReconstructionSpec read_reconstruction(const Json& j, const ReconstructionSpec& base) {
   ObjectReader o(j, "reconstruction");
   ReconstructionSpec r = base;
-  r.geometry = o.enumeration<GridKind>(kGridKinds, "geometry", r.geometry);
+  r.geometry = o.enumeration<GeometryRule>(kGeometryRules, "geometry", r.geometry);
   r.data_location = o.enumeration<DataLocation>(kDataLocations, "data_location", r.data_location);
   r.boundary = o.enumeration<Boundary>(kBoundaries, "boundary", r.boundary);
   if (const Json* v = o.get("interpolation"))

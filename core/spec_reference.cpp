@@ -180,7 +180,8 @@ void image_keys(KeyList& l) {
 void reconstruction_keys(KeyList& l) {
   const std::string r = "reconstruction.";
   l.variant("", "{}");
-  l.enumeration(r + "geometry", kGridKinds, "grid geometry; must match the volume's grid");
+  l.enumeration(r + "geometry", kGeometryRules,
+                "grid geometry the spec asks of its volume; checked against the volume before a render");
   l.enumeration(r + "data_location", kDataLocations,
                 "the paper's data models: where the material of a sample sits");
   l.enumeration(r + "boundary", kBoundaries, "how reads outside the grid are answered");

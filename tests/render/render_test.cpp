@@ -1,9 +1,12 @@
 // The one render entry point dispatches on algorithm.engine and builds the spec's volume.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <vector>
 #include <cstring>
 
+#include "core/error.hpp"
 #include "core/presets.hpp"
 #include "data/generators.hpp"
 #include "raycast/raycaster.hpp"
@@ -15,6 +18,39 @@ namespace {
 
 Spec small(const std::string& preset) {
   return load_spec(preset, {"image.width=32", "image.height=32"});
+}
+
+// reconstruction.geometry: auto (the default) and RL take a rectilinear volume, R refuses it
+// with a Spec error naming the key, before anything is rendered; every value takes a
+// regular one.
+TEST(Render, GeometryIsCheckedAgainstTheVolume) {
+  const Volume regular = data::make_volume(small("levoy").scene.volume);
+  std::array<std::vector<double>, 3> coords;
+  for (int a = 0; a < 3; ++a)
+    for (std::int64_t i = 0; i < regular.dims()[std::size_t(a)]; ++i)
+      coords[std::size_t(a)].push_back(double(i) + (a == 2 ? 0.1 * double(i * i) : 0.0));  // z uneven
+  const Volume rectilinear = Volume::rectilinear(regular.dims(), regular.float_values(), coords);
+  ASSERT_EQ(rectilinear.grid(), GridKind::Rectilinear);
+  for (const char* preset : {"levoy", "coherent-projection"}) {
+    SCOPED_TRACE(preset);
+    Spec spec = small(preset);
+    EXPECT_EQ(spec.reconstruction.geometry, GeometryRule::Auto);
+    EXPECT_GT(render(spec, rectilinear).image.pixel_count(), 0u);
+    spec.reconstruction.geometry = GeometryRule::Rectilinear;
+    EXPECT_GT(render(spec, rectilinear).image.pixel_count(), 0u);
+    EXPECT_GT(render(spec, regular).image.pixel_count(), 0u);
+    spec.reconstruction.geometry = GeometryRule::Regular;
+    EXPECT_GT(render(spec, regular).image.pixel_count(), 0u);
+    try {
+      render(spec, rectilinear);
+      ADD_FAILURE() << "R rendered a rectilinear volume";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Spec);
+      EXPECT_EQ(std::string(e.what()),
+                "reconstruction.geometry: R (expected RL or auto: the volume's grid is rectilinear, its spacing "
+                "varies along an axis)");
+    }
+  }
 }
 
 TEST(Render, DispatchesToTheEngineTheSpecNames) {

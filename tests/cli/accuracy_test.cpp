@@ -12,6 +12,7 @@
 
 #include "workflow/accuracy.hpp"
 #include "tests/support/process.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace dvrdiff {
 namespace {
@@ -22,16 +23,9 @@ using test::run_command;
 const std::string kCli = DVRDIFF_CLI_PATH;
 
 struct TempDir {
+  test::TempDir dir;  // tests/support/temp_dir.hpp
   fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("dvrdiff-accuracy-test-" + std::to_string(::getpid()) + "-" + name)) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
+  explicit TempDir(const std::string& name) : dir("dvrdiff-accuracy-test", name), path(dir.path()) {}
   std::string file(const std::string& name, const std::string& text) const {
     std::ofstream(path / name) << text;
     std::string quoted = "'";  // appended, not "'" + ...: GCC 12's -Wrestrict false positive

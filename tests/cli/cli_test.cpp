@@ -15,6 +15,7 @@
 #include "data/nrrd.hpp"
 #include "io/exr.hpp"
 #include "tests/support/process.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 
@@ -35,15 +36,9 @@ dvrdiff::FileParams file_params(const std::string& path) {
 
 class Cli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("dvrdiff_cli_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   std::string path(const std::string& name) const { return (dir_ / name).string(); }
-  fs::path dir_;
+  dvrdiff::test::TempDir temp_{"dvrdiff-cli-test"};  // tests/support/temp_dir.hpp
+  fs::path dir_ = temp_.path();
 };
 
 TEST_F(Cli, VersionAndHelp) {

@@ -21,6 +21,7 @@
 #include "io/png.hpp"
 #include "render/render.hpp"
 #include "tests/support/process.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace dvrdiff {
 namespace {
@@ -31,16 +32,9 @@ using test::run_command;
 const std::string kCli = DVRDIFF_CLI_PATH;
 
 struct StudyDir {
+  test::TempDir dir;  // tests/support/temp_dir.hpp
   fs::path path;
-  explicit StudyDir(const std::string& name)
-      : path(fs::temp_directory_path() / ("dvrdiff-study-test-" + std::to_string(::getpid()) + "-" + name)) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~StudyDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
+  explicit StudyDir(const std::string& name) : dir("dvrdiff-study-test", name), path(dir.path()) {}
 };
 
 std::string read(const fs::path& p) {

@@ -16,6 +16,7 @@
 
 #include "core/atomic_file.hpp"
 #include "core/error.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace dvrdiff {
 namespace {
@@ -23,15 +24,8 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Folder {
-  fs::path path = fs::temp_directory_path() / ("dvrdiff-atomic-test-" + std::to_string(::getpid()));
-  Folder() {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~Folder() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
+  test::TempDir dir{"dvrdiff-atomic-test"};  // tests/support/temp_dir.hpp
+  fs::path path = dir.path();
   std::size_t entries() const {
     return std::size_t(std::distance(fs::directory_iterator(path), fs::directory_iterator()));
   }

@@ -2,7 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 #include "core/spec.hpp"
+#include "tests/support/enum_table_check.hpp"
 
 namespace dvrdiff {
 namespace {
@@ -41,20 +46,8 @@ TEST(EnumTable, EditDistance) {
   EXPECT_EQ(closest_match("zzzz", {"reconstruction", "classification"}), "");
 }
 
-// Every table row: its name parses back to its value, and names are unique.
-template <class E>
-void check_table(std::span<const EnumEntry<E>> table) {
-  for (const auto& e : table) {
-    EXPECT_EQ(parse_enum(table, e.name, "k"), e.value) << e.name;
-    if (!e.alias.empty()) {
-      EXPECT_EQ(parse_enum(table, e.alias, "k"), e.value) << e.alias;
-    }
-    EXPECT_FALSE(e.description.empty()) << e.name;
-    EXPECT_EQ(enum_name(table, e.value), e.name);
-  }
-}
-
 TEST(EnumTable, EveryRowRoundTrips) {
+  using test::check_table;
   check_table<Projection>(kProjections);
   check_table<OpticalModel>(kOpticalModels);
   check_table<DataLocation>(kDataLocations);
@@ -74,6 +67,26 @@ TEST(EnumTable, EveryRowRoundTrips) {
   check_table<Engine>(kEngines);
   check_table<ScalarType>(kScalarTypes);
   check_table<Generator>(kGenerators);
+  check_table<CellFaces>(kCellFaces);
+  check_table<FirstSlice>(kFirstSlices);
+  check_table<RegularOrigin>(kRegularOrigins);
+  check_table<SliceOrientation>(kSliceOrientations);
+  check_table<ScalingTarget>(kScalingTargets);
+  check_table<SurfaceCombine>(kSurfaceCombines);
+  check_table<GradientUnits>(kGradientUnits);
+  check_table<LightingModel>(kLightingModels);
+  check_table<ViewUnits>(kViewUnits);
+  check_table<VolpackMode>(kVolpackModes);
+  check_table<GeometryRule>(kGeometryRules);
+  check_table<VolumeFormat>(kVolumeFormats);
+  check_table<Endian>(kEndians);
+  check_table<Lattice>(kLattices);
+  check_table<RampAxis>(kRampAxes);
+  check_table<CheckerRule>(kCheckerRules);
+  check_table<Boundary>(kBoundaries);
+  check_table<GridKind>(kGridKinds);
+  // (The tables of other modules are checked in their own tests: kEmptySpaceMethods and
+  // kBoxMerges in tests/raycast, kNrrdEncodings in tests/data, kReportForms in tests/metrics.)
 }
 
 }  // namespace

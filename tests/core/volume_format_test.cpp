@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "core/volume_spec.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace dvrdiff {
 namespace {
@@ -15,16 +16,6 @@ namespace fs = std::filesystem;
 
 class VolumeFormatFiles : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("dvrdiff-volume-format-" + std::to_string(::getpid()) + "-" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(dir_, ignored);
-  }
   std::string file(const std::string& name, const std::string& bytes) const {
     const fs::path path = dir_ / name;
     std::ofstream(path, std::ios::binary) << bytes;
@@ -35,7 +26,8 @@ class VolumeFormatFiles : public ::testing::Test {
     p.path = path;
     return p;
   }
-  fs::path dir_;
+  dvrdiff::test::TempDir temp_{"dvrdiff-volume-format"};  // tests/support/temp_dir.hpp
+  fs::path dir_ = temp_.path();
 };
 
 std::string nifti1(const char* magic) {

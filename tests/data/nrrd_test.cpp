@@ -14,6 +14,7 @@
 
 #include "data/volume_file.hpp"
 #include "tests/data/test_util.hpp"
+#include "tests/support/enum_table_check.hpp"
 
 namespace dvrdiff::data {
 namespace {
@@ -358,6 +359,8 @@ TEST(Nrrd, ParamsOverrideSpacingAndOrigin) {
   EXPECT_EQ(error_of([&] { read_volume(p); }, ErrorKind::Spec),
             "scene.volume.spacing: 0 on axis 1 (expected a finite value > 0)");
 }
+
+TEST(Nrrd, EncodingTableRoundTrips) { dvrdiff::test::check_table<NrrdEncoding>(kNrrdEncodings); }
 
 }  // namespace
 }  // namespace dvrdiff::data

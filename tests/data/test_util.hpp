@@ -14,30 +14,14 @@
 
 #include "core/error.hpp"
 #include "core/volume.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace dvrdiff::data::testing {
 
-class TempDir {
+// A fresh directory per test (tests/support/temp_dir.hpp).
+class TempDir : public dvrdiff::test::TempDir {
  public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = "dvrdiff-data-" + std::to_string(::getpid()) + "-" +
-                       std::to_string(counter++) + "-" + (info ? info->name() : "x");
-    for (char& c : name)
-      if (c == '/') c = '_';
-    path_ = std::filesystem::temp_directory_path() / name;
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
+  TempDir() : dvrdiff::test::TempDir("dvrdiff-data") {}
 };
 
 inline void write_bytes(const std::filesystem::path& path, const std::string& bytes) {

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/support/process.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace dvrdiff {
 namespace {
@@ -53,8 +54,8 @@ TEST(ExplainCli, JsonHasEachMetricWithItsGroupsAndTheRenders) {
 }
 
 TEST(ExplainCli, OutputFolderHasTheJsonTheTextAndThePictures) {
-  const fs::path dir = fs::temp_directory_path() / ("dvrdiff-explain-test-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const test::TempDir temp("dvrdiff-explain-test");  // tests/support/temp_dir.hpp
+  const fs::path dir = temp / "out";  // explain -o makes it
   const auto r = run_command(kPair + " --metric grey.mae -o " + dir.string());
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* f : {"explain.json", "explain.txt", "explain.html", "A.png", "B.png", "path-1.png", ".dvrdiff-output"})
@@ -106,8 +107,8 @@ namespace {
 // (a checkerboard of 0 .. 100: the transfer function's 0 .. 255 onto it), and A as rendered
 // carries the fitted spec; a bad mode is exit 2.
 TEST(ExplainCli, FitTfFitsBothInputs) {
-  const fs::path dir = fs::temp_directory_path() / ("dvrdiff-explain-fit-" + std::to_string(::getpid()));
-  fs::remove_all(dir);
+  const test::TempDir temp("dvrdiff-explain-fit");  // tests/support/temp_dir.hpp
+  const fs::path dir = temp / "out";  // explain -o makes it
   const std::string cmd = kCli + " explain levoy levoy --set-b pipeline_order=DATA --set scene.volume.high=100" +
                           " --set image.width=16 --set image.height=16 --metric grey.mae";
   const auto r = run_command(cmd + " --fit-tf range -o " + dir.string() + " 2>&1");

@@ -16,41 +16,14 @@
 
 #include "core/error.hpp"
 #include "core/image.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace dvrdiff::io::test {
 
-// A fresh directory under the system temp dir, removed with everything in it.
-class ScratchDir {
+// A fresh directory per test (tests/support/temp_dir.hpp).
+class ScratchDir : public dvrdiff::test::TempDir {
  public:
-  ScratchDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = std::string("dvrdiff-io-") + std::to_string(::getpid()) + "-" +
-                       info->test_suite_name() + "-" + info->name();
-    path_ = std::filesystem::temp_directory_path() / name;
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    std::filesystem::remove_all(path_, ignored);
-  }
-  ScratchDir(const ScratchDir&) = delete;
-  ScratchDir& operator=(const ScratchDir&) = delete;
-
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-  const std::filesystem::path& path() const { return path_; }
-
-  // Names of the entries (files and directories) directly inside.
-  std::vector<std::string> listing() const {
-    std::vector<std::string> names;
-    for (const auto& e : std::filesystem::directory_iterator(path_))
-      names.push_back(e.path().filename().string());
-    std::sort(names.begin(), names.end());
-    return names;
-  }
-
- private:
-  std::filesystem::path path_;
+  ScratchDir() : TempDir("dvrdiff-io") {}
 };
 
 // Floats that a lossy or converting path would change: -0.0, denormals, huge values,

@@ -14,6 +14,7 @@
 #include "metrics/colormap.hpp"
 #include "metrics/report.hpp"
 #include "metrics/report_rays.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace dvrdiff::metrics {
 namespace {
@@ -139,7 +140,8 @@ struct BandFixture {
   SampleRecords ra, rb;
   ReportInput ia, ib;
   PairResult pair;
-  fs::path dir = fs::temp_directory_path() / ("dvrdiff-rays-test-" + std::to_string(::getpid()));
+  test::TempDir temp{"dvrdiff-rays-test"};  // tests/support/temp_dir.hpp
+  fs::path dir = temp.path();
   BandFixture() {
     std::vector<std::vector<SampleRecord>> lists(3 * 40);
     lists[1] = overlapping(100);
@@ -155,8 +157,6 @@ struct BandFixture {
     DataMetricsOptions o;
     o.alphas = {0.5};
     pair.data = compare_records(ra, rb, o);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
     write_rgb_png(RgbImage(3, 40, {10, 20, 30}), dir / "A.png");
     pair.figures.push_back({"renderings", "A", dir / "A.png", {}});
     pair.figures.push_back({"maps", "NSD", dir / "A.png", dir / "A.png"});

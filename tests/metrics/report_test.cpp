@@ -11,6 +11,8 @@
 #include "core/error.hpp"
 #include "metrics/colormap.hpp"
 #include "metrics/report.hpp"
+#include "tests/support/temp_dir.hpp"
+#include "tests/support/enum_table_check.hpp"
 
 namespace dvrdiff::metrics {
 namespace {
@@ -194,8 +196,8 @@ TEST(Meaning, HtmlShowsTheBoxAtTheTopOfThePair) {
   Fixture f;
   f.ia.spec_json = spec_text("emission_absorption", "NAS", "INTEG", "AS", kPower);
   f.ib.spec_json = spec_text("emission_absorption", "AS", "INTEG", "AS", kPower);
-  const auto dir = std::filesystem::temp_directory_path() / ("dvrdiff-meaning-test-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const test::TempDir temp("dvrdiff-meaning-test");  // tests/support/temp_dir.hpp
+  const auto dir = temp.path();
   ReportOptions o;
   o.alphas = {0.9, 0.95};
   write_report(dir / "r.html", {f.ia, f.ib}, {f.pair}, o);
@@ -268,8 +270,8 @@ TEST(NoneReached, OneLineWithTheCountsAndTheLargestOpacity) {
   EXPECT_EQ(as[1]["none_reached_reason"], none_reached_reason(ab, ab.data.alphas[1]));
   EXPECT_EQ(as[1]["reached_both"], 0);
 
-  const auto dir = std::filesystem::temp_directory_path() / ("dvrdiff-none-reached-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const test::TempDir temp("dvrdiff-none-reached");  // tests/support/temp_dir.hpp
+  const auto dir = temp.path();
   ReportOptions o;
   o.alphas = opts.alphas;
   write_report(dir / "r.html", {ia, ib}, {ab}, o);
@@ -290,8 +292,8 @@ TEST(NoneReached, OneLineWithTheCountsAndTheLargestOpacity) {
 
 TEST(Html, SelfContainedWithFiguresAndRayData) {
   Fixture f;
-  const auto dir = std::filesystem::temp_directory_path() / ("dvrdiff-report-test-" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
+  const test::TempDir temp("dvrdiff-report-test");  // tests/support/temp_dir.hpp
+  const auto dir = temp.path();
   const RgbImage pic(2, 1, {10, 20, 30});
   write_rgb_png(pic, dir / "a.png");
   f.pair.figures.push_back({"renderings", "A", dir / "a.png", {}});
@@ -320,6 +322,8 @@ TEST(Html, SelfContainedWithFiguresAndRayData) {
   EXPECT_FALSE(std::filesystem::exists(dir / "r2.html")) << "nothing partial";
   std::filesystem::remove_all(dir);
 }
+
+TEST(Report, FormTableRoundTrips) { dvrdiff::test::check_table<ReportForm>(kReportForms); }
 
 }  // namespace
 }  // namespace dvrdiff::metrics

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "tests/support/enum_table_check.hpp"
 
 namespace dvrdiff::raycast {
 namespace {
@@ -443,6 +444,11 @@ TEST(EmptySpace, Errors) {
     EXPECT_EQ(e.kind(), ErrorKind::Internal);
     EXPECT_NE(std::string(e.what()).find("embree"), std::string::npos) << e.what();
   }
+}
+
+TEST(EmptySpace, EnumTablesRoundTrip) {
+  dvrdiff::test::check_table<EmptySpaceMethod>(kEmptySpaceMethods);
+  dvrdiff::test::check_table<BoxMerge>(kBoxMerges);
 }
 
 }  // namespace

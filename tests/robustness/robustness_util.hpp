@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "tests/support/process.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace dvrdiff::robustness {
 
@@ -30,22 +31,14 @@ namespace fs = std::filesystem;
 
 class Scratch {
  public:
-  Scratch() {
-    static std::atomic<int> counter{0};
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    std::string name = "dvrdiff-robustness-" + std::to_string(::getpid()) + "-" +
-                       std::to_string(counter++) + "-" + (info ? info->name() : "x");
-    for (char& c : name)
-      if (c == '/') c = '_';
-    root_ = fs::temp_directory_path() / name;
+  Scratch() : root_(dir_.path()) {
     fs::create_directories(root_ / "in");
     fs::create_directories(root_ / "out");
     fs::create_directories(root_ / "log");
   }
-  ~Scratch() {
+  ~Scratch() {  // a test may have made out/ read-only; dir_ then removes everything
     std::error_code ignored;
     fs::permissions(root_ / "out", fs::perms::owner_all, fs::perm_options::add, ignored);
-    fs::remove_all(root_, ignored);
   }
   // Input files the test makes.
   std::string in(const std::string& name) const { return (root_ / "in" / name).string(); }
@@ -66,6 +59,7 @@ class Scratch {
   }
 
  private:
+  dvrdiff::test::TempDir dir_{"dvrdiff-robustness"};  // tests/support/temp_dir.hpp
   fs::path root_;
 };
 

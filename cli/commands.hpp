@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -27,6 +28,14 @@ void add_study_accuracy_command(CLI::App& study, Command& chosen);
 
 // Text of the exit-code table, shown in --help.
 std::string exit_code_help();
+
+// Set when this process was started by a parallel launcher as one of several processes
+// (mpirun, mpiexec or srun -n N): the variable that says so and the number of processes.
+struct ParallelLaunch {
+  std::string variable;
+  long size = 1;
+};
+std::optional<ParallelLaunch> parallel_launch();
 
 // Ends `command`'s --help with real examples (one command line each) above the exit codes.
 void set_examples(CLI::App* command, std::initializer_list<std::string> examples);

@@ -38,6 +38,14 @@ int main(int argc, char** argv) {
     return static_cast<int>(ExitCode::UsageOrSpec);
   }
   const std::string prefix = "dvrdiff " + chosen.name + ": ";
+  // Started by mpirun or srun as one of several processes: without MPI support every one of
+  // them would run the whole command and write the same outputs. Refuse before doing anything.
+  if (const auto many = cli::parallel_launch()) {
+    std::cerr << prefix << "started as one of " << many->size << " processes (" << many->variable << "=" << many->size
+              << "), but this build has no MPI support: each process would run the whole command and write the "
+                 "same outputs (expected one process: run it without mpirun or srun, or with -n 1)\n";
+    return static_cast<int>(ExitCode::UsageOrSpec);
+  }
   try {
     return chosen.run ? chosen.run() : static_cast<int>(ExitCode::UsageOrSpec);
   } catch (const Error& e) {

@@ -214,6 +214,15 @@ class Splatter {
     it.source = id < std::size_t(kNoSource) ? std::uint32_t(id) : kNoSource;
   }
 
+  // The pixels of the splat's bounding box inside the tile [x0, x1) x [y0, y1); false when
+  // there are none.
+  static bool box_in_tile(const footprints::SplatShape& s, int x0, int y0, int x1, int y1, Span& xs,
+                          Span& ys) noexcept {
+    xs = pixel_span(s.x - s.half_width, s.x + s.half_width, x0, x1 - 1);
+    ys = pixel_span(s.y - s.half_height, s.y + s.half_height, y0, y1 - 1);
+    return !xs.empty() && !ys.empty();
+  }
+
   // The pixels of the row at offset dy inside the ellipse r^2 < R^2 (m00 dx^2 + 2 m01 dy dx +
   // m11 dy^2 < R^2), within xs; empty when the row misses it.
   Span ellipse_row(const footprints::SplatShape& s, double m00, double m01, double m11, double dy,
@@ -240,9 +249,8 @@ class Splatter {
         tile.current_sheet = it.sheet;
       }
       const auto& s = it.shape;
-      const Span xs = pixel_span(s.x - s.half_width, s.x + s.half_width, x0, x1 - 1);
-      const Span ys = pixel_span(s.y - s.half_height, s.y + s.half_height, y0, y1 - 1);
-      if (xs.empty() || ys.empty()) continue;
+      Span xs, ys;
+      if (!box_in_tile(s, x0, y0, x1, y1, xs, ys)) continue;
       const SplatRule rule(rule_, it.m);
       const SheetTerms terms = sheets_ ? sheet_terms(it.m) : SheetTerms{};
       const double m00 = s.form[0][0], m01 = 0.5 * (s.form[0][1] + s.form[1][0]), m11 = s.form[1][1];
@@ -301,9 +309,8 @@ class Splatter {
       if (tile.done) break;
       const VoxelItem& it = items[q];
       const auto& s = it.shape;
-      const Span xs = pixel_span(s.x - s.half_width, s.x + s.half_width, x0, x1 - 1);
-      const Span ys = pixel_span(s.y - s.half_height, s.y + s.half_height, y0, y1 - 1);
-      if (xs.empty() || ys.empty()) continue;
+      Span xs, ys;
+      if (!box_in_tile(s, x0, y0, x1, y1, xs, ys)) continue;
       // SplatRule's per-material terms.
       const double a = std::clamp(double(it.m.a), 0.0, 1.0);
       const double log_keep = Power && a > 0.0 && a < 1.0 ? std::log1p(-a) : 0.0;
@@ -377,9 +384,8 @@ class Splatter {
       if (tile.done) break;
       const VoxelItem& it = items[q];
       const auto& s = it.shape;
-      const Span xs = pixel_span(s.x - s.half_width, s.x + s.half_width, x0, x1 - 1);
-      const Span ys = pixel_span(s.y - s.half_height, s.y + s.half_height, y0, y1 - 1);
-      if (xs.empty() || ys.empty()) continue;
+      Span xs, ys;
+      if (!box_in_tile(s, x0, y0, x1, y1, xs, ys)) continue;
       lanes::SplatTerms terms;
       terms.a = std::clamp(double(it.m.a), 0.0, 1.0);
       terms.log_keep = power_ && terms.a > 0.0 && terms.a < 1.0 ? std::log1p(-terms.a) : 0.0;

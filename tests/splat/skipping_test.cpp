@@ -225,7 +225,8 @@ TEST(SplatSkipping, GaussianSplattingChangesNoPixelAndNoRecord) {
 
 // Without records, composite-every-splat runs its per-pixel loop in SIMD lanes
 // (splat/every_splat_lanes.hpp). Each lane count (1 and 2 for the x86-64 baseline, 4 with
-// AVX2 where the CPU has it) gives the general loop's image, bit for bit, and its counters.
+// AVX2 where the CPU has it, else 4 of the baseline) gives the general loop's image, bit for
+// bit, and its counters.
 TEST(SplatSkipping, EverySplatLanesGiveTheGeneralLoopsImage) {
   const bool avx2 = lanes::avx2_available();
   int checked = 0;
@@ -236,7 +237,7 @@ TEST(SplatSkipping, EverySplatLanesGiveTheGeneralLoopsImage) {
       options.threads = 2;
       const Frame without = detail::render_without_skipping(v.spec, d.volume, options);
       ASSERT_EQ(without.stats.kernel, "general");
-      for (int count : {1, 2, 4, 0}) {
+      for (int count : {1, 2, 4}) {
         options.simd_lanes = count;
         const Frame with = render(v.spec, d.volume, options);
         const std::string what = d.name + " " + v.name + " lanes " + std::to_string(count) + " " + with.stats.kernel;
@@ -244,15 +245,18 @@ TEST(SplatSkipping, EverySplatLanesGiveTheGeneralLoopsImage) {
           EXPECT_EQ(with.stats.kernel, "general") << what;  // not a variant the lanes apply to
           break;
         }
-        const int ran = count == 0 ? (avx2 ? 4 : 2) : count;
-        const std::string isa = ran == 4 && avx2 ? "avx2" : "baseline";
-        EXPECT_NE(with.stats.kernel.find("/lanes" + std::to_string(ran) + "_" + isa), std::string::npos) << what;
+        const std::string isa = count == 4 && avx2 ? "avx2" : "baseline";
+        EXPECT_NE(with.stats.kernel.find("/lanes" + std::to_string(count) + "_" + isa), std::string::npos) << what;
         EXPECT_TRUE(same_bits(with.image, without.image)) << what;
         EXPECT_EQ(with.stats.intervals_composited, without.stats.intervals_composited) << what;
-        if (count == 0) ++checked;
+        if (count == 4) ++checked;
       }
     }
   EXPECT_EQ(checked, 2 * 19);  // the variants the typed loop applies to, on both volumes
+  // The default (0) is the widest: 4 AVX2 lanes where the CPU has them, else 2.
+  const lanes::Choice widest = lanes::choose(0, false, true, true);
+  EXPECT_EQ(widest.lanes, avx2 ? 4 : 2);
+  EXPECT_EQ(widest.isa, avx2 ? "avx2" : "baseline");
 }
 
 TEST(SplatSkipping, CoherentProjectionChangesNoPixelAndNoRecord) {

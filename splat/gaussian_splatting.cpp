@@ -364,6 +364,79 @@ class Splatter {
     tile.stats.intervals_composited += composited;
   }
 
+  // splat_tile's sheet-buffer path without records, typed on the projection: the same
+  // arithmetic in the same order (SplatShape::r2 with the row's term taken once, the length
+  // not divided by a unit length of 1, add_to_sheet inlined), without the frame-constant
+  // tests per pixel, so the sheets, the image and the counters are bit-identical to
+  // splat_tile's (tests/splat/skipping_test.cpp). Only with skipping on, where no voxel is
+  // empty.
+  template <bool Perspective>
+  void splat_tile_sheets(std::size_t t, TileState& tile, const std::vector<VoxelItem>& items,
+                         const std::vector<std::uint32_t>& bin) const {
+    const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
+    const int x1 = std::min(x0 + kTile, grid_.width), y1 = std::min(y0 + kTile, grid_.height), tw = x1 - x0;
+    if (tile.pixels.empty()) {
+      compositor_.make_pixels(tile.pixels, x0, y0, x1, y1);
+      tile.sheet.resize(tile.pixels.size());
+    }
+    const double cull = compositor_.cull_threshold(), radius2 = radius2_, unit = rule_.unit;
+    const bool unit_one = unit == 1.0;
+    for (std::uint32_t q : bin) {
+      if (tile.done) break;
+      const VoxelItem& it = items[q];
+      if (it.sheet != tile.current_sheet) {
+        resolve_sheet(tile);
+        tile.current_sheet = it.sheet;
+      }
+      const auto& s = it.shape;
+      Span xs, ys;
+      if (!box_in_tile(s, x0, y0, x1, y1, xs, ys) || it.empty) continue;
+      const SheetTerms terms = sheet_terms(it.m);
+      const double cr = it.m.r, cg = it.m.g, cb = it.m.b, scalar = double(it.scalar);
+      const double m00 = s.form[0][0], m01 = 0.5 * (s.form[0][1] + s.form[1][0]), m11 = s.form[1][1];
+      const double cross = s.form[0][1] + s.form[1][0];
+      Pixel* const pixels = tile.pixels.data();
+      SheetPixel* const sheet = tile.sheet.data();
+      for (int y = ys.lo; y <= ys.hi; ++y) {
+        const double dy = y + 0.5 - s.y;
+        const Span row = ellipse_row(s, m00, m01, m11, dy, xs);
+        if (row.empty()) continue;
+        const double row_term = m11 * dy * dy;
+        const std::size_t line = std::size_t(y - y0) * std::size_t(tw);
+        for (int x = row.lo; x <= row.hi; ++x) {
+          const std::size_t p = line + std::size_t(x - x0);
+          if (pixels[p].a >= cull) continue;
+          const double dx = x + 0.5 - s.x;
+          const double r2 = m00 * dx * dx + cross * dx * dy + row_term;
+          if (!(r2 < radius2)) continue;
+          double length = s.scale * table_.lookup_r2(r2);
+          if constexpr (Perspective)
+            length *= s.ray_norm * inverse_ray_norm_[std::size_t(y) * std::size_t(grid_.width) + std::size_t(x)];
+          if (!(length > 0)) continue;
+          // add_to_sheet()
+          SheetPixel& sp = sheet[p];
+          if (!sp.touched) {
+            sp.touched = true;
+            tile.touched.push_back(std::uint32_t(p));
+          }
+          const double ratio = unit_one ? length : length / unit;  // x / 1 is x
+          if (terms.opaque) {
+            sp.opaque += ratio;
+            sp.co[0] += cr * ratio, sp.co[1] += cg * ratio, sp.co[2] += cb * ratio;
+          } else {
+            sp.w += terms.tau * ratio;
+            const double colour = terms.colour * ratio;
+            sp.cw[0] += cr * colour, sp.cw[1] += cg * colour, sp.cw[2] += cb * colour;
+          }
+          sp.length += length;
+          sp.scalar += length * scalar;
+          sp.alpha_raw += length * terms.a;
+          if (length > sp.best) sp.best = length, sp.source = it.source;
+        }
+      }
+    }
+  }
+
   // splat_tile_typed without records, the pixels of each footprint row in SIMD lanes
   // (splat/every_splat_lanes.hpp): the same bits, with the tile's colour and opacity kept
   // in planes until the frame is done (planes_to_pixels).
@@ -429,6 +502,12 @@ class Splatter {
     loop_name_ = "general";
     const bool integ = rule_.integration == ColorIntegration::Integrated &&
                        (rule_.correction == OpacityCorrection::Power || rule_.correction == OpacityCorrection::Exponential);
+    if (skip_ && sheets_ && !compositor_.recording()) {
+      const bool perspective = !inverse_ray_norm_.empty();
+      tile_loop_ = perspective ? &Splatter::splat_tile_sheets<true> : &Splatter::splat_tile_sheets<false>;
+      loop_name_ = std::string("sheets/") + (perspective ? "perspective" : "parallel");
+      return;
+    }
     if (!skip_ || sheets_ || !integ || !compositor_.plain_over()) return;
     const bool perspective = !inverse_ray_norm_.empty(), records = compositor_.recording();
     const bool associated = rule_.colors_associated;

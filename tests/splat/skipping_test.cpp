@@ -223,13 +223,14 @@ TEST(SplatSkipping, GaussianSplattingChangesNoPixelAndNoRecord) {
   EXPECT_EQ(typed, 2 * 19);  // the variants it applies to
 }
 
-// Without records, composite-every-splat runs its per-pixel loop in SIMD lanes
+// Without records, composite-every-splat runs its per-pixel loop in SIMD lanes, and the
+// sheet-buffer variants a typed loop of their own.
 // (splat/every_splat_lanes.hpp). Each lane count (1 and 2 for the x86-64 baseline, 4 with
 // AVX2 where the CPU has it, else 4 of the baseline) gives the general loop's image, bit for
 // bit, and its counters.
-TEST(SplatSkipping, EverySplatLanesGiveTheGeneralLoopsImage) {
+TEST(SplatSkipping, TypedLoopsWithoutRecordsGiveTheGeneralLoopsImage) {
   const bool avx2 = lanes::avx2_available();
-  int checked = 0;
+  int checked = 0, sheets = 0;
   for (const Data& d : volumes())
     for (Variant& v : variants("splatting")) {
       transfer_function(v.spec, d);
@@ -242,7 +243,17 @@ TEST(SplatSkipping, EverySplatLanesGiveTheGeneralLoopsImage) {
         const Frame with = render(v.spec, d.volume, options);
         const std::string what = d.name + " " + v.name + " lanes " + std::to_string(count) + " " + with.stats.kernel;
         if (with.stats.kernel.find("/lanes") == std::string::npos) {
-          EXPECT_EQ(with.stats.kernel, "general") << what;  // not a variant the lanes apply to
+          // Not a variant the lanes apply to: the general loop, or the typed sheet-buffer loop,
+          // which must give the general loop's image too.
+          if (v.spec.reconstruction.footprint.sheet_buffer) {
+            const bool perspective = v.spec.view.projection == Projection::Perspective;
+            EXPECT_EQ(with.stats.kernel, perspective ? "sheets/perspective" : "sheets/parallel") << what;
+            EXPECT_TRUE(same_bits(with.image, without.image)) << what;
+            EXPECT_EQ(with.stats.intervals_composited, without.stats.intervals_composited) << what;
+            ++sheets;
+          } else {
+            EXPECT_EQ(with.stats.kernel, "general") << what;
+          }
           break;
         }
         const std::string isa = count == 4 && avx2 ? "avx2" : "baseline";
@@ -253,6 +264,21 @@ TEST(SplatSkipping, EverySplatLanesGiveTheGeneralLoopsImage) {
       }
     }
   EXPECT_EQ(checked, 2 * 19);  // the variants the typed loop applies to, on both volumes
+  EXPECT_GT(sheets, 0);        // and the sheet-buffer variants
+  // The sheet-buffer loop under a perspective view.
+  for (const Data& d : volumes()) {
+    Spec s = base("splatting");
+    s.reconstruction.footprint.sheet_buffer = true;
+    s.classification.color_domain = ColorDomain::NonAssociative;
+    s.view.projection = Projection::Perspective;
+    s.view.eye = {1.6, 1.2, 2.9};
+    transfer_function(s, d);
+    const Frame without = detail::render_without_skipping(s, d.volume, {});
+    const Frame with = render(s, d.volume, {});
+    EXPECT_EQ(with.stats.kernel, "sheets/perspective") << d.name;
+    EXPECT_TRUE(same_bits(with.image, without.image)) << d.name;
+    EXPECT_EQ(with.stats.intervals_composited, without.stats.intervals_composited) << d.name;
+  }
   // The default (0) is the widest: 4 AVX2 lanes where the CPU has them, else 2.
   const lanes::Choice widest = lanes::choose(0, false, true, true);
   EXPECT_EQ(widest.lanes, avx2 ? 4 : 2);

@@ -72,15 +72,17 @@ def _as_spec(s):
 
 
 def render(spec_or_source, volume=None, *, records=False, records_alpha=1.0, threads=0,
-           max_record_bytes=0):
+           max_record_bytes=0, simd_lanes=0):
     """Renders a spec (or a preset name, spec file or dict) over ``volume`` (a Volume; None:
     the spec's own scene.volume). ``records=True`` keeps the sample records, up to the pixel's
-    accumulated opacity ``records_alpha`` (1: every record). The result is bit-identical for
-    any ``threads``. The GIL is released while rendering."""
+    accumulated opacity ``records_alpha`` (1: every record). ``simd_lanes`` (0: the widest this
+    CPU runs; 1, 2 or 4) chooses the SIMD lanes of the kernels that have them. The result is
+    bit-identical for any ``threads`` and any ``simd_lanes``. The GIL is released while
+    rendering."""
     s = _as_spec(spec_or_source)
     source = spec_or_source if isinstance(spec_or_source, str) else (s.preset or "spec")
     return _core._render(s, volume, records, float(records_alpha), int(threads),
-                         int(max_record_bytes), source)
+                         int(max_record_bytes), source, int(simd_lanes))
 
 
 def compare(a, b, alphas=(0.75, 0.95), *, pairing="auto", corr="", volume=None, threads=0,

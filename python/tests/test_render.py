@@ -59,6 +59,18 @@ def test_threads_never_change_a_bit():
     assert a.records == b.records
 
 
+def test_simd_lanes_never_change_a_bit():
+    s = small("splatting", 40, **{"classification.color_domain": "NAS"})
+    frames = [dvrdiff.render(s, simd_lanes=n) for n in (0, 1, 2, 4)]
+    assert frames[1].stats["kernel"].endswith("/lanes1_baseline")
+    assert frames[2].stats["kernel"].endswith("/lanes2_baseline")
+    assert "/lanes4_" in frames[3].stats["kernel"]
+    for f in frames[1:]:
+        assert f.image.tobytes() == frames[0].image.tobytes()
+    with pytest.raises(dvrdiff.UsageError, match="simd_lanes: 3"):
+        dvrdiff.render(s, simd_lanes=3)
+
+
 def test_records_alpha_cuts_each_pixel_after_the_crossing():
     s = small("levoy", 32, **{"reconstruction.termination": 1.0})
     full = dvrdiff.render(s, records=True)

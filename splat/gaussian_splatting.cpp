@@ -214,6 +214,54 @@ class Splatter {
     it.source = id < std::size_t(kNoSource) ? std::uint32_t(id) : kNoSource;
   }
 
+  // Tile t's pixels: [x0, x1) x [y0, y1), tw = x1 - x0 wide.
+  struct TileBox {
+    int x0, y0, x1, y1, tw;
+  };
+  TileBox tile_box(std::size_t t) const noexcept {
+    const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
+    const int x1 = std::min(x0 + kTile, grid_.width), y1 = std::min(y0 + kTile, grid_.height);
+    return {x0, y0, x1, y1, x1 - x0};
+  }
+
+  // Tile t's box, its pixels made on first use (and its sheet buffer with `sheet`).
+  TileBox begin_tile(std::size_t t, TileState& tile, bool sheet) const {
+    const TileBox box = tile_box(t);
+    if (tile.pixels.empty()) {
+      compositor_.make_pixels(tile.pixels, box.x0, box.y0, box.x1, box.y1);
+      if (sheet) tile.sheet.resize(tile.pixels.size());
+    }
+    return box;
+  }
+
+  // visit(item, xs, ys) for each splat of the bin whose box reaches the tile's pixels (xs, ys:
+  // that part of the box), in the bin's order, until the tile is done.
+  template <class Visit>
+  [[gnu::always_inline]] static void each_splat(const TileState& tile, const TileBox& b,
+                                                const std::vector<VoxelItem>& items,
+                                                const std::vector<std::uint32_t>& bin, Visit&& visit) {
+    for (std::uint32_t q : bin) {
+      if (tile.done) return;
+      const VoxelItem& it = items[q];
+      Span xs, ys;
+      if (box_in_tile(it.shape, b.x0, b.y0, b.x1, b.y1, xs, ys)) visit(it, xs, ys);
+    }
+  }
+
+  // The typed loops' footprint at pixel (x, y) of a row: splat_tile's r^2 (SplatShape::r2
+  // with the row's term taken once) and length of material, 0 outside the kernel's support.
+  template <bool Perspective>
+  [[gnu::always_inline]] double row_length(const footprints::SplatShape& s, double m00, double cross, double dy,
+                                           double row_term, int x, int y, double& r2) const noexcept {
+    const double dx = x + 0.5 - s.x;
+    r2 = m00 * dx * dx + cross * dx * dy + row_term;
+    if (!(r2 < radius2_)) return 0.0;
+    double length = s.scale * table_.lookup_r2(r2);
+    if constexpr (Perspective)
+      length *= s.ray_norm * inverse_ray_norm_[std::size_t(y) * std::size_t(grid_.width) + std::size_t(x)];
+    return length;
+  }
+
   // The pixels of the splat's bounding box inside the tile [x0, x1) x [y0, y1); false when
   // there are none.
   static bool box_in_tile(const footprints::SplatShape& s, int x0, int y0, int x1, int y1, Span& xs,
@@ -235,12 +283,8 @@ class Splatter {
 
   void splat_tile(std::size_t t, TileState& tile, const std::vector<VoxelItem>& items,
                   const std::vector<std::uint32_t>& bin) const {
-    const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
-    const int x1 = std::min(x0 + kTile, grid_.width), y1 = std::min(y0 + kTile, grid_.height), tw = x1 - x0;
-    if (tile.pixels.empty()) {
-      compositor_.make_pixels(tile.pixels, x0, y0, x1, y1);
-      if (sheets_) tile.sheet.resize(tile.pixels.size());
-    }
+    const TileBox box = begin_tile(t, tile, sheets_);
+    const int x0 = box.x0, y0 = box.y0, x1 = box.x1, y1 = box.y1, tw = box.tw;
     for (std::uint32_t q : bin) {
       if (tile.done) break;  // no pixel takes more (the sheet buffer is resolved: see below)
       const VoxelItem& it = items[q];
@@ -297,20 +341,16 @@ class Splatter {
   template <bool Perspective, bool Records, bool Power, bool Associated>
   void splat_tile_typed(std::size_t t, TileState& tile, const std::vector<VoxelItem>& items,
                         const std::vector<std::uint32_t>& bin) const {
-    const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
-    const int x1 = std::min(x0 + kTile, grid_.width), y1 = std::min(y0 + kTile, grid_.height), tw = x1 - x0;
+    const TileBox box = tile_box(t);
+    const int x0 = box.x0, y0 = box.y0, x1 = box.x1, y1 = box.y1, tw = box.tw;
     compositor_.make_pixels(tile.pixels, x0, y0, x1, y1);
     Pixel* const pixels = tile.pixels.data();
     const std::size_t pixel_count = tile.pixels.size();
-    const double cull = compositor_.cull_threshold(), radius2 = radius2_, unit = rule_.unit;
+    const double cull = compositor_.cull_threshold(), unit = rule_.unit;
     const bool unit_one = unit == 1.0;
     std::uint64_t composited = 0;
-    for (std::uint32_t q : bin) {
-      if (tile.done) break;
-      const VoxelItem& it = items[q];
+    each_splat(tile, box, items, bin, [&](const VoxelItem& it, const Span& xs, const Span& ys) {
       const auto& s = it.shape;
-      Span xs, ys;
-      if (!box_in_tile(s, x0, y0, x1, y1, xs, ys)) continue;
       // SplatRule's per-material terms.
       const double a = std::clamp(double(it.m.a), 0.0, 1.0);
       const double log_keep = Power && a > 0.0 && a < 1.0 ? std::log1p(-a) : 0.0;
@@ -326,12 +366,8 @@ class Splatter {
         for (int x = row.lo; x <= row.hi; ++x) {
           Pixel& px = line[x];
           if (px.a >= cull) continue;
-          const double dx = x + 0.5 - s.x;
-          const double r2 = m00 * dx * dx + cross * dx * dy + row_term;
-          if (!(r2 < radius2)) continue;
-          double length = s.scale * table_.lookup_r2(r2);
-          if constexpr (Perspective)
-            length *= s.ray_norm * inverse_ray_norm_[std::size_t(y) * std::size_t(grid_.width) + std::size_t(x)];
+          double r2;
+          const double length = row_length<Perspective>(s, m00, cross, dy, row_term, x, y, r2);
           if (!(length > 0)) continue;
           // SplatRule::operator()
           const double ratio = unit_one ? length : length / unit;  // x / 1 is x
@@ -360,7 +396,7 @@ class Splatter {
           if (px.a >= cull) tile.done = ++tile.culled == pixel_count;  // count_culled()
         }
       }
-    }
+    });
     tile.stats.intervals_composited += composited;
   }
 
@@ -373,13 +409,9 @@ class Splatter {
   template <bool Perspective>
   void splat_tile_sheets(std::size_t t, TileState& tile, const std::vector<VoxelItem>& items,
                          const std::vector<std::uint32_t>& bin) const {
-    const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
-    const int x1 = std::min(x0 + kTile, grid_.width), y1 = std::min(y0 + kTile, grid_.height), tw = x1 - x0;
-    if (tile.pixels.empty()) {
-      compositor_.make_pixels(tile.pixels, x0, y0, x1, y1);
-      tile.sheet.resize(tile.pixels.size());
-    }
-    const double cull = compositor_.cull_threshold(), radius2 = radius2_, unit = rule_.unit;
+    const TileBox box = begin_tile(t, tile, true);
+    const int x0 = box.x0, y0 = box.y0, x1 = box.x1, y1 = box.y1, tw = box.tw;
+    const double cull = compositor_.cull_threshold(), unit = rule_.unit;
     const bool unit_one = unit == 1.0;
     for (std::uint32_t q : bin) {
       if (tile.done) break;
@@ -406,12 +438,8 @@ class Splatter {
         for (int x = row.lo; x <= row.hi; ++x) {
           const std::size_t p = line + std::size_t(x - x0);
           if (pixels[p].a >= cull) continue;
-          const double dx = x + 0.5 - s.x;
-          const double r2 = m00 * dx * dx + cross * dx * dy + row_term;
-          if (!(r2 < radius2)) continue;
-          double length = s.scale * table_.lookup_r2(r2);
-          if constexpr (Perspective)
-            length *= s.ray_norm * inverse_ray_norm_[std::size_t(y) * std::size_t(grid_.width) + std::size_t(x)];
+          double r2;
+          const double length = row_length<Perspective>(s, m00, cross, dy, row_term, x, y, r2);
           if (!(length > 0)) continue;
           // add_to_sheet()
           SheetPixel& sp = sheet[p];
@@ -442,10 +470,10 @@ class Splatter {
   // in planes until the frame is done (planes_to_pixels).
   void splat_tile_lanes(std::size_t t, TileState& tile, const std::vector<VoxelItem>& items,
                         const std::vector<std::uint32_t>& bin) const {
-    const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
-    const int x1 = std::min(x0 + kTile, grid_.width), y1 = std::min(y0 + kTile, grid_.height);
+    const TileBox box = tile_box(t);
+    const int x0 = box.x0, y0 = box.y0;
     if (tile.planes.empty()) {
-      compositor_.make_pixels(tile.pixels, x0, y0, x1, y1);
+      compositor_.make_pixels(tile.pixels, x0, y0, box.x1, box.y1);
       tile.planes.assign(4 * std::size_t(kTile) * std::size_t(kTile), 0.0);
     }
     double* const p = tile.planes.data();
@@ -453,12 +481,8 @@ class Splatter {
     const lanes::Planes planes{p, p + plane, p + 2 * plane, p + 3 * plane};
     const std::size_t pixel_count = tile.pixels.size();
     lanes::Counts counts;
-    for (std::uint32_t q : bin) {
-      if (tile.done) break;
-      const VoxelItem& it = items[q];
+    each_splat(tile, box, items, bin, [&](const VoxelItem& it, const Span& xs, const Span& ys) {
       const auto& s = it.shape;
-      Span xs, ys;
-      if (!box_in_tile(s, x0, y0, x1, y1, xs, ys)) continue;
       lanes::SplatTerms terms;
       terms.a = std::clamp(double(it.m.a), 0.0, 1.0);
       terms.log_keep = power_ && terms.a > 0.0 && terms.a < 1.0 ? std::log1p(-terms.a) : 0.0;
@@ -473,15 +497,15 @@ class Splatter {
       tile.culled += std::size_t(counts.culled);
       counts.culled = 0;
       tile.done = tile.culled == pixel_count;
-    }
+    });
     tile.stats.intervals_composited += counts.composited;
   }
 
   // The lane kernels' planes written into the tile's pixels.
   void planes_to_pixels(std::size_t t, TileState& tile) const {
     if (tile.planes.empty()) return;
-    const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
-    const int tw = std::min(x0 + kTile, grid_.width) - x0, th = std::min(y0 + kTile, grid_.height) - y0;
+    const TileBox box = tile_box(t);
+    const int tw = box.tw, th = box.y1 - box.y0;
     const std::size_t plane = std::size_t(kTile) * std::size_t(kTile);
     const double* const p = tile.planes.data();
     for (int y = 0; y < th; ++y)

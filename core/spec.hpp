@@ -488,7 +488,8 @@ void validate(const Spec& spec);
 // one it names).
 void check_engine_rules(const Spec& spec, Engine engine);
 // The rules a spec sets its volume: reconstruction.geometry R refuses a rectilinear volume.
-// Throws a Spec error naming the key and the volume's grid. render() and Renderer apply it.
+// Throws a Spec error naming the key and the volume's grid. Every engine applies it where it
+// starts a frame, beside check_engine_rules.
 void check_volume_rules(const Spec& spec, const Volume& volume);
 inline void check_engine_rules(const Spec& spec) { check_engine_rules(spec, spec.algorithm.engine); }
 

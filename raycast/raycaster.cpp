@@ -772,6 +772,7 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
   if (spec.algorithm.engine != Engine::Raycast)
     throw Error(ErrorKind::Spec, "algorithm.engine: " + std::string(enum_name<Engine>(kEngines, spec.algorithm.engine)) +
                                      " (expected raycast for the ray caster)");
+  check_volume_rules(spec, volume);
   if (options.records && spec.image.supersampling != 1)
     throw Error(ErrorKind::Spec, "image.supersampling: " + std::to_string(spec.image.supersampling) +
                                      " (expected 1 when sample records are kept: a record "

@@ -20,7 +20,6 @@ bool volpack_available() noexcept {
 
 Frame render(const Spec& spec, const Volume& volume, const RenderOptions& options) {
   check_render_options(options);
-  check_volume_rules(spec, volume);
   switch (spec.algorithm.engine) {
     case Engine::Raycast: return raycast::render(spec, volume, options);
     case Engine::Splat: return splat::render(spec, volume, options);

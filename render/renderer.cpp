@@ -34,10 +34,7 @@ Frame Renderer::render(const Spec& spec, const RenderOptions& options) {
 }
 
 Frame Renderer::render(const Spec& spec, const Volume& volume, const RenderOptions& options) {
-  if (spec.algorithm.engine == Engine::Raycast) {
-    check_volume_rules(spec, volume);
-    return raycast::render(spec, volume, options, raycast_.get());
-  }
+  if (spec.algorithm.engine == Engine::Raycast) return raycast::render(spec, volume, options, raycast_.get());
   return dvrdiff::render(spec, volume, options);
 }
 

@@ -843,6 +843,7 @@ Frame detail::render_coherent_projection(const Spec& spec, const Volume& volume,
                                         std::to_string(volume.dims()[0]) + "x" + std::to_string(volume.dims()[1]) +
                                         "x" + std::to_string(volume.dims()[2]) + ")");
   check_engine_rules(spec, Engine::Splat);  // core/spec.hpp: as validate() applies them
+  check_volume_rules(spec, volume);
   Projector projector(spec, volume, options, skip);
   return projector.render(counts);
 }

@@ -46,6 +46,7 @@ void refuse(const std::string& key, const std::string& value, const std::string&
 
 void check_spec(const Spec& spec, const Volume& volume) {
   check_engine_rules(spec, Engine::Volpack);  // core/spec.hpp: the rules on the spec alone, as validate() applies them
+  check_volume_rules(spec, volume);
   if (volume.grid() != GridKind::Regular)
     refuse("scene.volume", "a rectilinear grid", "a regular grid");
   const ValueRange r = volume.range();

@@ -265,6 +265,20 @@ TEST(SplatSkipping, TypedLoopsWithoutRecordsGiveTheGeneralLoopsImage) {
     }
   EXPECT_EQ(checked, 2 * 19);  // the variants the typed loop applies to, on both volumes
   EXPECT_GT(sheets, 0);        // and the sheet-buffer variants
+  // Any thread count, the same bits (the lanes and the sheet-buffer loop).
+  for (bool sheet : {false, true}) {
+    const Data d = volumes().front();
+    Spec s = base("splatting");
+    s.reconstruction.footprint.sheet_buffer = sheet;
+    transfer_function(s, d);
+    RenderOptions one, two;
+    one.threads = 1;
+    two.threads = 2;
+    const Frame a = render(s, d.volume, one), b = render(s, d.volume, two);
+    EXPECT_EQ(a.stats.kernel, b.stats.kernel);
+    EXPECT_NE(a.stats.kernel, "general");
+    EXPECT_TRUE(same_bits(a.image, b.image)) << a.stats.kernel;
+  }
   // The sheet-buffer loop under a perspective view.
   for (const Data& d : volumes()) {
     Spec s = base("splatting");

@@ -58,13 +58,16 @@ endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/DvrdiffModule.cmake)
 
-# Every include resolves from the repository root: #include "core/volume.hpp".
+# Every include resolves from the repository root: #include "model/volume.hpp".
 set(DVRDIFF_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Module dependency order (a module never includes one above it):
-#   core -> data, io, footprints -> raycast, splat -> render -> metrics -> explain -> workflow
-#   -> cli, python
-add_subdirectory(core)
+#   base -> model -> specs -> pipeline -> data, io, footprints -> raycast, splat, volpack
+#   -> render -> metrics -> explain -> workflow -> cli, python   (docs/architecture.md)
+add_subdirectory(base)
+add_subdirectory(model)
+add_subdirectory(specs)
+add_subdirectory(pipeline)
 add_subdirectory(data)
 add_subdirectory(io)
 add_subdirectory(footprints)
@@ -80,7 +83,7 @@ add_subdirectory(workflow)
 
 add_library(dvrdiff_all INTERFACE)
 target_link_libraries(dvrdiff_all INTERFACE
-  dvrdiff::core dvrdiff::data dvrdiff::io dvrdiff::footprints
+  dvrdiff::base dvrdiff::model dvrdiff::specs dvrdiff::pipeline dvrdiff::data dvrdiff::io dvrdiff::footprints
   dvrdiff::raycast dvrdiff::splat dvrdiff::render dvrdiff::metrics dvrdiff::explain dvrdiff::workflow)
 add_library(dvrdiff::dvrdiff ALIAS dvrdiff_all)
 
@@ -114,7 +117,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/DvrdiffPackage.cmake)
 find_package(Doxygen QUIET)
 if(DOXYGEN_FOUND)
   set(DVRDIFF_DOXYGEN_INPUT "${CMAKE_CURRENT_SOURCE_DIR}/docs ${CMAKE_CURRENT_SOURCE_DIR}/CHANGELOG.md")
-  string(APPEND DVRDIFF_DOXYGEN_INPUT " ${PROJECT_BINARY_DIR}/generated/core")
+  string(APPEND DVRDIFF_DOXYGEN_INPUT " ${PROJECT_BINARY_DIR}/generated/base")
   foreach(module IN LISTS DVRDIFF_MODULES)
     string(APPEND DVRDIFF_DOXYGEN_INPUT " ${CMAKE_CURRENT_SOURCE_DIR}/${module}")
   endforeach()

@@ -9,9 +9,9 @@
 #include <random>
 #include <thread>
 
-#include "core/camera.hpp"
-#include "core/composite.hpp"
-#include "core/reconstruct.hpp"
+#include "pipeline/camera.hpp"
+#include "pipeline/composite.hpp"
+#include "pipeline/reconstruct.hpp"
 #include "data/generators.hpp"
 #include "footprints/cell_projection.hpp"
 #include "footprints/ewa.hpp"

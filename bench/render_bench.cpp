@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <thread>
 
-#include "core/presets.hpp"
+#include "specs/presets.hpp"
 #include "data/volume_file.hpp"
 #include "raycast/raycaster.hpp"
 

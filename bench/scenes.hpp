@@ -13,8 +13,8 @@
 #include <string>
 #include <thread>
 
-#include "core/presets.hpp"
-#include "core/spec.hpp"
+#include "specs/presets.hpp"
+#include "specs/spec.hpp"
 #include "data/generators.hpp"
 #include "data/volume_file.hpp"
 

@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "bench/scenes.hpp"
-#include "core/presets.hpp"
+#include "specs/presets.hpp"
 #include "data/volume_file.hpp"
 #include "splat/coherent_projection.hpp"
 #include "splat/splat.hpp"

@@ -5,7 +5,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/options.hpp"
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "workflow/accuracy.hpp"
 
 namespace dvrdiff::cli {

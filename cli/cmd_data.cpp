@@ -4,7 +4,7 @@
 
 #include "cli/commands.hpp"
 #include "workflow/output_names.hpp"
-#include "core/volume_spec.hpp"
+#include "specs/volume_spec.hpp"
 #include "data/generators.hpp"
 #include "data/nrrd.hpp"
 

@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
-#include "core/sample_records.hpp"
+#include "model/sample_records.hpp"
 #include "data/volume_file.hpp"
 #include "io/inspect.hpp"
 

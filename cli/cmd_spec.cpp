@@ -7,9 +7,9 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
-#include "core/json_reader.hpp"
-#include "core/presets.hpp"
-#include "core/spec_reference.hpp"
+#include "base/json_reader.hpp"
+#include "specs/presets.hpp"
+#include "specs/spec_reference.hpp"
 #include "io/inspect.hpp"
 
 namespace dvrdiff::cli {

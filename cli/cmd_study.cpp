@@ -5,7 +5,7 @@
 
 #include "cli/commands.hpp"
 #include "cli/options.hpp"
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "workflow/embedded_studies.hpp"
 #include "workflow/study.hpp"
 

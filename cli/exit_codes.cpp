@@ -3,7 +3,7 @@
 #include <string>
 #include <string_view>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 
 namespace dvrdiff::cli {
 

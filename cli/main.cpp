@@ -4,9 +4,9 @@
 #include <iostream>
 
 #include "cli/commands.hpp"
-#include "core/atomic_file.hpp"
-#include "core/error.hpp"
-#include "core/version.hpp"
+#include "base/atomic_file.hpp"
+#include "base/error.hpp"
+#include "base/version.hpp"
 
 int main(int argc, char** argv) {
   using namespace dvrdiff;

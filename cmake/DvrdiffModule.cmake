@@ -8,7 +8,7 @@
 # global property DVRDIFF_MODULES.
 include(GNUInstallDirs)
 
-# Installed headers live in include/dvrdiff/<module>/, so that #include "core/spec.hpp"
+# Installed headers live in include/dvrdiff/<module>/, so that #include "specs/spec.hpp"
 # resolves the same way in the build tree and against an installed package.
 set(DVRDIFF_INSTALL_INCLUDEDIR ${CMAKE_INSTALL_INCLUDEDIR}/dvrdiff)
 

@@ -42,10 +42,10 @@ endforeach()
 set_target_properties(dvrdiff_all PROPERTIES EXPORT_NAME dvrdiff)
 install(TARGETS dvrdiff_all EXPORT dvrdiffTargets)
 
-# The generated core/version.hpp installs beside the other core headers. (Not through
-# dvrdiff_core's file set: a build tree inside the source tree would nest its base dirs.)
-install(FILES ${PROJECT_BINARY_DIR}/generated/core/version.hpp
-  DESTINATION ${DVRDIFF_INSTALL_INCLUDEDIR}/core)
+# The generated base/version.hpp installs beside the other base headers. (Not through
+# dvrdiff_base's file set: a build tree inside the source tree would nest its base dirs.)
+install(FILES ${PROJECT_BINARY_DIR}/generated/base/version.hpp
+  DESTINATION ${DVRDIFF_INSTALL_INCLUDEDIR}/base)
 
 install(EXPORT dvrdiffTargets
   NAMESPACE dvrdiff::

@@ -2,4 +2,4 @@
 dvrdiff_module(data
   SOURCES generators.cpp samples.cpp inflate.cpp raw.cpp den.cpp nrrd_header.cpp nrrd.cpp nifti.cpp
     metaimage.cpp xml_scan.cpp vti.cpp volume_file.cpp
-  DEPS dvrdiff::core ZLIB::ZLIB)
+  DEPS dvrdiff::specs ZLIB::ZLIB)

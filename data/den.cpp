@@ -3,7 +3,7 @@
 #include <array>
 #include <fstream>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "data/samples_impl.hpp"
 
 namespace dvrdiff::data {

@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <filesystem>
 
-#include "core/volume.hpp"
-#include "core/volume_spec.hpp"
+#include "model/volume.hpp"
+#include "specs/volume_spec.hpp"
 
 namespace dvrdiff::data {
 

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "data/samples_impl.hpp"
 #include "data/volume_file.hpp"
 

@@ -10,7 +10,7 @@
 #include <limits>
 #include <map>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "data/samples_impl.hpp"
 
 namespace dvrdiff::data {

@@ -3,8 +3,8 @@
 // or in separate files (.mhd), raw or zlib-compressed, 3-D scalar data.
 #pragma once
 
-#include "core/volume.hpp"
-#include "core/volume_spec.hpp"
+#include "model/volume.hpp"
+#include "specs/volume_spec.hpp"
 #include "data/volume_file.hpp"
 
 namespace dvrdiff::data {

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "data/samples_impl.hpp"
 
 namespace dvrdiff::data {

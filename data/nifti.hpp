@@ -4,8 +4,8 @@
 // (docs/file-formats.md says why we do not use libnifti, and every rule below).
 #pragma once
 
-#include "core/volume.hpp"
-#include "core/volume_spec.hpp"
+#include "model/volume.hpp"
+#include "specs/volume_spec.hpp"
 #include "data/volume_file.hpp"
 
 namespace dvrdiff::data {

@@ -9,9 +9,9 @@
 #include <optional>
 #include <vector>
 
-#include "core/enum_table.hpp"
-#include "core/volume.hpp"
-#include "core/volume_spec.hpp"
+#include "base/enum_table.hpp"
+#include "model/volume.hpp"
+#include "specs/volume_spec.hpp"
 
 namespace dvrdiff::data {
 

@@ -8,7 +8,7 @@
 #include <set>
 #include <string_view>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "data/nrrd.hpp"
 #include "data/samples_impl.hpp"
 

@@ -1,6 +1,6 @@
 #include "data/raw.hpp"
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "data/samples_impl.hpp"
 
 namespace dvrdiff::data {

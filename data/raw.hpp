@@ -2,8 +2,8 @@
 // how many header bytes to skip; the rest of the file must be exactly the samples, x fastest.
 #pragma once
 
-#include "core/volume.hpp"
-#include "core/volume_spec.hpp"
+#include "model/volume.hpp"
+#include "specs/volume_spec.hpp"
 
 namespace dvrdiff::data {
 

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <limits>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "data/samples_impl.hpp"
 
 namespace dvrdiff::data::detail {

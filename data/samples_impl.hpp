@@ -13,8 +13,8 @@
 #include <string_view>
 #include <vector>
 
-#include "core/volume.hpp"
-#include "core/volume_spec.hpp"
+#include "model/volume.hpp"
+#include "specs/volume_spec.hpp"
 
 namespace dvrdiff::data::detail {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cctype>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "data/den.hpp"
 #include "data/metaimage.hpp"
 #include "data/nifti.hpp"

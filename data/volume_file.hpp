@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "core/volume.hpp"
-#include "core/volume_spec.hpp"
+#include "model/volume.hpp"
+#include "specs/volume_spec.hpp"
 
 namespace dvrdiff::data {
 

@@ -12,7 +12,7 @@
 #include <cstring>
 #include <map>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "data/samples_impl.hpp"
 #include "data/xml_scan_impl.hpp"
 

@@ -4,8 +4,8 @@
 // vtkZLibDataCompressor, in either byte order. Read by a small XML scanner of our own.
 #pragma once
 
-#include "core/volume.hpp"
-#include "core/volume_spec.hpp"
+#include "model/volume.hpp"
+#include "specs/volume_spec.hpp"
 #include "data/volume_file.hpp"
 
 namespace dvrdiff::data {

@@ -1,6 +1,6 @@
 #include <cstdint>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "data/xml_scan_impl.hpp"
 
 namespace dvrdiff::data::detail {

@@ -5,8 +5,8 @@
 #include <cstdlib>
 #include <limits>
 
-#include "core/error.hpp"
-#include "core/spec_json.hpp"
+#include "base/error.hpp"
+#include "specs/spec_json.hpp"
 #include "explain/explain_impl.hpp"
 
 namespace dvrdiff::explain {

@@ -10,8 +10,8 @@
 #include <random>
 #include <set>
 
-#include "core/error.hpp"
-#include "core/spec_json.hpp"
+#include "base/error.hpp"
+#include "specs/spec_json.hpp"
 #include "explain/explain.hpp"
 #include "explain/explain_impl.hpp"
 #include "render/renderer.hpp"

@@ -14,9 +14,9 @@
 #include <string>
 #include <vector>
 
-#include "core/image.hpp"
-#include "core/json_reader.hpp"
-#include "core/spec.hpp"
+#include "model/image.hpp"
+#include "base/json_reader.hpp"
+#include "specs/spec.hpp"
 
 namespace dvrdiff::explain {
 

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/frame.hpp"
+#include "model/frame.hpp"
 #include "explain/explain.hpp"
 #include "metrics/metrics.hpp"
 #include "render/renderer.hpp"

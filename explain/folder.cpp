@@ -1,8 +1,8 @@
 // An explanation as a folder of files (explain.hpp, write_folder).
 #include <filesystem>
 
-#include "core/atomic_file.hpp"
-#include "core/spec_json.hpp"
+#include "base/atomic_file.hpp"
+#include "specs/spec_json.hpp"
 #include "explain/explain.hpp"
 #include "io/png.hpp"
 

@@ -1,6 +1,6 @@
 // The items that differ between two resolved specs, grouped so that each group switches
 // alone: a variant selector takes the keys that exist only under one of its variants, an item
-// only one side reads (core/spec_reads.hpp) goes with the item that decides it, an item that
+// only one side reads (specs/spec_reads.hpp) goes with the item that decides it, an item that
 // is an object on one side and a value on the other switches whole, and a volume given a new
 // generator or file switches whole (as merge_spec_patch replaces it).
 #include <algorithm>
@@ -8,14 +8,14 @@
 #include <string_view>
 #include <vector>
 
-#include "core/spec_json.hpp"
-#include "core/spec_reads.hpp"
+#include "specs/spec_json.hpp"
+#include "specs/spec_reads.hpp"
 #include "explain/explain.hpp"
 
 namespace dvrdiff::explain {
 namespace {
 
-// The objects whose variant one key selects (core's spec_variants(), which merge_spec_patch
+// The objects whose variant one key selects (spec's spec_variants(), which merge_spec_patch
 // follows), and algorithm, whose engine selects the engine's own keys.
 struct Selector {
   std::string_view parent, key;
@@ -89,7 +89,7 @@ std::pair<std::string, std::string> group_key(const std::string& path, const Jso
     for (const char* key : {"generator", "file"})
       if (compact(at(a, v + "." + key)) != compact(at(b, v + "." + key))) return {"whole:" + v, v};
   }
-  // An item one side does not read (core/spec_reads.hpp) switches with the item that
+  // An item one side does not read (specs/spec_reads.hpp) switches with the item that
   // decides whether it is read, when that differs: alone it would be read on one side only,
   // an intermediate no renderer of either kind makes.
   for (const ReadCondition& c : read_conditions()) {

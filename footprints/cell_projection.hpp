@@ -8,7 +8,7 @@
 #include <array>
 #include <vector>
 
-#include "core/camera.hpp"
+#include "pipeline/camera.hpp"
 
 namespace dvrdiff::footprints {
 

@@ -5,7 +5,7 @@
 // rather than Zwicker's unit-variance V^h = I; the variance is a parameter. docs/formulas.md §6.2.
 #pragma once
 
-#include "core/spec.hpp"
+#include "specs/spec.hpp"
 #include "footprints/footprint.hpp"
 
 namespace dvrdiff::footprints {

@@ -4,7 +4,7 @@
 // or by the lattice mean for reconstruction. Index (voxel) units throughout.
 #pragma once
 
-#include "core/spec.hpp"
+#include "specs/spec.hpp"
 #include "footprints/footprint.hpp"
 
 namespace dvrdiff::footprints {

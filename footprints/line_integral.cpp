@@ -5,7 +5,7 @@
 #include <numbers>
 #include <utility>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 
 namespace dvrdiff::footprints {
 namespace {

@@ -1,5 +1,5 @@
 #include "footprints/splat_footprint.hpp"
-#include "core/vec_math.hpp"
+#include "base/vec_math.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -32,7 +32,7 @@
 // kernel's lattice ripple, docs/footprints.md).
 #pragma once
 
-#include "core/camera.hpp"
+#include "pipeline/camera.hpp"
 #include "footprints/ewa.hpp"
 #include "footprints/gaussian.hpp"
 

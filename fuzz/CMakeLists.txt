@@ -24,7 +24,7 @@ dvrdiff_fuzzer(den DEPS dvrdiff::data)
 dvrdiff_fuzzer(nifti DEPS dvrdiff::data)
 dvrdiff_fuzzer(metaimage DEPS dvrdiff::data ZLIB::ZLIB)
 dvrdiff_fuzzer(vti DEPS dvrdiff::data)
-dvrdiff_fuzzer(spec DEPS dvrdiff::core)
+dvrdiff_fuzzer(spec DEPS dvrdiff::specs)
 dvrdiff_fuzzer(exr DEPS dvrdiff::io)
 dvrdiff_fuzzer(deep DEPS dvrdiff::io)
 dvrdiff_fuzzer(png DEPS dvrdiff::io)
@@ -33,7 +33,7 @@ dvrdiff_fuzzer(study DEPS dvrdiff::workflow)
 # The NIfTI, MetaImage and VTK seeds are written by the readers' test writers.
 add_executable(make_seeds make_seeds.cpp volume_seeds.cpp
                ${PROJECT_SOURCE_DIR}/tests/data/volume_writers.cpp)
-target_link_libraries(make_seeds PRIVATE dvrdiff::core dvrdiff::data dvrdiff::io ZLIB::ZLIB
+target_link_libraries(make_seeds PRIVATE dvrdiff::specs dvrdiff::data dvrdiff::io ZLIB::ZLIB
                                          dvrdiff_warnings)
 target_include_directories(make_seeds PRIVATE ${PROJECT_SOURCE_DIR})
 # The study seeds are the files of studies/, read where they are.

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <string>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "fuzz/fuzz_util.hpp"
 #include "io/deep_exr.hpp"
 #include "io/inspect.hpp"

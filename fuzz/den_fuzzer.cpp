@@ -1,5 +1,5 @@
 // libFuzzer target: VolPack .den files (data/den.hpp), the whole input being the file.
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "data/den.hpp"
 #include "data/volume_file.hpp"
 #include "fuzz/fuzz_util.hpp"

@@ -9,7 +9,7 @@
 #include <set>
 #include <string>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "fuzz/fuzz_util.hpp"
 #include "io/exr.hpp"
 #include "io/inspect.hpp"

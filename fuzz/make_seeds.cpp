@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "core/presets.hpp"
-#include "core/spec_json.hpp"
+#include "specs/presets.hpp"
+#include "specs/spec_json.hpp"
 #include "data/den.hpp"
 #include "data/generators.hpp"
 #include "data/nrrd.hpp"

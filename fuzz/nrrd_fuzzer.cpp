@@ -7,7 +7,7 @@
 #include <cmath>
 #include <string>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "data/nrrd.hpp"
 #include "data/volume_file.hpp"
 #include "fuzz/fuzz_util.hpp"

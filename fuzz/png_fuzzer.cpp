@@ -5,7 +5,7 @@
 // height * 3 bytes, and the header and inspect give the same size.
 #include <string>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "fuzz/fuzz_util.hpp"
 #include "io/inspect.hpp"
 #include "io/png.hpp"

@@ -9,7 +9,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "data/raw.hpp"
 #include "data/volume_file.hpp"
 #include "fuzz/fuzz_util.hpp"

@@ -1,4 +1,4 @@
-// libFuzzer target: specs as JSON text (core/spec_json.hpp, core/presets.hpp). Every input is
+// libFuzzer target: specs as JSON text (specs/spec_json.hpp, specs/presets.hpp). Every input is
 // loaded as a spec file (load_spec: parse, preset layer, merge_spec_patch, spec_from_json),
 // read directly with spec_from_json, and merged over the default spec; input that is not
 // JSON is read as --set assignments, one a line. A spec that is accepted must round-trip
@@ -7,9 +7,9 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/presets.hpp"
-#include "core/spec_json.hpp"
+#include "base/error.hpp"
+#include "specs/presets.hpp"
+#include "specs/spec_json.hpp"
 #include "fuzz/fuzz_util.hpp"
 
 using namespace dvrdiff;

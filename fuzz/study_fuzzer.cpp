@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "workflow/study_file.hpp"
-#include "core/error.hpp"
-#include "core/presets.hpp"
-#include "core/spec_json.hpp"
+#include "base/error.hpp"
+#include "specs/presets.hpp"
+#include "specs/spec_json.hpp"
 #include "fuzz/fuzz_util.hpp"
 
 using namespace dvrdiff;

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <string>
 
-#include "core/error.hpp"
-#include "core/volume_spec.hpp"
+#include "base/error.hpp"
+#include "specs/volume_spec.hpp"
 #include "data/volume_file.hpp"
 #include "fuzz/fuzz_util.hpp"
 

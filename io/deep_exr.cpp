@@ -18,8 +18,8 @@
 #include <type_traits>
 #include <vector>
 
-#include "core/atomic_file.hpp"
-#include "core/error.hpp"
+#include "base/atomic_file.hpp"
+#include "base/error.hpp"
 #include "io/exr_impl.hpp"
 
 namespace dvrdiff::io {

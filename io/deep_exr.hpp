@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/sample_records.hpp"
+#include "model/sample_records.hpp"
 #include "io/exr.hpp"
 
 namespace dvrdiff::io {

@@ -14,8 +14,8 @@
 #include <fstream>
 #include <vector>
 
-#include "core/atomic_file.hpp"
-#include "core/error.hpp"
+#include "base/atomic_file.hpp"
+#include "base/error.hpp"
 #include "io/exr_impl.hpp"
 
 namespace dvrdiff::io {

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/image.hpp"
+#include "model/image.hpp"
 
 namespace dvrdiff::io {
 
@@ -15,7 +15,7 @@ inline constexpr const char* kSpecAttribute = "dvrdiff/spec";              // re
 inline constexpr const char* kVersionAttribute = "dvrdiff/version";        // writer version
 inline constexpr const char* kChannelOrderAttribute = "dvrdiff/channels";  // extra channel order
 
-// The dvrdiff version written as "dvrdiff/version": kVersion of core/version.hpp, the CMake
+// The dvrdiff version written as "dvrdiff/version": kVersion of base/version.hpp, the CMake
 // project version ("0.1.0").
 const char* writer_version() noexcept;
 

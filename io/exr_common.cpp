@@ -4,7 +4,7 @@
 #include <cstring>
 
 #include "io/exr.hpp"
-#include "core/version.hpp"
+#include "base/version.hpp"
 #include "io/exr_impl.hpp"
 
 namespace dvrdiff::io {

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "io/exr_impl.hpp"
 
 namespace dvrdiff::io::detail {

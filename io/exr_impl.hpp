@@ -15,8 +15,8 @@
 #include <string_view>
 #include <utility>
 
-#include "core/atomic_file.hpp"
-#include "core/error.hpp"
+#include "base/atomic_file.hpp"
+#include "base/error.hpp"
 
 namespace dvrdiff::io::detail {
 

@@ -14,7 +14,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "io/exr.hpp"
 #include "io/exr_impl.hpp"
 #include "io/png.hpp"

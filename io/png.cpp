@@ -12,8 +12,8 @@
 #include <fstream>
 #include <memory>
 
-#include "core/atomic_file.hpp"
-#include "core/error.hpp"
+#include "base/atomic_file.hpp"
+#include "base/error.hpp"
 #include "io/exr_impl.hpp"
 
 namespace dvrdiff::io {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/image.hpp"
+#include "model/image.hpp"
 
 namespace dvrdiff::io {
 

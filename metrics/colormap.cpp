@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/image.hpp"
+#include "model/image.hpp"
 #include "io/png.hpp"
 
 namespace dvrdiff::metrics {

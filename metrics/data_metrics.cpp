@@ -11,7 +11,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "metrics/metrics.hpp"
 #include "metrics/summary_impl.hpp"
 

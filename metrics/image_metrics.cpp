@@ -6,7 +6,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "metrics/metrics.hpp"
 #include "metrics/summary_impl.hpp"
 

@@ -2,7 +2,7 @@
 //
 // Image level: MAE, RMSE, PSNR and SSIM per channel (R, G, B, A and grey), over all pixels
 // and over non-black pixels, and difference images |A - B|.
-// Data level, from the sample records of both renderings (core/sample_records.hpp): the
+// Data level, from the sample records of both renderings (model/sample_records.hpp): the
 // threshold metrics NS_alpha, NSD_alpha, Corr_alpha and MeanCorr_alpha, the depth at which
 // each ray reaches alpha and the cells it visited on the way.
 // Every definition, with its units and its undefined cases, is in docs/metrics.md; the
@@ -26,9 +26,9 @@
 #include <string>
 #include <vector>
 
-#include "core/image.hpp"
-#include "core/sample_records.hpp"
-#include "core/spec.hpp"
+#include "model/image.hpp"
+#include "model/sample_records.hpp"
+#include "specs/spec.hpp"
 
 namespace dvrdiff::metrics {
 

@@ -13,10 +13,10 @@
 #include <sstream>
 #include <string_view>
 
-#include "core/atomic_file.hpp"
-#include "core/error.hpp"
-#include "core/spec_reads.hpp"
-#include "core/version.hpp"
+#include "base/atomic_file.hpp"
+#include "base/error.hpp"
+#include "specs/spec_reads.hpp"
+#include "base/version.hpp"
 #include "metrics/report_impl.hpp"
 #include "metrics/report_rays.hpp"
 
@@ -185,7 +185,7 @@ std::optional<ItemValue> item_value(const Json& spec, const MeaningItem& item) {
   if (item.use == ItemUse::Always) return ItemValue{*v, value_text(*v)};
   const Json* integration = find_dotted(spec, "color_lighting.integration");
   if (!integration || !integration->is_string()) return std::nullopt;
-  const ReadCondition* condition = read_condition(item.key);  // core/spec_reads.hpp
+  const ReadCondition* condition = read_condition(item.key);  // specs/spec_reads.hpp
   const bool read = !condition || spec_reads(spec, *condition);
   if (item.use == ItemUse::Discrete) {
     if (!read) return std::nullopt;

@@ -9,10 +9,10 @@
 #include <string_view>
 #include <vector>
 
-#include "core/enum_table.hpp"
-#include "core/image.hpp"
-#include "core/json_reader.hpp"
-#include "core/sample_records.hpp"
+#include "base/enum_table.hpp"
+#include "model/image.hpp"
+#include "base/json_reader.hpp"
+#include "model/sample_records.hpp"
 #include "metrics/metrics.hpp"
 
 namespace dvrdiff::metrics {

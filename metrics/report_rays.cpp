@@ -8,8 +8,8 @@
 #include <cstring>
 #include <limits>
 
-#include "core/atomic_file.hpp"
-#include "core/error.hpp"
+#include "base/atomic_file.hpp"
+#include "base/error.hpp"
 
 namespace dvrdiff::metrics {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "core/sample_records.hpp"
+#include "model/sample_records.hpp"
 #include "metrics/report.hpp"
 
 namespace dvrdiff::metrics {

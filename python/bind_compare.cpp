@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "metrics/metrics.hpp"
 #include "metrics/report.hpp"
 #include "python/bindings.hpp"

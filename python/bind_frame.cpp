@@ -2,8 +2,8 @@
 #include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
-#include "core/error.hpp"
-#include "core/spec_json.hpp"
+#include "base/error.hpp"
+#include "specs/spec_json.hpp"
 #include "io/png.hpp"
 #include "python/bindings.hpp"
 #include "render/render.hpp"

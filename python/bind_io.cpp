@@ -3,9 +3,9 @@
 
 #include <filesystem>
 
-#include "core/error.hpp"
-#include "core/presets.hpp"
-#include "core/spec_json.hpp"
+#include "base/error.hpp"
+#include "specs/presets.hpp"
+#include "specs/spec_json.hpp"
 #include "io/deep_exr.hpp"
 #include "io/exr.hpp"
 #include "io/inspect.hpp"

@@ -1,10 +1,10 @@
 // Errors, JSON, volumes and specs.
 #include <pybind11/stl.h>
 
-#include "core/error.hpp"
-#include "core/presets.hpp"
-#include "core/spec_json.hpp"
-#include "core/volume.hpp"
+#include "base/error.hpp"
+#include "specs/presets.hpp"
+#include "specs/spec_json.hpp"
+#include "model/volume.hpp"
 #include "data/generators.hpp"
 #include "data/volume_file.hpp"
 #include "python/bindings.hpp"

@@ -4,7 +4,7 @@
 
 #include <sstream>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "python/bindings.hpp"
 #include "workflow/accuracy.hpp"
 #include "workflow/compare.hpp"

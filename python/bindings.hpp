@@ -11,9 +11,9 @@
 #include <optional>
 #include <string>
 
-#include "core/frame.hpp"
-#include "core/json_reader.hpp"
-#include "core/spec.hpp"
+#include "model/frame.hpp"
+#include "base/json_reader.hpp"
+#include "specs/spec.hpp"
 
 namespace dvrdiff::python {
 

@@ -1,5 +1,5 @@
 // dvrdiff._core: the compiled half of the Python package dvrdiff (python/dvrdiff/).
-#include "core/version.hpp"
+#include "base/version.hpp"
 #include "python/bindings.hpp"
 
 PYBIND11_MODULE(_core, m) {

@@ -10,7 +10,7 @@
 #include <mutex>
 #include <tuple>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 
 namespace dvrdiff::raycast {
 namespace {

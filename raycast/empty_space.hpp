@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "core/enum_table.hpp"
+#include "base/enum_table.hpp"
 #include "raycast/macrocells.hpp"
 
 namespace dvrdiff::raycast {

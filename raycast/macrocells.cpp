@@ -8,7 +8,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 
 namespace dvrdiff::raycast {
 namespace {

@@ -10,8 +10,8 @@
 #include <span>
 #include <vector>
 
-#include "core/spec.hpp"
-#include "core/volume.hpp"
+#include "specs/spec.hpp"
+#include "model/volume.hpp"
 
 namespace dvrdiff::raycast {
 

@@ -16,14 +16,14 @@
 #include <type_traits>
 #include <variant>
 
-#include "core/composite.hpp"
-#include "core/plan.hpp"
-#include "core/preintegrate.hpp"
-#include "core/shading.hpp"
+#include "pipeline/composite.hpp"
+#include "pipeline/plan.hpp"
+#include "pipeline/preintegrate.hpp"
+#include "pipeline/shading.hpp"
 #include "raycast/empty_space.hpp"
 #include "raycast/macrocells.hpp"
 #include "raycast/sampling.hpp"
-#include "core/volume_sampler.hpp"
+#include "pipeline/volume_sampler.hpp"
 #include "raycast/trace_stages_impl.hpp"
 
 namespace dvrdiff::raycast {

@@ -9,10 +9,10 @@
 #include <optional>
 #include <vector>
 
-#include "core/frame.hpp"
-#include "core/spec.hpp"
-#include "core/volume.hpp"
-#include "core/volume_sampler.hpp"
+#include "model/frame.hpp"
+#include "specs/spec.hpp"
+#include "model/volume.hpp"
+#include "pipeline/volume_sampler.hpp"
 #include "raycast/empty_space.hpp"
 #include "raycast/macrocells.hpp"
 

@@ -6,9 +6,9 @@
 
 #include <vector>
 
-#include "core/camera.hpp"
-#include "core/spec.hpp"
-#include "core/volume.hpp"
+#include "pipeline/camera.hpp"
+#include "specs/spec.hpp"
+#include "model/volume.hpp"
 #include "raycast/empty_space.hpp"
 
 namespace dvrdiff::raycast {

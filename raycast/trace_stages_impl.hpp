@@ -24,8 +24,8 @@
 #include <limits>
 #include <vector>
 
-#include "core/composite.hpp"
-#include "core/volume_sampler.hpp"
+#include "pipeline/composite.hpp"
+#include "pipeline/volume_sampler.hpp"
 #include "raycast/empty_space.hpp"
 
 namespace dvrdiff::raycast::stages {

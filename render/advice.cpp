@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "core/classify.hpp"
-#include "core/error.hpp"
+#include "pipeline/classify.hpp"
+#include "base/error.hpp"
 
 namespace dvrdiff {
 namespace {

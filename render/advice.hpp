@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "core/spec.hpp"
-#include "core/volume.hpp"
+#include "specs/spec.hpp"
+#include "model/volume.hpp"
 
 namespace dvrdiff {
 

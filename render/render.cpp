@@ -1,6 +1,6 @@
 #include "render/render.hpp"
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "data/generators.hpp"
 #include "raycast/raycaster.hpp"
 #include "splat/splat.hpp"

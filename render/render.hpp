@@ -3,9 +3,9 @@
 // (volpack/, when built with it) for comparison.
 #pragma once
 
-#include "core/frame.hpp"
-#include "core/spec.hpp"
-#include "core/volume.hpp"
+#include "model/frame.hpp"
+#include "specs/spec.hpp"
+#include "model/volume.hpp"
 
 namespace dvrdiff {
 

@@ -16,9 +16,9 @@
 #include <memory>
 #include <optional>
 
-#include "core/frame.hpp"
-#include "core/spec.hpp"
-#include "core/volume.hpp"
+#include "model/frame.hpp"
+#include "specs/spec.hpp"
+#include "model/volume.hpp"
 
 namespace dvrdiff {
 

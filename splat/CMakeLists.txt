@@ -2,7 +2,7 @@
 dvrdiff_module(splat
   SOURCES visibility.cpp engine.cpp coherent_projection.cpp gaussian_splatting.cpp splat.cpp
           every_splat_lanes.cpp
-  DEPS dvrdiff::core dvrdiff::footprints TBB::tbb)
+  DEPS dvrdiff::pipeline dvrdiff::footprints TBB::tbb)
 
 # The every-splat lane kernels for AVX2, where the compiler targets x86-64 and takes -mavx2
 # (no -mfma: a fused multiply-add would round differently from the baseline kernels).

@@ -20,7 +20,7 @@
 #include <limits>
 #include <optional>
 
-#include "core/volume_sampler.hpp"
+#include "pipeline/volume_sampler.hpp"
 #include "footprints/cell_projection.hpp"
 #include "splat/engine_impl.hpp"
 
@@ -842,7 +842,7 @@ Frame detail::render_coherent_projection(const Spec& spec, const Volume& volume,
       throw Error(ErrorKind::Input, "coherent projection needs at least 2 samples per axis (dims " +
                                         std::to_string(volume.dims()[0]) + "x" + std::to_string(volume.dims()[1]) +
                                         "x" + std::to_string(volume.dims()[2]) + ")");
-  check_engine_rules(spec, Engine::Splat);  // core/spec.hpp: as validate() applies them
+  check_engine_rules(spec, Engine::Splat);  // specs/spec.hpp: as validate() applies them
   check_volume_rules(spec, volume);
   Projector projector(spec, volume, options, skip);
   return projector.render(counts);

@@ -4,7 +4,7 @@
 
 #include <numeric>
 
-#include "core/reconstruct.hpp"
+#include "pipeline/reconstruct.hpp"
 
 namespace dvrdiff::splat::detail {
 

@@ -22,16 +22,16 @@
 #include <memory>
 #include <vector>
 
-#include "core/camera.hpp"
-#include "core/classify.hpp"
-#include "core/composite.hpp"
-#include "core/filters.hpp"
-#include "core/frame.hpp"
-#include "core/lane_math.hpp"
-#include "core/plan.hpp"
-#include "core/shading.hpp"
-#include "core/spec.hpp"
-#include "core/volume.hpp"
+#include "pipeline/camera.hpp"
+#include "pipeline/classify.hpp"
+#include "pipeline/composite.hpp"
+#include "pipeline/filters.hpp"
+#include "model/frame.hpp"
+#include "base/lane_math.hpp"
+#include "pipeline/plan.hpp"
+#include "pipeline/shading.hpp"
+#include "specs/spec.hpp"
+#include "model/volume.hpp"
 #include "splat/visibility.hpp"
 
 namespace dvrdiff::splat {
@@ -251,7 +251,7 @@ class Compositor {
 // IntervalRule's INTEG contribution of one material over many lengths (a splat at many
 // pixels), with the per-material logarithm of the power law taken once: IntervalRule's
 // operations on the same values, except that 1 - e^x comes from one_minus_exp
-// (core/lane_math.hpp, within 2 ulp of -expm1) so that the SIMD kernels of Gaussian
+// (base/lane_math.hpp, within 2 ulp of -expm1) so that the SIMD kernels of Gaussian
 // splatting (splat/every_splat_lanes.hpp) give the same bits as this rule. Other
 // integrations and corrections fall back to the rule itself.
 class SplatRule {

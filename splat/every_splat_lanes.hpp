@@ -5,7 +5,7 @@
 // image and the counters are the same bits with 1, 2 or 4 lanes and with or without
 // AVX2 (tests/splat/every_splat_lanes_test.cpp), and the same as the scalar loops'
 // (splat_tile and splat_tile_typed), which take the exponential from the same function
-// (core/lane_math_impl.hpp).
+// (base/lane_math_impl.hpp).
 //
 // The kernels are built twice: for the x86-64 baseline (every_splat_lanes.cpp: 1, 2 and 4
 // lanes) and, where the compiler can, for AVX2 (every_splat_lanes_avx2.cpp: 4 lanes), which

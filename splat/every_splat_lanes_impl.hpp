@@ -7,7 +7,7 @@
 #include <immintrin.h>
 #endif
 
-#include "core/lane_math_impl.hpp"
+#include "base/lane_math_impl.hpp"
 #include "splat/every_splat_lanes.hpp"
 
 namespace dvrdiff::splat::lanes {

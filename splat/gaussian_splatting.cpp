@@ -685,7 +685,7 @@ class Splatter {
 
 Frame detail::render_gaussian_splatting(const Spec& spec, const Volume& volume, const RenderOptions& options,
                                         bool skip) {
-  check_engine_rules(spec, Engine::Splat);  // core/spec.hpp: as validate() applies them
+  check_engine_rules(spec, Engine::Splat);  // specs/spec.hpp: as validate() applies them
   check_volume_rules(spec, volume);
   if (volume.grid() != GridKind::Regular)
     throw Error(ErrorKind::Spec, "scene.volume: a rectilinear grid (Gaussian splatting needs a regular grid: "

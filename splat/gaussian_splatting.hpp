@@ -1,9 +1,9 @@
 // Gaussian splatting: the VOXEL model's object-order renderer (docs/splat.md).
 #pragma once
 
-#include "core/frame.hpp"
-#include "core/spec.hpp"
-#include "core/volume.hpp"
+#include "model/frame.hpp"
+#include "specs/spec.hpp"
+#include "model/volume.hpp"
 
 namespace dvrdiff::splat {
 

@@ -4,9 +4,9 @@
 // thread count.
 #pragma once
 
-#include "core/frame.hpp"
-#include "core/spec.hpp"
-#include "core/volume.hpp"
+#include "model/frame.hpp"
+#include "specs/spec.hpp"
+#include "model/volume.hpp"
 
 namespace dvrdiff::splat {
 

@@ -10,8 +10,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "core/camera.hpp"
-#include "core/volume.hpp"
+#include "pipeline/camera.hpp"
+#include "model/volume.hpp"
 
 namespace dvrdiff::splat {
 

@@ -1,3 +1,3 @@
 # volpack: VolPack's shear-warp renderer driven from a spec (optional: libvolpack1-dev).
-dvrdiff_module(volpack SOURCES volpack.cpp DEPS dvrdiff::core VolPack::VolPack)
+dvrdiff_module(volpack SOURCES volpack.cpp DEPS dvrdiff::pipeline VolPack::VolPack)
 target_compile_definitions(dvrdiff_volpack INTERFACE DVRDIFF_HAVE_VOLPACK=1)

@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "core/camera.hpp"
-#include "core/classify.hpp"
-#include "core/error.hpp"
+#include "pipeline/camera.hpp"
+#include "pipeline/classify.hpp"
+#include "base/error.hpp"
 
 namespace dvrdiff::volpack {
 namespace {
@@ -45,7 +45,7 @@ void refuse(const std::string& key, const std::string& value, const std::string&
 }
 
 void check_spec(const Spec& spec, const Volume& volume) {
-  check_engine_rules(spec, Engine::Volpack);  // core/spec.hpp: the rules on the spec alone, as validate() applies them
+  check_engine_rules(spec, Engine::Volpack);  // specs/spec.hpp: the rules on the spec alone, as validate() applies them
   check_volume_rules(spec, volume);
   if (volume.grid() != GridKind::Regular)
     refuse("scene.volume", "a rectilinear grid", "a regular grid");

@@ -7,9 +7,9 @@
 // VolPack's model and what cannot be matched.
 #pragma once
 
-#include "core/frame.hpp"
-#include "core/spec.hpp"
-#include "core/volume.hpp"
+#include "model/frame.hpp"
+#include "specs/spec.hpp"
+#include "model/volume.hpp"
 
 namespace dvrdiff::volpack {
 

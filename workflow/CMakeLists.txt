@@ -19,4 +19,4 @@ add_custom_command(OUTPUT ${DVRDIFF_ACCURACY_STUDIES_CPP}
 dvrdiff_module(workflow
   SOURCES compare.cpp study.cpp accuracy.cpp study_file.cpp data_fit.cpp memory_limit.cpp
           output_names.cpp progress.cpp ${DVRDIFF_STUDIES_CPP} ${DVRDIFF_ACCURACY_STUDIES_CPP}
-  DEPS dvrdiff::explain dvrdiff::metrics dvrdiff::render dvrdiff::io dvrdiff::data dvrdiff::core TBB::tbb)
+  DEPS dvrdiff::explain dvrdiff::metrics dvrdiff::render dvrdiff::io dvrdiff::data dvrdiff::pipeline TBB::tbb)

@@ -12,7 +12,7 @@
 #include <cmath>
 
 #include "workflow/study_file.hpp"
-#include "core/json_reader.hpp"
+#include "base/json_reader.hpp"
 
 namespace dvrdiff::workflow {
 

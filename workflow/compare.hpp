@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "core/atomic_file.hpp"
+#include "base/atomic_file.hpp"
 #include "metrics/report.hpp"
 
 namespace dvrdiff::workflow {

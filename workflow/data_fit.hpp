@@ -5,8 +5,8 @@
 
 #include <string>
 
-#include "core/spec.hpp"
-#include "core/volume.hpp"
+#include "specs/spec.hpp"
+#include "model/volume.hpp"
 
 namespace dvrdiff::workflow {
 

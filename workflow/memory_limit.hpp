@@ -7,7 +7,7 @@
 #include <string>
 
 
-#include "core/sample_records.hpp"
+#include "model/sample_records.hpp"
 
 namespace dvrdiff::workflow {
 

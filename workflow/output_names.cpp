@@ -3,7 +3,7 @@
 #include <cctype>
 #include <filesystem>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 
 namespace dvrdiff::workflow {
 

@@ -4,7 +4,7 @@
 #include <set>
 #include <sstream>
 
-#include "core/spec_json.hpp"
+#include "specs/spec_json.hpp"
 #include "explain/explain.hpp"
 #include "metrics/metrics.hpp"
 

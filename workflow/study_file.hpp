@@ -8,9 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "core/json_reader.hpp"
-#include "core/presets.hpp"
-#include "core/spec.hpp"
+#include "base/json_reader.hpp"
+#include "specs/presets.hpp"
+#include "specs/spec.hpp"
 
 namespace dvrdiff::workflow {
 

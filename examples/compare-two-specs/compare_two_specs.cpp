@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/presets.hpp"
-#include "core/version.hpp"
+#include "base/error.hpp"
+#include "specs/presets.hpp"
+#include "base/version.hpp"
 #include "metrics/metrics.hpp"
 #include "render/render.hpp"
 

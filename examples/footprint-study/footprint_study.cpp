@@ -22,7 +22,7 @@
 #include <string>
 #include <vector>
 
-#include "core/version.hpp"
+#include "base/version.hpp"
 #include "footprints/gaussian.hpp"
 #include "footprints/table.hpp"
 

@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "core/presets.hpp"
-#include "core/spec_json.hpp"
+#include "specs/presets.hpp"
+#include "specs/spec_json.hpp"
 #include "data/nrrd.hpp"
 #include "io/exr.hpp"
 #include "tests/support/process.hpp"

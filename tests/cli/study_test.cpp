@@ -13,8 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "core/camera.hpp"
-#include "core/presets.hpp"
+#include "pipeline/camera.hpp"
+#include "specs/presets.hpp"
 #include "data/generators.hpp"
 #include "io/exr.hpp"
 #include "io/inspect.hpp"

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/volume.hpp"
+#include "base/error.hpp"
+#include "model/volume.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace dvrdiff::data::testing {

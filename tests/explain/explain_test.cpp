@@ -4,8 +4,8 @@
 #include <cmath>
 #include <set>
 
-#include "core/presets.hpp"
-#include "core/spec_json.hpp"
+#include "specs/presets.hpp"
+#include "specs/spec_json.hpp"
 #include "explain/explain.hpp"
 #include "render/render.hpp"
 

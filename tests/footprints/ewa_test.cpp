@@ -7,7 +7,7 @@
 #include <numbers>
 #include <random>
 
-#include "core/camera.hpp"
+#include "pipeline/camera.hpp"
 #include "footprints/cell_projection.hpp"
 #include "footprints/ewa.hpp"
 #include "footprints/splat_footprint.hpp"

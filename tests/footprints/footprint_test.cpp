@@ -8,7 +8,7 @@
 #include <numbers>
 #include <random>
 
-#include "core/filters.hpp"
+#include "pipeline/filters.hpp"
 #include "footprints/gaussian.hpp"
 #include "footprints/line_integral.hpp"
 

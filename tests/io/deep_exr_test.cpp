@@ -11,7 +11,7 @@
 
 #include <cmath>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "tests/io/io_test_util.hpp"
 
 namespace dvrdiff::io {

@@ -11,7 +11,7 @@
 
 #include <fstream>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "io/deep_exr.hpp"
 #include "tests/io/io_test_util.hpp"
 

@@ -4,7 +4,7 @@
 
 #include <fstream>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "io/deep_exr.hpp"
 #include "io/exr.hpp"
 #include "io/png.hpp"

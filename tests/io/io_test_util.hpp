@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "core/error.hpp"
-#include "core/image.hpp"
+#include "base/error.hpp"
+#include "model/image.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace dvrdiff::io::test {

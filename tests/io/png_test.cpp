@@ -6,7 +6,7 @@
 #include <fstream>
 #include <limits>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "tests/io/io_test_util.hpp"
 
 namespace dvrdiff::io {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <random>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "metrics/metrics.hpp"
 
 namespace dvrdiff::metrics {

@@ -7,7 +7,7 @@
 #include <iostream>
 #include <limits>
 
-#include "core/presets.hpp"
+#include "specs/presets.hpp"
 #include "metrics/metrics.hpp"
 #include "render/render.hpp"
 

@@ -10,7 +10,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/json_reader.hpp"
+#include "base/json_reader.hpp"
 #include "metrics/colormap.hpp"
 #include "metrics/report.hpp"
 #include "metrics/report_rays.hpp"

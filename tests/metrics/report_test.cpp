@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "metrics/colormap.hpp"
 #include "metrics/report.hpp"
 #include "tests/support/temp_dir.hpp"

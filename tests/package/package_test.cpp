@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "core/json_reader.hpp"
-#include "core/version.hpp"
+#include "base/json_reader.hpp"
+#include "base/version.hpp"
 #include "tests/support/process.hpp"
 
 namespace fs = std::filesystem;
@@ -98,13 +98,13 @@ class Package : public ::testing::Test {
 
 TEST_F(Package, InstallsHeadersLibrariesCommandAndPackageFiles) {
   for (const char* f :
-       {"include/dvrdiff/core/spec.hpp", "include/dvrdiff/core/version.hpp",
+       {"include/dvrdiff/specs/spec.hpp", "include/dvrdiff/base/version.hpp",
         "include/dvrdiff/footprints/table.hpp", "include/dvrdiff/render/render.hpp",
         "include/dvrdiff/metrics/metrics.hpp", "lib/cmake/dvrdiff/dvrdiffConfig.cmake",
         "lib/cmake/dvrdiff/dvrdiffConfigVersion.cmake", "lib/cmake/dvrdiff/dvrdiffTargets.cmake",
         "bin/dvrdiff", "share/doc/dvrdiff/spec-reference.md", "share/doc/dvrdiff/CHANGELOG.md"})
     EXPECT_TRUE(fs::exists(prefix_ / f)) << f;
-  for (const char* module : {"core", "data", "io", "footprints", "raycast", "splat", "render"})
+  for (const char* module : {"base", "model", "specs", "pipeline", "data", "io", "footprints", "raycast", "splat", "render"})
     EXPECT_TRUE(fs::exists(prefix_ / "lib" / ("libdvrdiff_" + std::string(module) + ".a")))
         << module;
   // Internal headers stay internal.
@@ -120,7 +120,7 @@ TEST_F(Package, InstallsHeadersLibrariesCommandAndPackageFiles) {
     EXPECT_EQ(text.find(DVRDIFF_BINARY_DIR), std::string::npos) << entry.path();
   }
   const std::string targets = read_file(prefix_ / "lib/cmake/dvrdiff/dvrdiffTargets.cmake");
-  for (const char* t : {"dvrdiff::core", "dvrdiff::data", "dvrdiff::io", "dvrdiff::footprints",
+  for (const char* t : {"dvrdiff::base", "dvrdiff::model", "dvrdiff::specs", "dvrdiff::pipeline", "dvrdiff::data", "dvrdiff::io", "dvrdiff::footprints",
                         "dvrdiff::raycast", "dvrdiff::splat", "dvrdiff::render",
                         "dvrdiff::metrics", "dvrdiff::dvrdiff"})
     EXPECT_NE(targets.find(std::string("add_library(") + t + " "), std::string::npos) << t;
@@ -134,7 +134,7 @@ TEST_F(Package, InstallsHeadersLibrariesCommandAndPackageFiles) {
   std::string literal = "\"";
   literal += dvrdiff::kVersion;
   literal += "\"";
-  EXPECT_NE(read_file(prefix_ / "include/dvrdiff/core/version.hpp").find(literal), std::string::npos);
+  EXPECT_NE(read_file(prefix_ / "include/dvrdiff/base/version.hpp").find(literal), std::string::npos);
 }
 
 TEST_F(Package, ConsumerSeesEveryTargetHeaderAndVersionRule) {

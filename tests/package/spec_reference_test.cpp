@@ -12,9 +12,9 @@
 #include <set>
 #include <sstream>
 
-#include "core/presets.hpp"
-#include "core/spec_json.hpp"
-#include "core/spec_reference.hpp"
+#include "specs/presets.hpp"
+#include "specs/spec_json.hpp"
+#include "specs/spec_reference.hpp"
 #include "tests/support/process.hpp"
 
 namespace dvrdiff {

@@ -9,7 +9,7 @@
 #include <random>
 #include <thread>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "tests/support/enum_table_check.hpp"
 
 namespace dvrdiff::raycast {

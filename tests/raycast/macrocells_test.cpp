@@ -5,7 +5,7 @@
 
 #include <random>
 
-#include "core/error.hpp"
+#include "base/error.hpp"
 #include "tests/raycast/test_kernels.hpp"
 
 namespace dvrdiff::raycast {

@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "core/preintegrate.hpp"
-#include "core/presets.hpp"
+#include "pipeline/preintegrate.hpp"
+#include "specs/presets.hpp"
 #include "data/generators.hpp"
 #include "raycast/raycaster.hpp"
 

@@ -9,9 +9,9 @@
 #include <cstring>
 #include <set>
 
-#include "core/camera.hpp"
-#include "core/composite.hpp"
-#include "core/presets.hpp"
+#include "pipeline/camera.hpp"
+#include "pipeline/composite.hpp"
+#include "specs/presets.hpp"
 #include "data/generators.hpp"
 #include "raycast/raycaster.hpp"
 #include "raycast/sampling.hpp"

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <functional>
 
-#include "core/volume.hpp"
+#include "model/volume.hpp"
 
 namespace dvrdiff::raycast::testing {
 

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numeric>
 
-#include "core/error.hpp"
-#include "core/presets.hpp"
+#include "base/error.hpp"
+#include "specs/presets.hpp"
 #include "render/advice.hpp"
 
 namespace dvrdiff {

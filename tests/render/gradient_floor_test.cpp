@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "core/presets.hpp"
+#include "specs/presets.hpp"
 #include "render/render.hpp"
 
 namespace dvrdiff {

@@ -6,8 +6,8 @@
 #include <vector>
 #include <cstring>
 
-#include "core/error.hpp"
-#include "core/presets.hpp"
+#include "base/error.hpp"
+#include "specs/presets.hpp"
 #include "data/generators.hpp"
 #include "raycast/raycaster.hpp"
 #include "render/render.hpp"

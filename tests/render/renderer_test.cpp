@@ -4,7 +4,7 @@
 
 #include <cstring>
 
-#include "core/presets.hpp"
+#include "specs/presets.hpp"
 #include "data/generators.hpp"
 #include "raycast/raycaster.hpp"
 #include "render/render.hpp"

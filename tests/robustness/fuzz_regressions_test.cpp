@@ -15,8 +15,8 @@
 #include <utility>
 
 #include "workflow/study_file.hpp"
-#include "core/presets.hpp"
-#include "core/spec_json.hpp"
+#include "specs/presets.hpp"
+#include "specs/spec_json.hpp"
 #include "data/nrrd.hpp"
 #include "data/volume_file.hpp"
 #include "io/deep_exr.hpp"

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "core/presets.hpp"
+#include "specs/presets.hpp"
 #include "render/render.hpp"
 
 namespace dvrdiff {

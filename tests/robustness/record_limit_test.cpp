@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "core/presets.hpp"
-#include "core/sample_records.hpp"
+#include "specs/presets.hpp"
+#include "model/sample_records.hpp"
 #include "render/render.hpp"
 
 namespace dvrdiff {

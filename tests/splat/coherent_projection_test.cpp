@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstring>
 
-#include "core/presets.hpp"
+#include "specs/presets.hpp"
 #include "data/generators.hpp"
 #include "raycast/raycaster.hpp"
 #include "splat/splat.hpp"

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "core/camera.hpp"
-#include "core/presets.hpp"
+#include "pipeline/camera.hpp"
+#include "specs/presets.hpp"
 #include "footprints/gaussian.hpp"
 #include "splat/splat.hpp"
 

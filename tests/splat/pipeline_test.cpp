@@ -7,7 +7,7 @@
 #include <cmath>
 #include <random>
 
-#include "core/presets.hpp"
+#include "specs/presets.hpp"
 #include "data/generators.hpp"
 #include "raycast/raycaster.hpp"
 #include "splat/engine_impl.hpp"

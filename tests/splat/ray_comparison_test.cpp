@@ -7,8 +7,8 @@
 
 #include <cmath>
 
-#include "core/camera.hpp"
-#include "core/presets.hpp"
+#include "pipeline/camera.hpp"
+#include "specs/presets.hpp"
 #include "data/generators.hpp"
 #include "raycast/raycaster.hpp"
 #include "splat/splat.hpp"

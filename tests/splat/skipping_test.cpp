@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "core/presets.hpp"
-#include "core/spec_json.hpp"
+#include "specs/presets.hpp"
+#include "specs/spec_json.hpp"
 #include "data/generators.hpp"
 #include "splat/every_splat_lanes.hpp"
 #include "splat/splat.hpp"

@@ -9,8 +9,8 @@
 #include <cstring>
 #include <string>
 
-#include "core/camera.hpp"
-#include "core/presets.hpp"
+#include "pipeline/camera.hpp"
+#include "specs/presets.hpp"
 #include "splat/coherent_projection.hpp"
 #include "splat/splat.hpp"
 

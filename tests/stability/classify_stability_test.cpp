@@ -6,7 +6,7 @@
 #include <cmath>
 #include <tuple>
 
-#include "core/classify.hpp"
+#include "pipeline/classify.hpp"
 #include "data/generators.hpp"
 #include "tests/stability/stability_util.hpp"
 

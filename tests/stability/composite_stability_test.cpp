@@ -1,4 +1,4 @@
-// Compositing at the edges of its range (core/composite.hpp): opacity correction for tiny
+// Compositing at the edges of its range (pipeline/composite.hpp): opacity correction for tiny
 // intervals and for opacities next to 1, in both conventions, against long-double values;
 // a million tiny samples against 1 - exp(-sum kappa), in the compositing arithmetic and
 // through the ray caster.
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <random>
 
-#include "core/composite.hpp"
+#include "pipeline/composite.hpp"
 #include "tests/stability/stability_util.hpp"
 
 namespace dvrdiff::stability {

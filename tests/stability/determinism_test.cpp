@@ -6,7 +6,7 @@
 
 #include <tbb/global_control.h>
 
-#include "core/presets.hpp"
+#include "specs/presets.hpp"
 #include "data/generators.hpp"
 #include "tests/support/process.hpp"
 #include "tests/stability/stability_util.hpp"

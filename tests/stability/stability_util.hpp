@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "core/camera.hpp"
-#include "core/frame.hpp"
-#include "core/presets.hpp"
-#include "core/spec.hpp"
-#include "core/volume.hpp"
+#include "pipeline/camera.hpp"
+#include "model/frame.hpp"
+#include "specs/presets.hpp"
+#include "specs/spec.hpp"
+#include "model/volume.hpp"
 #include "render/render.hpp"
 
 namespace dvrdiff::stability {

@@ -1,4 +1,4 @@
-// A check of one enum table (core/enum_table.hpp) for the tests of every module that has one.
+// A check of one enum table (base/enum_table.hpp) for the tests of every module that has one.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "core/enum_table.hpp"
+#include "base/enum_table.hpp"
 
 namespace dvrdiff::test {
 

@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "core/presets.hpp"
+#include "specs/presets.hpp"
 #include "data/volume_file.hpp"
 #include "raycast/raycaster.hpp"
 #include "volpack/volpack.hpp"

@@ -53,12 +53,13 @@ foreach(case IN LISTS cases)
 endforeach()
 
 find_package(dvrdiff ${major}.${minor} REQUIRED
-  COMPONENTS core data io footprints raycast splat render metrics)
+  COMPONENTS base model specs pipeline data io footprints raycast splat render metrics)
 find_package(dvrdiff ${major}.${minor} QUIET COMPONENTS no_such_module)
 if(dvrdiff_FOUND)
   message(FATAL_ERROR "find_package(dvrdiff COMPONENTS no_such_module) succeeded")
 endif()
-foreach(target IN ITEMS dvrdiff::dvrdiff dvrdiff::core dvrdiff::data dvrdiff::io
+foreach(target IN ITEMS dvrdiff::dvrdiff dvrdiff::base dvrdiff::model dvrdiff::specs
+                        dvrdiff::pipeline dvrdiff::data dvrdiff::io
                         dvrdiff::footprints dvrdiff::raycast dvrdiff::splat dvrdiff::render
                         dvrdiff::metrics)
   if(NOT TARGET ${target})
@@ -71,7 +72,7 @@ endif()
 
 # Every installed header, each included once (a header that needs an uninstalled one, or
 # a dependency the package does not bring, fails here).
-get_target_property(include_dirs dvrdiff::core INTERFACE_INCLUDE_DIRECTORIES)
+get_target_property(include_dirs dvrdiff::base INTERFACE_INCLUDE_DIRECTORIES)
 list(GET include_dirs 0 include_dir)
 file(GLOB_RECURSE headers RELATIVE ${include_dir} ${include_dir}/*.hpp)
 list(LENGTH headers header_count)

@@ -3,8 +3,8 @@
 // of presets and what two tiny renderings (one per engine) and their comparison give.
 #include <cstdio>
 
-#include "core/presets.hpp"
-#include "core/version.hpp"
+#include "specs/presets.hpp"
+#include "base/version.hpp"
 #include "data/generators.hpp"
 #include "footprints/gaussian.hpp"
 #include "io/exr.hpp"

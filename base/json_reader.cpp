@@ -1,5 +1,6 @@
 #include "base/json_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -212,20 +213,35 @@ void ObjectReader::fail(std::string_view key, const Json& value, std::string_vie
   fail_value(key_path(key), value, expected);
 }
 
+namespace {
+
+// `known` sorted.
+[[noreturn]] void fail_unknown_key(const std::string& path, const std::string& key,
+                                   const std::vector<std::string>& known) {
+  std::string message = (path.empty() ? std::string("spec") : path) + ": unknown key \"" + key + "\"";
+  const std::string suggestion = closest_match(key, known);
+  if (!suggestion.empty()) message += "; did you mean \"" + suggestion + "\"?";
+  std::string allowed;
+  for (const auto& k : known) allowed += (allowed.empty() ? "" : ", ") + k;
+  message += " expected one of " + allowed;
+  throw Error(ErrorKind::Spec, message);
+}
+
+}  // namespace
+
+void check_known_keys(const Json& object, const std::string& path, std::vector<std::string> known) {
+  if (!object.is_object()) return;
+  std::sort(known.begin(), known.end());
+  for (auto it = object.begin(); it != object.end(); ++it)
+    if (!std::binary_search(known.begin(), known.end(), it.key())) fail_unknown_key(path, it.key(), known);
+}
+
 void ObjectReader::finish() const {
-  std::vector<std::string> known(looked_up_.begin(), looked_up_.end());
-  for (auto it = object_.begin(); it != object_.end(); ++it) {
-    if (read_.count(it.key())) continue;
-    std::string message = (path_.empty() ? std::string("spec") : path_) + ": unknown key \"" +
-                          it.key() + "\"";
-    // Suggest among the keys this object may hold (those that were looked up).
-    const std::string suggestion = closest_match(it.key(), known);
-    if (!suggestion.empty()) message += "; did you mean \"" + suggestion + "\"?";
-    std::string allowed;
-    for (const auto& k : known) allowed += (allowed.empty() ? "" : ", ") + k;
-    message += " expected one of " + allowed;
-    throw Error(ErrorKind::Spec, message);
-  }
+  // Suggest among the keys this object may hold (those that were looked up); a key looked up
+  // but not read (one that does not apply here) is refused too.
+  const std::vector<std::string> known(looked_up_.begin(), looked_up_.end());
+  for (auto it = object_.begin(); it != object_.end(); ++it)
+    if (!read_.count(it.key())) fail_unknown_key(path_, it.key(), known);
 }
 
 }  // namespace dvrdiff

@@ -100,6 +100,11 @@ std::vector<double> json_numbers(const Json& value, const std::string& path,
 // Throws the Spec error "path: <json_brief(value)> (expected <expected>)".
 [[noreturn]] void fail_value(const std::string& path, const Json& value,
                              std::string_view expected);
+// Throws a Spec error for the first key of `object` that is not in `known`: "path: unknown
+// key "k"; did you mean "x"? expected one of a, b, c" (the suggestion when one is close;
+// the list sorted). Every JSON input checks its keys this way (specs, studies, accuracy
+// studies). "spec" stands for an empty path.
+void check_known_keys(const Json& object, const std::string& path, std::vector<std::string> known);
 
 template <class E>
 E ObjectReader::enumeration(std::span<const EnumEntry<E>> table, std::string_view key,

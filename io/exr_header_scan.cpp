@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "base/error.hpp"
+#include "base/file_magic.hpp"
 #include "io/exr_impl.hpp"
 
 namespace dvrdiff::io::detail {
@@ -244,7 +245,7 @@ ExrHeaderScan scan_exr_header(const std::filesystem::path& path) {
   std::array<unsigned char, 4> magic{};
   std::uint32_t version = 0;
   if (!in.bytes(reinterpret_cast<char*>(magic.data()), magic.size()) ||
-      magic != std::array<unsigned char, 4>{0x76, 0x2f, 0x31, 0x01} || !in.value(version))
+      !begins_with(magic.data(), magic.size(), kExrMagic) || !in.value(version))
     return scan;  // not EXR: the readers say so
   const std::size_t max_name = kMaxNameLength;
   const bool multipart = version & kMultipartFlag;

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "base/error.hpp"
+#include "base/file_magic.hpp"
 #include "io/exr.hpp"
 #include "io/exr_impl.hpp"
 #include "io/png.hpp"
@@ -22,9 +23,6 @@
 namespace dvrdiff::io {
 namespace {
 
-constexpr std::array<unsigned char, 4> kExrMagic = {0x76, 0x2f, 0x31, 0x01};
-constexpr std::array<unsigned char, 8> kPngSignature = {0x89, 'P',  'N',  'G',
-                                                        '\r', '\n', 0x1a, '\n'};
 
 Magic read_magic(const std::filesystem::path& path) {
   if (!std::ifstream(path, std::ios::binary)) throw Error(ErrorKind::Input, path.string() + ": cannot open");
@@ -120,9 +118,8 @@ Magic image_magic(const std::filesystem::path& path) noexcept {
   std::array<unsigned char, 8> head{};
   in.read(reinterpret_cast<char*>(head.data()), head.size());
   const auto got = static_cast<std::size_t>(in.gcount());
-  if (got >= kExrMagic.size() && std::equal(kExrMagic.begin(), kExrMagic.end(), head.begin()))
-    return Magic::Exr;
-  if (got == head.size() && head == kPngSignature) return Magic::Png;
+  if (begins_with(head.data(), got, kExrMagic)) return Magic::Exr;
+  if (begins_with(head.data(), got, kPngSignature)) return Magic::Png;
   return Magic::Unknown;
 }
 

@@ -14,6 +14,7 @@
 
 #include "base/atomic_file.hpp"
 #include "base/error.hpp"
+#include "base/file_magic.hpp"
 #include "io/exr_impl.hpp"
 
 namespace dvrdiff::io {
@@ -191,8 +192,7 @@ void check_chunk_lengths(const std::filesystem::path& path, std::uint64_t file_s
   auto read_head = [&] {
     return static_cast<bool>(in.read(reinterpret_cast<char*>(head.data()), head.size()));
   };
-  constexpr std::array<unsigned char, 8> kSignature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
-  if (!read_head() || head != kSignature) return;
+  if (!read_head() || !begins_with(head.data(), head.size(), kPngSignature)) return;
   for (std::uint64_t at = 8, next = 0; read_head(); at = next) {
     const std::uint64_t length = std::uint64_t{head[0]} << 24 | std::uint64_t{head[1]} << 16 |
                                  std::uint64_t{head[2]} << 8 | std::uint64_t{head[3]};

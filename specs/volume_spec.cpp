@@ -9,6 +9,8 @@
 #include <fstream>
 #include <string_view>
 
+#include "base/file_magic.hpp"
+
 namespace dvrdiff {
 namespace {
 
@@ -159,7 +161,7 @@ std::string guess_file_kind(const std::string& path) {
   };
   using namespace std::string_view_literals;
   static constexpr Magic kMagics[] = {
-      {"\x89PNG\r\n\x1a\n"sv, 0, "a PNG image"},     {"\x76\x2f\x31\x01"sv, 0, "an OpenEXR image"},
+      {kPngSignature, 0, "a PNG image"},             {kExrMagic, 0, "an OpenEXR image"},
       {"\x1f\x8b"sv, 0, "a gzip stream"},            {"BZh"sv, 0, "a bzip2 stream"},
       {"\xfd" "7zXZ\0"sv, 0, "an xz stream"},        {"\x28\xb5\x2f\xfd"sv, 0, "a zstd stream"},
       {"PK\x03\x04"sv, 0, "a zip archive"},          {"\x89HDF\r\n\x1a\n"sv, 0, "HDF5"},

@@ -135,12 +135,6 @@ struct Axis {
   }
 };
 
-std::string xml(const std::string& s) {
-  std::string o;
-  for (char c : s) o += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string(1, c);
-  return o;
-}
-
 std::string plot_svg(const std::vector<Row>& rows, const std::string& title, const std::string& error_name) {
   const int W = 760, H = 480, L = 70, R = 20, T = 42, B = 50;
   std::vector<double> xs, ys;
@@ -156,7 +150,7 @@ std::string plot_svg(const std::vector<Row>& rows, const std::string& title, con
   std::ostringstream o;
   o << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
     << "\" font-family=\"sans-serif\" font-size=\"10\">\n<rect width=\"100%\" height=\"100%\" fill=\"#fff\"/>\n"
-    << "<text x=\"" << L << "\" y=\"18\" font-size=\"13\" font-weight=\"bold\">" << xml(title) << "</text>\n"
+    << "<text x=\"" << L << "\" y=\"18\" font-size=\"13\" font-weight=\"bold\">" << metrics::html_escape(title) << "</text>\n"
     << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\"" << H - T - B
     << "\" fill=\"none\" stroke=\"#999\"/>\n";
   for (double t : ax.ticks())
@@ -170,7 +164,7 @@ std::string plot_svg(const std::vector<Row>& rows, const std::string& title, con
   o << "<text x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 12 << "\" text-anchor=\"middle\">render time, ms (median"
     << (ax.log ? ", log scale" : "") << ")</text>\n"
     << "<text transform=\"translate(14," << (T + H - B) / 2 << ") rotate(-90)\" text-anchor=\"middle\">"
-    << xml(error_name) << (ay.log ? " (log scale; 0 drawn at the bottom)" : "") << "</text>\n";
+    << metrics::html_escape(error_name) << (ay.log ? " (log scale; 0 drawn at the bottom)" : "") << "</text>\n";
   // The front, connected in time order.
   std::vector<CostPoint> pts;
   for (std::size_t i = 0; i < rows.size(); ++i) pts.push_back({xs[i], ys[i]});
@@ -182,7 +176,7 @@ std::string plot_svg(const std::vector<Row>& rows, const std::string& title, con
     const bool f = rows[i].front;
     o << "<circle cx=\"" << X(xs[i]) << "\" cy=\"" << Y(ys[i]) << "\" r=\"" << (f ? 4 : 3) << "\" fill=\""
       << (f ? "#d62728" : "#1f77b4") << "\"/><text x=\"" << X(xs[i]) + 5 << "\" y=\"" << Y(ys[i]) - 4
-      << "\" font-size=\"8\" fill=\"" << (f ? "#800" : "#555") << "\">" << xml(rows[i].label) << "</text>\n";
+      << "\" font-size=\"8\" fill=\"" << (f ? "#800" : "#555") << "\">" << metrics::html_escape(rows[i].label) << "</text>\n";
   }
   o << "<text x=\"" << W - R << "\" y=\"" << T - 6
     << "\" text-anchor=\"end\" fill=\"#d62728\">red: Pareto front (not dominated in time and error)</text>\n</svg>\n";

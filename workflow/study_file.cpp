@@ -38,15 +38,7 @@ std::string folder_name_of(const Json& o, const std::string& where) {
 }
 
 void only_keys(const Json& o, const std::string& where, std::initializer_list<const char*> keys) {
-  for (const auto& [k, v] : o.items()) {
-    bool known = false;
-    for (const char* allowed : keys) known = known || k == allowed;
-    if (!known) {
-      std::string list;
-      for (const char* allowed : keys) list += (list.empty() ? "" : ", ") + std::string(allowed);
-      bad(where, "unknown key \"" + k + "\" (expected one of " + list + ")");
-    }
-  }
+  check_known_keys(o, where, std::vector<std::string>(keys.begin(), keys.end()));
 }
 
 std::vector<double> alphas_of(const Json& o, const std::string& where) {
@@ -245,9 +237,7 @@ AccuracyPlan parse_accuracy_study(const std::string& text, const std::string& or
   // Like a comparison study: line and column of a syntax error, depth and duplicates checked.
   const Json j = parse_json_text(text, origin);
   if (!j.is_object()) throw Error(ErrorKind::Spec, origin + ": not a JSON object");
-  for (const auto& [k, v] : j.items())
-    if (k != "name" && k != "title" && k != "notes" && k != "spec" && k != "vary" && k != "reference")
-      throw Error(ErrorKind::Spec, origin + ": unknown key \"" + k + "\" (expected name, title, notes, spec, vary, reference)");
+  check_known_keys(j, origin, {"name", "title", "notes", "spec", "vary", "reference"});
   AccuracyPlan p;
   p.title = text_of(j, origin, "title", false, text_of(j, origin, "name", false, name));
   p.notes = text_of(j, origin, "notes", false);

@@ -507,7 +507,9 @@ TEST(Study, BadMapsNameTheKeyAndExit2) {
   EXPECT_NE(r2.out.find("maps[0].alphas"), std::string::npos) << r2.out;
   const auto r3 = run(R"([{"name": "m", "images": ["A"], "alpha": [0.1]}])");
   EXPECT_EQ(r3.code, 2);
-  EXPECT_NE(r3.out.find("unknown key \"alpha\""), std::string::npos) << r3.out;
+  // The same message as a spec's unknown key: the closest key suggested, the valid ones listed.
+  EXPECT_NE(r3.out.find("maps[0]: unknown key \"alpha\"; did you mean \"alphas\"? expected one of alphas, images, name, title"),
+            std::string::npos) << r3.out;
   const auto r5 = run(R"([{"name": "a/b", "images": ["A"], "alphas": [0.1]}])");
   EXPECT_EQ(r5.code, 2);
   EXPECT_NE(r5.out.find("maps[0].name"), std::string::npos) << r5.out;

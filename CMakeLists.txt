@@ -54,6 +54,11 @@ add_compile_options($<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-ffp-contract=off>)
 if(DVRDIFF_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+  # -Og -g1: the optimisations that keep code debuggable, and line tables only. Against -O0 -g
+  # the suite runs about twice as fast and the build is no slower; against -O1 the build is
+  # much faster (docs/robustness.md has the numbers). The sanitizers' reports keep file and
+  # line, and asserts stay on (Debug).
+  add_compile_options(-Og -g1)
 endif()
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/DvrdiffModule.cmake)

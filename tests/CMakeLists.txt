@@ -18,6 +18,10 @@ function(dvrdiff_test module)
   target_link_libraries(${target} PRIVATE ${T_DEPS} GTest::gtest GTest::gtest_main dvrdiff_warnings)
   target_compile_definitions(${target} PRIVATE ${DVRDIFF_TEST_DEFINES})
   target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR})
+  # The test code itself (fixtures, expectations) compiles at -O1 in Release; the libraries it
+  # checks keep -O3, and without fast-math the optimisation level changes no floating-point
+  # result. Rebuilding every test file took 169 s at -O3 and 133 s at -O1 on 2 cores.
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release>:-O1>)
   gtest_discover_tests(${target} PROPERTIES LABELS ${T_LABEL} DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -15,8 +15,8 @@
 namespace dvrdiff::explain {
 namespace {
 
-// The objects whose variant one key selects (spec's spec_variants(), which merge_spec_patch
-// follows), and algorithm, whose engine selects the engine's own keys.
+// The objects whose variant one key selects (spec_variants() in specs/spec_json.hpp, which
+// merge_spec_patch follows), and algorithm, whose engine selects the engine's own keys.
 struct Selector {
   std::string_view parent, key;
 };

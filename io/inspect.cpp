@@ -23,7 +23,6 @@
 namespace dvrdiff::io {
 namespace {
 
-
 Magic read_magic(const std::filesystem::path& path) {
   if (!std::ifstream(path, std::ios::binary)) throw Error(ErrorKind::Input, path.string() + ": cannot open");
   return image_magic(path);

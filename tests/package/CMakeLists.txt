@@ -1,6 +1,6 @@
-# tests/package: the generated spec reference and the folders' include order (unit) and the installed package as its users
-# see it (e2e): install into a temporary prefix, build the examples and a consumer project
-# out of tree with find_package(dvrdiff), run them.
+# tests/package: the generated spec reference and the folders' include order (unit), and the
+# installed package as its users see it (e2e): install into a temporary prefix, build the
+# examples and a consumer project out of tree with find_package(dvrdiff), run them.
 dvrdiff_test(spec_reference SOURCES spec_reference_test.cpp DEPS dvrdiff::specs)
 add_dependencies(spec_reference_test dvrdiff)
 

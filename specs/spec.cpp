@@ -1,4 +1,5 @@
-// The default spec and the validation of value ranges and item combinations.
+// The default spec and its validation: each key's range from the key table
+// (spec_key_table.hpp), then the rules that relate keys to each other.
 #include "specs/spec.hpp"
 
 #include <algorithm>
@@ -6,6 +7,7 @@
 #include <charconv>
 
 #include "specs/presets.hpp"
+#include "specs/spec_key_table.hpp"
 
 namespace dvrdiff {
 namespace {
@@ -31,133 +33,67 @@ std::string pair_text(double a, double b) {
   throw Error(ErrorKind::Spec, path + ": " + value + " (expected " + expected + ")");
 }
 
-void positive(const std::string& path, double v) {
-  if (!(v > 0) || !std::isfinite(v)) bad(path, num(v), "a finite number > 0");
-}
-
-void non_negative(const std::string& path, double v) {
-  if (!(v >= 0) || !std::isfinite(v)) bad(path, num(v), "a finite number >= 0");
-}
-
-void unit_interval(const std::string& path, double v) {
-  if (!(v >= 0 && v <= 1)) bad(path, num(v), "a number in [0, 1]");
-}
-
-void int_range(const std::string& path, int v, int lo, int hi) {
-  if (v < lo || v > hi)
-    bad(path, std::to_string(v),
-        "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-}
-
-void color(const std::string& path, const Vec3& c) {
-  for (int i = 0; i < 3; ++i) unit_interval(path + "[" + std::to_string(i) + "]", c[i]);
-}
-
 double norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
-template <std::size_t N>
-void nondecreasing(const std::string& path, const std::vector<std::array<double, N>>& pts) {
-  for (std::size_t i = 1; i < pts.size(); ++i)
-    if (pts[i][0] < pts[i - 1][0])
-      bad(path + "[" + std::to_string(i) + "][0]", num(pts[i][0]),
-          "values in nondecreasing order (previous is " + num(pts[i - 1][0]) + ")");
-}
-
-void validate_volume(const VolumeSpec& v) {
-  const std::string p = "scene.volume";
-  if (v.source == VolumeSource::Generator) {
-    const GeneratorParams& g = v.generator;
-    switch (g.generator) {
-      case Generator::Checkerboard:
-        int_range(p + ".n", g.n, 1, 4096);
-        int_range(p + ".d", g.d, 1, 4096);
+// Every value row of the key table that applies, checked against its range.
+void check_ranges(const std::string& parent, const std::string& shown, const Spec& s,
+                  std::size_t index) {
+  for (const detail::KeyRow* r : detail::child_rows(parent)) {
+    if (r->applies && !r->applies(s, index)) continue;
+    const std::string path = shown.empty() ? r->key : shown + "." + r->key;
+    switch (r->kind) {
+      case detail::KeyKind::Object: check_ranges(r->path, path, s, index); break;
+      case detail::KeyKind::Array:
+        for (std::size_t i = 0; i < r->size(s); ++i)
+          check_ranges(r->path + "[]", path + "[" + std::to_string(i) + "]", s, i);
         break;
-      case Generator::Ramp: int_range(p + ".n", g.n, 2, 4096); break;
-      case Generator::MarschnerLobb:
-        int_range(p + ".n", g.n, 2, 4096);
-        positive(p + ".fm", g.fm);
-        non_negative(p + ".alpha", g.alpha);
-        break;
-      case Generator::VfCheckerboard:
-        int_range(p + ".block_size", g.block_size, 1, 1024);
-        for (std::size_t b = 0; b < g.blocks.size(); ++b)
-          for (int a = 0; a < 3; ++a) {
-            const std::string bp = p + ".blocks[" + std::to_string(b) + "]";
-            int_range(bp + ".d[" + std::to_string(a) + "]", g.blocks[b].d[a], 1, 1024);
-            int_range(bp + ".step[" + std::to_string(a) + "]", g.blocks[b].step[a], 1,
-                      g.blocks[b].d[a]);
-          }
+      case detail::KeyKind::Value:
+        if (r->check) r->check(s, index, path);
         break;
     }
-    if (!std::isfinite(g.low)) bad(p + ".low", num(g.low), "a finite number");
-    if (!std::isfinite(g.high)) bad(p + ".high", num(g.high), "a finite number");
-  } else {
-    const FileParams& f = v.file;
-    if (f.path.empty()) bad(p + ".file", "\"\"", "a file path");
-    if (resolve_volume_format(f) == VolumeFormat::Raw) {
-      const std::string unknown =
-          unknown_volume_format_message(f, "scene.volume.type and scene.volume.dims");
-      if (!unknown.empty()) throw_input_error(unknown);
-      for (int a = 0; a < 3; ++a)
-        if (f.dims[a] < 1)
-          bad(p + ".dims[" + std::to_string(a) + "]", std::to_string(f.dims[a]),
-              "an integer >= 1 (a raw file needs its dims)");
-      if (f.header_bytes < 0) bad(p + ".header_bytes", std::to_string(f.header_bytes), "an integer >= 0");
-    }
-    if (f.spacing)
-      for (int a = 0; a < 3; ++a) positive(p + ".spacing[" + std::to_string(a) + "]", (*f.spacing)[a]);
   }
 }
 
+// The rules of a volume file that no single key's range states (before the ranges: a
+// file no reader takes is named before its dims).
+void validate_volume_file(const VolumeSpec& v) {
+  if (v.source != VolumeSource::File) return;
+  const FileParams& f = v.file;
+  if (f.path.empty()) bad("scene.volume.file", "\"\"", "a file path");
+  if (resolve_volume_format(f) == VolumeFormat::Raw) {
+    const std::string unknown =
+        unknown_volume_format_message(f, "scene.volume.type and scene.volume.dims");
+    if (!unknown.empty()) throw_input_error(unknown);
+  }
+}
+
+// A block's steps lie in [1, d] per axis (d checked by its range first).
+void validate_blocks(const VolumeSpec& v) {
+  const GeneratorParams& g = v.generator;
+  if (v.source != VolumeSource::Generator || g.generator != Generator::VfCheckerboard) return;
+  for (std::size_t b = 0; b < g.blocks.size(); ++b)
+    for (int a = 0; a < 3; ++a)
+      if (g.blocks[b].step[a] < 1 || g.blocks[b].step[a] > g.blocks[b].d[a])
+        bad("scene.volume.blocks[" + std::to_string(b) + "].step[" + std::to_string(a) + "]",
+            std::to_string(g.blocks[b].step[a]),
+            "an integer in [1, " + std::to_string(g.blocks[b].d[a]) + "]");
+}
+
+// The rules of the classification that no single key's range states.
 void validate_classification(const ClassificationSpec& c) {
-  const std::string p = "classification";
-  if (c.opacity.empty()) bad(p + ".opacity", "[]", "at least one [value, alpha] point");
-  if (c.color.empty()) bad(p + ".color", "[]", "at least one [value, r, g, b] point");
-  nondecreasing(p + ".opacity", c.opacity);
-  nondecreasing(p + ".color", c.color);
-  for (std::size_t i = 0; i < c.opacity.size(); ++i)
-    unit_interval(p + ".opacity[" + std::to_string(i) + "][1]", c.opacity[i][1]);
-  for (std::size_t i = 0; i < c.color.size(); ++i)
-    for (int k = 1; k < 4; ++k)
-      unit_interval(p + ".color[" + std::to_string(i) + "][" + std::to_string(k) + "]",
-                    c.color[i][k]);
-  nondecreasing(p + ".gradient_scaling", c.gradient_scaling);
-  for (std::size_t i = 0; i < c.gradient_scaling.size(); ++i) {
-    non_negative(p + ".gradient_scaling[" + std::to_string(i) + "][0]", c.gradient_scaling[i][0]);
-    non_negative(p + ".gradient_scaling[" + std::to_string(i) + "][1]", c.gradient_scaling[i][1]);
-  }
   const SurfaceSpec& s = c.surface;
-  const std::string sp = p + ".surface";
-  switch (s.type) {
-    case SurfaceType::None: break;
-    case SurfaceType::Binary:
-      if (!(s.range[0] <= s.range[1]))
-        bad(sp + ".range", pair_text(s.range[0], s.range[1]), "[low, high] with low <= high");
-      unit_interval(sp + ".opacity", s.opacity);
-      color(sp + ".color", s.color);
-      break;
-    case SurfaceType::IsoValue:
-      color(sp + ".color", s.color);
-      for (std::size_t i = 0; i < s.contours.size(); ++i) {
-        const std::string cp = sp + ".contours[" + std::to_string(i) + "]";
-        positive(cp + ".thickness", s.contours[i].thickness);
-        unit_interval(cp + ".opacity", s.contours[i].opacity);
-      }
-      break;
-    case SurfaceType::RegionBoundary:
-      if (s.boundaries.size() < 2)
-        bad(sp + ".boundaries", std::to_string(s.boundaries.size()) + " boundaries",
-            "at least 2 {value, opacity, color} entries");
-      for (std::size_t i = 0; i < s.boundaries.size(); ++i) {
-        const std::string bp = sp + ".boundaries[" + std::to_string(i) + "]";
-        if (i > 0 && !(s.boundaries[i].value > s.boundaries[i - 1].value))
-          bad(bp + ".value", num(s.boundaries[i].value),
-              "values in strictly increasing order (previous is " +
-                  num(s.boundaries[i - 1].value) + ")");
-        unit_interval(bp + ".opacity", s.boundaries[i].opacity);
-        color(bp + ".color", s.boundaries[i].color);
-      }
-      break;
+  const std::string sp = "classification.surface";
+  if (s.type == SurfaceType::Binary && !(s.range[0] <= s.range[1]))
+    bad(sp + ".range", pair_text(s.range[0], s.range[1]), "[low, high] with low <= high");
+  if (s.type == SurfaceType::RegionBoundary) {
+    if (s.boundaries.size() < 2)
+      bad(sp + ".boundaries", std::to_string(s.boundaries.size()) + " boundaries",
+          "at least 2 {value, opacity, color} entries");
+    for (std::size_t i = 1; i < s.boundaries.size(); ++i)
+      if (!(s.boundaries[i].value > s.boundaries[i - 1].value))
+        bad(sp + ".boundaries[" + std::to_string(i) + "].value", num(s.boundaries[i].value),
+            "values in strictly increasing order (previous is " + num(s.boundaries[i - 1].value) +
+                ")");
   }
 }
 
@@ -290,15 +226,13 @@ Spec default_spec() {
 }
 
 void validate(const Spec& s) {
-  validate_volume(s.scene.volume);
-  color("scene.background", s.scene.background);
-  for (std::size_t i = 0; i < s.scene.lights.size(); ++i) {
-    const std::string lp = "scene.lights[" + std::to_string(i) + "]";
+  validate_volume_file(s.scene.volume);
+  check_ranges("", "", s, 0);
+  validate_blocks(s.scene.volume);
+  for (std::size_t i = 0; i < s.scene.lights.size(); ++i)
     if (s.scene.lights[i].direction && !(norm(*s.scene.lights[i].direction) > 0))
-      bad(lp + ".direction", "[0, 0, 0]", "a non-zero vector or \"view\"");
-    for (int k = 0; k < 3; ++k)
-      non_negative(lp + ".color[" + std::to_string(k) + "]", s.scene.lights[i].color[k]);
-  }
+      bad("scene.lights[" + std::to_string(i) + "].direction", "[0, 0, 0]",
+          "a non-zero vector or \"view\"");
   const ViewSpec& v = s.view;
   const Vec3 dir{v.look_at[0] - v.eye[0], v.look_at[1] - v.eye[1], v.look_at[2] - v.eye[2]};
   // The view direction is look_at - eye: when the two points are closer than 1e-9 of their
@@ -314,7 +248,6 @@ void validate(const Spec& s) {
                    dir[0] * v.up[1] - dir[1] * v.up[0]};
   if (!(norm(cross) > 1e-12 * norm(dir) * norm(v.up)))
     bad("view.up", "a vector parallel to the view direction", "a vector not parallel to it");
-  positive("view.parallel_extent", v.parallel_extent);
   if (v.projection == Projection::Parallel) {
     // Pixels closer than about 1e-9 of the coordinates' magnitude collapse onto the same
     // rays (a double has 16 digits; a 16384-pixel window keeps 4 digits per pixel at this
@@ -326,60 +259,20 @@ void validate(const Spec& s) {
           "at least " + num(smallest) + ": 1e-9 of the larger of |view.eye|, |view.look_at|" +
               (bbox ? " and 1, the volume's size in bbox units" : "") + ", and 1e-150");
   }
-  if (!(v.fov > 0 && v.fov < 180)) bad("view.fov", num(v.fov), "degrees in (0, 180)");
-  int_range("image.width", s.image.width, 1, 16384);
-  int_range("image.height", s.image.height, 1, 16384);
-  int_range("image.supersampling", s.image.supersampling, 1, 16);
   // Rays per frame, as many as the largest image without supersampling: 16384² = 2^28.
   const double rays = double(s.image.width) * s.image.height * s.image.supersampling * s.image.supersampling;
   if (rays > double(1 << 14) * double(1 << 14))
     bad("image.supersampling", std::to_string(s.image.supersampling) + " at " + std::to_string(s.image.width) + "x" +
                                    std::to_string(s.image.height) + " (" + num(rays) + " rays)",
         "at most 268435456 rays per frame (16384x16384): a smaller image or supersampling");
-
-  const ReconstructionSpec& r = s.reconstruction;
-  if (r.interpolation.kind == FilterKind::Tmf) {
-    int_range("reconstruction.interpolation.continuity", r.interpolation.continuity, -1, 3);
-    int_range("reconstruction.interpolation.ef", r.interpolation.ef, 1, 4);
-  }
-  if (r.sampling.pattern == SamplingPattern::Regular) {
-    positive("reconstruction.sampling.step", r.sampling.step);
-    if (!(r.sampling.jitter >= 0 && r.sampling.jitter <= 1))
-      bad("reconstruction.sampling.jitter", num(r.sampling.jitter),
-          "a fraction of the step in [0, 1]; 0 = no jitter");
-    if (r.sampling.jitter_seed < 0)
-      bad("reconstruction.sampling.jitter_seed", std::to_string(r.sampling.jitter_seed), "an integer >= 0");
-  }
-  if (r.sampling.pattern == SamplingPattern::VolumeSlicing)
-    positive("reconstruction.sampling.spacing", r.sampling.spacing);
-  if (!(r.termination > 0 && r.termination <= 1))
-    bad("reconstruction.termination", num(r.termination), "an opacity in (0, 1]; 1 = none");
-  if (r.footprint.profile == FootprintProfile::Gaussian) {
-    positive("reconstruction.footprint.radius", r.footprint.radius);
-    positive("reconstruction.footprint.sigma", r.footprint.sigma);
-    int_range("reconstruction.footprint.table_size", r.footprint.table_size, 2, 1 << 20);
-  }
-  int_range("reconstruction.macrocell_size", r.macrocell_size, 1, 256);
   validate_classification(s.classification);
-  if (s.gradient.method == GradientMethod::CentralDifference)
-    positive("gradient.centdiff_scale", s.gradient.centdiff_scale);
-  if (s.gradient.method == GradientMethod::Filter) {
-    int_range("gradient.continuity", s.gradient.continuity, -1, 3);
-    int_range("gradient.ef", s.gradient.ef, 1, 4);
+  const LightingSpec& l = s.color_lighting.lighting;
+  if (l.model == LightingModel::Phong) {
+    if (!(l.depth_cue[0] > 0) || !std::isfinite(l.depth_cue[0]))
+      bad("color_lighting.lighting.depth_cue[0]", num(l.depth_cue[0]), "a finite number > 0");
+    if (!(l.depth_cue[1] >= 0) || !std::isfinite(l.depth_cue[1]))
+      bad("color_lighting.lighting.depth_cue[1]", num(l.depth_cue[1]), "a finite number >= 0");
   }
-  const ColorLightingSpec& c = s.color_lighting;
-  if (c.integration == ColorIntegration::Constant) positive("color_lighting.constant", c.constant);
-  if (c.lighting.model == LightingModel::Phong) {
-    const std::string lp = "color_lighting.lighting";
-    non_negative(lp + ".ambient", c.lighting.ambient);
-    non_negative(lp + ".diffuse", c.lighting.diffuse);
-    non_negative(lp + ".specular", c.lighting.specular);
-    non_negative(lp + ".shininess", c.lighting.shininess);
-    positive(lp + ".depth_cue[0]", c.lighting.depth_cue[0]);
-    non_negative(lp + ".depth_cue[1]", c.lighting.depth_cue[1]);
-  }
-  if (c.opacity_correction != OpacityCorrection::None)
-    positive("color_lighting.opacity_correction.unit", c.correction_unit);
   if (!s.algorithm.preset.empty()) find_preset(s.algorithm.preset);  // throws if unknown
   validate_combinations(s);
   check_engine_rules(s);

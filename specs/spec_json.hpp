@@ -40,12 +40,12 @@ Spec spec_from_json(const Json& json, const Spec& base);
 // sampling"), the selecting `key` ("pattern") and the items only some variants have ("step",
 // ...), which merge_spec_patch() drops when a patch changes the key.
 struct SpecVariant {
-  std::string_view path;
-  std::string_view key;
-  std::initializer_list<std::string_view> variant_items;
+  std::string path;
+  std::string key;
+  std::vector<std::string> variant_items;
 };
-// Every such object of the spec.
-std::span<const SpecVariant> spec_variants() noexcept;
+// Every such object of the spec, from the key table's selector rows.
+const std::vector<SpecVariant>& spec_variants();
 
 // Merges `patch` into `base` (RFC 7386 style: objects merge key by key, anything else
 // replaces). When a patch changes the key that selects a variant (sampling "pattern",

@@ -83,12 +83,8 @@ double weigh(const std::array<double, 8>& w, const std::array<float, 8>& s) {
 // triangles sharing the edge (with opposite directions) takes it.
 bool owns_tie(double dx, double dy) noexcept { return dy > 0 || (dy == 0 && dx < 0); }
 
-struct TileState {
-  std::vector<Pixel> pixels;
+struct TileState : TileBase {
   std::vector<Vtx> scratch;
-  std::size_t culled = 0;  // pixels past the termination threshold
-  bool done = false;       // all of them: the tile takes no more cells
-  FrameStats stats;
 };
 
 class Projector {
@@ -123,8 +119,6 @@ class Projector {
     tbb::task_arena arena(threads);
     std::vector<TileState> tiles(grid_.count());
     std::vector<CellItem> items;
-    std::vector<std::vector<std::uint32_t>> bins(grid_.count());
-    std::vector<std::size_t> busy;
     FrameStats totals;
     ProjectionCounts local;
     // Macrocells of cells that cannot contribute are never visited (see cells_empty()).
@@ -141,48 +135,24 @@ class Projector {
     }
     PositionStream stream(order, masked ? &mask : nullptr);
     totals.items_skipped = std::uint64_t(order.size() - stream.total());
-    std::vector<std::int64_t> positions;
     const std::int64_t chunk = template_ready_ ? (std::int64_t(1) << 16) : (std::int64_t(1) << 13);
-    const std::int64_t block = 1024;
     const std::size_t chunks = std::size_t((stream.total() + chunk - 1) / chunk);
     RecordBudget budget(options_.max_record_bytes, chunks, "batches of cells");
     compositor_.set_budget(options_.records ? &budget : nullptr);
-    std::size_t done = 0;
-    while (stream.next(positions, std::size_t(chunk))) {
-      const std::int64_t count = std::int64_t(positions.size());
-      items.resize(positions.size());
-      const std::size_t blocks = std::size_t((count + block - 1) / block);
-      parallel(arena, blocks, [&](std::size_t b) {
-        const std::int64_t b0 = std::int64_t(b) * block, b1 = std::min(count, b0 + block);
-        for (std::int64_t m = b0; m < b1; ++m) prepare(order.at(positions[std::size_t(m)]), items[std::size_t(m)]);
-      });
-      busy.clear();
-      for (std::size_t q = 0; q < items.size(); ++q) {
-        const CellItem& it = items[q];
-        totals.gradient_evaluations += it.gradients;
-        totals.items_skipped += it.skipped;
-        if (it.kind == Kind::Empty) continue;
-        ++local.cells;
-        local.polygons += it.kind == Kind::Template ? template_polys_.size() : it.polys.size();
-        local.raycast_cells += it.kind == Kind::Raycast;
-        Span tx, ty;
-        if (!grid_.tiles_of(it.x0, it.x1, it.y0, it.y1, tx, ty)) continue;
-        for (int y = ty.lo; y <= ty.hi; ++y)
-          for (int x = tx.lo; x <= tx.hi; ++x) {
-            const std::size_t t = std::size_t(y) * std::size_t(grid_.tiles_x) + std::size_t(x);
-            if (tiles[t].done) continue;  // every pixel past the termination threshold
-            if (bins[t].empty()) busy.push_back(t);
-            bins[t].push_back(std::uint32_t(q));
-          }
-      }
-      parallel(arena, busy.size(), [&](std::size_t b) {
-        const std::size_t t = busy[b];
-        render_tile(t, tiles[t], items, bins[t]);
-        bins[t].clear();
-      });
-      budget.unit_done();
-      if (options_.progress) options_.progress(++done, chunks);
-    }
+    drive(
+        arena, stream, chunk, 1024, grid_, tiles, items, budget, options_, chunks,
+        [&](std::int64_t position, CellItem& it) { prepare(order.at(position), it); },
+        [&](const CellItem& it, double& x0, double& x1, double& y0, double& y1) {
+          totals.gradient_evaluations += it.gradients;
+          totals.items_skipped += it.skipped;
+          if (it.kind == Kind::Empty) return false;
+          ++local.cells;
+          local.polygons += it.kind == Kind::Template ? template_polys_.size() : it.polys.size();
+          local.raycast_cells += it.kind == Kind::Raycast;
+          x0 = it.x0, x1 = it.x1, y0 = it.y0, y1 = it.y1;
+          return true;
+        },
+        [&](std::size_t t, const std::vector<std::uint32_t>& bin) { render_tile(t, tiles[t], items, bin); });
 
     for (const TileState& tile : tiles) totals.tiles_terminated += tile.done;
     Frame frame = gather_frame(grid_, compositor_, tiles, totals, threads, options_.records);

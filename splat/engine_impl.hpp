@@ -1,7 +1,7 @@
 // What the two object-order renderers share (internal to splat/, not installed): the 16 x 16
 // tile grid, pixel bounds of a screen box, the nested visibility-order traversal cut into chunks, the
 // per-pixel compositor (FB or BF, records), grid-point and sample shading, and the parallel
-// driver that keeps the output bit-identical for any thread count.
+// driver (drive()) that keeps the output bit-identical for any thread count.
 //
 // The driver streams the traversal in chunks: each chunk's items (voxels or cells) are
 // prepared in parallel (classified, projected), binned to the tiles their screen boxes reach
@@ -168,6 +168,15 @@ struct Pixel {
   // `complete_to` was kept (-inf: not known), and the first `prefix` are the first in order.
   float until = -INFINITY, complete_to = INFINITY;
   std::uint32_t prefix = std::numeric_limits<std::uint32_t>::max();  // max: nothing left out
+};
+
+// What every tile of the driver holds: its pixels, how many of them are past the
+// termination threshold and whether all are (then it takes no more items), its counters.
+struct TileBase {
+  std::vector<Pixel> pixels;
+  std::size_t culled = 0;
+  bool done = false;
+  FrameStats stats;
 };
 
 // Per-pixel compositing as the spec says. FB: "over" in traversal order (emission only adds
@@ -401,6 +410,54 @@ void parallel(tbb::task_arena& arena, std::size_t n, const Fn& fn) {
       for (std::size_t t = r.begin(); t != r.end(); ++t) fn(t);
     });
   });
+}
+
+// The driver's loop, the same for voxels and cells. The stream's positions come in chunks of
+// at most `chunk`; each chunk's items are prepared in parallel tasks of `block` positions
+// (prepare(position, item)), then, serially and in traversal order, binned to the tiles their
+// pixel box reaches (box(item, x0, x1, y0, y1): false when the item draws nothing; it may
+// also count the item), passing over tiles whose `done` is set; then every tile with items
+// draws its bin in parallel (draw(t, bin)), in that order. The budget hears of each chunk
+// done, and so does options.progress (of `chunks`).
+template <class Item, class Tile, class Prepare, class Box, class Draw>
+void drive(tbb::task_arena& arena, PositionStream& stream, std::int64_t chunk, std::int64_t block,
+           const TileGrid& grid, std::vector<Tile>& tiles, std::vector<Item>& items,
+           RecordBudget& budget, const RenderOptions& options, std::size_t chunks,
+           const Prepare& prepare, const Box& box, const Draw& draw) {
+  std::vector<std::int64_t> positions;
+  std::vector<std::vector<std::uint32_t>> bins(grid.count());
+  std::vector<std::size_t> busy;
+  std::size_t done = 0;
+  while (stream.next(positions, std::size_t(chunk))) {
+    const std::int64_t count = std::int64_t(positions.size());
+    items.resize(positions.size());
+    const std::size_t blocks = std::size_t((count + block - 1) / block);
+    parallel(arena, blocks, [&](std::size_t b) {
+      const std::int64_t b0 = std::int64_t(b) * block, b1 = std::min(count, b0 + block);
+      for (std::int64_t m = b0; m < b1; ++m) prepare(positions[std::size_t(m)], items[std::size_t(m)]);
+    });
+    busy.clear();
+    for (std::size_t q = 0; q < items.size(); ++q) {
+      double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+      if (!box(items[q], x0, x1, y0, y1)) continue;
+      Span tx, ty;
+      if (!grid.tiles_of(x0, x1, y0, y1, tx, ty)) continue;
+      for (int y = ty.lo; y <= ty.hi; ++y)
+        for (int x = tx.lo; x <= tx.hi; ++x) {
+          const std::size_t t = std::size_t(y) * std::size_t(grid.tiles_x) + std::size_t(x);
+          if (tiles[t].done) continue;  // every pixel past the termination threshold
+          if (bins[t].empty()) busy.push_back(t);
+          bins[t].push_back(std::uint32_t(q));
+        }
+    }
+    parallel(arena, busy.size(), [&](std::size_t b) {
+      const std::size_t t = busy[b];
+      draw(t, bins[t]);
+      bins[t].clear();
+    });
+    budget.unit_done();
+    if (options.progress) options.progress(++done, chunks);
+  }
 }
 
 // The worker count of RenderOptions, and a global_control that allows more workers than

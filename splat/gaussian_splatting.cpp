@@ -52,17 +52,13 @@ struct SheetPixel {
   bool touched = false;
 };
 
-struct TileState {
-  std::vector<Pixel> pixels;
+struct TileState : TileBase {
   std::vector<SheetPixel> sheet;
   std::vector<std::uint32_t> touched;
   std::int64_t current_sheet = -1;
   // The lane kernels' colour and opacity, plane by plane (lanes::Planes: r, g, b, a, each
   // kTile x kTile), written into `pixels` when the frame is done; empty otherwise.
   std::vector<double> planes;
-  std::size_t culled = 0;  // pixels past the termination threshold
-  bool done = false;       // all of them: the tile takes no more splats
-  FrameStats stats;
 };
 
 class Splatter {
@@ -110,8 +106,6 @@ class Splatter {
     tbb::task_arena arena(threads);
     std::vector<TileState> tiles(grid_.count());
     std::vector<VoxelItem> items;
-    std::vector<std::vector<std::uint32_t>> bins(grid_.count());
-    std::vector<std::size_t> busy;
     FrameStats totals;
     // Macrocells of voxels whose value range is empty (MaterialModel::empty_on) are never
     // visited; a NaN voxel (transparent and colourless) leaves its macrocell to the voxels.
@@ -134,47 +128,25 @@ class Splatter {
     }
     PositionStream stream(order, skip_ ? &mask : nullptr);
     totals.items_skipped = std::uint64_t(order.size() - stream.total());
-    std::vector<std::int64_t> positions;
     const std::size_t chunks = std::size_t((stream.total() + kChunk - 1) / kChunk);
     RecordBudget budget(options_.max_record_bytes, chunks, "batches of splats");
     compositor_.set_budget(options_.records ? &budget : nullptr);
-    std::size_t chunk = 0;
-    while (stream.next(positions, std::size_t(kChunk))) {
-      const std::int64_t count = std::int64_t(positions.size());
-      items.resize(positions.size());
-      const std::size_t blocks = std::size_t((count + kBlock - 1) / kBlock);
-      parallel(arena, blocks, [&](std::size_t b) {
-        const std::int64_t b0 = std::int64_t(b) * kBlock, b1 = std::min(count, b0 + kBlock);
-        for (std::int64_t m = b0; m < b1; ++m) prepare(order, positions[std::size_t(m)], items[std::size_t(m)]);
-      });
-      busy.clear();
-      for (std::size_t q = 0; q < items.size(); ++q) {
-        const VoxelItem& it = items[q];
-        totals.gradient_evaluations += it.gradient;
-        totals.items_skipped += it.skipped;
-        if (!it.visible) continue;
-        ++totals.samples;
-        Span tx, ty;
-        const auto& s = it.shape;
-        if (!grid_.tiles_of(s.x - s.half_width, s.x + s.half_width, s.y - s.half_height, s.y + s.half_height, tx, ty))
-          continue;
-        for (int y = ty.lo; y <= ty.hi; ++y)
-          for (int x = tx.lo; x <= tx.hi; ++x) {
-            const std::size_t t = std::size_t(y) * std::size_t(grid_.tiles_x) + std::size_t(x);
-            if (tiles[t].done) continue;  // every pixel past the termination threshold
-            auto& bin = bins[t];
-            if (bin.empty()) busy.push_back(t);
-            bin.push_back(std::uint32_t(q));
-          }
-      }
-      parallel(arena, busy.size(), [&](std::size_t b) {
-        const std::size_t t = busy[b];
-        (this->*tile_loop_)(t, tiles[t], items, bins[t]);
-        bins[t].clear();
-      });
-      budget.unit_done();
-      if (options_.progress) options_.progress(++chunk, chunks);
-    }
+    drive(
+        arena, stream, kChunk, kBlock, grid_, tiles, items, budget, options_, chunks,
+        [&](std::int64_t position, VoxelItem& it) { prepare(order, position, it); },
+        [&](const VoxelItem& it, double& x0, double& x1, double& y0, double& y1) {
+          totals.gradient_evaluations += it.gradient;
+          totals.items_skipped += it.skipped;
+          if (!it.visible) return false;
+          ++totals.samples;
+          const auto& s = it.shape;
+          x0 = s.x - s.half_width, x1 = s.x + s.half_width;
+          y0 = s.y - s.half_height, y1 = s.y + s.half_height;
+          return true;
+        },
+        [&](std::size_t t, const std::vector<std::uint32_t>& bin) {
+          (this->*tile_loop_)(t, tiles[t], items, bin);
+        });
     if (sheets_)
       parallel(arena, tiles.size(), [&](std::size_t t) {
         if (!tiles[t].pixels.empty()) resolve_sheet(tiles[t]);

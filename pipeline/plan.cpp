@@ -6,7 +6,7 @@
 
 namespace dvrdiff {
 
-Plan make_plan(const Spec& spec, const RenderOptions& options) {
+Plan make_plan(const Spec& spec, const RenderOptions& options, std::optional<GridKind> grid) {
   check_render_options(options);
   Plan p;
   p.engine = spec.algorithm.engine;
@@ -44,6 +44,15 @@ Plan make_plan(const Spec& spec, const RenderOptions& options) {
   } else {
     p.empty_space = true;
   }
+  if (!grid && (spec.scene.volume.source == VolumeSource::Generator ||
+                spec.reconstruction.geometry == GeometryRule::Regular))
+    grid = GridKind::Regular;
+  if (p.empty_space && grid == GridKind::Rectilinear) {
+    p.empty_space = false;
+    p.empty_space_reason = "rectilinear grids are not mapped into the Embree scene yet";
+  } else if (p.empty_space && !grid) {
+    p.empty_space_note = "if the volume file's grid is regular: a rectilinear grid turns them off";
+  }
   p.termination = spec.reconstruction.termination;
   p.early_termination = p.termination < 1.0 &&
                         c.direction == CompositingDirection::FrontToBack &&
@@ -80,7 +89,7 @@ std::vector<std::string> Plan::describe() const {
   }
   lines.push_back(empty_space ? std::string("empty-space bounds: yes (macrocells in an Embree scene") +
                                     (empty_space_needs_zero_color ? "; colourless and transparent" : "") +
-                                    ")"
+                                    (empty_space_note.empty() ? "" : "; " + empty_space_note) + ")"
                               : "empty-space bounds: no (" + empty_space_reason + ")");
   if (early_termination) {
     std::ostringstream s;

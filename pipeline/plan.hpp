@@ -4,10 +4,12 @@
 // termination when the compositing order and optical model allow it. Frame stats prove it.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "model/frame.hpp"
+#include "model/volume.hpp"
 #include "specs/spec.hpp"
 
 namespace dvrdiff {
@@ -31,6 +33,7 @@ struct Plan {
   bool early_termination = false;
   double termination = 1.0;           // reconstruction.termination
   std::string empty_space_reason;     // why not, when empty_space is false
+  std::string empty_space_note;       // a condition on the volume not known yet, or empty
 
   // The plan in words, one decision a line, each with its reason ("gradients: none (no
   // lighting and no gradient-dependent classification)"): what `dvrdiff plan` prints.
@@ -38,7 +41,10 @@ struct Plan {
 };
 
 // Decides the plan of rendering `spec` (assumed valid) with `options`. Cheap (no volume is
-// read); both engines call it once per frame.
-Plan make_plan(const Spec& spec, const RenderOptions& options);
+// read); both engines call it once per frame with their volume's `grid`. Without one, the
+// grid is the spec's when it says (a generator's grid is regular, reconstruction.geometry R
+// asks for one); otherwise a decision that depends on it says so in `empty_space_note`.
+Plan make_plan(const Spec& spec, const RenderOptions& options,
+               std::optional<GridKind> grid = std::nullopt);
 
 }  // namespace dvrdiff

@@ -91,7 +91,7 @@ class RayCaster {
  public:
   RayCaster(const Spec& spec, const Volume& volume, const RenderOptions& options, bool specialise,
             RaycastCache* cache)
-      : spec_(spec), volume_(volume), plan_(make_plan(spec, options)),
+      : spec_(spec), volume_(volume), plan_(make_plan(spec, options, volume.grid())),
         camera_(spec.view, grid_box(volume), spec.image.width, spec.image.height),
         sampler_(spec, volume, camera_), cache_(prepared(cache, volume)),
         points_(spec, volume, camera_, plan_, cache_ ? &cache_->voxels : nullptr),
@@ -108,10 +108,6 @@ class RayCaster {
     if (spec.reconstruction.sampling.pattern == SamplingPattern::Regular) {
       jitter_ = spec.reconstruction.sampling.jitter;
       jitter_seed_ = spec.reconstruction.sampling.jitter_seed;
-    }
-    if (volume.grid() == GridKind::Rectilinear && plan_.empty_space) {
-      plan_.empty_space = false;
-      plan_.empty_space_reason = "rectilinear grids are not mapped into the Embree scene yet";
     }
     choose_kernel(specialise);
   }
@@ -258,7 +254,7 @@ class RayCaster {
 
   const Spec& spec_;
   const Volume& volume_;
-  Plan plan_;
+  const Plan plan_;  // as make_plan() gives it, so `dvrdiff plan` says what a render does
   Camera camera_;
   Sampler sampler_;
   RaycastCache* cache_ = nullptr;

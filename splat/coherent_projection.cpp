@@ -90,7 +90,7 @@ struct TileState : TileBase {
 class Projector {
  public:
   Projector(const Spec& spec, const Volume& volume, const RenderOptions& options, bool skip)
-      : spec_(spec), volume_(volume), options_(options), plan_(make_plan(spec, options)),
+      : spec_(spec), volume_(volume), options_(options), plan_(make_plan(spec, options, volume.grid())),
         camera_(spec.view, grid_box(volume), spec.image.width, spec.image.height),
         model_(spec, volume, camera_, plan_), compositor_(spec, plan_), grid_(spec.image.width, spec.image.height) {
     color_ = plan_.voxel_classification;

@@ -10,15 +10,12 @@
 #include "raycast/raycaster.hpp"
 #include "splat/splat.hpp"
 #include "splat/visibility.hpp"
+#include "tests/support/spec_fixtures.hpp"
 
 namespace dvrdiff::splat {
 namespace {
 
-Spec projection_spec(int size) {
-  Spec s = preset_spec("coherent-projection");
-  s.image.width = s.image.height = size;
-  return s;
-}
+Spec projection_spec(int size) { return test::preset_at("coherent-projection", size); }
 
 TEST(CoherentProjection, CheckerboardFrontViewIsHomogeneous) {
   // Paper Fig. 6 D: the four cells in depth project onto abutting squares whose front and

@@ -8,15 +8,12 @@
 #include "specs/presets.hpp"
 #include "data/generators.hpp"
 #include "splat/splat.hpp"
+#include "tests/support/spec_fixtures.hpp"
 
 namespace dvrdiff::splat {
 namespace {
 
-Spec splat_spec(int size) {
-  Spec s = preset_spec("splatting");
-  s.image.width = s.image.height = size;
-  return s;
-}
+Spec splat_spec(int size) { return test::preset_at("splatting", size); }
 
 // n voxels of constant opacity alpha0 per voxel length along every interior ray: the splats'
 // lengths add up to n (each voxel's footprint integrates to the kernel's integral), so the

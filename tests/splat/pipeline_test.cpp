@@ -12,6 +12,7 @@
 #include "raycast/raycaster.hpp"
 #include "splat/engine_impl.hpp"
 #include "splat/splat.hpp"
+#include "tests/support/spec_fixtures.hpp"
 
 namespace dvrdiff::splat {
 namespace {
@@ -130,16 +131,7 @@ TEST(SplatPipelines, CoherentProjectionComputesGradientsOnlyWhereNeeded) {
   EXPECT_GT(surface.stats.intervals_composited, 0u);
 }
 
-Spec cell_face_ray_spec(const Spec& projection) {
-  Spec s = projection;
-  s.algorithm.engine = Engine::Raycast;
-  s.algorithm.preset.clear();
-  s.reconstruction.footprint = {};
-  s.reconstruction.sampling = {};
-  s.reconstruction.sampling.pattern = SamplingPattern::CellFace;
-  s.color_lighting.opacity_precision = OpacityPrecision::Float64;
-  return s;
-}
+Spec cell_face_ray_spec(const Spec& projection) { return test::cell_face_reference(projection); }
 
 // COLOR and COLOR_OW: grid points classified once and interpolated trilinearly to the
 // polygon vertices, then linearly across the polygons. With a transfer function linear in

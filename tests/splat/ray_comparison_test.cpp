@@ -12,6 +12,7 @@
 #include "data/generators.hpp"
 #include "raycast/raycaster.hpp"
 #include "splat/splat.hpp"
+#include "tests/support/spec_fixtures.hpp"
 
 namespace dvrdiff::splat {
 namespace {
@@ -39,16 +40,7 @@ Spec projection_spec(int size) {
   return s;
 }
 
-Spec cell_face_spec(const Spec& projection) {
-  Spec s = projection;
-  s.algorithm.engine = Engine::Raycast;
-  s.algorithm.preset.clear();
-  s.reconstruction.footprint = {};
-  s.reconstruction.sampling = {};
-  s.reconstruction.sampling.pattern = SamplingPattern::CellFace;
-  s.color_lighting.opacity_precision = OpacityPrecision::Float64;
-  return s;
-}
+Spec cell_face_spec(const Spec& projection) { return test::cell_face_reference(projection); }
 
 // Renders `s` with both engines and checks every pixel against `exact(ray)`.
 template <class Exact>

@@ -67,11 +67,12 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/DvrdiffModule.cmake)
 set(DVRDIFF_INCLUDE_ROOT ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Module dependency order (a module never includes one above it):
-#   base -> model -> specs -> pipeline -> data, io, footprints -> raycast, splat, volpack
+#   base -> model -> specs -> filters -> pipeline -> data, io, footprints -> raycast, splat, volpack
 #   -> render -> metrics -> explain -> workflow -> cli, python   (docs/architecture.md)
 add_subdirectory(base)
 add_subdirectory(model)
 add_subdirectory(specs)
+add_subdirectory(filters)
 add_subdirectory(pipeline)
 add_subdirectory(data)
 add_subdirectory(io)
@@ -88,7 +89,7 @@ add_subdirectory(workflow)
 
 add_library(dvrdiff_all INTERFACE)
 target_link_libraries(dvrdiff_all INTERFACE
-  dvrdiff::base dvrdiff::model dvrdiff::specs dvrdiff::pipeline dvrdiff::data dvrdiff::io dvrdiff::footprints
+  dvrdiff::base dvrdiff::model dvrdiff::specs dvrdiff::filters dvrdiff::pipeline dvrdiff::data dvrdiff::io dvrdiff::footprints
   dvrdiff::raycast dvrdiff::splat dvrdiff::render dvrdiff::metrics dvrdiff::explain dvrdiff::workflow)
 add_library(dvrdiff::dvrdiff ALIAS dvrdiff_all)
 

@@ -11,7 +11,7 @@
 
 #include "pipeline/camera.hpp"
 #include "pipeline/composite.hpp"
-#include "pipeline/reconstruct.hpp"
+#include "filters/reconstruct.hpp"
 #include "data/generators.hpp"
 #include "footprints/cell_projection.hpp"
 #include "footprints/ewa.hpp"

@@ -1,4 +1,4 @@
-// Footprints of separable piecewise-polynomial kernels k(x) k(y) k(z) (pipeline/filters.hpp:
+// Footprints of separable piecewise-polynomial kernels k(x) k(y) k(z) (filters/filters.hpp:
 // tent, Catmull-Rom, B-spline, any tmf kernel) by exact quadrature. Along a line the
 // integrand is a polynomial of degree <= 3 * kernel degree between the parameters where a
 // coordinate crosses a piece boundary; we split there and use Gauss-Legendre with
@@ -8,7 +8,7 @@
 
 #include <vector>
 
-#include "pipeline/filters.hpp"
+#include "filters/filters.hpp"
 #include "footprints/footprint.hpp"
 
 namespace dvrdiff::footprints {

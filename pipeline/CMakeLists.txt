@@ -1,7 +1,7 @@
 # pipeline: the per-sample stages both engines share. The Plan (a spec resolved for a
-# volume), the camera, filters and their TMF tables, reconstruction, classification,
-# shading, compositing, pre-integration and the volume sampler.
+# volume), the camera, classification, shading, compositing, pre-integration and the
+# volume sampler.
 dvrdiff_module(pipeline
-  SOURCES plan.cpp camera.cpp filters.cpp tmf_kernels.cpp reconstruct.cpp classify.cpp shading.cpp
-          composite.cpp preintegrate.cpp volume_sampler.cpp
-  DEPS dvrdiff::specs TBB::tbb)
+  SOURCES plan.cpp camera.cpp classify.cpp shading.cpp composite.cpp preintegrate.cpp
+          volume_sampler.cpp
+  DEPS dvrdiff::filters TBB::tbb)

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <limits>
 
-#include "pipeline/reconstruct.hpp"
+#include "filters/reconstruct.hpp"
 #include "base/vec_math.hpp"
 
 namespace dvrdiff {

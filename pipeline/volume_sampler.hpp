@@ -15,7 +15,7 @@
 
 #include "pipeline/camera.hpp"
 #include "pipeline/classify.hpp"
-#include "pipeline/filters.hpp"
+#include "filters/filters.hpp"
 #include "model/frame.hpp"
 #include "pipeline/plan.hpp"
 #include "pipeline/shading.hpp"

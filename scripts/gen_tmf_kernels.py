@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Generate pipeline/tmf_kernels.cpp: Teem's 80 nrrdKernelTMF kernels as exact piecewise polynomials.
+"""Generate filters/tmf_kernels.cpp: Teem's 80 nrrdKernelTMF kernels as exact piecewise polynomials.
 
 Input: scripts/tmf_kernels.json, every kernel as exact pieces for x >= 0 with its properties,
 and the general-a forms of the kernels with a free parameter (Teem's src/nrrd/tmfKernel.c parsed
@@ -9,7 +9,7 @@ local variable t = x - (-R + i) in [0, 1), with exact rational coefficients c0 +
 as C++ fractions (correctly rounded at compile time). The odd/even extension to x < 0 and the
 change of variable are done here in exact arithmetic (sympy), so no rounding enters.
 
-Usage: /usr/bin/python3 scripts/gen_tmf_kernels.py [scripts/tmf_kernels.json] > pipeline/tmf_kernels.cpp
+Usage: /usr/bin/python3 scripts/gen_tmf_kernels.py [scripts/tmf_kernels.json] > filters/tmf_kernels.cpp
 (Debian's python3-sympy). The generated file is committed source; rerun it when the data changes.
 """
 import json
@@ -92,7 +92,7 @@ def main():
     w("// Torsten Moller sent them to Teem) with exact fractions in place of Teem's truncated")
     w("// decimals. Each kernel: 2R unit pieces covering [-R, R), piece i a polynomial in")
     w("// t = x + R - i in [0, 1), ascending powers, coefficient = c0 + a * c1 (a = Teem's parameter).")
-    w('#include "pipeline/filters.hpp"')
+    w('#include "filters/filters.hpp"')
     w("")
     w("namespace dvrdiff::detail {")
     w("namespace {")

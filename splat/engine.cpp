@@ -4,7 +4,7 @@
 
 #include <numeric>
 
-#include "pipeline/reconstruct.hpp"
+#include "filters/reconstruct.hpp"
 
 namespace dvrdiff::splat::detail {
 

@@ -25,7 +25,7 @@
 #include "pipeline/camera.hpp"
 #include "pipeline/classify.hpp"
 #include "pipeline/composite.hpp"
-#include "pipeline/filters.hpp"
+#include "filters/filters.hpp"
 #include "model/frame.hpp"
 #include "base/lane_math.hpp"
 #include "pipeline/plan.hpp"

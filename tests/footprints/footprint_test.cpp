@@ -8,7 +8,7 @@
 #include <numbers>
 #include <random>
 
-#include "pipeline/filters.hpp"
+#include "filters/filters.hpp"
 #include "footprints/gaussian.hpp"
 #include "footprints/line_integral.hpp"
 

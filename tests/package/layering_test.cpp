@@ -15,10 +15,10 @@ namespace fs = std::filesystem;
 
 // The rank of each room: a file may include its own room and any of a lower rank.
 const std::map<std::string, int> kRank = {
-    {"base", 0},     {"model", 1},  {"specs", 2},  {"pipeline", 3}, {"data", 4},
-    {"io", 4},       {"footprints", 4}, {"raycast", 5}, {"splat", 5}, {"volpack", 5},
-    {"render", 6},   {"metrics", 7}, {"explain", 8}, {"workflow", 9}, {"cli", 10},
-    {"python", 10},
+    {"base", 0},     {"model", 1},  {"specs", 2},  {"filters", 3}, {"pipeline", 4},
+    {"data", 5},     {"io", 5},     {"footprints", 5}, {"raycast", 6}, {"splat", 6},
+    {"volpack", 6},  {"render", 7}, {"metrics", 8}, {"explain", 9}, {"workflow", 10},
+    {"cli", 11},     {"python", 11},
 };
 
 TEST(Layering, EveryRoomIncludesOnlyRoomsBelowIt) {

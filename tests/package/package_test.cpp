@@ -104,7 +104,7 @@ TEST_F(Package, InstallsHeadersLibrariesCommandAndPackageFiles) {
         "lib/cmake/dvrdiff/dvrdiffConfigVersion.cmake", "lib/cmake/dvrdiff/dvrdiffTargets.cmake",
         "bin/dvrdiff", "share/doc/dvrdiff/spec-reference.md", "share/doc/dvrdiff/CHANGELOG.md"})
     EXPECT_TRUE(fs::exists(prefix_ / f)) << f;
-  for (const char* module : {"base", "model", "specs", "pipeline", "data", "io", "footprints", "raycast", "splat", "render"})
+  for (const char* module : {"base", "model", "specs", "filters", "pipeline", "data", "io", "footprints", "raycast", "splat", "render"})
     EXPECT_TRUE(fs::exists(prefix_ / "lib" / ("libdvrdiff_" + std::string(module) + ".a")))
         << module;
   // Internal headers stay internal.
@@ -120,7 +120,7 @@ TEST_F(Package, InstallsHeadersLibrariesCommandAndPackageFiles) {
     EXPECT_EQ(text.find(DVRDIFF_BINARY_DIR), std::string::npos) << entry.path();
   }
   const std::string targets = read_file(prefix_ / "lib/cmake/dvrdiff/dvrdiffTargets.cmake");
-  for (const char* t : {"dvrdiff::base", "dvrdiff::model", "dvrdiff::specs", "dvrdiff::pipeline", "dvrdiff::data", "dvrdiff::io", "dvrdiff::footprints",
+  for (const char* t : {"dvrdiff::base", "dvrdiff::model", "dvrdiff::specs", "dvrdiff::filters", "dvrdiff::pipeline", "dvrdiff::data", "dvrdiff::io", "dvrdiff::footprints",
                         "dvrdiff::raycast", "dvrdiff::splat", "dvrdiff::render",
                         "dvrdiff::metrics", "dvrdiff::dvrdiff"})
     EXPECT_NE(targets.find(std::string("add_library(") + t + " "), std::string::npos) << t;

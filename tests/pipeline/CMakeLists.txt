@@ -1,2 +1,2 @@
-dvrdiff_test(pipeline SOURCES filters_test.cpp reconstruct_test.cpp classify_test.cpp shading_test.cpp plan_test.cpp
+dvrdiff_test(pipeline SOURCES classify_test.cpp shading_test.cpp plan_test.cpp
   DEPS dvrdiff::pipeline)

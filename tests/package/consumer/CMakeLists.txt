@@ -53,13 +53,13 @@ foreach(case IN LISTS cases)
 endforeach()
 
 find_package(dvrdiff ${major}.${minor} REQUIRED
-  COMPONENTS base model specs pipeline data io footprints raycast splat render metrics)
+  COMPONENTS base model specs filters pipeline data io footprints raycast splat render metrics)
 find_package(dvrdiff ${major}.${minor} QUIET COMPONENTS no_such_module)
 if(dvrdiff_FOUND)
   message(FATAL_ERROR "find_package(dvrdiff COMPONENTS no_such_module) succeeded")
 endif()
 foreach(target IN ITEMS dvrdiff::dvrdiff dvrdiff::base dvrdiff::model dvrdiff::specs
-                        dvrdiff::pipeline dvrdiff::data dvrdiff::io
+                        dvrdiff::filters dvrdiff::pipeline dvrdiff::data dvrdiff::io
                         dvrdiff::footprints dvrdiff::raycast dvrdiff::splat dvrdiff::render
                         dvrdiff::metrics)
   if(NOT TARGET ${target})

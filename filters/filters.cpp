@@ -1,4 +1,4 @@
-#include "pipeline/filters.hpp"
+#include "filters/filters.hpp"
 
 #include <charconv>
 #include <cmath>

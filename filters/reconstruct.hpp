@@ -1,5 +1,5 @@
 // Separable 3-D reconstruction of values and gradients from a Volume with the kernels of
-// pipeline/filters.hpp, plus the two difference-based gradients of [KWP] Sec. 4.2.3: CENTDIFF at
+// filters/filters.hpp, plus the two difference-based gradients of [KWP] Sec. 4.2.3: CENTDIFF at
 // grid points interpolated trilinearly (formulas 3.1a, Levoy 1988) and InterDiff on the
 // staggered lattice (formulas 3.2). Positions and gradients are in index space (sample
 // (i,j,k) at integer (i,j,k)); divide gradient component a by spacing[a] for world units.
@@ -11,7 +11,7 @@
 
 #include <array>
 
-#include "pipeline/filters.hpp"
+#include "filters/filters.hpp"
 #include "model/volume.hpp"
 
 namespace dvrdiff {

@@ -3,7 +3,7 @@
 // Torsten Moller sent them to Teem) with exact fractions in place of Teem's truncated
 // decimals. Each kernel: 2R unit pieces covering [-R, R), piece i a polynomial in
 // t = x + R - i in [0, 1), ascending powers, coefficient = c0 + a * c1 (a = Teem's parameter).
-#include "pipeline/filters.hpp"
+#include "filters/filters.hpp"
 
 namespace dvrdiff::detail {
 namespace {

@@ -1,7 +1,7 @@
-// Property tests over every kernel of pipeline/filters.hpp: sum rules, polynomial reproduction
+// Property tests over every kernel of filters/filters.hpp: sum rules, polynomial reproduction
 // to the documented degree (and no further), symmetry, continuity at the piece joints, the
 // exact weights and Nyquist responses of docs/formulas.md §2.3, aliases and the spec mapping.
-#include "pipeline/filters.hpp"
+#include "filters/filters.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "pipeline/reconstruct.hpp"
+#include "filters/reconstruct.hpp"
 
 #include <algorithm>
 #include <cmath>

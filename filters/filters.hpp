@@ -133,7 +133,7 @@ Kernel derivative_kernel(const GradientSpec& spec);
 Kernel derivative_kernel(const GradientSpec& spec, const Kernel& interpolation);
 
 namespace detail {
-// One row of the generated table (pipeline/tmf_kernels.cpp): 2R pieces of degree+1 coefficients,
+// One row of the generated table (filters/tmf_kernels.cpp): 2R pieces of degree+1 coefficients,
 // each c0 + a * c1 (c1 is null for the kernels without a free parameter).
 struct TmfEntry {
   TmfInfo info;

@@ -2,7 +2,7 @@
 // reproduction, CENTDIFF + trilinear == tmf:1,0,2 with tent cross filters, InterDiff == the
 // D_ID kernel, the checkerboard behaviour of [KWP] Fig. 12A/B, and cross-checks against Teem
 // (teem-unu resample; skipped when teem-unu is not on PATH).
-#include "pipeline/reconstruct.hpp"
+#include "filters/reconstruct.hpp"
 
 #include <gtest/gtest.h>
 

@@ -72,16 +72,6 @@ TEST(CoherentProjection, ConstantSlabInObliqueViews) {
   }
 }
 
-Spec matching_ray_spec(const Spec& projection) {
-  Spec s = projection;
-  s.algorithm.engine = Engine::Raycast;
-  s.algorithm.preset.clear();
-  s.reconstruction.footprint = {};
-  s.reconstruction.sampling = {};
-  s.reconstruction.sampling.pattern = SamplingPattern::CellFace;
-  return s;
-}
-
 // The first ray-versus-splat comparison: cell projection and CF ray casting with the same
 // DATA / AVERAGING / INTEG items. On linear data (the Ramp) the face scalars are linear, so
 // Gouraud interpolation across the polygons is exact and both agree to rounding; on
@@ -108,7 +98,7 @@ TEST(CoherentProjection, AgreesWithCellFaceRayCasting) {
       RenderOptions options;
       options.records = true;
       const Frame splat = render(s, c.volume, options);
-      const Frame ray = raycast::render(matching_ray_spec(s), c.volume, options);
+      const Frame ray = raycast::render(test::cell_face_reference(s), c.volume, options);
       double worst = 0;
       for (std::size_t p = 0; p < splat.image.pixels().size(); ++p) {
         worst = std::max(worst, double(std::fabs(splat.image.pixels()[p].a - ray.image.pixels()[p].a)));

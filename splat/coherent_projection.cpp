@@ -87,12 +87,10 @@ struct TileState : TileBase {
   std::vector<Vtx> scratch;
 };
 
-class Projector {
+class Projector : FrameParts {
  public:
   Projector(const Spec& spec, const Volume& volume, const RenderOptions& options, bool skip)
-      : spec_(spec), volume_(volume), options_(options), plan_(make_plan(spec, options, volume.grid())),
-        camera_(spec.view, grid_box(volume), spec.image.width, spec.image.height),
-        model_(spec, volume, camera_, plan_), compositor_(spec, plan_), grid_(spec.image.width, spec.image.height) {
+      : FrameParts(spec, volume, options) {
     color_ = plan_.voxel_classification;
     gradients_ = !color_ && plan_.gradients;
     values_ = color_ || gradients_ ? 4 : 1;
@@ -780,14 +778,6 @@ class Projector {
     tile.done = ++tile.culled == tile.pixels.size();
   }
 
-  const Spec& spec_;
-  const Volume& volume_;
-  const RenderOptions& options_;
-  Plan plan_;
-  Camera camera_;
-  MaterialModel model_;
-  Compositor compositor_;
-  TileGrid grid_;
   std::optional<VolumeSampler> sampler_;
   std::vector<std::uint8_t> near_;  // COLOR pipelines with the tent: see build_visibility()
   IntervalRule rule_;

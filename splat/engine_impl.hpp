@@ -391,6 +391,25 @@ class MaterialModel {
   bool colour_counts_ = true, colours_bounded_ = false, shading_bounded_ = false;
 };
 
+// What both renderers hold for a frame before their own parts: the spec, the volume and the
+// options they were given, the plan, the camera, the material model, the compositor and the
+// tile grid, made in that order.
+struct FrameParts {
+  FrameParts(const Spec& spec, const Volume& volume, const RenderOptions& options)
+      : spec_(spec), volume_(volume), options_(options), plan_(make_plan(spec, options, volume.grid())),
+        camera_(spec.view, grid_box(volume), spec.image.width, spec.image.height),
+        model_(spec, volume, camera_, plan_), compositor_(spec, plan_),
+        grid_(spec.image.width, spec.image.height) {}
+  const Spec& spec_;
+  const Volume& volume_;
+  const RenderOptions& options_;
+  const Plan plan_;
+  Camera camera_;
+  MaterialModel model_;
+  Compositor compositor_;
+  TileGrid grid_;
+};
+
 // Coherent projection interpolates a cell's scalars in double from its corners: trilinear
 // weights of points clamped to the cell and convex (barycentric) combinations across the
 // polygons, so every value lies in the corners' range up to a few rounding errors of

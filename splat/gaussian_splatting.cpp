@@ -61,17 +61,14 @@ struct TileState : TileBase {
   std::vector<double> planes;
 };
 
-class Splatter {
+class Splatter : FrameParts {
  public:
   Splatter(const Spec& spec, const Volume& volume, const RenderOptions& options, bool skip)
-      : spec_(spec), volume_(volume), options_(options), plan_(make_plan(spec, options, volume.grid())),
-        camera_(spec.view, grid_box(volume), spec.image.width, spec.image.height),
-        model_(spec, volume, camera_, plan_), compositor_(spec, plan_),
+      : FrameParts(spec, volume, options),
         kernel_(footprints::gaussian(spec.reconstruction.footprint)),
         geometry_(camera_, kernel_, volume.spacing(), footprints::low_pass_variance(spec.reconstruction.footprint)),
         table_([this](double r) { return kernel_.footprint(r); }, kernel_.radius,
-               spec.reconstruction.footprint.table_size),
-        grid_(spec.image.width, spec.image.height) {
+               spec.reconstruction.footprint.table_size) {
     unit_ = voxel_unit(volume);
     rule_ = IntervalRule::from(spec, model_.colors_associated(), unit_);
     sheets_ = spec.reconstruction.footprint.sheet_buffer;
@@ -631,17 +628,9 @@ class Splatter {
     tile.touched.clear();
   }
 
-  const Spec& spec_;
-  const Volume& volume_;
-  const RenderOptions& options_;
-  Plan plan_;
-  Camera camera_;
-  MaterialModel model_;
-  Compositor compositor_;
   footprints::Gaussian kernel_;
   footprints::SplatGeometry geometry_;
   footprints::RadialTable table_;
-  TileGrid grid_;
   IntervalRule rule_;
   double unit_ = 1, radius2_ = 4;
   std::vector<double> inverse_ray_norm_;  // perspective: 1 / |S^-1 r| per pixel

@@ -22,17 +22,9 @@ using test::run_command;
 
 const std::string kCli = DVRDIFF_CLI_PATH;
 
-struct TempDir {
-  test::TempDir dir;  // tests/support/temp_dir.hpp
-  fs::path path;
-  explicit TempDir(const std::string& name) : dir("dvrdiff-accuracy-test", name), path(dir.path()) {}
-  std::string file(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name) << text;
-    std::string quoted = "'";  // appended, not "'" + ...: GCC 12's -Wrestrict false positive
-    quoted += (path / name).string();
-    quoted += "'";
-    return quoted;
-  }
+// A fresh folder for one test (tests/support/temp_dir.hpp).
+struct TempDir : test::TempDir {
+  explicit TempDir(const std::string& name) : test::TempDir("dvrdiff-accuracy-test", name) {}
 };
 
 std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
@@ -64,12 +56,12 @@ const char* kSpec = R"({"image": {"width": 16, "height": 16},
 
 TEST(StudyAccuracy, OneRowPerCombinationZeroAgainstItselfAndThePlot) {
   TempDir d("rows");
-  const std::string spec = d.file("spec.json", kSpec);
+  const std::string spec = d.write("spec.json", kSpec);
   const auto r = run_command(kCli + " study accuracy " + spec + " --vary reconstruction.sampling.step=0.5,1,2" +
                              " --vary color_lighting.integration=INTEG,DISC --reference " + spec +
-                             " --repeats 1 -o '" + (d.path / "out").string() + "'");
+                             " --repeats 1 -o '" + (d.path() / "out").string() + "'");
   ASSERT_EQ(r.code, 0) << r.out;
-  const auto rows = read_csv(d.path / "out" / "accuracy.csv");
+  const auto rows = read_csv(d.path() / "out" / "accuracy.csv");
   ASSERT_EQ(rows.size(), 1u + 3 * 2);
   const auto& h = rows[0];
   const std::size_t step = column(h, "reconstruction.sampling.step"), rmse = column(h, "rmse_grey"),
@@ -90,7 +82,7 @@ TEST(StudyAccuracy, OneRowPerCombinationZeroAgainstItselfAndThePlot) {
     }
   }
   EXPECT_GE(on_front, 1);
-  std::ifstream svg(d.path / "out" / "accuracy.svg");
+  std::ifstream svg(d.path() / "out" / "accuracy.svg");
   std::stringstream text;
   text << svg.rdbuf();
   EXPECT_NE(text.str().find("<polyline"), std::string::npos);
@@ -100,14 +92,14 @@ TEST(StudyAccuracy, OneRowPerCombinationZeroAgainstItselfAndThePlot) {
 
 TEST(StudyAccuracy, IntegErrorAgainstPreintFallsAsTheStepShrinks) {
   TempDir d("converge");
-  const std::string spec = d.file("spec.json", kSpec);
+  const std::string spec = d.write("spec.json", kSpec);
   const auto r = run_command(kCli + " study accuracy " + spec + " --vary reconstruction.sampling.step=2,1,0.5,0.25,0.125" +
                              " --reference " + spec + " --set color_lighting.integration=PREINT --repeats 1 --format json");
   // --set applies to both, so the study spec is made INTEG by the varied item instead.
   ASSERT_EQ(r.code, 0) << r.out;
   const auto again = run_command(kCli + " study accuracy " + spec + " --vary reconstruction.sampling.step=2,1,0.5,0.25,0.125" +
                                  " --vary color_lighting.integration=INTEG --reference " +
-                                 d.file("ref.json", R"({"image": {"width": 16, "height": 16},
+                                 d.write("ref.json", R"({"image": {"width": 16, "height": 16},
   "scene": {"volume": {"generator": "ramp", "n": 5, "axis": "z"}},
   "color_lighting": {"integration": "PREINT", "opacity_precision": "float64"}})") + " --repeats 1 --format json");
   ASSERT_EQ(again.code, 0) << again.out;
@@ -131,7 +123,7 @@ TEST(StudyAccuracy, IntegErrorAgainstPreintFallsAsTheStepShrinks) {
 
 TEST(StudyAccuracy, BadVaryKeysValuesAndSizesAreNamed) {
   TempDir d("bad");
-  const std::string spec = d.file("spec.json", kSpec);
+  const std::string spec = d.write("spec.json", kSpec);
   const auto key = run_command(kCli + " study accuracy " + spec + " --vary reconstruction.sampling.stpe=1,2 --reference " + spec + " 2>&1");
   EXPECT_EQ(key.code, 2);
   EXPECT_NE(key.out.find("reconstruction.sampling.stpe"), std::string::npos) << key.out;
@@ -141,7 +133,7 @@ TEST(StudyAccuracy, BadVaryKeysValuesAndSizesAreNamed) {
   EXPECT_NE(value.out.find("color_lighting.integration"), std::string::npos) << value.out;
   const auto malformed = run_command(kCli + " study accuracy " + spec + " --vary nothing --reference " + spec);
   EXPECT_EQ(malformed.code, 2);
-  const std::string small = d.file("small.json", R"({"image": {"width": 8, "height": 8}})");
+  const std::string small = d.write("small.json", R"({"image": {"width": 8, "height": 8}})");
   const auto size = run_command(kCli + " study accuracy " + spec + " --vary reconstruction.sampling.step=1 --reference " + small + " 2>&1");
   EXPECT_EQ(size.code, 3);
   EXPECT_NE(size.out.find("8x8"), std::string::npos) << size.out;
@@ -150,14 +142,14 @@ TEST(StudyAccuracy, BadVaryKeysValuesAndSizesAreNamed) {
 
 TEST(StudyAccuracy, AnImageReferenceHasNoDataLevelColumns) {
   TempDir d("exr");
-  const std::string spec = d.file("spec.json", kSpec);
-  const fs::path exr = d.path / "ref.exr";
+  const std::string spec = d.write("spec.json", kSpec);
+  const fs::path exr = d.path() / "ref.exr";
   ASSERT_EQ(run_command(kCli + " render " + spec + " -o '" + exr.string() + "'").code, 0);
   const auto r = run_command(kCli + " study accuracy " + spec + " --vary reconstruction.sampling.step=0.5,1 --reference '" +
-                             exr.string() + "' --repeats 1 -o '" + (d.path / "out").string() + "'");
+                             exr.string() + "' --repeats 1 -o '" + (d.path() / "out").string() + "'");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("no NSD"), std::string::npos) << r.out;
-  const auto rows = read_csv(d.path / "out" / "accuracy.csv");
+  const auto rows = read_csv(d.path() / "out" / "accuracy.csv");
   ASSERT_EQ(rows.size(), 3u);
   for (const auto& c : rows[0]) EXPECT_EQ(c.find("nsd"), std::string::npos) << c;
   EXPECT_EQ(std::stod(rows[1][column(rows[0], "rmse_grey")]), 0.0);
@@ -176,7 +168,7 @@ TEST(StudyAccuracy, EveryBuiltInStudyRunsAtATinySize) {
     std::size_t combinations = 1;
     for (const auto& v : study["vary"]) combinations *= v["values"].size();
     const std::string name = e.path().stem().string();
-    const fs::path out = d.path / name;
+    const fs::path out = d.path() / name;
     const auto r = run_command(kCli + " study accuracy " + name + " --set image.width=8 --set image.height=8" +
                                " --set scene.volume.n=9 --repeats 1 -o '" + out.string() + "' 2>&1");
     ASSERT_EQ(r.code, 0) << name << ": " << r.out;
@@ -208,7 +200,7 @@ TEST(ParetoFront, HandMadePointSet) {
 // Values split at commas outside brackets: two transfer functions give two rows.
 TEST(StudyAccuracy, VaryValuesSplitOutsideBrackets) {
   TempDir d("split");
-  const std::string spec = d.file("spec.json", kSpec);
+  const std::string spec = d.write("spec.json", kSpec);
   const auto r = run_command(kCli + " study accuracy " + spec +
                              " --vary 'classification.opacity=[[0,0.1],[255,0.8]],[[0,0.2],[255,0.6]]'" +
                              " --vary reconstruction.interpolation.filter=trilinear,bspline --reference " + spec +

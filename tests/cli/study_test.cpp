@@ -31,10 +31,9 @@ using test::run_command;
 
 const std::string kCli = DVRDIFF_CLI_PATH;
 
-struct StudyDir {
-  test::TempDir dir;  // tests/support/temp_dir.hpp
-  fs::path path;
-  explicit StudyDir(const std::string& name) : dir("dvrdiff-study-test", name), path(dir.path()) {}
+// A fresh folder for one test (tests/support/temp_dir.hpp).
+struct StudyDir : test::TempDir {
+  explicit StudyDir(const std::string& name) : test::TempDir("dvrdiff-study-test", name) {}
 };
 
 std::string read(const fs::path& p) {
@@ -68,10 +67,10 @@ TEST(Study, ListNamesEveryStudyFileWithItsParts) {
 
 TEST(Study, RunWritesResolvedSpecsReportsAndTables) {
   StudyDir d("fig11");
-  const auto r = run_command(kCli + " study run fig11 --scale 0.125 -o '" + d.path.string() + "'");
+  const auto r = run_command(kCli + " study run fig11 --scale 0.125 -o '" + d.path().string() + "'");
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* id : {"A", "B", "C", "D"}) {
-    const fs::path spec = d.path / "specs" / (std::string(id) + ".json");
+    const fs::path spec = d.path() / "specs" / (std::string(id) + ".json");
     ASSERT_TRUE(fs::exists(spec)) << spec;
     // A resolved spec renders on its own, at the scaled size.
     const auto j = nlohmann::json::parse(read(spec));
@@ -79,17 +78,17 @@ TEST(Study, RunWritesResolvedSpecsReportsAndTables) {
     EXPECT_EQ(j["scene"]["volume"]["generator"], "ramp");
     EXPECT_EQ(run_command(kCli + " spec check '" + spec.string() + "'").code, 0);
   }
-  EXPECT_EQ(nlohmann::json::parse(read(d.path / "specs/B.json"))["pipeline_order"], "COLOR");
+  EXPECT_EQ(nlohmann::json::parse(read(d.path() / "specs/B.json"))["pipeline_order"], "COLOR");
   for (const char* c : {"A-B", "C-D"}) {
-    EXPECT_TRUE(fs::exists(d.path / c / "report.html")) << c;
-    const auto m = nlohmann::json::parse(read(d.path / c / "metrics.json"));
+    EXPECT_TRUE(fs::exists(d.path() / c / "report.html")) << c;
+    const auto m = nlohmann::json::parse(read(d.path() / c / "metrics.json"));
     EXPECT_FALSE(m.empty());
   }
-  const std::string tables = read(d.path / "tables.txt");
+  const std::string tables = read(d.path() / "tables.txt");
   EXPECT_NE(tables.find("== A-B"), std::string::npos);
   EXPECT_NE(tables.find("== C-D"), std::string::npos);
   EXPECT_NE(tables.find("NSD a=0.95"), std::string::npos);
-  const std::string index = read(d.path / "index.html");
+  const std::string index = read(d.path() / "index.html");
   EXPECT_NE(index.find("A-B/report.html"), std::string::npos);
   // The index shows each comparison's renderings, difference image and NSD maps, every
   // picture it names being in the folder; the tables link nothing ("wrote ..." is the
@@ -98,7 +97,7 @@ TEST(Study, RunWritesResolvedSpecsReportsAndTables) {
   for (std::size_t at = index.find("src=\""); at != std::string::npos; at = index.find("src=\"", at + 1)) {
     const std::size_t end = index.find('"', at + 5);
     const std::string src = index.substr(at + 5, end - at - 5);
-    EXPECT_TRUE(fs::exists(d.path / src)) << src;
+    EXPECT_TRUE(fs::exists(d.path() / src)) << src;
     ++shown;
   }
   for (const char* pic : {"A-B/A.png", "A-B/B.png", "A-B/diff_rgb_scaled.png", "A-B/nsd_0.95_rainbow.png"})
@@ -113,27 +112,27 @@ TEST(Study, RunWritesResolvedSpecsReportsAndTables) {
 TEST(Study, BadStudiesNameTheKeyAndExit2) {
   StudyDir d("bad");
   auto write = [&](const std::string& name, const std::string& text) {
-    std::ofstream(d.path / name) << text;
-    return (d.path / name).string();
+    std::ofstream(d.path() / name) << text;
+    return (d.path() / name).string();
   };
-  const auto unknown = run_command(kCli + " study run nosuchstudy -o '" + d.path.string() + "/o' 2>&1");
+  const auto unknown = run_command(kCli + " study run nosuchstudy -o '" + d.path().string() + "/o' 2>&1");
   EXPECT_EQ(unknown.code, 2);
   EXPECT_NE(unknown.out.find("fig6"), std::string::npos) << unknown.out;
   const std::string f1 = write("s1.json", R"({"name": "s", "title": "t", "images": [{"id": "A"}, {"id": "B"}],
       "comparisons": [{"name": "x", "inputs": ["A", "Z"]}]})");
-  const auto r1 = run_command(kCli + " study run '" + f1 + "' -o '" + d.path.string() + "/o1' 2>&1");
+  const auto r1 = run_command(kCli + " study run '" + f1 + "' -o '" + d.path().string() + "/o1' 2>&1");
   EXPECT_EQ(r1.code, 2);
   EXPECT_NE(r1.out.find("comparisons[0].inputs"), std::string::npos) << r1.out;
   const std::string f2 = write("s2.json", R"({"name": "s", "title": "t",
       "images": [{"id": "A", "spec": {"reconstruction": {"sampling": {"step": -1}}}}, {"id": "B"}],
       "comparisons": [{"name": "x", "inputs": ["A", "B"]}]})");
-  const auto r2 = run_command(kCli + " study run '" + f2 + "' -o '" + d.path.string() + "/o2' 2>&1");
+  const auto r2 = run_command(kCli + " study run '" + f2 + "' -o '" + d.path().string() + "/o2' 2>&1");
   EXPECT_EQ(r2.code, 2);
   EXPECT_NE(r2.out.find("image A"), std::string::npos) << r2.out;
   EXPECT_NE(r2.out.find("step"), std::string::npos) << r2.out;
   const std::string f3 = write("s3.json", R"({"name": "s", "title": "t", "colour": 1,
       "images": [{"id": "A"}], "comparisons": []})");
-  const auto r3 = run_command(kCli + " study run '" + f3 + "' -o '" + d.path.string() + "/o3' 2>&1");
+  const auto r3 = run_command(kCli + " study run '" + f3 + "' -o '" + d.path().string() + "/o3' 2>&1");
   EXPECT_EQ(r3.code, 2);
   EXPECT_NE(r3.out.find("unknown key \"colour\""), std::string::npos) << r3.out;
 }
@@ -205,8 +204,8 @@ std::size_t distinct_colours(const io::PngImage& p) {
 // white".
 TEST(Study, Fig6CoherentProjectionIsOneHomogeneousBlockAndLevoyBlendsTwoMaterials) {
   StudyDir d("fig6");
-  run_study("fig6", d.path, {"F-I"});
-  const io::PngImage D = io::read_png(d.path / "F-I" / "D.png");
+  run_study("fig6", d.path(), {"F-I"});
+  const io::PngImage D = io::read_png(d.path() / "F-I" / "D.png");
   const int w = D.width, h = D.height;
   ASSERT_GE(w, 16);
   // Every vertex ray crosses one low and one high sample per cell, so every polygon vertex
@@ -219,7 +218,7 @@ TEST(Study, Fig6CoherentProjectionIsOneHomogeneousBlockAndLevoyBlendsTwoMaterial
   EXPECT_GT(c0.g, 10);
   EXPECT_LE(distinct_colours(D), 4u);
   // E: every pixel a blend of white (1, 1, 1) and red (1, 0, 0) over black: G = B <= R.
-  const io::PngImage E = io::read_png(d.path / "F-I" / "E.png");
+  const io::PngImage E = io::read_png(d.path() / "F-I" / "E.png");
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
       const Rgb8 c = pixel(E, x, y);
@@ -233,8 +232,8 @@ TEST(Study, Fig6CoherentProjectionIsOneHomogeneousBlockAndLevoyBlendsTwoMaterial
 // pixels in the image, where there is surface material."
 TEST(Study, Fig11BinaryClassificationHasUniformNsOverTheMaterialHalf) {
   StudyDir d("fig11-ns");
-  run_study("fig11", d.path, {"A-B"});
-  const auto pair = pair_of(metrics_of(d.path / "A-B"), "A", "B");
+  run_study("fig11", d.path(), {"A-B"});
+  const auto pair = pair_of(metrics_of(d.path() / "A-B"), "A", "B");
   const auto a = alpha_of(pair, 0.75);
   const double pixels = pair["image"]["pixels"].get<double>();
   EXPECT_EQ(a["ns_test"]["min"], a["ns_test"]["max"]) << a.dump();
@@ -247,11 +246,11 @@ TEST(Study, Fig11BinaryClassificationHasUniformNsOverTheMaterialHalf) {
 // Fig. 9: the perspective view changes the image of algorithm A.
 TEST(Study, Fig9PerspectiveDiffersFromParallel) {
   StudyDir d("fig9");
-  run_study("fig9", d.path, {}, kSmall);
-  const auto ap = pair_of(metrics_of(d.path / "A-P"), "A", "P");
+  run_study("fig9", d.path(), {}, kSmall);
+  const auto ap = pair_of(metrics_of(d.path() / "A-P"), "A", "P");
   EXPECT_GT(ap["image"]["channels"]["grey"]["mae255"].get<double>(), 1.0) << ap["image"].dump();
   EXPECT_GT(ap["image"]["differing_percent"].get<double>(), 50.0);
-  const auto fi = metrics_of(d.path / "F-I");
+  const auto fi = metrics_of(d.path() / "F-I");
   for (const char* id : {"B", "C", "E"})
     EXPECT_GT(pair_of(fi, id, "A")["image"]["channels"]["grey"]["mae255"].get<double>(), 0.0) << id;
   // E (one sample per voxel, DISC) stays the farthest from A, as in Fig. 6.
@@ -266,8 +265,8 @@ TEST(Study, Fig9PerspectiveDiffersFromParallel) {
 // exact, and the two agree within the tolerance of tests/splat/ray_comparison_test.cpp.
 TEST(Study, Fig10ObliqueCoherentProjectionAgainstCellFaceRayCasting) {
   StudyDir d("fig10");
-  run_study("fig10", d.path);
-  const auto ramp = pair_of(metrics_of(d.path / "ramp-D-CF"), "ramp-D", "ramp-CF");
+  run_study("fig10", d.path());
+  const auto ramp = pair_of(metrics_of(d.path() / "ramp-D-CF"), "ramp-D", "ramp-CF");
   for (const char* c : {"R", "G", "B", "A"})
     EXPECT_LT(ramp["image"]["channels"][c]["max_abs"].get<double>(), 1e-6) << c;
   for (const double alpha : {0.3, 0.5}) {
@@ -278,12 +277,12 @@ TEST(Study, Fig10ObliqueCoherentProjectionAgainstCellFaceRayCasting) {
   }
   EXPECT_GT(ramp["image"]["nonblack_percent"].get<double>(), 30.0);
   // The checkerboard: same intervals (NSD within one sample), different values inside them.
-  const auto ck = pair_of(metrics_of(d.path / "D-CF"), "D", "CF");
+  const auto ck = pair_of(metrics_of(d.path() / "D-CF"), "D", "CF");
   EXPECT_GT(ck["image"]["channels"]["A"]["mae255"].get<double>(), 1.0);
   EXPECT_EQ(ck["data"]["pairing"], "index");
-  const io::PngImage D = io::read_png(d.path / "A-D" / "D.png");
+  const io::PngImage D = io::read_png(d.path() / "A-D" / "D.png");
   EXPECT_GT(distinct_colours(D), 50u);
-  const auto ad = pair_of(metrics_of(d.path / "A-D"), "A", "D");
+  const auto ad = pair_of(metrics_of(d.path() / "A-D"), "A", "D");
   EXPECT_GT(ad["image"]["channels"]["grey"]["mae255"].get<double>(), 0.5);
 }
 
@@ -294,12 +293,12 @@ TEST(Study, Fig10ObliqueCoherentProjectionAgainstCellFaceRayCasting) {
 // not, and A is lit in the cells touching the volume's faces.
 TEST(Study, Fig12CentralDifferencesLeaveAmbientLightOnlyInside) {
   StudyDir d("fig12");
-  run_study("fig12", d.path, {"A-B", "A-A0"});
+  run_study("fig12", d.path(), {"A-B", "A-A0"});
   RenderOptions o;
   o.records = true;
-  const Spec a = load_spec((d.path / "specs/A.json").string());
-  const Spec a0 = load_spec((d.path / "specs/A0.json").string());
-  const Spec b = load_spec((d.path / "specs/B.json").string());
+  const Spec a = load_spec((d.path() / "specs/A.json").string());
+  const Spec a0 = load_spec((d.path() / "specs/A0.json").string());
+  const Spec b = load_spec((d.path() / "specs/B.json").string());
   const Frame fa = render(a, o), fa0 = render(a0, o), fb = render(b, o);
   const Volume v = data::make_volume(a.scene.volume);
   const Box box = grid_box(v);
@@ -335,7 +334,7 @@ TEST(Study, Fig12CentralDifferencesLeaveAmbientLightOnlyInside) {
   EXPECT_GT(worst_b, 1e-3) << "INTERDIFF's interior samples should not be ambient only";
   EXPECT_GT(boundary_a, 1e-3) << "the clamped CENTDIFF lights the boundary cells";
   // The study's own tables: |A - B| is not zero, and the Corr at 0.1 is defined.
-  const auto ab = pair_of(metrics_of(d.path / "A-B"), "A", "B");
+  const auto ab = pair_of(metrics_of(d.path() / "A-B"), "A", "B");
   EXPECT_GT(ab["image"]["channels"]["G"]["mae255"].get<double>(), 0.5);
   EXPECT_GT(alpha_of(ab, 0.1)["corr"]["G"]["count"].get<double>(), 0);
 }
@@ -345,11 +344,11 @@ TEST(Study, Fig12CentralDifferencesLeaveAmbientLightOnlyInside) {
 // surface's opacity is scaled by the gradient magnitude, so there they change it (C, D).
 TEST(Study, Fig15FiltersChangeOnlyShadingUnderBinaryClassification) {
   StudyDir d("fig15");
-  run_study("fig15", d.path, {}, kSmall);
+  run_study("fig15", d.path(), {}, kSmall);
   const std::pair<const char*, std::pair<const char*, const char*>> cases[] = {
       {"A", {"BIN-2", "BIN-c"}}, {"B", {"BIN-4", "BIN-c"}}, {"C", {"RB-2", "RB-c"}}, {"D", {"RB-4", "RB-c"}}};
   for (const auto& [name, ids] : cases) {
-    const auto p = pair_of(metrics_of(d.path / name), ids.first, ids.second);
+    const auto p = pair_of(metrics_of(d.path() / name), ids.first, ids.second);
     const double alpha_diff = p["image"]["channels"]["A"]["max_abs"].get<double>();
     EXPECT_GT(p["image"]["channels"]["grey"]["mae255"].get<double>(), 0.05) << name;
     if (name[0] == 'A' || name[0] == 'B')
@@ -393,21 +392,21 @@ void expect_ns_monotone(const fs::path& dir, const std::string& id) {
 
 TEST(Study, Fig5NsIsMonotoneInTheThreshold) {
   StudyDir d("fig5");
-  run_study("fig5", d.path, {"marschner-lobb"});
-  expect_ns_monotone(d.path / "marschner-lobb", "ml");
-  EXPECT_TRUE(fs::exists(d.path / "marschner-lobb" / "ns_ml_0.15_rainbow.png"));
-  EXPECT_NE(read(d.path / "tables.txt").find("== marschner-lobb"), std::string::npos);
+  run_study("fig5", d.path(), {"marschner-lobb"});
+  expect_ns_monotone(d.path() / "marschner-lobb", "ml");
+  EXPECT_TRUE(fs::exists(d.path() / "marschner-lobb" / "ns_ml_0.15_rainbow.png"));
+  EXPECT_NE(read(d.path() / "tables.txt").find("== marschner-lobb"), std::string::npos);
   // The index shows the map set's rendering and its NS maps, each picture on disk.
-  const std::string index = read(d.path / "index.html");
+  const std::string index = read(d.path() / "index.html");
   for (const char* pic : {"marschner-lobb/ml.png", "marschner-lobb/ns_ml_0.15_rainbow.png"})
     EXPECT_NE(index.find(std::string("src=\"") + pic + "\""), std::string::npos) << pic;
   for (std::size_t at = index.find("src=\""); at != std::string::npos; at = index.find("src=\"", at + 1)) {
     const std::size_t end = index.find('"', at + 5);
-    EXPECT_TRUE(fs::exists(d.path / index.substr(at + 5, end - at - 5))) << index.substr(at + 5, end - at - 5);
+    EXPECT_TRUE(fs::exists(d.path() / index.substr(at + 5, end - at - 5))) << index.substr(at + 5, end - at - 5);
   }
   if (!have_brain()) GTEST_SKIP() << kBrain << " is absent (Debian's libvolpack1-dev): the MRI head was not checked";
-  run_study("fig5", d.path / "head", {"brainsmall"});
-  expect_ns_monotone(d.path / "head" / "brainsmall", "head");
+  run_study("fig5", d.path() / "head", {"brainsmall"});
+  expect_ns_monotone(d.path() / "head" / "brainsmall", "head");
 }
 
 // Fig. 1: every variant differs from A on every volume, and the checkerboard shows the
@@ -420,10 +419,10 @@ TEST(Study, Fig1CheckerboardShowsTheVariantsMoreClearly) {
   // and ray-vs-splat tests, and fig1 runs it at full size (docs/reproduction.md).
   StudyDir d("fig1");
   const std::vector<std::string> rows = {"ck", "ml"};
-  run_study("fig1", d.path, rows, kSmall);
+  run_study("fig1", d.path(), rows, kSmall);
   std::map<std::string, double> levoy;
   for (const auto& row : rows) {
-    const auto m = metrics_of(d.path / row);
+    const auto m = metrics_of(d.path() / row);
     for (const char* v : {"B", "C", "D", "E"}) {
       const auto grey = pair_of(m, row + "-" + v, row + "-A")["image"]["channels"]["grey"];
       EXPECT_GT(grey["mae255"].get<double>(), 0.0) << row << " " << v;
@@ -441,9 +440,9 @@ TEST(Study, RayVsSplatCoherentProjectionMatchesCellFaceRayCasting) {
   std::vector<std::string> only = {"ck-CF", "ramp-CF"};
   const bool head = have_brain() && !kSanitized;
   if (head) only.push_back("br-CF");
-  run_study("ray-vs-splat", d.path, only, kSmall);
+  run_study("ray-vs-splat", d.path(), only, kSmall);
   for (const std::string v : {"ck", "ramp"}) {
-    const auto m = metrics_of(d.path / (v + "-CF"));
+    const auto m = metrics_of(d.path() / (v + "-CF"));
     const auto cp = pair_of(m, v + "-CP", v + "-CF");
     for (const char* c : {"R", "G", "B", "A"})
       EXPECT_LT(cp["image"]["channels"][c]["max_abs"].get<double>(), 1e-5) << v << " " << c;
@@ -461,7 +460,7 @@ TEST(Study, RayVsSplatCoherentProjectionMatchesCellFaceRayCasting) {
   if (!head) GTEST_SKIP() << kBrain << " is absent: the MRI head was not run";
   // Real data is not linear inside the cells: close (the projection's linear interpolation
   // of the face values against the trilinear field), not equal.
-  const auto br = pair_of(metrics_of(d.path / "br-CF"), "br-CP", "br-CF");
+  const auto br = pair_of(metrics_of(d.path() / "br-CF"), "br-CP", "br-CF");
   EXPECT_GT(br["image"]["channels"]["A"]["mae255"].get<double>(), 0.0);
   EXPECT_LT(br["image"]["channels"]["A"]["mae255"].get<double>(), 5.0);
 }
@@ -470,34 +469,34 @@ TEST(Study, RayVsSplatCoherentProjectionMatchesCellFaceRayCasting) {
 // naming the file.
 TEST(Study, MissingVolumeFileIsAnInputErrorNamingTheFile) {
   StudyDir d("missing");
-  const fs::path f = d.path / "s.json";
+  const fs::path f = d.path() / "s.json";
   std::ofstream(f) << R"({"name": "s", "title": "t",
       "images": [{"id": "A", "spec": {"scene": {"volume": {"file": "/nonexistent/brainsmall.den"}}}},
                  {"id": "B"}],
       "comparisons": [{"name": "x", "inputs": ["A", "B"]}]})";
-  const auto r = run_command(kCli + " study run '" + f.string() + "' -o '" + (d.path / "o").string() + "' 2>&1");
+  const auto r = run_command(kCli + " study run '" + f.string() + "' -o '" + (d.path() / "o").string() + "' 2>&1");
   EXPECT_EQ(r.code, 3) << r.out;
   EXPECT_NE(r.out.find("/nonexistent/brainsmall.den"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("image A"), std::string::npos) << r.out;
-  EXPECT_FALSE(fs::exists(d.path / "o" / "x"));
+  EXPECT_FALSE(fs::exists(d.path() / "o" / "x"));
   // --only around it: the comparison that does not need the file runs.
   std::ofstream(f) << R"({"name": "s", "title": "t",
       "images": [{"id": "A", "spec": {"scene": {"volume": {"file": "/nonexistent/brainsmall.den"}}}},
                  {"id": "B"}, {"id": "C"}],
       "comparisons": [{"name": "x", "inputs": ["A", "B"]}, {"name": "y", "inputs": ["B", "C"]}]})";
   const auto r2 = run_command(kCli + " study run '" + f.string() + "' --scale 0.125 --only y -o '" +
-                              (d.path / "o2").string() + "' 2>&1");
+                              (d.path() / "o2").string() + "' 2>&1");
   EXPECT_EQ(r2.code, 0) << r2.out;
-  EXPECT_TRUE(fs::exists(d.path / "o2" / "y" / "metrics.json"));
+  EXPECT_TRUE(fs::exists(d.path() / "o2" / "y" / "metrics.json"));
 }
 
 // The maps of a study file are validated like its comparisons, errors naming the key.
 TEST(Study, BadMapsNameTheKeyAndExit2) {
   StudyDir d("badmaps");
   auto run = [&](const std::string& maps) {
-    std::ofstream(d.path / "s.json") << R"({"name": "s", "title": "t", "images": [{"id": "A"}, {"id": "B"}],
+    std::ofstream(d.path() / "s.json") << R"({"name": "s", "title": "t", "images": [{"id": "A"}, {"id": "B"}],
         "maps": )" + maps + "}";
-    return run_command(kCli + " study run '" + (d.path / "s.json").string() + "' -o '" + (d.path / "o").string() + "' 2>&1");
+    return run_command(kCli + " study run '" + (d.path() / "s.json").string() + "' -o '" + (d.path() / "o").string() + "' 2>&1");
   };
   const auto r1 = run(R"([{"name": "m", "images": ["Z"], "alphas": [0.1]}])");
   EXPECT_EQ(r1.code, 2);
@@ -514,11 +513,11 @@ TEST(Study, BadMapsNameTheKeyAndExit2) {
   EXPECT_EQ(r5.code, 2);
   EXPECT_NE(r5.out.find("maps[0].name"), std::string::npos) << r5.out;
   // NS needs the records of single rays: a supersampled image is refused, naming the key.
-  std::ofstream(d.path / "ss.json") << R"({"name": "s", "title": "t",
+  std::ofstream(d.path() / "ss.json") << R"({"name": "s", "title": "t",
       "images": [{"id": "A", "spec": {"image": {"width": 16, "height": 16, "supersampling": 2}}}],
       "maps": [{"name": "m", "images": ["A"], "alphas": [0.5]}]})";
-  const auto r6 = run_command(kCli + " study run '" + (d.path / "ss.json").string() + "' -o '" +
-                              (d.path / "o6").string() + "' 2>&1");
+  const auto r6 = run_command(kCli + " study run '" + (d.path() / "ss.json").string() + "' -o '" +
+                              (d.path() / "o6").string() + "' 2>&1");
   EXPECT_EQ(r6.code, 2);
   EXPECT_NE(r6.out.find("image.supersampling"), std::string::npos) << r6.out;
   const auto r4 = run(R"([])");
@@ -530,14 +529,14 @@ TEST(Study, BadMapsNameTheKeyAndExit2) {
 // what it takes, and nothing written.
 TEST(Study, ABadCorrReadingNamesTheComparison) {
   StudyDir d("badcorr");
-  std::ofstream(d.path / "s.json") << R"({"name": "s", "title": "t", "images": [{"id": "A"}, {"id": "B"}],
+  std::ofstream(d.path() / "s.json") << R"({"name": "s", "title": "t", "images": [{"id": "A"}, {"id": "B"}],
       "comparisons": [{"name": "A-B", "inputs": ["A", "B"], "corr": "form=spearman"}]})";
-  const auto r = run_command(kCli + " study run '" + (d.path / "s.json").string() + "' -o '" + (d.path / "o").string() +
+  const auto r = run_command(kCli + " study run '" + (d.path() / "s.json").string() + "' -o '" + (d.path() / "o").string() +
                              "' 2>&1");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("comparisons[0].corr: \"form=spearman\" (expected form=pearson or cosine)"), std::string::npos)
       << r.out;
-  EXPECT_FALSE(fs::exists(d.path / "o"));
+  EXPECT_FALSE(fs::exists(d.path() / "o"));
 }
 
 // A study's explanations: checked when the file is read (errors name the key, exit 2), and a
@@ -546,14 +545,14 @@ TEST(Study, ABadCorrReadingNamesTheComparison) {
 TEST(Study, ExplanationsAreCheckedAndWrittenLikeExplainsOwn) {
   StudyDir d("explanations");
   auto write = [&](const std::string& explanations) {
-    std::ofstream(d.path / "s.json") << R"({"name": "s", "title": "t",
+    std::ofstream(d.path() / "s.json") << R"({"name": "s", "title": "t",
         "base": {"image": {"width": 16, "height": 16}, "scene": {"volume": {"n": 9, "d": 2}}},
         "images": [{"id": "A", "spec": {"algorithm": {"preset": "levoy"}}},
                    {"id": "B", "spec": {"algorithm": {"preset": "levoy"}, "color_lighting": {"integration": "INTEG"}}}],
         "explanations": )" + explanations + "}";
   };
   auto run = [&](const std::string& out) {
-    return run_command(kCli + " study run '" + (d.path / "s.json").string() + "' -o '" + (d.path / out).string() + "' 2>&1");
+    return run_command(kCli + " study run '" + (d.path() / "s.json").string() + "' -o '" + (d.path() / out).string() + "' 2>&1");
   };
   write(R"([{"name": "e", "inputs": ["A"]}])");
   auto r = run("o1");
@@ -567,20 +566,20 @@ TEST(Study, ExplanationsAreCheckedAndWrittenLikeExplainsOwn) {
   r = run("o3");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("explanations[0].budget: 2 (expected an integer in [4, 65536])"), std::string::npos) << r.out;
-  EXPECT_FALSE(fs::exists(d.path / "o1") || fs::exists(d.path / "o2") || fs::exists(d.path / "o3"));
+  EXPECT_FALSE(fs::exists(d.path() / "o1") || fs::exists(d.path() / "o2") || fs::exists(d.path() / "o3"));
   // DISC -> INTEG, the only difference: one group, carrying all of it.
   write(R"([{"name": "e", "inputs": ["A", "B"], "metrics": ["grey.mae"]}])");
   r = run("ok");
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* f : {"e/explain.json", "e/explain.txt", "e/explain.html", "e/A.png", "e/B.png"})
-    EXPECT_TRUE(fs::exists(d.path / "ok" / f)) << f;
-  const auto j = nlohmann::json::parse(read(d.path / "ok" / "e" / "explain.json"));
+    EXPECT_TRUE(fs::exists(d.path() / "ok" / f)) << f;
+  const auto j = nlohmann::json::parse(read(d.path() / "ok" / "e" / "explain.json"));
   EXPECT_EQ(j["a"], "A");
   EXPECT_EQ(j["metrics"]["grey.mae"]["carry_90"], nlohmann::json::array({1}));
-  const std::string tables = read(d.path / "ok" / "tables.txt");
+  const std::string tables = read(d.path() / "ok" / "tables.txt");
   EXPECT_NE(tables.find("== e\nexplain A B: "), std::string::npos) << tables;
   EXPECT_NE(tables.find("carried to 90 % by group 1 (color_lighting.integration"), std::string::npos) << tables;
-  const std::string index = read(d.path / "ok" / "index.html");
+  const std::string index = read(d.path() / "ok" / "index.html");
   EXPECT_NE(index.find("src=\"e/A.png\""), std::string::npos);
   EXPECT_NE(index.find("src=\"e/B.png\""), std::string::npos);
 }
@@ -596,7 +595,7 @@ namespace {
 // (its last point to 100), in DIR/specs and in the spec each comparison rendered and stored.
 TEST(Study, FitTfWritesTheFittedSpecs) {
   StudyDir d("fit");
-  const fs::path f = d.path / "s.json";
+  const fs::path f = d.path() / "s.json";
   std::ofstream(f) << R"({"name": "s", "title": "t",
       "base": {"scene": {"volume": {"generator": "checkerboard", "n": 3, "d": 1, "rule": "block_parity",
                                     "low": 0, "high": 100}},
@@ -606,35 +605,35 @@ TEST(Study, FitTfWritesTheFittedSpecs) {
   auto last_point = [](const std::string& spec) {
     return nlohmann::json::parse(spec)["classification"]["opacity"][1][0].get<double>();
   };
-  const auto plain = run_command(kCli + " study run '" + f.string() + "' -o '" + (d.path / "o1").string() + "' 2>&1");
+  const auto plain = run_command(kCli + " study run '" + f.string() + "' -o '" + (d.path() / "o1").string() + "' 2>&1");
   ASSERT_EQ(plain.code, 0) << plain.out;
-  EXPECT_DOUBLE_EQ(last_point(read(d.path / "o1/specs/A.json")), 255.0);
+  EXPECT_DOUBLE_EQ(last_point(read(d.path() / "o1/specs/A.json")), 255.0);
   const auto fit = run_command(kCli + " study run '" + f.string() + "' --fit-tf range -o '" +
-                               (d.path / "o2").string() + "' 2>&1");
+                               (d.path() / "o2").string() + "' 2>&1");
   ASSERT_EQ(fit.code, 0) << fit.out;
   EXPECT_NE(fit.out.find("dvrdiff study run: image A: classification values 0 .. 255 mapped onto 0 .. 100"),
             std::string::npos)
       << fit.out;
   for (const char* id : {"A", "B"}) {
-    EXPECT_DOUBLE_EQ(last_point(read(d.path / "o2/specs" / (std::string(id) + ".json"))), 100.0) << id;
-    EXPECT_DOUBLE_EQ(last_point(io::inspect_image_file(d.path / "o2/x" / (std::string(id) + ".png")).spec_json), 100.0)
+    EXPECT_DOUBLE_EQ(last_point(read(d.path() / "o2/specs" / (std::string(id) + ".json"))), 100.0) << id;
+    EXPECT_DOUBLE_EQ(last_point(io::inspect_image_file(d.path() / "o2/x" / (std::string(id) + ".png")).spec_json), 100.0)
         << "the comparison rendered the fitted spec of " << id;
   }
   const auto bad = run_command(kCli + " study run '" + f.string() + "' --fit-tf median -o '" +
-                               (d.path / "o3").string() + "' 2>&1");
+                               (d.path() / "o3").string() + "' 2>&1");
   EXPECT_EQ(bad.code, 2) << bad.out;
-  EXPECT_FALSE(fs::exists(d.path / "o3"));
+  EXPECT_FALSE(fs::exists(d.path() / "o3"));
   // --report names its forms; the default writes one file per comparison, folder its rays/.
   const auto bad_form = run_command(kCli + " study run '" + f.string() + "' --report zip -o '" +
-                                    (d.path / "o4").string() + "' 2>&1");
+                                    (d.path() / "o4").string() + "' 2>&1");
   EXPECT_EQ(bad_form.code, 2) << bad_form.out;
   EXPECT_NE(bad_form.out.find("--report"), std::string::npos) << bad_form.out;
-  EXPECT_FALSE(fs::exists(d.path / "o4"));
-  EXPECT_FALSE(fs::exists(d.path / "o1/x/rays"));
+  EXPECT_FALSE(fs::exists(d.path() / "o4"));
+  EXPECT_FALSE(fs::exists(d.path() / "o1/x/rays"));
   const auto folder = run_command(kCli + " study run '" + f.string() + "' --report folder -o '" +
-                                  (d.path / "o5").string() + "' 2>&1");
+                                  (d.path() / "o5").string() + "' 2>&1");
   ASSERT_EQ(folder.code, 0) << folder.out;
-  EXPECT_TRUE(fs::exists(d.path / "o5/x/rays/band-0000.js"));
+  EXPECT_TRUE(fs::exists(d.path() / "o5/x/rays/band-0000.js"));
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -50,6 +51,14 @@ class TempDir {
   std::filesystem::path operator/(std::string_view name) const { return path_ / name; }
   // The path of `name` inside, as a string (for command lines).
   std::string str(std::string_view name = "") const { return (name.empty() ? path_ : path_ / name).string(); }
+  // Writes `text` to the file `name` inside; its path in single quotes, for a command line.
+  std::string write(std::string_view name, std::string_view text) const {
+    std::ofstream(path_ / name) << text;
+    std::string quoted = "'";  // appended, not "'" + ...: GCC 12's -Wrestrict false positive
+    quoted += (path_ / name).string();
+    quoted += "'";
+    return quoted;
+  }
   // The names of the entries directly inside, sorted.
   std::vector<std::string> listing() const {
     std::vector<std::string> names;

@@ -161,6 +161,10 @@ class Projector : FrameParts {
       if (plan_.gradients) totals.gradient_evaluations += std::uint64_t(volume_.sample_count());
     }
     frame.stats = totals;
+    // The cells' path: one template cell's polygons shifted per cell (parallel views of a
+    // regular grid), or each cell projected; classified grid points or the data classified.
+    frame.stats.kernel = std::string("cells/") + (template_ready_ ? "template" : "polygons") + "/" +
+                         (perspective_ ? "perspective" : "parallel") + "/" + (color_ ? "voxels" : "data");
     if (counts) *counts = local;
     frame.stats.render_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();

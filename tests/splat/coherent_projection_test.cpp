@@ -30,6 +30,19 @@ TEST(CoherentProjection, CheckerboardFrontViewIsHomogeneous) {
   }
 }
 
+// --stats names the cells' path: the template cell for parallel views of a regular grid,
+// each cell projected in perspective; the preset classifies the data (DATA), COLOR its
+// grid points.
+TEST(CoherentProjection, StatsNameTheCellPath) {
+  Spec s = projection_spec(16);
+  const Volume v = data::make_volume(s.scene.volume);
+  EXPECT_EQ(render(s, v).stats.kernel, "cells/template/parallel/data");
+  s.view.projection = Projection::Perspective;
+  EXPECT_EQ(render(s, v).stats.kernel, "cells/polygons/perspective/data");
+  s.pipeline_order = PipelineOrder::Color;
+  EXPECT_EQ(render(s, v).stats.kernel, "cells/polygons/perspective/voxels");
+}
+
 // A constant-extinction volume in oblique views: every pixel is 1 - (1 - alpha0)^L with L
 // the pixel ray's chord, and the records' intervals add up to that chord: no pixel is
 // missed or covered twice on a shared polygon edge.

@@ -15,6 +15,7 @@ option(DVRDIFF_BUILD_BENCH "Build the Google Benchmark suite" OFF)
 option(DVRDIFF_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(DVRDIFF_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(DVRDIFF_BUILD_PYTHON "Build the Python module (needs pybind11-dev, python3-dev, python3-numpy)" ON)
+option(DVRDIFF_WITH_MPI "Run study sweeps over MPI ranks under mpirun (needs libopenmpi-dev)" ON)
 
 # Dependencies: Debian packages, found with find_package only.
 find_package(glm REQUIRED)
@@ -27,6 +28,10 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
+if(DVRDIFF_WITH_MPI)
+  # Only the command links MPI (cli/mpi_transport.cpp); the libraries take a Transport.
+  find_package(MPI REQUIRED COMPONENTS CXX)
+endif()
 # Optional: VolPack (libvolpack1-dev) for the shear-warp peer engine.
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 find_package(VolPack)

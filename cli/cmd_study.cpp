@@ -84,7 +84,11 @@ void add_study_command(CLI::App& app, Command& chosen) {
   r->add_option("--only", run->only, "run only these comparisons (repeatable)");
   r->callback([run, &chosen] {
     chosen.name = "study run";
-    chosen.run = [run] { return run_study(*run); };
+    chosen.distributable = true;
+    chosen.run = [run] {
+      run->transport = distributed_transport();  // set by main() under mpirun
+      return run_study(*run);
+    };
   });
 }
 

@@ -8,11 +8,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include "workflow/distribute.hpp"
+
 namespace dvrdiff::cli {
 
 struct Command {
   std::string name;          // for the "dvrdiff NAME: " prefix of messages
   std::function<int()> run;  // returns the exit code
+  bool distributable = false;  // runs over the ranks of an MPI job (study run)
 };
 
 void add_data_command(CLI::App& app, Command& chosen);
@@ -36,6 +39,16 @@ struct ParallelLaunch {
   long size = 1;
 };
 std::optional<ParallelLaunch> parallel_launch();
+
+// MPI (cli/mpi_transport.cpp with DVRDIFF_WITH_MPI, else cli/no_mpi.cpp): whether this build
+// has it; MPI_Init and the transport of MPI_COMM_WORLD (null without MPI); MPI_Finalize; and
+// the end of the whole job with `code` (MPI_Abort), from any rank.
+bool mpi_built();
+workflow::Transport* start_mpi(int& argc, char**& argv);
+void stop_mpi();
+[[noreturn]] void abort_mpi(int code);
+// The transport of this run when it is distributed (set by main() before the command runs).
+workflow::Transport*& distributed_transport();
 
 // Ends `command`'s --help with real examples (one command line each) above the exit codes.
 void set_examples(CLI::App* command, std::initializer_list<std::string> examples);

@@ -19,4 +19,9 @@ std::optional<ParallelLaunch> parallel_launch() {
   return std::nullopt;
 }
 
+workflow::Transport*& distributed_transport() {
+  static workflow::Transport* transport = nullptr;
+  return transport;
+}
+
 }  // namespace dvrdiff::cli

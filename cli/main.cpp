@@ -37,25 +37,47 @@ int main(int argc, char** argv) {
     std::cerr << "dvrdiff: " << e.what() << " (see dvrdiff --help)\n";
     return static_cast<int>(ExitCode::UsageOrSpec);
   }
-  const std::string prefix = "dvrdiff " + chosen.name + ": ";
+  std::string prefix = "dvrdiff " + chosen.name + ": ";
   // Started by mpirun or srun as one of several processes: without MPI support every one of
   // them would run the whole command and write the same outputs. Refuse before doing anything.
+  workflow::Transport* transport = nullptr;
   if (const auto many = cli::parallel_launch()) {
-    std::cerr << prefix << "started as one of " << many->size << " processes (" << many->variable << "=" << many->size
-              << "), but this build has no MPI support: each process would run the whole command and write the "
-                 "same outputs (expected one process: run it without mpirun or srun, or with -n 1)\n";
-    return static_cast<int>(ExitCode::UsageOrSpec);
+    const std::string started = "started as one of " + std::to_string(many->size) + " processes (" + many->variable +
+                                "=" + std::to_string(many->size) + "), but ";
+    const std::string alone = ": each process would run the whole command and write the same outputs (expected one "
+                              "process: run it without mpirun or srun, or with -n 1)";
+    if (!chosen.distributable) {  // refused before MPI is started, by every process
+      std::cerr << prefix << started << chosen.name << " does not run distributed (study run does, in a build with "
+                << "MPI)" << alone << "\n";
+      return static_cast<int>(ExitCode::UsageOrSpec);
+    }
+    if (!cli::mpi_built()) {
+      std::cerr << prefix << started << "this build has no MPI support" << alone << "\n";
+      return static_cast<int>(ExitCode::UsageOrSpec);
+    }
+    transport = cli::start_mpi(argc, argv);
+    cli::distributed_transport() = transport;
+    if (transport->rank() != 0) prefix += "rank " + std::to_string(transport->rank()) + ": ";
   }
+  // Distributed, an error on any rank ends the whole job (the others may be waiting for it);
+  // rank 0 alone writes outputs, and it writes none after an error.
+  auto fail = [&](int code) {
+    if (transport) cli::abort_mpi(code);
+    return code;
+  };
+  int code = 0;
   try {
-    return chosen.run ? chosen.run() : static_cast<int>(ExitCode::UsageOrSpec);
+    code = chosen.run ? chosen.run() : static_cast<int>(ExitCode::UsageOrSpec);
   } catch (const Error& e) {
     std::cerr << prefix << e.what() << "\n";
-    return exit_code(e.kind());
+    return fail(exit_code(e.kind()));
   } catch (const std::bad_alloc&) {
     std::cerr << prefix << "out of memory\n";
-    return static_cast<int>(ExitCode::InputOrData);
+    return fail(static_cast<int>(ExitCode::InputOrData));
   } catch (const std::exception& e) {
     std::cerr << prefix << "internal error: " << e.what() << "\n";
-    return static_cast<int>(ExitCode::Internal);
+    return fail(static_cast<int>(ExitCode::Internal));
   }
+  if (transport) cli::stop_mpi();
+  return code;
 }

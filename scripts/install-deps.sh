@@ -14,7 +14,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libglm-dev libembree-dev libopenexr-dev libtbb-dev libcli11-dev nlohmann-json3-dev
   libpng-dev zlib1g-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libvolpack1-dev teem-apps
+  libvolpack1-dev teem-apps libopenmpi-dev openmpi-bin
   pybind11-dev python3-dev python3-numpy python3-pytest
   jupyter-nbconvert python3-ipykernel python3-matplotlib python3-pil
   python3-nibabel python3-vtk9

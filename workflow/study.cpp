@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -21,6 +22,7 @@
 
 #include "workflow/compare.hpp"
 #include "workflow/data_fit.hpp"
+#include "workflow/distribute.hpp"
 #include "workflow/embedded_studies.hpp"
 #include "workflow/memory_limit.hpp"
 #include "workflow/progress.hpp"
@@ -207,6 +209,12 @@ std::set<std::string> needed_images(const Study& study, const StudyRunArgs& a) {
 }
 
 // Writes the whole study into `dir`, the temporary of `folder`: the resolved specs, one
+// What one item of a study gives beside its folder: its text for the log (printed) and for
+// tables.txt, and its part of index.html.
+struct ItemText {
+  std::string log, tables, index;
+};
+
 // folder per comparison and map set, tables.txt and index.html.
 void write_study(const Study& study, const StudyRunArgs& a, const std::set<std::string>& needed,
                  const AtomicFolder& folder, const fs::path& dir, std::ostream& log) {
@@ -275,101 +283,185 @@ void write_study(const Study& study, const StudyRunArgs& a, const std::set<std::
     progress_line(line);
     return line + ":";  // what its renders' progress lines start with
   };
+  // Each comparison, map set and explanation is one item: it writes its own folder dir/NAME
+  // and gives its text for the log and tables.txt and its part of the index.
+  struct Item {
+    int group = 0;      // 0 comparisons, 1 map sets, 2 explanations: the index's sections
+    std::string name;   // its folder
+    double cost = 0;    // pixels rendered, to hand out the expensive items first
+    std::function<ItemText(const fs::path& dir)> run;
+  };
+  std::vector<Item> items;
+  auto pixels = [&](const std::string& id) {
+    const Spec spec = load_spec(spec_files.at(id).string());
+    return double(spec.image.width) * spec.image.height;
+  };
   for (const StudyComparison& c : study.comparisons) {
     if (!wanted(a, c.name)) continue;
-    CompareArgs args;
-    args.progress = progress("comparison " + c.name);
-    args.report = a.report;
-    for (const auto& id : c.inputs) {
-      args.inputs.push_back(spec_files[id].string());
-      args.labels.push_back(id);
-    }
-    if (!c.reference.empty()) {
-      args.reference = spec_files[c.reference].string();
-      args.reference_label = c.reference;
-      // A reference that is also an input keeps that input's label.
-      for (std::size_t i = 0; i < c.inputs.size(); ++i)
-        if (c.inputs[i] == c.reference) args.labels[i] = c.reference;
-    }
-    args.alphas = c.alphas;
-    args.pairing = c.pairing;
-    args.corr = c.corr;
-    args.threads = a.threads;
-    args.max_memory = a.max_memory;
-    args.output = (dir / c.name).string();
-    args.command_line = "dvrdiff study run " + study.name + " (comparison " + c.name + ")";
-    args.within = &folder;
-    std::vector<metrics::ReportFigure> figures;
-    args.figures = &figures;
-    std::ostringstream out;
-    run_compare(args, out);
-    const std::string heading = c.name + (c.title.empty() ? "" : ": " + c.title);
-    log << "== " << heading << "\n" << out.str() << "\n";
-    tables << "\n== " << heading << "\n" << out.str();
-    index << "<h3><a href=\"" << html_escape(c.name) << "/report.html\">" << html_escape(heading)
-          << "</a></h3>\n" << thumbnails(figures, dir, c.name + "/report.html") << "<pre>" << html_escape(out.str())
-          << "</pre>\n";
+    Item item{0, c.name, 0, nullptr};
+    for (const auto& id : c.inputs) item.cost += pixels(id);
+    if (!c.reference.empty()) item.cost += pixels(c.reference);
+    item.run = [&, c](const fs::path& dir) {
+      CompareArgs args;
+      args.progress = progress("comparison " + c.name);
+      args.report = a.report;
+      for (const auto& id : c.inputs) {
+        args.inputs.push_back(spec_files.at(id).string());
+        args.labels.push_back(id);
+      }
+      if (!c.reference.empty()) {
+        args.reference = spec_files.at(c.reference).string();
+        args.reference_label = c.reference;
+        // A reference that is also an input keeps that input's label.
+        for (std::size_t i = 0; i < c.inputs.size(); ++i)
+          if (c.inputs[i] == c.reference) args.labels[i] = c.reference;
+      }
+      args.alphas = c.alphas;
+      args.pairing = c.pairing;
+      args.corr = c.corr;
+      args.threads = a.threads;
+      args.max_memory = a.max_memory;
+      args.output = (dir / c.name).string();
+      args.command_line = "dvrdiff study run " + study.name + " (comparison " + c.name + ")";
+      args.within = &folder;
+      std::vector<metrics::ReportFigure> figures;
+      args.figures = &figures;
+      std::ostringstream out;
+      run_compare(args, out);
+      const std::string heading = c.name + (c.title.empty() ? "" : ": " + c.title);
+      std::ostringstream html;
+      html << "<h3><a href=\"" << html_escape(c.name) << "/report.html\">" << html_escape(heading) << "</a></h3>\n"
+           << thumbnails(figures, dir, c.name + "/report.html") << "<pre>" << html_escape(out.str()) << "</pre>\n";
+      return ItemText{"== " + heading + "\n" + out.str() + "\n", "\n== " + heading + "\n" + out.str(), html.str()};
+    };
+    items.push_back(std::move(item));
   }
-  if (!study.maps.empty()) index << "<h2>Threshold maps</h2>\n";
   for (const StudyMaps& m : study.maps) {
     if (!wanted(a, m.name)) continue;
-    const std::string out = run_maps(m, study, spec_files, dir / m.name, a.threads, parse_record_limit(a.max_memory),
-                                     progress("maps " + m.name));
-    const std::string heading = m.name + (m.title.empty() ? "" : ": " + m.title);
-    log << "== " << heading << "\n" << out << "\n";
-    tables << "\n== " << heading << "\n" << out;
-    // The renderings and their NS maps, as a comparison's thumbnails (each picture links to itself:
-    // a map set has no report).
-    index << "<h3>" << html_escape(heading) << "</h3>\n<div class=\"thumbs\">";
-    auto figure = [&](const std::string& path, const std::string& caption) {
-      index << "<figure><a href=\"" << html_escape(path) << "\"><img alt=\"" << html_escape(caption) << "\" src=\""
-            << html_escape(path) << "\"></a><figcaption>" << html_escape(caption) << "</figcaption></figure>";
-    };
-    for (const auto& id : m.images) {
-      figure(m.name + "/" + id + ".png", id);
-      for (const double alpha : m.alphas) {
-        const std::string a = metrics::alpha_text(alpha);
-        figure(m.name + "/ns_" + id + "_" + a + "_rainbow.png", "NS " + id + " a=" + a);
+    Item item{1, m.name, 0, nullptr};
+    for (const auto& id : m.images) item.cost += pixels(id);
+    item.run = [&, m](const fs::path& dir) {
+      const std::string out = run_maps(m, study, spec_files, dir / m.name, a.threads,
+                                       parse_record_limit(a.max_memory), progress("maps " + m.name));
+      const std::string heading = m.name + (m.title.empty() ? "" : ": " + m.title);
+      // The renderings and their NS maps, as a comparison's thumbnails (each picture links to
+      // itself: a map set has no report).
+      std::ostringstream html;
+      html << "<h3>" << html_escape(heading) << "</h3>\n<div class=\"thumbs\">";
+      auto figure = [&](const std::string& path, const std::string& caption) {
+        html << "<figure><a href=\"" << html_escape(path) << "\"><img alt=\"" << html_escape(caption) << "\" src=\""
+             << html_escape(path) << "\"></a><figcaption>" << html_escape(caption) << "</figcaption></figure>";
+      };
+      for (const auto& id : m.images) {
+        figure(m.name + "/" + id + ".png", id);
+        for (const double alpha : m.alphas) {
+          const std::string at = metrics::alpha_text(alpha);
+          figure(m.name + "/ns_" + id + "_" + at + "_rainbow.png", "NS " + id + " a=" + at);
+        }
       }
-    }
-    index << "</div>\n<pre>" << html_escape(out) << "</pre>\n";
+      html << "</div>\n<pre>" << html_escape(out) << "</pre>\n";
+      return ItemText{"== " + heading + "\n" + out + "\n", "\n== " + heading + "\n" + out, html.str()};
+    };
+    items.push_back(std::move(item));
   }
   // Which items cause the differences (explain/explain.hpp): each explanation renders the
   // intermediate specs between its two images and writes what `dvrdiff explain -o` writes.
-  if (!study.explanations.empty()) index << "<h2>Which spec items cause the differences</h2>\n";
   for (const StudyExplanation& e : study.explanations) {
     if (!wanted(a, e.name)) continue;
-    explain::ExplainOptions o;
-    o.metrics = e.metrics;
-    o.budget = e.budget;
-    o.threads = a.threads;
-    o.keep_images = true;
-    o.progress = progress_bar(progress("explanation " + e.name) + " rendering the intermediate specs:");
-    const Spec spec_a = load_spec(spec_files.at(e.inputs[0]).string());
-    const Spec spec_b = load_spec(spec_files.at(e.inputs[1]).string());
-    const explain::ExplainResult result = explain::explain(spec_a, spec_b, o);
-    const std::string heading = e.name + (e.title.empty() ? "" : ": " + e.title);
-    const std::string text = "explain " + e.inputs[0] + " " + e.inputs[1] + ": " + explain::format_text(result);
-    Json j = explain::to_json(result);
-    j["a"] = e.inputs[0];
-    j["b"] = e.inputs[1];
-    explain::name_path_pictures(result, j);
-    std::error_code made;
-    fs::create_directories(dir / e.name, made);
-    if (made) throw Error(ErrorKind::Output, (dir / e.name).string() + ": cannot create the folder (" + made.message() + ")");
-    explain::write_folder(result, j, text, study.title + ": " + heading, dir / e.name);
-    log << "== " << heading << "\n" << text << "\n";
-    tables << "\n== " << heading << "\n" << text;
-    index << "<h3><a href=\"" << html_escape(e.name) << "/explain.html\">" << html_escape(heading)
-          << "</a></h3>\n<div class=\"thumbs\">";
-    for (std::size_t i = 0; i < result.path.size(); ++i) {
-      if (!j["path"][i].contains("png")) continue;
-      const std::string src = e.name + "/" + j["path"][i]["png"].get<std::string>();
-      const std::string caption = i == 0 ? e.inputs[0] : i + 1 == result.path.size() ? e.inputs[1] : "step " + std::to_string(i);
-      index << "<figure><a href=\"" << html_escape(e.name) << "/explain.html\"><img alt=\"" << html_escape(caption)
-            << "\" src=\"" << html_escape(src) << "\"></a><figcaption>" << html_escape(caption) << "</figcaption></figure>";
+    Item item{2, e.name, 0, nullptr};
+    item.cost = pixels(e.inputs[0]) * double(e.budget);  // renders at most
+    item.run = [&, e](const fs::path& dir) {
+      explain::ExplainOptions o;
+      o.metrics = e.metrics;
+      o.budget = e.budget;
+      o.threads = a.threads;
+      o.keep_images = true;
+      o.progress = progress_bar(progress("explanation " + e.name) + " rendering the intermediate specs:");
+      const Spec spec_a = load_spec(spec_files.at(e.inputs[0]).string());
+      const Spec spec_b = load_spec(spec_files.at(e.inputs[1]).string());
+      const explain::ExplainResult result = explain::explain(spec_a, spec_b, o);
+      const std::string heading = e.name + (e.title.empty() ? "" : ": " + e.title);
+      const std::string text = "explain " + e.inputs[0] + " " + e.inputs[1] + ": " + explain::format_text(result);
+      Json j = explain::to_json(result);
+      j["a"] = e.inputs[0];
+      j["b"] = e.inputs[1];
+      explain::name_path_pictures(result, j);
+      std::error_code made;
+      fs::create_directories(dir / e.name, made);
+      if (made)
+        throw Error(ErrorKind::Output, (dir / e.name).string() + ": cannot create the folder (" + made.message() + ")");
+      explain::write_folder(result, j, text, study.title + ": " + heading, dir / e.name);
+      std::ostringstream html;
+      html << "<h3><a href=\"" << html_escape(e.name) << "/explain.html\">" << html_escape(heading)
+           << "</a></h3>\n<div class=\"thumbs\">";
+      for (std::size_t i = 0; i < result.path.size(); ++i) {
+        if (!j["path"][i].contains("png")) continue;
+        const std::string src = e.name + "/" + j["path"][i]["png"].get<std::string>();
+        const std::string caption =
+            i == 0 ? e.inputs[0] : i + 1 == result.path.size() ? e.inputs[1] : "step " + std::to_string(i);
+        html << "<figure><a href=\"" << html_escape(e.name) << "/explain.html\"><img alt=\"" << html_escape(caption)
+             << "\" src=\"" << html_escape(src) << "\"></a><figcaption>" << html_escape(caption)
+             << "</figcaption></figure>";
+      }
+      html << "</div>\n<pre>" << html_escape(text) << "</pre>\n";
+      return ItemText{"== " + heading + "\n" + text + "\n", "\n== " + heading + "\n" + text, html.str()};
+    };
+    items.push_back(std::move(item));
+  }
+
+  std::vector<ItemText> texts(items.size());
+  std::vector<std::string> ran_on(items.size());  // distributed: the rank that ran each item
+  const bool distributed = a.transport && a.transport->size() > 1;
+  // Alone, the items run in the study's order and each log is printed when it is done.
+  // Distributed, the expensive items go first, each rank running them in its own copy of the
+  // folder and sending back the item's folder, which rank 0 writes in place.
+  std::vector<std::size_t> order(items.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  if (distributed)
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t x, std::size_t y) { return items[x].cost > items[y].cost; });
+  run_items(
+      a.transport, order,
+      [&](std::size_t i) {
+        const ItemText t = items[i].run(dir);
+        if (!distributed) {
+          texts[i] = t;
+          return std::string();
+        }
+        const std::string packed = pack_fields({t.log, t.tables, t.index, pack_tree(dir / items[i].name),
+                                                std::to_string(a.transport->rank())});
+        std::error_code removed;
+        fs::remove_all(dir / items[i].name, removed);  // sent: this rank's copy is not needed
+        return packed;
+      },
+      [&](std::size_t i, std::string result) {
+        if (!distributed) {
+          log << texts[i].log;
+          return;
+        }
+        const std::vector<std::string> f = unpack_fields(result);
+        texts[i] = ItemText{f.at(0), f.at(1), f.at(2)};
+        unpack_tree(f.at(3), dir / items[i].name);
+        ran_on[i] = f.at(4);
+      });
+  if (distributed && a.transport->rank() != 0) return;  // rank 0 writes the folder
+
+  const char* headings[] = {"<h2>Comparisons</h2>\n", "<h2>Threshold maps</h2>\n",
+                            "<h2>Which spec items cause the differences</h2>\n"};
+  const bool present[] = {true, !study.maps.empty(), !study.explanations.empty()};
+  for (int group = 0; group < 3; ++group) {
+    if (group > 0 && present[group]) index << headings[group];
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      if (items[i].group != group) continue;
+      if (distributed) log << texts[i].log;
+      tables << texts[i].tables;
+      index << texts[i].index;
     }
-    index << "</div>\n<pre>" << html_escape(text) << "</pre>\n";
+  }
+  // Which rank ran what (on stdout only: the folder is the same whatever the ranks).
+  if (distributed) {
+    log << "ran on " << a.transport->size() << " ranks (rank 0 scheduling and writing):";
+    for (std::size_t i = 0; i < items.size(); ++i) log << " " << items[i].name << " on rank " << ran_on[i] << (i + 1 < items.size() ? "," : "\n");
   }
   index << "</body></html>\n";
   write_file_atomically(dir / "tables.txt", tables.str());
@@ -396,8 +488,10 @@ int run_study(const StudyRunArgs& a, std::ostream& out) {
     if (needed.count(im.id)) check_volume_file(merge_spec_patch(study.base, im.spec), study.source + ": image " + im.id);
   // The whole study is built in a temporary folder, put into place when it is complete; an
   // output folder that may not be replaced is refused before anything is rendered.
+  // Distributed, every rank builds its own temporary folder; only rank 0 puts its folder in place.
   AtomicFolder folder(a.output, "study run");
   folder.build([&](const fs::path& dir) { write_study(study, a, needed, folder, dir, out); });
+  if (a.transport && a.transport->rank() != 0) return 0;
   folder.commit();
   out << "wrote " << (fs::path(a.output) / "index.html").string() << "\n";
   return 0;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "workflow/distribute.hpp"
 #include "workflow/study_file.hpp"
 
 namespace dvrdiff::workflow {
@@ -21,6 +22,10 @@ struct StudyRunArgs {
   std::string fit;         // --fit-tf: range, percentiles or empty
   std::string report = "single";  // the form of each comparison's report (metrics::kReportForms)
   std::vector<std::string> only;  // comparisons and map sets to run; empty: all
+  // The ranks of a distributed run (workflow/distribute.hpp): every rank calls run_study with
+  // the same arguments; the items are spread over ranks 1 .. N-1 and rank 0 writes the
+  // folder, byte for byte as one process would. Null or one rank: this process alone.
+  Transport* transport = nullptr;
 };
 
 // Runs the study, writing its folder and printing each table to `out` as it is done; returns

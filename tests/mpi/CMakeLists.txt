@@ -3,9 +3,12 @@ if(DVRDIFF_WITH_MPI)
   add_test(NAME Mpi.StudyRunOverRanksWritesWhatOneProcessWrites
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/study_ranks.sh $<TARGET_FILE:dvrdiff> ${MPIEXEC_EXECUTABLE}
                    fig6 0.25 2 4 8)
-  # Open MPI's own allocations outlive MPI_Finalize by design: not ours to report.
+  # Open MPI's own allocations outlive MPI_Finalize by design, many of them in plugins it has
+  # unloaded by then (LeakSanitizer sees "<unknown module>", so no suppression can name them):
+  # leak checking is off for this test alone. The code it runs is leak-checked elsewhere:
+  # run_items over thread ranks (Distribute.*) and every study run of one process.
   set_tests_properties(Mpi.StudyRunOverRanksWritesWhatOneProcessWrites PROPERTIES LABELS e2e TIMEOUT 600
-                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1")
 else()
   message(STATUS "DVRDIFF_WITH_MPI is off: the MPI tests are skipped")
 endif()

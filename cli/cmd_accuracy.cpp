@@ -44,6 +44,7 @@ void add_study_accuracy_command(CLI::App& study, Command& chosen) {
   c->add_option("--format", a->format, "text or json")->check(CLI::IsMember({"text", "json"}));
   c->callback([a, vary, alphas, &chosen] {
     chosen.name = "study accuracy";
+    chosen.distributable = true;
     chosen.run = [a, vary, alphas] {
       for (const auto& v : *vary) a->vary.push_back(parse_variation(v));
       a->alphas.clear();
@@ -56,6 +57,7 @@ void add_study_accuracy_command(CLI::App& study, Command& chosen) {
           throw Error(ErrorKind::Usage, "--alphas " + *alphas + ": \"" + item + "\" (expected opacities in (0, 1])");
         a->alphas.push_back(v);
       }
+      a->transport = distributed_transport();  // set by main() under mpirun
       return run_accuracy(*a);
     };
   });

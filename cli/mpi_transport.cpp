@@ -23,9 +23,14 @@ class MpiTransport final : public workflow::Transport {
   MpiTransport() {
     MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
     MPI_Comm_size(MPI_COMM_WORLD, &size_);
+    MPI_Comm node;  // the ranks that share this one's memory: its node
+    MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, rank_, MPI_INFO_NULL, &node);
+    MPI_Comm_size(node, &on_node_);
+    MPI_Comm_free(&node);
   }
   int rank() const override { return rank_; }
   int size() const override { return size_; }
+  int ranks_on_node() const override { return on_node_; }
   void send(int to, int tag, std::string_view bytes) override {
     std::uint64_t n = bytes.size();
     MPI_Send(&n, 1, MPI_UINT64_T, to, tag, MPI_COMM_WORLD);
@@ -57,7 +62,7 @@ class MpiTransport final : public workflow::Transport {
   }
 
  private:
-  int rank_ = 0, size_ = 1;
+  int rank_ = 0, size_ = 1, on_node_ = 1;
 };
 
 }  // namespace

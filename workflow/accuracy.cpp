@@ -77,6 +77,28 @@ struct Row {
   bool front = false;
 };
 
+// A row as a distributed run sends it to rank 0 (numbers with round-trip precision), with
+// the rank that made it.
+Json row_to_json(const Row& r, int rank) {
+  Json nsd = Json::array();
+  for (const auto& n : r.nsd_mean_abs) nsd.push_back(n ? Json(*n) : Json());
+  return {{"label", r.label}, {"values", r.values}, {"render_ms", r.render_ms}, {"total_ms", r.total_ms},
+          {"rmse", r.rmse},   {"max_abs", r.max_abs}, {"nsd", nsd},           {"rank", rank}};
+}
+
+Row row_from_json(const Json& j, int& rank) {
+  Row r;
+  r.label = j.at("label").get<std::string>();
+  r.values = j.at("values").get<std::vector<std::string>>();
+  r.render_ms = j.at("render_ms").get<double>();
+  r.total_ms = j.at("total_ms").get<double>();
+  r.rmse = j.at("rmse").get<std::array<double, metrics::kChannelCount>>();
+  r.max_abs = j.at("max_abs").get<std::array<double, metrics::kChannelCount>>();
+  for (const Json& n : j.at("nsd")) r.nsd_mean_abs.push_back(n.is_null() ? std::nullopt : std::optional<double>(n.get<double>()));
+  rank = j.at("rank").get<int>();
+  return r;
+}
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -224,9 +246,12 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
                     "--vary " + v.key + "=" + value_text(value) + ": " + e.what());
       }
     }
+  // Distributed, ranks 1 .. N-1 render and time the combinations; rank 0 only writes.
+  const bool distributed = a.transport && a.transport->size() > 1;
+  const bool writer = !distributed || a.transport->rank() == 0;
   // The output folder is checked, and its temporary made, before anything is rendered.
   std::optional<AtomicFolder> folder;
-  if (!a.output.empty()) folder.emplace(a.output, "study accuracy");
+  if (!a.output.empty() && writer) folder.emplace(a.output, "study accuracy");
   // The combinations, first variation slowest.
   std::vector<std::vector<std::size_t>> combos{{}};
   for (const Variation& v : plan.vary) {
@@ -245,7 +270,10 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
   double reference_cut = 1.0;
   const double records_alpha = *std::max_element(a.alphas.begin(), a.alphas.end());
   std::string data_note;
-  if (plan.reference.spec) {
+  if (plan.reference.spec && distributed && writer) {
+    const Spec rs = plan.reference.spec->resolve(a.sets);  // the workers render it
+    if (rs.image.supersampling != 1) data_note = "the reference is supersampled, so it has no sample records: no NSD";
+  } else if (plan.reference.spec) {
     const Spec rs = plan.reference.spec->resolve(a.sets);
     RenderOptions o;
     o.threads = a.threads;
@@ -269,11 +297,11 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
     data_note = "the reference is an image (" + plan.reference.file + "), which has no sample records: no NSD";
   }
 
-  std::vector<Row> rows;
   // For the untimed renders that give the data-level metrics: the combinations share the
   // volume and often its classification. The timed repeats render fresh frames.
   Renderer records_renderer;
-  for (const auto& combo : combos) {
+  auto compute_row = [&](std::size_t index) {
+    const auto& combo = combos[index];
     Row row;
     std::vector<std::string> sets = a.sets;
     for (std::size_t k = 0; k < plan.vary.size(); ++k) {
@@ -293,7 +321,7 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
                                         "x" + std::to_string(reference.height()) + ", but combination " + row.label + " renders " +
                                         std::to_string(spec.image.width) + "x" + std::to_string(spec.image.height) +
                                         " (expected the same size)");
-    progress_line("dvrdiff study accuracy: " + std::to_string(rows.size() + 1) + " of " + std::to_string(combos.size()) +
+    progress_line("dvrdiff study accuracy: " + std::to_string(index + 1) + " of " + std::to_string(combos.size()) +
                   ", " + row.label);
     RenderOptions o;
     o.threads = a.threads;
@@ -346,8 +374,28 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
         row.nsd_mean_abs.push_back(n ? std::optional<double>(sum / double(n)) : std::nullopt);
       }
     }
-    rows.push_back(std::move(row));
-  }
+    return row;
+  };
+  // Alone, the combinations in order; distributed, one at a time to the next free rank, each
+  // timed there with that rank's threads.
+  std::vector<Row> rows(combos.size());
+  std::vector<std::size_t> order(combos.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::vector<int> ran_on(combos.size(), 0);
+  run_items(
+      a.transport, order,
+      [&](std::size_t i) {
+        Row row = compute_row(i);
+        if (!distributed) {
+          rows[i] = std::move(row);
+          return std::string();
+        }
+        return row_to_json(row, a.transport->rank()).dump();
+      },
+      [&](std::size_t i, std::string result) {
+        if (distributed) rows[i] = row_from_json(Json::parse(result), ran_on[i]);
+      });
+  if (!writer) return 0;
   {
     std::vector<CostPoint> pts;
     for (const Row& r : rows) pts.push_back({r.render_ms, r.rmse[std::size_t(metrics::Channel::Grey)]});
@@ -410,6 +458,9 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
       list.push_back(e);
     }
     j["rows"] = list;
+    if (distributed)
+      j["ranks"] = {{"timed_on", a.transport->size() - 1}, {"on_rank_0_node", a.transport->ranks_on_node()},
+                    {"threads", a.threads}, {"rank_of_row", ran_on}};
     out << j.dump(2) << "\n";
     return 0;
   }
@@ -432,6 +483,13 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
       out << line;
     }
     out << "\n";
+  }
+  if (distributed) {
+    out << "timed on " << a.transport->size() - 1 << " ranks, " << a.transport->ranks_on_node()
+        << " processes of the job on rank 0's node, " << (a.threads > 0 ? std::to_string(a.threads) : "all")
+        << " threads each:";
+    for (std::size_t i = 0; i < rows.size(); ++i)
+      out << " " << rows[i].label << " on rank " << ran_on[i] << (i + 1 < rows.size() ? "," : "\n");
   }
   if (!a.output.empty()) out << "wrote " << (fs::path(a.output) / "accuracy.csv").string() << " and accuracy.svg\n";
   return 0;

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "workflow/distribute.hpp"
 #include "workflow/study_file.hpp"
 #include "base/json_reader.hpp"
 
@@ -57,6 +58,10 @@ struct AccuracyArgs {
   std::string max_memory;              // --max-memory as given (parse_record_limit)
   std::string format = "text";         // text | json
   std::vector<double> alphas{0.75, 0.95};
+  // The ranks of a distributed run (workflow/distribute.hpp): every rank calls run_accuracy
+  // with the same arguments; ranks 1 .. N-1 render and time the combinations, one at a time,
+  // and rank 0 writes the outputs. Null or one rank: this process alone.
+  Transport* transport = nullptr;
 };
 
 // Runs the study, printing the table (or JSON) to `out`; returns 0. Throws dvrdiff::Error:

@@ -20,6 +20,8 @@ class Transport {
   virtual ~Transport() = default;
   virtual int rank() const = 0;  // 0 .. size() - 1
   virtual int size() const = 0;
+  // How many ranks of the job share this rank's node (machine), this one included.
+  virtual int ranks_on_node() const { return 1; }
   virtual void send(int to, int tag, std::string_view bytes) = 0;
   // The next message for this rank from any rank, in the order each sender sent them.
   virtual std::string receive(int& from, int& tag) = 0;

@@ -211,7 +211,7 @@ TEST_F(Cli, SeveralProcessesOfAParallelLaunchAreRefused) {
     const Result r = dvrdiff::test::run_command(std::string("env ") + variable + "=4" + render);
     EXPECT_EQ(r.code, 2) << variable << ": " << r.out;
     EXPECT_NE(r.out.find(std::string("started as one of 4 processes (") + variable +
-                         "=4), but render does not run distributed (study run does, in a build with MPI)"),
+                         "=4), but render does not run distributed (study run and study accuracy do, in a build with MPI)"),
               std::string::npos)
         << r.out;
     EXPECT_FALSE(fs::exists(path("p.exr"))) << variable;

@@ -9,6 +9,11 @@ if(DVRDIFF_WITH_MPI)
   # run_items over thread ranks (Distribute.*) and every study run of one process.
   set_tests_properties(Mpi.StudyRunOverRanksWritesWhatOneProcessWrites PROPERTIES LABELS e2e TIMEOUT 600
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1")
+  add_test(NAME Mpi.StudyAccuracyOverRanksGivesTheRowsOfOneProcess
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/accuracy_ranks.sh $<TARGET_FILE:dvrdiff> ${MPIEXEC_EXECUTABLE}
+                   /usr/bin/python3 2 3 5)
+  set_tests_properties(Mpi.StudyAccuracyOverRanksGivesTheRowsOfOneProcess PROPERTIES LABELS e2e TIMEOUT 600
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1")
 else()
   message(STATUS "DVRDIFF_WITH_MPI is off: the MPI tests are skipped")
 endif()

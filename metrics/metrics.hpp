@@ -225,7 +225,7 @@ CorrReading parse_corr_reading(std::string_view text, const std::string& where =
 // Pearson's correlation cov(V, W) / (sigma_V sigma_W), computed in double with two passes.
 // Empty (undefined) when n < 2 or either vector has zero variance: sum (v - mean)^2 <=
 // n (1e-6 max|v|)^2, i.e. a spread below single-precision resolution, which includes an
-// exactly constant vector. Throws std::invalid_argument when the sizes differ.
+// exactly constant vector. Throws an Error of kind Size (exit 5) when the sizes differ.
 std::optional<double> pearson(std::span<const double> v, std::span<const double> w);
 
 // The registered sample vectors of one pixel, one entry per common sub-interval, with the

@@ -4,20 +4,18 @@
 
 #include <algorithm>
 #include <cmath>
-#include <charconv>
 
 #include "specs/presets.hpp"
-#include "specs/spec_key_table.hpp"
+#include "specs/spec_key_builders.hpp"
 
 namespace dvrdiff {
 namespace {
 
-// Shortest text that reads back as the same double.
-std::string num(double v) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return std::string(buffer, result.ptr);
-}
+using detail::bad_value;
+using detail::check_integer;
+using detail::check_number;
+using detail::Range;
+std::string num(double v) { return detail::number_text_exact(v); }
 
 std::string pair_text(double a, double b) {
   std::string out = "[";  // appended, not "[" + ..., which trips GCC 12's -Wrestrict
@@ -28,9 +26,8 @@ std::string pair_text(double a, double b) {
   return out;
 }
 
-[[noreturn]] void bad(const std::string& path, const std::string& value,
-                      const std::string& expected) {
-  throw Error(ErrorKind::Spec, path + ": " + value + " (expected " + expected + ")");
+[[noreturn]] void bad(const std::string& path, const std::string& value, const std::string& expected) {
+  bad_value(path, value, expected);
 }
 
 double norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
@@ -73,10 +70,8 @@ void validate_blocks(const VolumeSpec& v) {
   if (v.source != VolumeSource::Generator || g.generator != Generator::VfCheckerboard) return;
   for (std::size_t b = 0; b < g.blocks.size(); ++b)
     for (int a = 0; a < 3; ++a)
-      if (g.blocks[b].step[a] < 1 || g.blocks[b].step[a] > g.blocks[b].d[a])
-        bad("scene.volume.blocks[" + std::to_string(b) + "].step[" + std::to_string(a) + "]",
-            std::to_string(g.blocks[b].step[a]),
-            "an integer in [1, " + std::to_string(g.blocks[b].d[a]) + "]");
+      check_integer("scene.volume.blocks[" + std::to_string(b) + "].step[" + std::to_string(a) + "]",
+                    g.blocks[b].step[a], Range{detail::at_least(1), detail::at_most(g.blocks[b].d[a])});
 }
 
 // The rules of the classification that no single key's range states.
@@ -268,10 +263,8 @@ void validate(const Spec& s) {
   validate_classification(s.classification);
   const LightingSpec& l = s.color_lighting.lighting;
   if (l.model == LightingModel::Phong) {
-    if (!(l.depth_cue[0] > 0) || !std::isfinite(l.depth_cue[0]))
-      bad("color_lighting.lighting.depth_cue[0]", num(l.depth_cue[0]), "a finite number > 0");
-    if (!(l.depth_cue[1] >= 0) || !std::isfinite(l.depth_cue[1]))
-      bad("color_lighting.lighting.depth_cue[1]", num(l.depth_cue[1]), "a finite number >= 0");
+    check_number("color_lighting.lighting.depth_cue[0]", l.depth_cue[0], Range{detail::above(0), detail::kNone});
+    check_number("color_lighting.lighting.depth_cue[1]", l.depth_cue[1], Range{detail::at_least(0), detail::kNone});
   }
   if (!s.algorithm.preset.empty()) find_preset(s.algorithm.preset);  // throws if unknown
   validate_combinations(s);

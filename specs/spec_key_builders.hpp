@@ -87,6 +87,10 @@ inline void check_integer(const std::string& path, long long v, const Range& r) 
   if (!inside(static_cast<double>(v), r)) bad_value(path, std::to_string(v), range_words(r, true));
 }
 
+// The three numbers of a Vec3 member, or null for an unset std::optional<Vec3>.
+inline const Vec3* vec3_of(const Vec3& v) { return &v; }
+inline const Vec3* vec3_of(const std::optional<Vec3>& v) { return v ? &*v : nullptr; }
+
 class KeyTable {
  public:
   KeyRow& add(const Variant& v, std::string path, KeyKind kind, std::string type,
@@ -209,24 +213,14 @@ class KeyTable {
       const auto n = json_numbers(j, p, 3, 3);
       dst = Vec3{n[0], n[1], n[2]};
     };
-    r.write = [field](const Spec& s, std::size_t i) -> Json {
-      const auto& value = field(s, i);
-      if constexpr (requires { value.has_value(); }) {
-        if (!value) return Json(Json::value_t::discarded);
-        return Json::array({(*value)[0], (*value)[1], (*value)[2]});
-      } else {
-        return Json::array({value[0], value[1], value[2]});
-      }
+    r.write = [field](const Spec& s, std::size_t i) {
+      const Vec3* v = vec3_of(field(s, i));
+      return v ? Json::array({(*v)[0], (*v)[1], (*v)[2]}) : Json(Json::value_t::discarded);
     };
     if (each.any())
       r.check = [field, each](const Spec& s, std::size_t i, const std::string& p) {
-        const auto& value = field(s, i);
-        if constexpr (requires { value.has_value(); }) {
-          if (value)
-            for (int a = 0; a < 3; ++a) check_number(p + "[" + std::to_string(a) + "]", (*value)[a], each);
-        } else {
-          for (int a = 0; a < 3; ++a) check_number(p + "[" + std::to_string(a) + "]", value[a], each);
-        }
+        if (const Vec3* v = vec3_of(field(s, i)))
+          for (int a = 0; a < 3; ++a) check_number(p + "[" + std::to_string(a) + "]", (*v)[a], each);
       };
     return r;
   }

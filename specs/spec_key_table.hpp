@@ -38,7 +38,6 @@ struct KeyRow {
   Applies applies = nullptr;  // nullptr: always
   bool selector = false;      // selects the variant of its object (merge_spec_patch drops the
                               // old variant's items when a patch changes it)
-  bool required = false;      // must be given (when it applies)
   bool listed = true;         // a row of the reference (the group objects are not)
 
   // Value rows. `read` converts a present JSON value (named `path` in messages), `write`
@@ -66,7 +65,8 @@ struct KeyRow {
   // A key given where it does not apply: a message naming why (nullptr: "unknown key").
   std::string (*misplaced)(const Spec&) = nullptr;
 
-  // The reference's view of the row (its defaults are computed from `context`).
+  // The reference's view of the row (its defaults are computed from `context`);
+  // reference.required: the key must be given where it applies.
   SpecKey reference;
 };
 

@@ -173,11 +173,11 @@ void scene_keys(KeyTable& t) {
               DVRDIFF_FIELD(s.scene.volume.generator.blocks[i].d), "[dx, dy, dz]",
               "integers in [1, 1024]", "half period of the triangle wave per axis, in samples",
               {at_least(1), at_most(1024)})
-      .required = true;
+      .reference.required = true;
   t.integers3(kVfCheckerboard, "scene.volume.blocks[].step",
               DVRDIFF_FIELD(s.scene.volume.generator.blocks[i].step), "[sx, sy, sz]",
               "integers, 1 ≤ step ≤ d per axis", "quantisation step of the triangle wave per axis")
-      .required = true;
+      .reference.required = true;
   t.number(kLowHigh, "scene.volume.low", DVRDIFF_FIELD(s.scene.volume.generator.low),
            {kNone, kNone, nullptr, true}, "L, the low data value")
       .reference.range = "finite";
@@ -188,7 +188,7 @@ void scene_keys(KeyTable& t) {
   t.string(kFile, "scene.volume.file", DVRDIFF_FIELD(s.scene.volume.file.path), "string",
            "a file path (relative to the working directory)",
            "the volume file to read; give exactly one of `generator` and `file`")
-      .required = true;
+      .reference.required = true;
   t.enumeration(kFile, "scene.volume.format", kVolumeFormats, DVRDIFF_FIELD(s.scene.volume.file.format),
                 "how the file is read");
   t.enumeration(kRaw, "scene.volume.type", kScalarTypes, DVRDIFF_FIELD(s.scene.volume.file.type),
@@ -198,7 +198,7 @@ void scene_keys(KeyTable& t) {
   KeyRow& dims = t.integers3(kRaw, "scene.volume.dims", DVRDIFF_FIELD(s.scene.volume.file.dims),
                              "[nx, ny, nz]", "integers ≥ 1", "samples per axis, x fastest",
                              {at_least(1), kNone, "an integer >= 1 (a raw file needs its dims)"});
-  dims.required = true;
+  dims.reference.required = true;
   // Without dims, a file no reader takes is an input error, not a missing key.
   dims.on_missing = [](const Spec& s) {
     const std::string unknown =
@@ -381,7 +381,7 @@ void classification_keys(KeyTable& t) {
   contours.min_items = 1;
   t.number(kIso, c + "surface.contours[].value", DVRDIFF_FIELD(s.classification.surface.contours[i].value),
            {}, "f_v, the iso-value")
-      .required = true;
+      .reference.required = true;
   t.number(kIso, c + "surface.contours[].thickness",
            DVRDIFF_FIELD(s.classification.surface.contours[i].thickness), kPositive,
            "r, the transition thickness, in the gradient's length unit (gradient.units)");
@@ -390,12 +390,12 @@ void classification_keys(KeyTable& t) {
   t.array(kRegionBoundary, c + "surface.boundaries", DVRDIFF_FIELD(s.classification.surface.boundaries),
           "array of boundaries", "at least 2", "region boundaries between materials (Levoy 1988, Eq. 4)",
           "an array of region boundaries")
-      .required = true;
+      .reference.required = true;
   KeyRow& value = t.number(kRegionBoundary, c + "surface.boundaries[].value",
                            DVRDIFF_FIELD(s.classification.surface.boundaries[i].value), {},
                            "f_vn, the data value of the material");
   value.reference.range = "strictly increasing along the list";
-  value.required = true;
+  value.reference.required = true;
   t.number(kRegionBoundary, c + "surface.boundaries[].opacity",
            DVRDIFF_FIELD(s.classification.surface.boundaries[i].opacity), kUnit, "α_vn, its opacity");
   t.color(kRegionBoundary, c + "surface.boundaries[].color",
@@ -523,7 +523,6 @@ const Index& index() {
     algorithm_keys(t);
     Index out;
     out.rows = t.take();
-    for (KeyRow& r : out.rows) r.reference.required = r.required;
     for (const KeyRow& r : out.rows) {
       out.children[r.parent].push_back(&r);
       if (r.kind != KeyKind::Value) out.by_path.emplace(r.path, &r);

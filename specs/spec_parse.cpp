@@ -30,7 +30,7 @@ void read_object(const Json& json, const std::string& parent, const std::string&
     }
     const Json* v = o.get(r->key);
     if (!v) {
-      if (r->required) {
+      if (r->reference.required) {
         if (r->on_missing) r->on_missing(s);
         o.require(r->key);
       }

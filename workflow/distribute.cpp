@@ -23,7 +23,7 @@ void put_size(std::string& out, std::uint64_t n) {
 }
 
 std::uint64_t get_size(std::string_view in, std::size_t& at) {
-  if (in.size() - at < 8 || at > in.size()) throw Error(ErrorKind::Internal, "distributed run: a truncated message");
+  if (at > in.size() || in.size() - at < 8) throw Error(ErrorKind::Internal, "distributed run: a truncated message");
   std::uint64_t n = 0;
   for (int b = 0; b < 8; ++b) n |= std::uint64_t(static_cast<unsigned char>(in[at + std::size_t(b)])) << (8 * b);
   at += 8;

@@ -39,20 +39,25 @@ for n in "$@"; do
   fi
   rm -rf out
 done
-# A failure on the ranks: a volume file that is not there (every rank finds it missing).
-cat > broken.json <<'JSON'
-{"name": "broken", "title": "broken", "base": {"scene": {"volume": {"file": "no-such-volume.nrrd"}}},
+# Failures: a volume file that is not there (every rank finds it missing before rendering),
+# and one that is not a volume (a worker fails inside its item, rank 0 stops the others).
+head -c 100 /dev/zero > corrupt.nrrd
+for volume in no-such-volume.nrrd corrupt.nrrd; do
+  cat > broken.json <<JSON
+{"name": "broken", "title": "broken", "base": {"scene": {"volume": {"file": "$volume"}}},
  "images": [{"id": "A", "spec": {}}, {"id": "B", "spec": {"image": {"width": 64}}}],
  "comparisons": [{"name": "A-B", "inputs": ["A", "B"]}]}
 JSON
-set +e
-"$mpiexec" -n "${1:-2}" "$dvrdiff" study run broken.json -o failed > failed.log 2>&1
-code=$?
-set -e
-if [ "$code" -eq 0 ] || [ -e failed ]; then
-  echo "a failing distributed study exited $code and left: $(ls -d failed* 2>/dev/null)" >&2
-  cat failed.log >&2
-  exit 1
-fi
-grep -q "no-such-volume.nrrd" failed.log || { echo "the failure does not name the file:" >&2; cat failed.log >&2; exit 1; }
+  set +e
+  "$mpiexec" -n "${1:-2}" "$dvrdiff" study run broken.json -o failed > failed.log 2>&1
+  code=$?
+  set -e
+  left=$(ls -d failed* .failed* 2>/dev/null | grep -v '^failed.log$' || true)
+  if [ "$code" -eq 0 ] || [ -n "$left" ]; then
+    echo "a failing distributed study ($volume) exited $code and left: $left" >&2
+    cat failed.log >&2
+    exit 1
+  fi
+  grep -q "$volume" failed.log || { echo "the failure does not name $volume:" >&2; cat failed.log >&2; exit 1; }
+done
 echo "study run $study: the same output on 1 and $* ranks; a failing job exits $code with no output"

@@ -24,11 +24,26 @@ template <int W>
 struct Types {
   typedef double D __attribute__((vector_size(8 * W)));
   typedef long long M __attribute__((vector_size(8 * W)));  // masks: -1 (true) or 0
+  typedef float F __attribute__((vector_size(4 * W)));
 };
 template <int W>
 using D = typename Types<W>::D;
 template <int W>
 using M = typename Types<W>::M;
+
+// W floats, for arithmetic in single precision (float operations on each lane, as the
+// scalar code's float arithmetic), and the conversions: to_floats rounds each lane to the
+// nearest float, to_doubles is exact.
+template <int W>
+using F = typename Types<W>::F;
+template <int W>
+[[gnu::always_inline]] inline F<W> to_floats(D<W> x) noexcept {
+  return __builtin_convertvector(x, F<W>);
+}
+template <int W>
+[[gnu::always_inline]] inline D<W> to_doubles(F<W> x) noexcept {
+  return __builtin_convertvector(x, D<W>);
+}
 
 template <int W>
 [[gnu::always_inline]] inline D<W> splat(double v) noexcept {

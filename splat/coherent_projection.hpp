@@ -21,7 +21,7 @@ struct ProjectionCounts {
 // Renders a spec with footprint CELL_PROJECTION: DATA (scalars, and gradients when lighting
 // or the classification needs them, interpolated across each polygon and classified per
 // pixel) or COLOR / COLOR_OW (colours classified at grid points, interpolated to the polygon
-// vertices and across the polygons); accumulation in double whatever the opacity precision.
+// vertices and across the polygons); accumulated at the spec's opacity precision.
 Frame render_coherent_projection(const Spec& spec, const Volume& volume, const RenderOptions& options,
                                  ProjectionCounts* counts = nullptr);
 

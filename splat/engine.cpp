@@ -96,7 +96,8 @@ int principal_axis(const Camera& camera, const Volume& volume) noexcept {
 }
 
 Compositor::Compositor(const Spec& spec, const Plan& plan)
-    : back_to_front_(spec.color_lighting.direction == CompositingDirection::BackToFront),
+    : precision_(spec.color_lighting.opacity_precision),
+      back_to_front_(spec.color_lighting.direction == CompositingDirection::BackToFront),
       emission_(spec.optical_model == OpticalModel::Emission),
       absorption_(spec.optical_model == OpticalModel::Absorption),
       early_termination_(plan.early_termination), records_(plan.records),
@@ -124,6 +125,15 @@ void Compositor::push_record(Pixel& p, const Contribution& c, SampleRecord recor
 
 void Compositor::finish(Pixel& p) const {
   if (!back_to_front_ || !records_) return;
+  switch (precision_) {
+    case OpacityPrecision::Float32: finish_at<float, false>(p); break;
+    case OpacityPrecision::Float64: finish_at<double, false>(p); break;
+    case OpacityPrecision::Uint8: finish_at<float, true>(p); break;
+  }
+}
+
+template <class T, bool Quantize>
+void Compositor::finish_at(Pixel& p) const {
   std::reverse(p.records.begin(), p.records.end());
   // Front to back now: keep what add() would have kept (a filter: past records_alpha a
   // window may keep a later record and not an earlier one). Every record is known here, so
@@ -134,7 +144,7 @@ void Compositor::finish(Pixel& p) const {
   std::size_t keep = 0;
   for (SampleRecord& r : p.records) {
     const bool before_alpha = a < records_alpha_;
-    a += (1 - a) * double(r.alpha);
+    a = accumulate<T, Quantize>(a, T(r.alpha));
     if (!before_alpha && !(windowed && r.t0 < until)) {
       if (p.prefix == std::numeric_limits<std::uint32_t>::max()) p.prefix = std::uint32_t(keep);
       p.complete_to = std::min(p.complete_to, r.t0);

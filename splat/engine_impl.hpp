@@ -179,7 +179,53 @@ struct TileBase {
   FrameStats stats;
 };
 
-// Per-pixel compositing as the spec says. FB: "over" in traversal order (emission only adds
+// One compositing step at the opacity precision, in the ray caster's arithmetic
+// (raycast/raycaster.cpp, trace()): T is the type the colour and opacity are accumulated in
+// (float for float32 and uint8, double for float64), Quantize rounds the opacity to 8 bits
+// after the step. A Pixel holds its values in double; under float32 and uint8 they are
+// always floats, so loading them into T and storing them back loses nothing.
+//
+// FB "over": FrontToBack<T, Quantize>::add (pipeline/composite.hpp).
+template <class T, bool Quantize>
+[[gnu::always_inline]] inline void over(Pixel& p, const Contribution& c) noexcept {
+  FrontToBack<T, Quantize> acc{T(p.r), T(p.g), T(p.b), T(p.a)};
+  acc.add(c);
+  p.r = double(acc.r), p.g = double(acc.g), p.b = double(acc.b), p.a = double(acc.a);
+}
+// FB emission only: colours add, the opacity accumulates (and is quantized) as in "over".
+template <class T, bool Quantize>
+[[gnu::always_inline]] inline void emit(Pixel& p, const Contribution& c) noexcept {
+  T r = T(p.r), g = T(p.g), b = T(p.b), a = T(p.a);
+  r += T(c.r), g += T(c.g), b += T(c.b);
+  a += (T(1) - a) * T(c.alpha);
+  if constexpr (Quantize) a = std::nearbyint(a * T(255)) / T(255);
+  p.r = double(r), p.g = double(g), p.b = double(b), p.a = double(a);
+}
+// BF: c goes under what is there, C = c + (1 - a_c) C (emission: C = c + C).
+template <class T, bool Quantize>
+[[gnu::always_inline]] inline void under(Pixel& p, const Contribution& c, bool emission) noexcept {
+  const T w = T(1) - T(c.alpha);
+  const T wc = emission ? T(1) : w;
+  T r = T(c.r) + wc * T(p.r), g = T(c.g) + wc * T(p.g), b = T(c.b) + wc * T(p.b);
+  T a = T(c.alpha) + w * T(p.a);
+  if constexpr (Quantize) a = std::nearbyint(a * T(255)) / T(255);
+  p.r = double(r), p.g = double(g), p.b = double(b), p.a = double(a);
+}
+// The opacity accumulated front to back after a record of opacity `alpha`, as over() and
+// emit() accumulate it (BF records' accumulated opacity, computed after the fact).
+template <class T, bool Quantize>
+[[gnu::always_inline]] inline double accumulate(double before, T alpha) noexcept {
+  T a = T(before);
+  if constexpr (Quantize) {
+    a = std::nearbyint((a + (T(1) - a) * alpha) * T(255)) / T(255);
+  } else {
+    a += (T(1) - a) * alpha;
+  }
+  return double(a);
+}
+
+// Per-pixel compositing as the spec says, at its opacity precision (float32, float64 or
+// uint8, the ray caster's arithmetic for each). FB: "over" in traversal order (emission only adds
 // colours; absorption keeps no colour); early termination culls. BF: the traversal runs
 // back to front and each contribution goes under what is there, C = c + (1 - a_c) C, which
 // is bit for bit the FB contributions composited from the back. Records are kept front to
@@ -204,26 +250,18 @@ class Compositor {
   // Whether add() is plain front-to-back "over": no back to front, no emission or
   // absorption model. The typed per-pixel loops inline exactly that arithmetic.
   bool plain_over() const noexcept { return !back_to_front_ && !emission_ && !absorption_; }
+  // The opacity precision the pixels are accumulated at.
+  OpacityPrecision precision() const noexcept { return precision_; }
   // Composites c (already interval-corrected); `record` is filled in with the colour,
   // opacity and accumulated opacity when records are kept. Returns false for an empty c.
   bool add(Pixel& p, Contribution c, const SampleRecord& record) const {
     if (absorption_) c.r = c.g = c.b = 0;
     if (c.empty()) return false;
     const double before = p.a;
-    if (back_to_front_) {
-      const double keep = 1.0 - c.alpha;
-      if (emission_) {
-        p.r += c.r, p.g += c.g, p.b += c.b;
-      } else {
-        p.r = c.r + keep * p.r, p.g = c.g + keep * p.g, p.b = c.b + keep * p.b;
-      }
-      p.a = c.alpha + keep * p.a;
-    } else if (emission_) {
-      p.r += c.r, p.g += c.g, p.b += c.b;
-      p.a += (1 - p.a) * c.alpha;
-    } else {
-      const double keep = 1 - p.a;
-      p.r += keep * c.r, p.g += keep * c.g, p.b += keep * c.b, p.a += keep * c.alpha;
+    switch (precision_) {
+      case OpacityPrecision::Float32: step<float, false>(p, c); break;
+      case OpacityPrecision::Float64: step<double, false>(p, c); break;
+      case OpacityPrecision::Uint8: step<float, true>(p, c); break;
     }
     if (!records_) return true;
     if (back_to_front_) {
@@ -247,9 +285,18 @@ class Compositor {
   RecordBudget* budget() const noexcept { return budget_; }
 
  private:
+  template <class T, bool Quantize>
+  [[gnu::always_inline]] void step(Pixel& p, const Contribution& c) const noexcept {
+    if (back_to_front_) under<T, Quantize>(p, c, emission_);
+    else if (emission_) emit<T, Quantize>(p, c);
+    else over<T, Quantize>(p, c);
+  }
+  template <class T, bool Quantize>
+  void finish_at(Pixel& p) const;
   void push_record(Pixel& p, const Contribution& c, SampleRecord record) const;
   RecordBudget* budget_ = nullptr;
 
+  OpacityPrecision precision_ = OpacityPrecision::Float32;
   bool back_to_front_ = false, emission_ = false, absorption_ = false;
   bool early_termination_ = false, records_ = false;
   double termination_ = 1.0, records_alpha_ = 1.0;

@@ -7,7 +7,7 @@
 namespace dvrdiff::splat::lanes {
 
 #ifdef DVRDIFF_HAVE_AVX2_KERNELS
-Kernel pick_avx2(bool perspective, bool power, bool associated);  // every_splat_lanes_avx2.cpp
+Kernel pick_avx2(bool perspective, bool power, bool associated, bool single);  // every_splat_lanes_avx2.cpp
 #endif
 
 bool avx2_available() noexcept {
@@ -19,12 +19,12 @@ bool avx2_available() noexcept {
 #endif
 }
 
-Choice choose(int lanes, bool perspective, bool power, bool associated) {
+Choice choose(int lanes, bool perspective, bool power, bool associated, bool single) {
   Choice c;
   if (lanes == 0) lanes = avx2_available() ? 4 : 2;
 #ifdef DVRDIFF_HAVE_AVX2_KERNELS
   if (avx2_available() && lanes == 4) {
-    c.kernel = pick_avx2(perspective, power, associated);
+    c.kernel = pick_avx2(perspective, power, associated, single);
     c.lanes = lanes;
     c.isa = "avx2";
     return c;
@@ -33,9 +33,9 @@ Choice choose(int lanes, bool perspective, bool power, bool associated) {
   c.isa = "baseline";
   c.lanes = lanes;
   switch (lanes) {
-    case 1: c.kernel = pick<1>(perspective, power, associated); break;
-    case 2: c.kernel = pick<2>(perspective, power, associated); break;
-    case 4: c.kernel = pick<4>(perspective, power, associated); break;
+    case 1: c.kernel = pick<1>(perspective, power, associated, single); break;
+    case 2: c.kernel = pick<2>(perspective, power, associated, single); break;
+    case 4: c.kernel = pick<4>(perspective, power, associated, single); break;
     default: c.lanes = 0; break;
   }
   return c;

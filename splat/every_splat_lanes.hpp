@@ -68,8 +68,9 @@ struct Choice {
 };
 
 // The kernel for the frame's choices with `lanes` lanes (0: the widest this CPU runs fast),
-// or none (kernel null) when this build or CPU has no such kernel.
-Choice choose(int lanes, bool perspective, bool power, bool associated);
+// or none (kernel null) when this build or CPU has no such kernel. `single`: the pixels
+// accumulate at float32 opacity precision, else at float64.
+Choice choose(int lanes, bool perspective, bool power, bool associated, bool single);
 
 // Whether the AVX2 kernels are built and this CPU runs them.
 bool avx2_available() noexcept;

@@ -5,6 +5,8 @@
 
 namespace dvrdiff::splat::lanes {
 
-Kernel pick_avx2(bool perspective, bool power, bool associated) { return pick<4>(perspective, power, associated); }
+Kernel pick_avx2(bool perspective, bool power, bool associated, bool single) {
+  return pick<4>(perspective, power, associated, single);
+}
 
 }  // namespace dvrdiff::splat::lanes

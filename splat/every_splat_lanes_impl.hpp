@@ -42,7 +42,9 @@ struct RowSpan {
 
 // The scalar typed loop (gaussian_splatting.cpp, splat_tile_typed) on W pixels of a row at
 // once; see there for each step.
-template <int W, bool Perspective, bool Power, bool Associated>
+// Single: the pixels accumulate at float32 opacity (FrontToBack<float, false>, every step
+// rounded to float with to_float), else at float64 (FrontToBack<double, false>).
+template <int W, bool Perspective, bool Power, bool Associated, bool Single>
 void every_splat(const FrameTerms& f, const SplatTerms& s, const Planes& planes, Counts& counts) {
   const D<W> zero = splat<W>(0.0), one = splat<W>(1.0);
   const D<W> cull = splat<W>(f.cull), radius2 = splat<W>(f.radius2), table_scale = splat<W>(f.table_scale);
@@ -145,11 +147,24 @@ void every_splat(const FrameTerms& f, const SplatTerms& s, const Planes& planes,
     __builtin_memcpy(&px_g, pg, sizeof(px_g));
     __builtin_memcpy(&px_b, pb, sizeof(px_b));
     __builtin_memcpy(&px_a, pa, sizeof(px_a));
-    const D<W> keep = one - px_a;
-    px_r = select<W>(on, px_r + keep * cr, px_r);
-    px_g = select<W>(on, px_g + keep * cg, px_g);
-    px_b = select<W>(on, px_b + keep * cb, px_b);
-    px_a = select<W>(on, px_a + keep * ac, px_a);
+    if constexpr (Single) {
+      // FrontToBack<float, false>::add in float lanes: w = 1 - a; r += w * float(c.r); ...
+      using dvrdiff::lanes::F;
+      using dvrdiff::lanes::to_doubles;
+      using dvrdiff::lanes::to_floats;
+      const F<W> a_f = to_floats<W>(px_a);
+      const F<W> w = 1.0f - a_f;
+      px_r = select<W>(on, to_doubles<W>(to_floats<W>(px_r) + w * to_floats<W>(cr)), px_r);
+      px_g = select<W>(on, to_doubles<W>(to_floats<W>(px_g) + w * to_floats<W>(cg)), px_g);
+      px_b = select<W>(on, to_doubles<W>(to_floats<W>(px_b) + w * to_floats<W>(cb)), px_b);
+      px_a = select<W>(on, to_doubles<W>(a_f + w * to_floats<W>(ac)), px_a);
+    } else {
+      const D<W> keep = one - px_a;
+      px_r = select<W>(on, px_r + keep * cr, px_r);
+      px_g = select<W>(on, px_g + keep * cg, px_g);
+      px_b = select<W>(on, px_b + keep * cb, px_b);
+      px_a = select<W>(on, px_a + keep * ac, px_a);
+    }
     __builtin_memcpy(pr, &px_r, sizeof(px_r));
     __builtin_memcpy(pg, &px_g, sizeof(px_g));
     __builtin_memcpy(pb, &px_b, sizeof(px_b));
@@ -163,15 +178,19 @@ void every_splat(const FrameTerms& f, const SplatTerms& s, const Planes& planes,
   }
 }
 
-// The kernels of one lane count, indexed by (perspective, power, associated).
+// The kernels of one lane count, indexed by (perspective, power, associated, single).
 template <int W>
-Kernel pick(bool perspective, bool power, bool associated) {
-  static constexpr Kernel kernels[8] = {
-      &every_splat<W, false, false, false>, &every_splat<W, false, false, true>,
-      &every_splat<W, false, true, false>,  &every_splat<W, false, true, true>,
-      &every_splat<W, true, false, false>,  &every_splat<W, true, false, true>,
-      &every_splat<W, true, true, false>,   &every_splat<W, true, true, true>};
-  return kernels[(perspective ? 4 : 0) + (power ? 2 : 0) + (associated ? 1 : 0)];
+Kernel pick(bool perspective, bool power, bool associated, bool single) {
+  static constexpr Kernel kernels[16] = {
+      &every_splat<W, false, false, false, false>, &every_splat<W, false, false, false, true>,
+      &every_splat<W, false, false, true, false>,  &every_splat<W, false, false, true, true>,
+      &every_splat<W, false, true, false, false>,  &every_splat<W, false, true, false, true>,
+      &every_splat<W, false, true, true, false>,   &every_splat<W, false, true, true, true>,
+      &every_splat<W, true, false, false, false>,  &every_splat<W, true, false, false, true>,
+      &every_splat<W, true, false, true, false>,   &every_splat<W, true, false, true, true>,
+      &every_splat<W, true, true, false, false>,   &every_splat<W, true, true, false, true>,
+      &every_splat<W, true, true, true, false>,    &every_splat<W, true, true, true, true>};
+  return kernels[(perspective ? 8 : 0) + (power ? 4 : 0) + (associated ? 2 : 0) + (single ? 1 : 0)];
 }
 
 }  // namespace

@@ -307,7 +307,7 @@ class Splatter : FrameParts {
   // counters are bit-identical to splat_tile()'s (tests/splat/skipping_test.cpp renders
   // every variant both ways). Only used with skipping on; the reference renders
   // (detail::render_without_skipping) run splat_tile().
-  template <bool Perspective, bool Records, bool Power, bool Associated>
+  template <class T, bool Quantize, bool Perspective, bool Records, bool Power, bool Associated>
   void splat_tile_typed(std::size_t t, TileState& tile, const std::vector<VoxelItem>& items,
                         const std::vector<std::uint32_t>& bin) const {
     const TileBox box = tile_box(t);
@@ -358,8 +358,7 @@ class Splatter : FrameParts {
           if constexpr (Records) {
             compositor_.add(px, c, compositor_.wants_record(px) ? record(it, x, y, r2) : SampleRecord{});
           } else {
-            const double keep = 1 - px.a;
-            px.r += keep * c.r, px.g += keep * c.g, px.b += keep * c.b, px.a += keep * c.alpha;
+            over<T, Quantize>(px, c);
           }
           ++composited;
           if (px.a >= cull) tile.done = ++tile.culled == pixel_count;  // count_culled()
@@ -504,28 +503,49 @@ class Splatter : FrameParts {
     if (!skip_ || sheets_ || !integ || !compositor_.plain_over()) return;
     const bool perspective = !inverse_ray_norm_.empty(), records = compositor_.recording();
     const bool associated = rule_.colors_associated;
-    // The 16 instantiations, indexed by the four choices.
-    static constexpr TileLoop loops[16] = {
-        &Splatter::splat_tile_typed<false, false, false, false>, &Splatter::splat_tile_typed<false, false, false, true>,
-        &Splatter::splat_tile_typed<false, false, true, false>,  &Splatter::splat_tile_typed<false, false, true, true>,
-        &Splatter::splat_tile_typed<false, true, false, false>,  &Splatter::splat_tile_typed<false, true, false, true>,
-        &Splatter::splat_tile_typed<false, true, true, false>,   &Splatter::splat_tile_typed<false, true, true, true>,
-        &Splatter::splat_tile_typed<true, false, false, false>,  &Splatter::splat_tile_typed<true, false, false, true>,
-        &Splatter::splat_tile_typed<true, false, true, false>,   &Splatter::splat_tile_typed<true, false, true, true>,
-        &Splatter::splat_tile_typed<true, true, false, false>,   &Splatter::splat_tile_typed<true, true, false, true>,
-        &Splatter::splat_tile_typed<true, true, true, false>,    &Splatter::splat_tile_typed<true, true, true, true>};
-    tile_loop_ = loops[(perspective ? 8 : 0) + (records ? 4 : 0) + (power_ ? 2 : 0) + (associated ? 1 : 0)];
+    const int index = (perspective ? 8 : 0) + (records ? 4 : 0) + (power_ ? 2 : 0) + (associated ? 1 : 0);
+    const OpacityPrecision precision = compositor_.precision();
+    switch (precision) {
+      case OpacityPrecision::Float32: tile_loop_ = typed_loop<float, false>(index); break;
+      case OpacityPrecision::Float64: tile_loop_ = typed_loop<double, false>(index); break;
+      case OpacityPrecision::Uint8: tile_loop_ = typed_loop<float, true>(index); break;
+    }
     loop_name_ = std::string("every_splat/") + (perspective ? "perspective" : "parallel") + "/" +
-              (power_ ? "integ_power" : "integ_exponential") + "/" + (associated ? "as" : "nas") + "/over" +
-              (records ? "/records" : "");
-    // Without records, the same loop in SIMD lanes.
-    if (records) return;
-    lanes_ = lanes::choose(options_.simd_lanes, perspective, power_, associated);
+              (power_ ? "integ_power" : "integ_exponential") + "/" + (associated ? "as" : "nas") + "/over_" +
+              std::string(enum_name<OpacityPrecision>(kOpacityPrecisions, precision)) + (records ? "/records" : "");
+    // Without records, the same loop in SIMD lanes (float32 or float64 opacity).
+    if (records || precision == OpacityPrecision::Uint8) return;
+    lanes_ = lanes::choose(options_.simd_lanes, perspective, power_, associated,
+                           precision == OpacityPrecision::Float32);
     tile_loop_ = &Splatter::splat_tile_lanes;
     loop_name_ += "/lanes" + std::to_string(lanes_.lanes) + "_" + lanes_.isa;
     const double table_r2 = table_.radius2();
     lane_frame_ = {table_.data(), table_.index_scale(), std::min(radius2_, table_r2), rule_.unit,
                    compositor_.cull_threshold(), perspective ? inverse_ray_norm_.data() : nullptr, grid_.width};
+  }
+
+  // The 16 instantiations of splat_tile_typed at one opacity precision, indexed by
+  // perspective, records, power and associated (8, 4, 2, 1).
+  template <class T, bool Quantize>
+  static TileLoop typed_loop(int index) {
+    static constexpr TileLoop loops[16] = {
+        &Splatter::splat_tile_typed<T, Quantize, false, false, false, false>,
+        &Splatter::splat_tile_typed<T, Quantize, false, false, false, true>,
+        &Splatter::splat_tile_typed<T, Quantize, false, false, true, false>,
+        &Splatter::splat_tile_typed<T, Quantize, false, false, true, true>,
+        &Splatter::splat_tile_typed<T, Quantize, false, true, false, false>,
+        &Splatter::splat_tile_typed<T, Quantize, false, true, false, true>,
+        &Splatter::splat_tile_typed<T, Quantize, false, true, true, false>,
+        &Splatter::splat_tile_typed<T, Quantize, false, true, true, true>,
+        &Splatter::splat_tile_typed<T, Quantize, true, false, false, false>,
+        &Splatter::splat_tile_typed<T, Quantize, true, false, false, true>,
+        &Splatter::splat_tile_typed<T, Quantize, true, false, true, false>,
+        &Splatter::splat_tile_typed<T, Quantize, true, false, true, true>,
+        &Splatter::splat_tile_typed<T, Quantize, true, true, false, false>,
+        &Splatter::splat_tile_typed<T, Quantize, true, true, false, true>,
+        &Splatter::splat_tile_typed<T, Quantize, true, true, true, false>,
+        &Splatter::splat_tile_typed<T, Quantize, true, true, true, true>};
+    return loops[index];
   }
 
   SampleRecord record(const VoxelItem& it, int x, int y, double r2) const {

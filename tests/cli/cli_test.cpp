@@ -230,12 +230,12 @@ TEST_F(Cli, RenderSplatting) {
   EXPECT_GT(stats["intervals_composited"].get<int>(), 0);
   // The per-pixel loop in SIMD lanes: the widest this CPU runs, or as many as asked for,
   // the same image either way.
-  EXPECT_EQ(stats["kernel"].get<std::string>().rfind("every_splat/parallel/integ_power/as/over/lanes", 0), 0u)
+  EXPECT_EQ(stats["kernel"].get<std::string>().rfind("every_splat/parallel/integ_power/as/over_float32/lanes", 0), 0u)
       << stats["kernel"];
   const std::string one = "render splatting --set image.width=16 --set image.height=16 --simd-lanes 1 -o " + path("sp1.exr");
   const Result r1 = dvrdiff::test::run_command(std::string(DVRDIFF_CLI_PATH) + " " + one + " --stats 2>/dev/null");
   ASSERT_EQ(r1.code, 0) << r1.out;
-  EXPECT_EQ(dvrdiff::Json::parse(r1.out)["kernel"], "every_splat/parallel/integ_power/as/over/lanes1_baseline");
+  EXPECT_EQ(dvrdiff::Json::parse(r1.out)["kernel"], "every_splat/parallel/integ_power/as/over_float32/lanes1_baseline");
   const dvrdiff::Image a = dvrdiff::io::read_exr(path("sp.exr")).image, b = dvrdiff::io::read_exr(path("sp1.exr")).image;
   ASSERT_EQ(a.pixels().size(), b.pixels().size());
   EXPECT_EQ(std::memcmp(a.pixels().data(), b.pixels().data(), a.pixels().size() * sizeof(dvrdiff::Rgba)), 0);

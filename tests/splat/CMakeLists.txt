@@ -1,5 +1,5 @@
 dvrdiff_test(splat SOURCES coherent_projection_test.cpp gaussian_splatting_test.cpp ewa_splatting_test.cpp pipeline_test.cpp
-    skipping_test.cpp
+    skipping_test.cpp opacity_precision_test.cpp
     ray_comparison_test.cpp
   DEPS dvrdiff::splat dvrdiff::raycast dvrdiff::data)
 

@@ -77,8 +77,8 @@ std::vector<Variant> variants(const std::string& preset) {
     out.push_back({preset + " " + name, s, skips});
   };
   // The products of sheet buffers, colour domains, visibility order and termination, each
-  // with one of the opacity precisions in turn (the engine composites in double whatever
-  // they say: they must not matter either).
+  // with one of the opacity precisions in turn (each composites in its own arithmetic, and
+  // skipping must change no bit of any).
   const OpacityPrecision precisions[] = {OpacityPrecision::Float32, OpacityPrecision::Float64, OpacityPrecision::Uint8};
   int turn = 0;
   for (bool sheets : gaussian ? std::vector<bool>{false, true} : std::vector<bool>{false})
@@ -230,7 +230,7 @@ TEST(SplatSkipping, GaussianSplattingChangesNoPixelAndNoRecord) {
 // bit, and its counters.
 TEST(SplatSkipping, TypedLoopsWithoutRecordsGiveTheGeneralLoopsImage) {
   const bool avx2 = lanes::avx2_available();
-  int checked = 0, sheets = 0;
+  int checked = 0, sheets = 0, quantized = 0;
   for (const Data& d : volumes())
     for (Variant& v : variants("splatting")) {
       transfer_function(v.spec, d);
@@ -251,6 +251,14 @@ TEST(SplatSkipping, TypedLoopsWithoutRecordsGiveTheGeneralLoopsImage) {
             EXPECT_TRUE(same_bits(with.image, without.image)) << what;
             EXPECT_EQ(with.stats.intervals_composited, without.stats.intervals_composited) << what;
             ++sheets;
+          } else if (v.spec.color_lighting.opacity_precision == OpacityPrecision::Uint8 &&
+                     with.stats.kernel != "general") {
+            // Quantized opacity has no lane kernel: the scalar typed loop runs.
+            EXPECT_EQ(with.stats.kernel.rfind("every_splat/", 0), 0u) << what;
+            EXPECT_NE(with.stats.kernel.find("/over_uint8"), std::string::npos) << what;
+            EXPECT_TRUE(same_bits(with.image, without.image)) << what;
+            EXPECT_EQ(with.stats.intervals_composited, without.stats.intervals_composited) << what;
+            ++quantized;
           } else {
             EXPECT_EQ(with.stats.kernel, "general") << what;
           }
@@ -263,7 +271,8 @@ TEST(SplatSkipping, TypedLoopsWithoutRecordsGiveTheGeneralLoopsImage) {
         if (count == 4) ++checked;
       }
     }
-  EXPECT_EQ(checked, 2 * 19);  // the variants the typed loop applies to, on both volumes
+  EXPECT_EQ(checked, 2 * 18);  // the variants the lanes apply to, on both volumes
+  EXPECT_EQ(quantized, 2);     // uint8 opacity: the scalar typed loop
   EXPECT_GT(sheets, 0);        // and the sheet-buffer variants
   // Any thread count, the same bits (the lanes and the sheet-buffer loop).
   for (bool sheet : {false, true}) {
@@ -294,7 +303,7 @@ TEST(SplatSkipping, TypedLoopsWithoutRecordsGiveTheGeneralLoopsImage) {
     EXPECT_EQ(with.stats.intervals_composited, without.stats.intervals_composited) << d.name;
   }
   // The default (0) is the widest: 4 AVX2 lanes where the CPU has them, else 2.
-  const lanes::Choice widest = lanes::choose(0, false, true, true);
+  const lanes::Choice widest = lanes::choose(0, false, true, true, false);
   EXPECT_EQ(widest.lanes, avx2 ? 4 : 2);
   EXPECT_EQ(widest.isa, avx2 ? "avx2" : "baseline");
 }

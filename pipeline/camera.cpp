@@ -63,4 +63,14 @@ Ray Camera::ray(double px, double py) const noexcept {
   return r;
 }
 
+int principal_axis(const Vec3d& forward, const std::array<double, 3>& spacing) noexcept {
+  int best = 0;
+  double m = -1;
+  for (int a = 0; a < 3; ++a) {
+    const double c = std::fabs(forward[a]) / spacing[a];
+    if (c > m) m = c, best = a;
+  }
+  return best;
+}
+
 }  // namespace dvrdiff

@@ -18,6 +18,12 @@ struct Ray {
   Vec3d direction;  // world, unit length
 };
 
+// The principal axis of a view direction over a grid of `spacing`: the axis of the largest
+// |forward_a| / spacing_a (the direction in index units), ties to the lower axis (x before y
+// before z). Both engines slice, order and shear by it (the ray caster's VS planes, the
+// object-order traversal and sheet buffers).
+int principal_axis(const Vec3d& forward, const std::array<double, 3>& spacing) noexcept;
+
 // The world-space box of a volume's grid points (the CELL model's domain).
 struct Box {
   Vec3d lo, hi;

@@ -49,15 +49,7 @@ Sampler::Sampler(const Spec& spec, const Volume& volume, const Camera& camera)
     }
   }
 
-  // The principal axis: the largest component of the view direction in index units.
-  double best = -1;
-  for (int a = 0; a < 3; ++a) {
-    const double c = std::fabs(forward_[a]) / volume.spacing()[a];
-    if (c > best) {
-      best = c;
-      principal_ = a;
-    }
-  }
+  principal_ = dvrdiff::principal_axis(forward_, volume.spacing());
 
   switch (sampling_.pattern) {
     case SamplingPattern::Regular: nominal_step_ = sampling_.step * unit_; break;

@@ -85,16 +85,6 @@ bool PositionStream::next(std::vector<std::int64_t>& out, std::size_t max) {
   return !out.empty();
 }
 
-int principal_axis(const Camera& camera, const Volume& volume) noexcept {
-  int best = 2;
-  double m = -1;
-  for (int a = 2; a >= 0; --a) {
-    const double c = std::fabs(camera.forward()[a]) / volume.spacing()[a];
-    if (c > m) m = c, best = a;
-  }
-  return best;
-}
-
 Compositor::Compositor(const Spec& spec, const Plan& plan)
     : precision_(spec.color_lighting.opacity_precision),
       back_to_front_(spec.color_lighting.direction == CompositingDirection::BackToFront),

@@ -155,9 +155,6 @@ class PositionStream {
   std::int64_t at_ = 0, end_ = 0;   // the current range, in traversal positions
 };
 
-// The axis of the largest view-direction component in index units (|forward_a| / s_a).
-int principal_axis(const Camera& camera, const Volume& volume) noexcept;
-
 // One pixel of a tile: the colour and opacity so far (double), and its records.
 struct Pixel {
   double r = 0, g = 0, b = 0, a = 0;

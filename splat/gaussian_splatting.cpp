@@ -90,7 +90,7 @@ class Splatter : FrameParts {
 
   Frame render() {
     const auto start = std::chrono::steady_clock::now();
-    const int axis = principal_axis(camera_, volume_);
+    const int axis = principal_axis(camera_.forward(), volume_.spacing());
     std::array<int, 3> nesting{axis, 0, 0};
     // The other two axes, z before y before x, so that x runs innermost when it can.
     int n = 1;

@@ -2,6 +2,10 @@
 // `dvrdiff plan` prints from a spec alone is what a render does, or says what it depends on.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
+
+#include "pipeline/camera.hpp"
 #include "pipeline/plan.hpp"
 #include "specs/spec_json.hpp"
 
@@ -38,6 +42,19 @@ TEST(Plan, EmptySpaceBoundsFollowTheGrid) {
   const Spec asked = spec_from_json(
       Json::parse(R"({"scene": {"volume": {"file": "head.nrrd"}}, "reconstruction": {"geometry": "R"}})"));
   EXPECT_TRUE(make_plan(asked, RenderOptions{}).empty_space_note.empty());
+}
+
+// One principal axis for both engines (the ray caster's VS planes, the object-order
+// traversal and sheets): the largest component in index units, ties to the lower axis.
+TEST(Camera, PrincipalAxisIsTheLargestIndexComponentWithTiesToTheLowerAxis) {
+  const std::array<double, 3> unit{1, 1, 1};
+  EXPECT_EQ(principal_axis({0.6, 0.0, 0.8}, unit), 2);
+  EXPECT_EQ(principal_axis({0.0, -1.0, 0.0}, unit), 1);
+  EXPECT_EQ(principal_axis({0.6, 0.0, 0.8}, {1, 1, 2}), 0);  // 0.6 / 1 > 0.8 / 2
+  const double h = std::sqrt(0.5);
+  EXPECT_EQ(principal_axis({h, 0.0, h}, unit), 0);   // x and z tie
+  EXPECT_EQ(principal_axis({0.0, h, -h}, unit), 1);  // y and z tie
+  EXPECT_EQ(principal_axis({-h, h, 0.0}, unit), 0);  // x and y tie
 }
 
 }  // namespace

@@ -133,7 +133,7 @@ class Projector : FrameParts {
     }
     PositionStream stream(order, masked ? &mask : nullptr);
     totals.items_skipped = std::uint64_t(order.size() - stream.total());
-    const std::int64_t chunk = template_ready_ ? (std::int64_t(1) << 16) : (std::int64_t(1) << 13);
+    const std::int64_t chunk = std::int64_t(1) << 13;
     const std::size_t chunks = std::size_t((stream.total() + chunk - 1) / chunk);
     RecordBudget budget(options_.max_record_bytes, chunks, "batches of cells");
     compositor_.set_budget(options_.records ? &budget : nullptr);

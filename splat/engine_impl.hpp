@@ -493,14 +493,18 @@ void drive(tbb::task_arena& arena, PositionStream& stream, std::int64_t chunk, s
   std::size_t done = 0;
   while (stream.next(positions, std::size_t(chunk))) {
     const std::int64_t count = std::int64_t(positions.size());
-    items.resize(positions.size());
+    // Grown, never shrunk: a chunk shorter than the last would otherwise destroy the items
+    // past it and the next longer one value-initialise them again (megabytes zeroed per
+    // chunk). prepare() sets every field an item of this chunk is read by; the items past
+    // `count` are stale and never read.
+    if (items.size() < positions.size()) items.resize(positions.size());
     const std::size_t blocks = std::size_t((count + block - 1) / block);
     parallel(arena, blocks, [&](std::size_t b) {
       const std::int64_t b0 = std::int64_t(b) * block, b1 = std::min(count, b0 + block);
       for (std::int64_t m = b0; m < b1; ++m) prepare(positions[std::size_t(m)], items[std::size_t(m)]);
     });
     busy.clear();
-    for (std::size_t q = 0; q < items.size(); ++q) {
+    for (std::size_t q = 0; q < std::size_t(count); ++q) {
       double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
       if (!box(items[q], x0, x1, y0, y1)) continue;
       Span tx, ty;

@@ -23,7 +23,7 @@ namespace {
 
 using namespace detail;
 
-constexpr std::int64_t kChunk = std::int64_t(1) << 16;  // traversal positions per chunk
+constexpr std::int64_t kChunk = std::int64_t(1) << 13;  // traversal positions per chunk
 constexpr std::int64_t kBlock = 2048;                   // positions per parallel task
 
 struct VoxelItem {

@@ -158,7 +158,7 @@ void check_deep_scanline(const std::filesystem::path& path) {
 }
 
 DeepExr read_records(const std::filesystem::path& path, std::uint64_t file_size) {
-  Imf::DeepScanLineInputFile file(path.c_str());
+  Imf::DeepScanLineInputFile file(path.c_str(), detail::exr_threads());
   const Imf::Header& header = file.header();
   const Imath::Box2i window = header.dataWindow();
   const long long lw = static_cast<long long>(window.max.x) - window.min.x + 1;
@@ -216,7 +216,7 @@ void write_deep_exr(const SampleRecords& records, const std::filesystem::path& p
     if (records.count(p) > std::numeric_limits<std::uint32_t>::max())
       throw Error(ErrorKind::Output, path.string() + ": too many records at one pixel");
   detail::write_exr_file(path, [&](Imf::StdOFStream& stream) {
-    Imf::DeepScanLineOutputFile file(stream, deep_header(records, spec_json, version));
+    Imf::DeepScanLineOutputFile file(stream, deep_header(records, spec_json, version), detail::exr_threads());
     write_records(records, file);
   });
 }

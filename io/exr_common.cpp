@@ -1,6 +1,10 @@
 #include <ImfStringAttribute.h>
+#include <ImfThreading.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <mutex>
+#include <thread>
 #include <cstring>
 
 #include "io/exr.hpp"
@@ -12,6 +16,16 @@ namespace dvrdiff::io {
 const char* writer_version() noexcept { return kVersion; }
 
 namespace detail {
+
+int exr_threads() {
+  static std::once_flag once;
+  static int threads = 1;
+  std::call_once(once, [] {
+    threads = int(std::max(1u, std::thread::hardware_concurrency()));
+    Imf::setGlobalThreadCount(threads);
+  });
+  return threads;
+}
 
 Error file_error(ErrorKind kind, const std::filesystem::path& path, const std::string& what,
                  const std::filesystem::path& temporary) {

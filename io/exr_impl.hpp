@@ -67,6 +67,11 @@ void write_exr_file(const std::filesystem::path& target, F&& write) {
 }
 
 // Adds "dvrdiff/spec" (unless empty) and "dvrdiff/version" (unless null or empty).
+// The threads OpenEXR compresses and decompresses lines with: the hardware's, set once as
+// its global thread count. The bytes of a file do not depend on it (each line block is
+// compressed on its own and written in order).
+int exr_threads();
+
 void add_dvrdiff_attributes(Imf::Header& header, const std::string& spec_json, const char* version);
 std::string spec_attribute(const Imf::Header& header);  // empty if absent
 

@@ -747,16 +747,19 @@ class Projector : FrameParts {
   void composite(Pixel& px, const Sample& s, double cosine, std::uint32_t source, TileState& tile) const {
     FrameStats& stats = tile.stats;
     const double t0 = std::max(s.tf, 0.0), t1 = std::max(s.tb, t0);
+    // The back end is read only by AVERAGING (IntervalRule): SINGLE neither classifies nor
+    // shades it.
+    const bool averaging = rule_.averaging;
     Material front, back;
     if (color_) {
       front = {float(s.f[0]), float(s.f[1]), float(s.f[2]), std::clamp(float(s.f[3]), 0.0f, 1.0f)};
-      back = {float(s.b[0]), float(s.b[1]), float(s.b[2]), std::clamp(float(s.b[3]), 0.0f, 1.0f)};
+      if (averaging) back = {float(s.b[0]), float(s.b[1]), float(s.b[2]), std::clamp(float(s.b[3]), 0.0f, 1.0f)};
     } else if (gradients_) {
       front = model_.material(s.f[0], {s.f[1], s.f[2], s.f[3]}, t0 * cosine);
-      back = model_.material(s.b[0], {s.b[1], s.b[2], s.b[3]}, t1 * cosine);
+      if (averaging) back = model_.material(s.b[0], {s.b[1], s.b[2], s.b[3]}, t1 * cosine);
     } else {
       front = model_.classifier().classify(s.f[0], 0.0);
-      back = model_.classifier().classify(s.b[0], 0.0);
+      if (averaging) back = model_.classifier().classify(s.b[0], 0.0);
     }
     ++stats.samples;
     const Contribution c = rule_(front, back, t1 - t0);

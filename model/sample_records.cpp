@@ -6,7 +6,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <new>
 #include <string>
+#include <type_traits>
 
 #include "base/error.hpp"
 
@@ -70,7 +72,7 @@ void advise_huge_pages(void* data, std::size_t bytes) noexcept {
 }  // namespace
 
 SampleRecords SampleRecords::from_tiles(int width, int height, int tile,
-                                        const std::vector<std::vector<SampleRecord>>& records,
+                                        const std::vector<std::span<const SampleRecord>>& records,
                                         const std::vector<std::vector<std::uint32_t>>& counts) {
   const int tiles_x = (width + tile - 1) / tile;
   // Where each tile's pixels start in its record list.
@@ -105,6 +107,34 @@ SampleRecords SampleRecords::from_tiles(int width, int height, int tile,
       all.insert(all.end(), first, first + std::ptrdiff_t(n));
     }
   return from_counts(width, height, pixel_counts, std::move(all));
+}
+
+RecordArena::~RecordArena() {
+  for (const Block& b : blocks_) ::munmap(b.mapping, b.mapped);
+}
+
+SampleRecord* RecordArena::take(std::size_t n) {
+  static_assert(std::is_trivially_copyable_v<SampleRecord> && std::is_trivially_destructible_v<SampleRecord>,
+                "records are copied into raw memory");
+  if (n == 0) return nullptr;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (blocks_.empty() || blocks_.back().capacity - blocks_.back().used < n) {
+    constexpr std::size_t kHuge = std::size_t(2) << 20, kMinimum = std::size_t(64) << 20;
+    const std::size_t bytes = std::max(kMinimum, (n * sizeof(SampleRecord) + kHuge - 1) / kHuge * kHuge);
+    Block b;
+    b.mapped = bytes + kHuge;  // room to start on a 2 MiB boundary
+    b.mapping = ::mmap(nullptr, b.mapped, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+    if (b.mapping == MAP_FAILED) throw std::bad_alloc();
+    const std::uintptr_t first = (reinterpret_cast<std::uintptr_t>(b.mapping) + kHuge - 1) & ~std::uintptr_t(kHuge - 1);
+    ::madvise(reinterpret_cast<void*>(first), bytes, MADV_HUGEPAGE);  // a hint
+    b.records = reinterpret_cast<SampleRecord*>(first);
+    b.capacity = bytes / sizeof(SampleRecord);
+    blocks_.push_back(b);
+  }
+  Block& b = blocks_.back();
+  SampleRecord* out = b.records + b.used;
+  b.used += n;
+  return out;
 }
 
 std::string format_bytes(std::uint64_t bytes) {

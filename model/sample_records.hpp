@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <limits>
+#include <mutex>
 #include <span>
 #include <string>
 #include <vector>
@@ -75,7 +76,7 @@ class SampleRecords {
   // holds its pixels' records in its own row-major pixel order, and counts[t] the number
   // per pixel. The records come out in image pixel order.
   static SampleRecords from_tiles(int width, int height, int tile,
-                                  const std::vector<std::vector<SampleRecord>>& records,
+                                  const std::vector<std::span<const SampleRecord>>& records,
                                   const std::vector<std::vector<std::uint32_t>>& counts);
   // Builds from width * height counts per pixel and the flat array; throws an Input error
   // when the number of counts or their sum disagrees with the records.
@@ -131,6 +132,32 @@ class RecordBudget {
   const char* unit_name_;
   std::atomic<std::uint64_t> charged_{0};
   std::atomic<std::size_t> done_{0};
+};
+
+// Contiguous room for many lists of records, taken by several threads and freed together
+// (the ray caster's tiles keep theirs here until the frame gathers them). Blocks of at
+// least 64 MiB are mapped on transparent huge pages where the kernel allows it
+// (madvise(MADV_HUGEPAGE)), so that writing a frame's records faults a few 2 MiB pages
+// instead of thousands of 4 KiB ones; a list never spans two blocks. Thread-safe.
+class RecordArena {
+ public:
+  RecordArena() = default;
+  RecordArena(const RecordArena&) = delete;
+  RecordArena& operator=(const RecordArena&) = delete;
+  ~RecordArena();
+  // Room for n records, to be written before they are read (null for n = 0); valid until
+  // the arena is destroyed. Throws std::bad_alloc when no memory can be mapped.
+  SampleRecord* take(std::size_t n);
+
+ private:
+  struct Block {
+    void* mapping = nullptr;
+    std::size_t mapped = 0;    // bytes
+    SampleRecord* records = nullptr;  // the first 2 MiB boundary in the mapping
+    std::size_t capacity = 0, used = 0;  // records
+  };
+  std::mutex mutex_;
+  std::vector<Block> blocks_;
 };
 
 // "12.0 GiB", "512 MiB", "1.00 MiB", "800 B": a byte count for messages (binary units, three

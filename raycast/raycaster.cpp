@@ -38,7 +38,7 @@ double ms_since(Clock::time_point start) {
 
 // What one tile produced: records in tile-pixel order and per-pixel counts.
 struct TileOutput {
-  std::vector<SampleRecord> records;
+  std::span<const SampleRecord> records;  // in the frame's RecordArena
   std::vector<std::uint32_t> counts;
   FrameStats stats;
 };
@@ -121,6 +121,8 @@ class RayCaster {
   const Plan& plan() const noexcept { return plan_; }
   // Where the tiles charge their records (kept for the frame; null: not charged).
   void set_budget(RecordBudget* budget) noexcept { budget_ = budget; }
+  // Where the tiles keep their records until the frame gathers them.
+  void set_arena(RecordArena* arena) noexcept { arena_ = arena; }
 
   void build_empty_space(FrameStats& stats) {
     if (!plan_.empty_space) return;
@@ -266,6 +268,7 @@ class RayCaster {
   bool mip_ = false, point_mode_ = false, with_ends_ = true, back_to_front_ = false;
   TileFn tile_fn_ = nullptr;
   RecordBudget* budget_ = nullptr;
+  RecordArena* arena_ = nullptr;
   SourceIndex source_index_;
   std::string kernel_ = "general";
   double jitter_ = 0;  // REG's jitter and seed (reconstruction.sampling)
@@ -615,7 +618,9 @@ void RayCaster::render_tile(int tx, int ty, Image& image, TileOutput& out, Scrat
   }
   if (record) {
     if (budget_) budget_->charge_records(s.ray_records.size());
-    out.records.assign(s.ray_records.begin(), s.ray_records.end());  // one exact allocation
+    SampleRecord* kept = arena_->take(s.ray_records.size());  // one exact piece of the frame's arena
+    std::copy(s.ray_records.begin(), s.ray_records.end(), kept);
+    out.records = {kept, s.ray_records.size()};
   }
   out.stats.records += out.records.size();
 }
@@ -797,9 +802,11 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   const std::size_t tiles = std::size_t(tiles_x) * std::size_t(tiles_y);
   frame.image = Image(w, h);
+  RecordArena kept_records;  // the tiles' records, until they are gathered
   std::vector<TileOutput> outputs(tiles);
   RecordBudget budget(options.max_record_bytes, tiles);
   caster->set_budget(&budget);
+  caster->set_arena(&kept_records);
   std::atomic<std::size_t> done{0};
   // The tiles to render: `pilot` (ascending) first, then the others.
   std::vector<std::size_t> pilot = pilot_tiles(options, tiles);
@@ -831,13 +838,13 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
   // Counters add up in tile order; records are gathered in pixel order.
   for (const TileOutput& o : outputs) frame.stats.add_counters(o.stats);
   if (options.records) {
-    std::vector<std::vector<SampleRecord>> records(tiles);
+    std::vector<std::span<const SampleRecord>> records(tiles);
     std::vector<std::vector<std::uint32_t>> counts(tiles);
     std::size_t total = 0;
     for (const TileOutput& o : outputs) total += o.records.size();
     budget.charge_records(total);  // the frame's list, beside the tiles' until it is made
     for (std::size_t t = 0; t < tiles; ++t) {
-      records[t] = std::move(outputs[t].records);
+      records[t] = outputs[t].records;
       counts[t] = std::move(outputs[t].counts);
     }
     frame.records = SampleRecords::from_tiles(w, h, kTile, records, counts);

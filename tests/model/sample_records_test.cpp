@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <mutex>
+#include <thread>
+#include <utility>
 
 #include "base/error.hpp"
 
@@ -74,7 +78,7 @@ TEST(SampleRecords, FromTilesGathersInPixelOrder) {
   };
   const std::vector<std::vector<SampleRecord>> records = {{r(0), r(1), r(1.5f), r(3)}, {r(2), r(5)}};
   const std::vector<std::vector<std::uint32_t>> counts = {{1, 2, 0, 1}, {1, 1}};
-  const auto s = SampleRecords::from_tiles(3, 2, 2, records, counts);
+  const auto s = SampleRecords::from_tiles(3, 2, 2, {records[0], records[1]}, counts);
   ASSERT_EQ(s.total(), 6u);
   EXPECT_EQ(s.pixel(0, 0)[0].t0, 0.0f);
   ASSERT_EQ(s.pixel(1, 0).size(), 2u);
@@ -83,6 +87,33 @@ TEST(SampleRecords, FromTilesGathersInPixelOrder) {
   EXPECT_EQ(s.pixel(0, 1).size(), 0u);
   EXPECT_EQ(s.pixel(1, 1)[0].t0, 3.0f);
   EXPECT_EQ(s.pixel(2, 1)[0].t0, 5.0f);
+}
+
+// The arena hands out disjoint, writable room for lists of any size, from several threads,
+// and keeps it until it is destroyed.
+TEST(RecordArena, TakesDisjointRoomThatStaysValid) {
+  RecordArena arena;
+  EXPECT_EQ(arena.take(0), nullptr);
+  std::vector<std::pair<SampleRecord*, std::size_t>> lists;
+  std::mutex m;
+  std::vector<std::thread> threads;
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      for (int i = 0; i < 50; ++i) {
+        // Sizes from 1 record to several MiB (one list larger than a 64 MiB block).
+        const std::size_t n = i == 49 && t == 0 ? (std::size_t(70) << 20) / sizeof(SampleRecord) : std::size_t(1 + 997 * i);
+        SampleRecord* p = arena.take(n);
+        for (std::size_t k = 0; k < n; k += 97) p[k].t0 = float(t), p[k].t1 = float(i);
+        p[n - 1].t0 = float(t), p[n - 1].t1 = float(i);
+        std::lock_guard<std::mutex> lock(m);
+        lists.push_back({p, n});
+      }
+    });
+  for (auto& th : threads) th.join();
+  std::sort(lists.begin(), lists.end());
+  for (std::size_t k = 0; k + 1 < lists.size(); ++k)
+    EXPECT_LE(lists[k].first + lists[k].second, lists[k + 1].first) << "lists overlap";
+  for (const auto& [p, n] : lists) EXPECT_EQ(p[n - 1].t0, p[0].t0);  // still what was written
 }
 
 }  // namespace

@@ -58,19 +58,6 @@ SampleRecords SampleRecords::from_counts(int width, int height,
   return out;
 }
 
-namespace {
-// Asks the kernel to back the untouched memory at [data, data + bytes) with transparent huge
-// pages: a frame's records are tens of megabytes, written once in order, and faulting them
-// in 4 KiB pages costs more than the copy. A hint: ignored where it is not supported.
-void advise_huge_pages(void* data, std::size_t bytes) noexcept {
-  constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
-  if (bytes < 2 * kHuge) return;
-  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
-  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
-  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-}
-}  // namespace
-
 SampleRecords SampleRecords::from_tiles(int width, int height, int tile,
                                         const std::vector<std::span<const SampleRecord>>& records,
                                         const std::vector<std::vector<std::uint32_t>>& counts) {
@@ -107,6 +94,14 @@ SampleRecords SampleRecords::from_tiles(int width, int height, int tile,
       all.insert(all.end(), first, first + std::ptrdiff_t(n));
     }
   return from_counts(width, height, pixel_counts, std::move(all));
+}
+
+void advise_huge_pages(void* data, std::size_t bytes) noexcept {
+  constexpr std::uintptr_t kHuge = std::uintptr_t(2) << 20;
+  if (bytes < 2 * kHuge) return;
+  const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (end > begin) ::madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
 }
 
 RecordArena::~RecordArena() {

@@ -134,6 +134,12 @@ class RecordBudget {
   std::atomic<std::size_t> done_{0};
 };
 
+// Asks the kernel to back the untouched memory at [data, data + bytes) with transparent huge
+// pages (the 2 MiB-aligned part of it; nothing for less than 4 MiB): a frame's records are
+// tens of megabytes written once in order, and faulting them in 4 KiB pages costs more than
+// writing them. A hint, ignored where it is not supported.
+void advise_huge_pages(void* data, std::size_t bytes) noexcept;
+
 // Contiguous room for many lists of records, taken by several threads and freed together
 // (the ray caster's tiles keep theirs here until the frame gathers them). Blocks of at
 // least 64 MiB are mapped on transparent huge pages where the kernel allows it

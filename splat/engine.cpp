@@ -323,6 +323,7 @@ void write_tiles(const TileGrid& grid, const Compositor& compositor, std::vector
     if (compositor.budget()) compositor.budget()->charge_records(total);  // beside the pixels' lists
     std::vector<SampleRecord> all;
     all.reserve(total);
+    advise_huge_pages(all.data(), total * sizeof(SampleRecord));
     for (int ty = 0; ty < grid.tiles_y; ++ty) {
       const int y0 = ty * kTile, y1 = std::min(y0 + kTile, grid.height);
       for (int y = y0; y < y1; ++y)

@@ -553,7 +553,7 @@ class Projector : FrameParts {
     const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
     const int x1 = std::min(x0 + kTile, grid_.width), y1 = std::min(y0 + kTile, grid_.height);
     const Window win{x0, y0, x1, y1, x1 - x0};
-    compositor_.make_pixels(tile.pixels, win.x0, win.y0, win.x1, win.y1);
+    compositor_.make_pixels(tile, win.x0, win.y0, win.x1, win.y1);
     for (std::uint32_t q : bin) {
       if (tile.done) break;  // no pixel takes more
       const CellItem& it = items[q];

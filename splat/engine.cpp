@@ -2,6 +2,8 @@
 
 #include <malloc.h>
 
+#include <cstdlib>
+#include <new>
 #include <numeric>
 
 #include "filters/reconstruct.hpp"
@@ -94,10 +96,35 @@ Compositor::Compositor(const Spec& spec, const Plan& plan)
       termination_(plan.termination), records_alpha_(plan.records_alpha), width_(spec.image.width),
       until_(&plan.records_until) {}
 
-void Compositor::make_pixels(std::vector<Pixel>& pixels, int x0, int y0, int x1, int y1) const {
+RecordChunk* ChunkArena::take(RecordBudget* budget) {
+  constexpr std::size_t kHuge = std::size_t(2) << 20;
+  if (blocks_.empty() || blocks_.back().second - used_ < sizeof(RecordChunk)) {
+    const std::size_t bytes = std::min(kHuge, (std::size_t(16) << 10) << std::min<std::size_t>(blocks_.size(), 7));
+    void* block = bytes == kHuge ? std::aligned_alloc(kHuge, kHuge) : std::malloc(bytes);
+    if (!block) throw std::bad_alloc();
+    if (bytes == kHuge) advise_huge_pages(block, bytes);
+    blocks_.emplace_back(block, bytes);
+    used_ = 0;
+    if (budget) budget->charge(bytes);
+  }
+  void* at = static_cast<unsigned char*>(blocks_.back().first) + used_;
+  used_ += sizeof(RecordChunk);
+  return new (at) RecordChunk;
+}
+
+void ChunkArena::clear() noexcept {
+  for (const auto& [block, bytes] : blocks_) std::free(block);
+  blocks_.clear();
+  used_ = 0;
+}
+
+void Compositor::make_pixels(TileBase& tile, int x0, int y0, int x1, int y1) const {
+  std::vector<Pixel>& pixels = tile.pixels;
   if (!pixels.empty()) return;
   pixels.resize(std::size_t(x1 - x0) * std::size_t(y1 - y0));
-  if (!records_ || until_->empty()) return;
+  if (!records_) return;
+  for (Pixel& p : pixels) p.chunks = &tile.chunks;
+  if (until_->empty()) return;
   std::size_t q = 0;
   for (int y = y0; y < y1; ++y)
     for (int x = x0; x < x1; ++x, ++q) pixels[q].until = (*until_)[std::size_t(y) * std::size_t(width_) + std::size_t(x)];
@@ -107,24 +134,28 @@ void Compositor::push_record(Pixel& p, const Contribution& c, SampleRecord recor
   record.r = float(c.r), record.g = float(c.g), record.b = float(c.b);
   record.alpha = float(c.alpha), record.alpha_raw = float(c.alpha_raw);
   record.accumulated_alpha = float(p.a);
-  const std::size_t capacity = p.records.capacity();
-  p.records.push_back(record);
-  // The list's growth (rare: its capacity doubles) is what the records take.
-  if (budget_ && p.records.capacity() != capacity) budget_->charge_records(p.records.capacity() - capacity);
+  const std::size_t k = p.count % RecordChunk::kRecords;
+  if (k == 0) {  // a new chunk (the arena charges the budget for its blocks)
+    RecordChunk* chunk = p.chunks->take(budget_);
+    (p.tail ? p.tail->next : p.head) = chunk;
+    p.tail = chunk;
+  }
+  new (p.tail->at(k)) SampleRecord(record);
+  ++p.count;
 }
 
-void Compositor::finish(Pixel& p) const {
-  if (!back_to_front_ || !records_) return;
+void Compositor::finish(Pixel& p, std::vector<SampleRecord>& list) const {
+  if (!finishes()) return;
   switch (precision_) {
-    case OpacityPrecision::Float32: finish_at<float, false>(p); break;
-    case OpacityPrecision::Float64: finish_at<double, false>(p); break;
-    case OpacityPrecision::Uint8: finish_at<float, true>(p); break;
+    case OpacityPrecision::Float32: finish_at<float, false>(p, list); break;
+    case OpacityPrecision::Float64: finish_at<double, false>(p, list); break;
+    case OpacityPrecision::Uint8: finish_at<float, true>(p, list); break;
   }
 }
 
 template <class T, bool Quantize>
-void Compositor::finish_at(Pixel& p) const {
-  std::reverse(p.records.begin(), p.records.end());
+void Compositor::finish_at(Pixel& p, std::vector<SampleRecord>& list) const {
+  std::reverse(list.begin(), list.end());
   // Front to back now: keep what add() would have kept (a filter: past records_alpha a
   // window may keep a later record and not an earlier one). Every record is known here, so
   // what is left out is known exactly.
@@ -132,7 +163,7 @@ void Compositor::finish_at(Pixel& p) const {
   float until = p.until;
   const bool windowed = until > -INFINITY;
   std::size_t keep = 0;
-  for (SampleRecord& r : p.records) {
+  for (SampleRecord& r : list) {
     const bool before_alpha = a < records_alpha_;
     a = accumulate<T, Quantize>(a, T(r.alpha));
     if (!before_alpha && !(windowed && r.t0 < until)) {
@@ -143,9 +174,9 @@ void Compositor::finish_at(Pixel& p) const {
     SampleRecord kept = r;
     kept.accumulated_alpha = float(a);
     if (before_alpha && windowed) until = std::max(until, kept.t1);
-    p.records[keep++] = kept;
+    list[keep++] = kept;
   }
-  p.records.resize(keep);
+  list.resize(keep);
 }
 
 MaterialModel::MaterialModel(const Spec& spec, const Volume& volume, const Camera& camera, const Plan& plan)
@@ -300,28 +331,18 @@ void write_tiles(const TileGrid& grid, const Compositor& compositor, std::vector
         for (int x = x0; x < x1; ++x, ++q) fn(x, y, tiles[t][q]);
     }
   };
-  if (records) {
+  if (!records) {
+    each_pixel([&](int x, int y, Pixel& p) { frame.image.at(x, y) = {float(p.r), float(p.g), float(p.b), float(p.a)}; });
+  } else {
+    // One copy of every record, appended in image pixel order, each row of tiles' chunks
+    // freed and the memory handed back once copied: the frame's list grows as the pixels'
+    // lists go, instead of both being held whole at once.
     frame.records_complete_to.assign(counts.size(), INFINITY);
     frame.records_prefix.assign(counts.size(), 0);
-  }
-  each_pixel([&](int x, int y, Pixel& p) {
-    compositor.finish(p);
-    frame.image.at(x, y) = {float(p.r), float(p.g), float(p.b), float(p.a)};
-    if (records) {
-      const std::size_t i = frame.image.index(x, y);
-      counts[i] = std::uint32_t(p.records.size());
-      frame.records_complete_to[i] = p.complete_to;
-      frame.records_prefix[i] = std::min(p.prefix, counts[i]);
-    }
-  });
-  if (records) {
-    // One copy of every record, appended in image pixel order, each pixel's list freed once
-    // copied and the freed memory handed back after each row of tiles: the frame's list
-    // grows as the pixels' lists go, instead of both being held whole at once.
-    std::uint64_t total = 0;
-    for (const std::uint32_t c : counts) total += c;
+    std::uint64_t total = 0;  // at most this many (BF's finish() may keep fewer)
+    each_pixel([&](int, int, Pixel& p) { total += p.count; });
     if (compositor.budget()) compositor.budget()->charge_records(total);  // beside the pixels' lists
-    std::vector<SampleRecord> all;
+    std::vector<SampleRecord> all, list;
     all.reserve(total);
     advise_huge_pages(all.data(), total * sizeof(SampleRecord));
     for (int ty = 0; ty < grid.tiles_y; ++ty) {
@@ -332,11 +353,27 @@ void write_tiles(const TileGrid& grid, const Compositor& compositor, std::vector
           if (tile.empty()) continue;
           const int x0 = tx * kTile, tw = std::min(x0 + kTile, grid.width) - x0;
           for (int i = 0; i < tw; ++i) {
-            std::vector<SampleRecord>& list = tile[std::size_t(y - y0) * std::size_t(tw) + std::size_t(i)].records;
-            all.insert(all.end(), list.begin(), list.end());
-            std::vector<SampleRecord>().swap(list);
+            Pixel& p = tile[std::size_t(y - y0) * std::size_t(tw) + std::size_t(i)];
+            const std::size_t first = all.size();
+            if (compositor.finishes()) {
+              list.clear();
+              each_record(p, [&](const SampleRecord& r) { list.push_back(r); });
+              compositor.finish(p, list);
+              all.insert(all.end(), list.begin(), list.end());
+            } else {
+              each_record(p, [&](const SampleRecord& r) { all.push_back(r); });
+            }
+            const std::size_t at = frame.image.index(x0 + i, y);
+            counts[at] = std::uint32_t(all.size() - first);
+            frame.records_complete_to[at] = p.complete_to;
+            frame.records_prefix[at] = std::min(p.prefix, counts[at]);
+            frame.image.at(x0 + i, y) = {float(p.r), float(p.g), float(p.b), float(p.a)};
           }
         }
+      for (int tx = 0; tx < grid.tiles_x; ++tx) {
+        std::vector<Pixel>& tile = tiles[std::size_t(ty) * std::size_t(grid.tiles_x) + std::size_t(tx)];
+        if (!tile.empty() && tile.front().chunks) tile.front().chunks->clear();
+      }
       ::malloc_trim(0);
     }
     frame.stats.records = all.size();

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "pipeline/camera.hpp"
@@ -155,10 +156,42 @@ class PositionStream {
   std::int64_t at_ = 0, end_ = 0;   // the current range, in traversal positions
 };
 
-// One pixel of a tile: the colour and opacity so far (double), and its records.
+// A piece of one pixel's list of records: the list is a chain of chunks, each written once.
+struct RecordChunk {
+  static constexpr std::size_t kRecords = 8;
+  alignas(SampleRecord) unsigned char storage[kRecords * sizeof(SampleRecord)];
+  RecordChunk* next = nullptr;
+  SampleRecord* at(std::size_t k) noexcept { return reinterpret_cast<SampleRecord*>(storage) + k; }
+  const SampleRecord* at(std::size_t k) const noexcept { return reinterpret_cast<const SampleRecord*>(storage) + k; }
+};
+
+// Where a tile's pixels take their record chunks from: blocks that never move, so a growing
+// list copies nothing (a vector's doubling copied every record about once more and faulted in
+// fresh pages for the copy), from 16 KiB growing to 2 MiB, the 2 MiB ones on transparent huge
+// pages. One tile's, used by one thread at a time; freed together (clear(), or destruction).
+class ChunkArena {
+ public:
+  ChunkArena() = default;
+  ChunkArena(const ChunkArena&) = delete;
+  ChunkArena& operator=(const ChunkArena&) = delete;
+  ~ChunkArena() { clear(); }
+  // A new, empty chunk; the budget (null: none) is charged for each block taken.
+  RecordChunk* take(RecordBudget* budget);
+  void clear() noexcept;
+
+ private:
+  std::vector<std::pair<void*, std::size_t>> blocks_;  // memory, bytes
+  std::size_t used_ = 0;  // bytes of the last block in use
+};
+
+// One pixel of a tile: the colour and opacity so far (double), and its records (`count`
+// of them, in the chain from `head`, taken from `chunks`, its tile's arena).
 struct Pixel {
   double r = 0, g = 0, b = 0, a = 0;
-  std::vector<SampleRecord> records;
+  RecordChunk* head = nullptr;
+  RecordChunk* tail = nullptr;
+  ChunkArena* chunks = nullptr;
+  std::uint32_t count = 0;
   // With RenderOptions::records_until (`until` > -inf), records past records_alpha are kept
   // when they start before `until` (the given depth, deepened to the ends of the pixel's
   // records up to records_alpha). What was left out: every record starting before
@@ -171,6 +204,7 @@ struct Pixel {
 // termination threshold and whether all are (then it takes no more items), its counters.
 struct TileBase {
   std::vector<Pixel> pixels;
+  ChunkArena chunks;  // the pixels' records
   std::size_t culled = 0;
   bool done = false;
   FrameStats stats;
@@ -238,7 +272,7 @@ class Compositor {
     return records_ && (back_to_front_ || p.a < records_alpha_ || p.until > -INFINITY);
   }
   // Makes a tile's pixels, for the image pixels [x0, x1) x [y0, y1), when it has none yet.
-  void make_pixels(std::vector<Pixel>& pixels, int x0, int y0, int x1, int y1) const;
+  void make_pixels(TileBase& tile, int x0, int y0, int x1, int y1) const;
   // Whether the pixel takes no more contributions (FB early termination).
   bool culled(const Pixel& p) const noexcept { return early_termination_ && p.a >= termination_; }
   // The opacity from which culled() holds: the termination threshold, or +inf without early
@@ -270,13 +304,16 @@ class Compositor {
       push_record(p, c, record);
     } else {
       // Left out: its depth is known only where a window asked for the record.
-      if (p.prefix == std::numeric_limits<std::uint32_t>::max()) p.prefix = std::uint32_t(p.records.size());
+      if (p.prefix == std::numeric_limits<std::uint32_t>::max()) p.prefix = p.count;
       p.complete_to = std::min(p.complete_to, p.until > -INFINITY ? record.t0 : -INFINITY);
     }
     return true;
   }
-  // BF: puts the records front to back and computes their accumulated opacity.
-  void finish(Pixel& p) const;
+  // Whether finish() changes a pixel's records (BF with records).
+  bool finishes() const noexcept { return back_to_front_ && records_; }
+  // BF: puts the pixel's records (`list`, in the order kept) front to back and computes their
+  // accumulated opacity, keeping in `list` those add() would have kept.
+  void finish(Pixel& p, std::vector<SampleRecord>& list) const;
   // Where the growth of the pixels' record lists is charged (the frame's; null: nowhere).
   void set_budget(RecordBudget* budget) noexcept { budget_ = budget; }
   RecordBudget* budget() const noexcept { return budget_; }
@@ -289,7 +326,7 @@ class Compositor {
     else over<T, Quantize>(p, c);
   }
   template <class T, bool Quantize>
-  void finish_at(Pixel& p) const;
+  void finish_at(Pixel& p, std::vector<SampleRecord>& list) const;
   void push_record(Pixel& p, const Contribution& c, SampleRecord record) const;
   RecordBudget* budget_ = nullptr;
 
@@ -531,6 +568,17 @@ void drive(tbb::task_arena& arena, PositionStream& stream, std::int64_t chunk, s
 // cores when asked (tests run 8 threads on 2 cores).
 int thread_count(const RenderOptions& options) noexcept;
 std::unique_ptr<tbb::global_control> allow_threads(int threads);
+
+// Calls f(record) for each of the pixel's records, in the order they were kept.
+template <class F>
+void each_record(const Pixel& p, F&& f) {
+  std::uint32_t left = p.count;
+  for (const RecordChunk* c = p.head; left > 0; c = c->next) {
+    const std::uint32_t n = std::min<std::uint32_t>(left, RecordChunk::kRecords);
+    for (std::uint32_t k = 0; k < n; ++k) f(*c->at(k));
+    left -= n;
+  }
+}
 
 // Writes each tile's pixels to the image and gathers records and counters, tile by tile.
 void write_tiles(const TileGrid& grid, const Compositor& compositor,

@@ -197,7 +197,7 @@ class Splatter : FrameParts {
   TileBox begin_tile(std::size_t t, TileState& tile, bool sheet) const {
     const TileBox box = tile_box(t);
     if (tile.pixels.empty()) {
-      compositor_.make_pixels(tile.pixels, box.x0, box.y0, box.x1, box.y1);
+      compositor_.make_pixels(tile, box.x0, box.y0, box.x1, box.y1);
       if (sheet) tile.sheet.resize(tile.pixels.size());
     }
     return box;
@@ -312,7 +312,7 @@ class Splatter : FrameParts {
                         const std::vector<std::uint32_t>& bin) const {
     const TileBox box = tile_box(t);
     const int x0 = box.x0, y0 = box.y0, x1 = box.x1, y1 = box.y1, tw = box.tw;
-    compositor_.make_pixels(tile.pixels, x0, y0, x1, y1);
+    compositor_.make_pixels(tile, x0, y0, x1, y1);
     Pixel* const pixels = tile.pixels.data();
     const std::size_t pixel_count = tile.pixels.size();
     const double cull = compositor_.cull_threshold(), unit = rule_.unit;
@@ -441,7 +441,7 @@ class Splatter : FrameParts {
     const TileBox box = tile_box(t);
     const int x0 = box.x0, y0 = box.y0;
     if (tile.planes.empty()) {
-      compositor_.make_pixels(tile.pixels, x0, y0, box.x1, box.y1);
+      compositor_.make_pixels(tile, x0, y0, box.x1, box.y1);
       tile.planes.assign(4 * std::size_t(kTile) * std::size_t(kTile), 0.0);
     }
     double* const p = tile.planes.data();

@@ -140,7 +140,7 @@ void Compositor::push_record(Pixel& p, const Contribution& c, SampleRecord recor
     (p.tail ? p.tail->next : p.head) = chunk;
     p.tail = chunk;
   }
-  new (p.tail->at(k)) SampleRecord(record);
+  new (p.tail->slot(k)) SampleRecord(record);
   ++p.count;
 }
 

@@ -20,6 +20,7 @@
 #include <cmath>
 #include <cstdint>
 #include <memory>
+#include <new>
 #include <utility>
 #include <vector>
 
@@ -161,8 +162,11 @@ struct RecordChunk {
   static constexpr std::size_t kRecords = 8;
   alignas(SampleRecord) unsigned char storage[kRecords * sizeof(SampleRecord)];
   RecordChunk* next = nullptr;
-  SampleRecord* at(std::size_t k) noexcept { return reinterpret_cast<SampleRecord*>(storage) + k; }
-  const SampleRecord* at(std::size_t k) const noexcept { return reinterpret_cast<const SampleRecord*>(storage) + k; }
+  // Where record k is made (placement new), and the record made there.
+  void* slot(std::size_t k) noexcept { return storage + k * sizeof(SampleRecord); }
+  const SampleRecord* at(std::size_t k) const noexcept {
+    return std::launder(reinterpret_cast<const SampleRecord*>(storage + k * sizeof(SampleRecord)));
+  }
 };
 
 // Where a tile's pixels take their record chunks from: blocks that never move, so a growing

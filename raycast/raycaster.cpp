@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <type_traits>
@@ -619,7 +620,7 @@ void RayCaster::render_tile(int tx, int ty, Image& image, TileOutput& out, Scrat
   if (record) {
     if (budget_) budget_->charge_records(s.ray_records.size());
     SampleRecord* kept = arena_->take(s.ray_records.size());  // one exact piece of the frame's arena
-    std::copy(s.ray_records.begin(), s.ray_records.end(), kept);
+    std::uninitialized_copy(s.ray_records.begin(), s.ray_records.end(), kept);
     out.records = {kept, s.ray_records.size()};
   }
   out.stats.records += out.records.size();

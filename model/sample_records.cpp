@@ -121,8 +121,8 @@ SampleRecord* RecordArena::take(std::size_t n) {
     b.mapping = ::mmap(nullptr, b.mapped, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
     if (b.mapping == MAP_FAILED) throw std::bad_alloc();
     const std::uintptr_t first = (reinterpret_cast<std::uintptr_t>(b.mapping) + kHuge - 1) & ~std::uintptr_t(kHuge - 1);
-    ::madvise(reinterpret_cast<void*>(first), bytes, MADV_HUGEPAGE);  // a hint
     b.records = reinterpret_cast<SampleRecord*>(first);
+    advise_huge_pages(b.records, bytes);
     b.capacity = bytes / sizeof(SampleRecord);
     blocks_.push_back(b);
   }

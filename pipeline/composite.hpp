@@ -90,6 +90,12 @@ struct IntervalRule {
   }
 };
 
+// An accumulated opacity rounded to 8 bits (opacity precision uint8): the nearest k / 255.
+template <class T>
+[[gnu::always_inline]] inline T quantize_opacity(T a) noexcept {
+  return std::nearbyint(a * T(255)) / T(255);
+}
+
 // Front-to-back accumulation ("over"); T is float or double, Quantize rounds the opacity to
 // 8 bits after each step (opacity precision uint8). The colour follows the opacity that was
 // actually added: a contribution's colour is scaled by (rounded increment) / (exact
@@ -103,7 +109,7 @@ struct FrontToBack {
     const T w = T(1) - a;
     if constexpr (Quantize) {
       const T exact = w * T(c.alpha);
-      const T next = std::nearbyint((a + exact) * T(255)) / T(255);
+      const T next = quantize_opacity(a + exact);
       const T k = exact > T(0) ? (next - a) / exact : T(1);
       r += k * w * T(c.r);
       g += k * w * T(c.g);

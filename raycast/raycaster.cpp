@@ -407,7 +407,7 @@ RayCaster::Accumulated RayCaster::trace(const RayStart& start, bool record, Scra
       acc.g += T(c.g);
       acc.b += T(c.b);
       acc.a += (T(1) - acc.a) * T(c.alpha);
-      if constexpr (Quantize) acc.a = std::nearbyint(acc.a * T(255)) / T(255);
+      if constexpr (Quantize) acc.a = quantize_opacity(acc.a);
     } else {
       acc.add(c);
     }
@@ -436,7 +436,7 @@ RayCaster::Accumulated RayCaster::trace(const RayStart& start, bool record, Scra
       g = T(it->g) + wc * g;
       b = T(it->b) + wc * b;
       a = T(it->alpha) + w * a;
-      if constexpr (Quantize) a = std::nearbyint(a * T(255)) / T(255);
+      if constexpr (Quantize) a = quantize_opacity(a);
     }
     return {double(r), double(g), double(b), double(a)};
   }

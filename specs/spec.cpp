@@ -15,19 +15,15 @@ using detail::bad_value;
 using detail::check_integer;
 using detail::check_number;
 using detail::Range;
-std::string num(double v) { return detail::number_text_exact(v); }
+using detail::number_text_exact;
 
 std::string pair_text(double a, double b) {
   std::string out = "[";  // appended, not "[" + ..., which trips GCC 12's -Wrestrict
-  out += num(a);
+  out += number_text_exact(a);
   out += ", ";
-  out += num(b);
+  out += number_text_exact(b);
   out += "]";
   return out;
-}
-
-[[noreturn]] void bad(const std::string& path, const std::string& value, const std::string& expected) {
-  bad_value(path, value, expected);
 }
 
 double norm(const Vec3& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
@@ -56,7 +52,7 @@ void check_ranges(const std::string& parent, const std::string& shown, const Spe
 void validate_volume_file(const VolumeSpec& v) {
   if (v.source != VolumeSource::File) return;
   const FileParams& f = v.file;
-  if (f.path.empty()) bad("scene.volume.file", "\"\"", "a file path");
+  if (f.path.empty()) bad_value("scene.volume.file", "\"\"", "a file path");
   if (resolve_volume_format(f) == VolumeFormat::Raw) {
     const std::string unknown =
         unknown_volume_format_message(f, "scene.volume.type and scene.volume.dims");
@@ -79,15 +75,15 @@ void validate_classification(const ClassificationSpec& c) {
   const SurfaceSpec& s = c.surface;
   const std::string sp = "classification.surface";
   if (s.type == SurfaceType::Binary && !(s.range[0] <= s.range[1]))
-    bad(sp + ".range", pair_text(s.range[0], s.range[1]), "[low, high] with low <= high");
+    bad_value(sp + ".range", pair_text(s.range[0], s.range[1]), "[low, high] with low <= high");
   if (s.type == SurfaceType::RegionBoundary) {
     if (s.boundaries.size() < 2)
-      bad(sp + ".boundaries", std::to_string(s.boundaries.size()) + " boundaries",
+      bad_value(sp + ".boundaries", std::to_string(s.boundaries.size()) + " boundaries",
           "at least 2 {value, opacity, color} entries");
     for (std::size_t i = 1; i < s.boundaries.size(); ++i)
       if (!(s.boundaries[i].value > s.boundaries[i - 1].value))
-        bad(sp + ".boundaries[" + std::to_string(i) + "].value", num(s.boundaries[i].value),
-            "values in strictly increasing order (previous is " + num(s.boundaries[i - 1].value) +
+        bad_value(sp + ".boundaries[" + std::to_string(i) + "].value", number_text_exact(s.boundaries[i].value),
+            "values in strictly increasing order (previous is " + number_text_exact(s.boundaries[i - 1].value) +
                 ")");
   }
 }
@@ -98,23 +94,23 @@ void validate_preintegrated(const Spec& s) {
   const std::string why = " with color_lighting.integration PREINT";
   const ColorLightingSpec& c = s.color_lighting;
   if (s.algorithm.engine != Engine::Raycast)
-    bad("algorithm.engine", std::string(enum_name<Engine>(kEngines, s.algorithm.engine)), "raycast" + why);
+    bad_value("algorithm.engine", std::string(enum_name<Engine>(kEngines, s.algorithm.engine)), "raycast" + why);
   if (s.pipeline_order != PipelineOrder::Data)
-    bad("pipeline_order", std::string(enum_name<PipelineOrder>(kPipelineOrders, s.pipeline_order)),
+    bad_value("pipeline_order", std::string(enum_name<PipelineOrder>(kPipelineOrders, s.pipeline_order)),
         "DATA" + why + ": the scalar is integrated, not classified colours");
   if (s.classification.surface.type != SurfaceType::None)
-    bad("classification.surface.type",
+    bad_value("classification.surface.type",
         std::string(enum_name<SurfaceType>(kSurfaceTypes, s.classification.surface.type)),
         "none" + why + ": only the transfer function of the value is pre-integrated");
   if (c.lighting.model != LightingModel::None)
-    bad("color_lighting.lighting.model", std::string(enum_name<LightingModel>(kLightingModels, c.lighting.model)),
+    bad_value("color_lighting.lighting.model", std::string(enum_name<LightingModel>(kLightingModels, c.lighting.model)),
         "none" + why);
   if (c.opacity_correction == OpacityCorrection::None)
-    bad("color_lighting.opacity_correction.convention", "none", "power or exponential" + why + ": it defines the extinction");
+    bad_value("color_lighting.opacity_correction.convention", "none", "power or exponential" + why + ": it defines the extinction");
   if (c.composite_color != CompositeColor::Single)
-    bad("color_lighting.composite_color", "AVERAGING", "SINGLE" + why + ": both ends are always used");
+    bad_value("color_lighting.composite_color", "AVERAGING", "SINGLE" + why + ": both ends are always used");
   if (s.optical_model == OpticalModel::Mip || s.optical_model == OpticalModel::Emission)
-    bad("optical_model", std::string(enum_name<OpticalModel>(kOpticalModels, s.optical_model)),
+    bad_value("optical_model", std::string(enum_name<OpticalModel>(kOpticalModels, s.optical_model)),
         "emission_absorption or absorption" + why);
 }
 
@@ -122,7 +118,7 @@ void validate_preintegrated(const Spec& s) {
 
 void check_volume_rules(const Spec& s, const Volume& volume) {
   if (s.reconstruction.geometry == GeometryRule::Regular && volume.grid() == GridKind::Rectilinear)
-    bad("reconstruction.geometry", "R",
+    bad_value("reconstruction.geometry", "R",
         "RL or auto: the volume's grid is rectilinear, its spacing varies along an axis");
 }
 
@@ -132,19 +128,19 @@ void check_engine_rules(const Spec& s, Engine engine) {
     case Engine::Splat: {
       const std::string why = " with algorithm.engine splat";
       if (s.optical_model == OpticalModel::Mip)
-        bad("optical_model", "mip", "emission_absorption, emission or absorption" + why + ": the object-order "
+        bad_value("optical_model", "mip", "emission_absorption, emission or absorption" + why + ": the object-order "
                                     "engine composites, it takes no maximum");
       if (s.image.supersampling != 1)
-        bad("image.supersampling", std::to_string(s.image.supersampling), "1" + why + ": the object-order "
+        bad_value("image.supersampling", std::to_string(s.image.supersampling), "1" + why + ": the object-order "
                                                                             "engine samples pixel centres");
       const FootprintSpec& fp = s.reconstruction.footprint;
       if (fp.profile == FootprintProfile::Gaussian && fp.sheet_buffer) {
         const ColorLightingSpec& c = s.color_lighting;
         if (c.integration != ColorIntegration::Integrated)
-          bad("color_lighting.integration", std::string(enum_name<ColorIntegration>(kColorIntegrations, c.integration)),
+          bad_value("color_lighting.integration", std::string(enum_name<ColorIntegration>(kColorIntegrations, c.integration)),
               "INTEG with reconstruction.footprint.sheet_buffer: sheet buffers add optical depths");
         if (c.opacity_correction == OpacityCorrection::None)
-          bad("color_lighting.opacity_correction.convention", "none",
+          bad_value("color_lighting.opacity_correction.convention", "none",
               "power or exponential with reconstruction.footprint.sheet_buffer: sheet buffers add optical depths");
       }
       return;
@@ -152,21 +148,21 @@ void check_engine_rules(const Spec& s, Engine engine) {
     case Engine::Volpack: {
       const std::string why = " with algorithm.engine volpack";
       if (s.reconstruction.sampling.jitter > 0)
-        bad("reconstruction.sampling.jitter", num(s.reconstruction.sampling.jitter),
+        bad_value("reconstruction.sampling.jitter", number_text_exact(s.reconstruction.sampling.jitter),
             "0" + why + ": shear-warp has no per-ray sampling start");
       if (s.view.projection != Projection::Parallel)
-        bad("view.projection", "perspective", "parallel" + why + ": the shear-warp here renders parallel views");
+        bad_value("view.projection", "perspective", "parallel" + why + ": the shear-warp here renders parallel views");
       if (s.classification.surface.type != SurfaceType::None)
-        bad("classification.surface.type",
+        bad_value("classification.surface.type",
             std::string(enum_name<SurfaceType>(kSurfaceTypes, s.classification.surface.type)),
             "none" + why + ": VolPack classifies by value through one table");
       if (!s.classification.gradient_scaling.empty())
-        bad("classification.gradient_scaling", "a table", "[]" + why + ": VolPack classifies by value only");
+        bad_value("classification.gradient_scaling", "a table", "[]" + why + ": VolPack classifies by value only");
       if (s.color_lighting.lighting.model != LightingModel::None)
-        bad("color_lighting.lighting.model",
+        bad_value("color_lighting.lighting.model",
             std::string(enum_name<LightingModel>(kLightingModels, s.color_lighting.lighting.model)), "none" + why);
       if (s.optical_model != OpticalModel::EmissionAbsorption)
-        bad("optical_model", std::string(enum_name<OpticalModel>(kOpticalModels, s.optical_model)),
+        bad_value("optical_model", std::string(enum_name<OpticalModel>(kOpticalModels, s.optical_model)),
             "emission_absorption" + why);
       return;
     }
@@ -182,30 +178,30 @@ void validate_combinations(const Spec& s) {
   if (s.algorithm.engine != Engine::Splat) {
     const std::string engine(enum_name<Engine>(kEngines, s.algorithm.engine));
     if (r.footprint.profile != FootprintProfile::None)
-      bad("reconstruction.footprint.profile", std::string(profile),
+      bad_value("reconstruction.footprint.profile", std::string(profile),
           "NONE with algorithm.engine " + engine + ": footprints belong to the splat engine");
     if (r.sampling.pattern == SamplingPattern::None)
-      bad("reconstruction.sampling.pattern", "NONE",
+      bad_value("reconstruction.sampling.pattern", "NONE",
           "REG, CF or VS with algorithm.engine " + engine);
   } else {
     if (r.sampling.pattern != SamplingPattern::None)
-      bad("reconstruction.sampling.pattern", std::string(pattern),
+      bad_value("reconstruction.sampling.pattern", std::string(pattern),
           "NONE with algorithm.engine splat: object-order engines have no sampling pattern");
     if (r.footprint.profile == FootprintProfile::None)
-      bad("reconstruction.footprint.profile", "NONE",
+      bad_value("reconstruction.footprint.profile", "NONE",
           "GAUSSIAN or CELL_PROJECTION with algorithm.engine splat");
     if (r.footprint.profile == FootprintProfile::Gaussian &&
         r.data_location != DataLocation::Voxel)
-      bad("reconstruction.data_location", "CELL",
+      bad_value("reconstruction.data_location", "CELL",
           "VOXEL with a GAUSSIAN footprint: Gaussian splats model voxels");
   }
   if (s.color_lighting.direction == CompositingDirection::BackToFront && r.termination < 1.0)
-    bad("reconstruction.termination", num(r.termination),
+    bad_value("reconstruction.termination", number_text_exact(r.termination),
         "1 with color_lighting.direction BF: back-to-front compositing cannot stop early");
   if (s.color_lighting.integration == ColorIntegration::PreIntegrated) validate_preintegrated(s);
   if (s.optical_model == OpticalModel::Mip &&
       s.color_lighting.composite_color == CompositeColor::Averaging)
-    bad("color_lighting.composite_color", "AVERAGING",
+    bad_value("color_lighting.composite_color", "AVERAGING",
         "SINGLE with optical_model mip: a maximum is taken over samples, not intervals");
 }
 
@@ -226,7 +222,7 @@ void validate(const Spec& s) {
   validate_blocks(s.scene.volume);
   for (std::size_t i = 0; i < s.scene.lights.size(); ++i)
     if (s.scene.lights[i].direction && !(norm(*s.scene.lights[i].direction) > 0))
-      bad("scene.lights[" + std::to_string(i) + "].direction", "[0, 0, 0]",
+      bad_value("scene.lights[" + std::to_string(i) + "].direction", "[0, 0, 0]",
           "a non-zero vector or \"view\"");
   const ViewSpec& v = s.view;
   const Vec3 dir{v.look_at[0] - v.eye[0], v.look_at[1] - v.eye[1], v.look_at[2] - v.eye[2]};
@@ -234,15 +230,15 @@ void validate(const Spec& s) {
   // magnitude, rounding decides the direction's digits (and below 1e-150 its square
   // underflows). The distance is the largest coordinate difference, which cannot underflow.
   const double apart = std::max({std::abs(dir[0]), std::abs(dir[1]), std::abs(dir[2])});
-  if (!(apart > 0)) bad("view.look_at", "the eye position", "a point other than view.eye");
+  if (!(apart > 0)) bad_value("view.look_at", "the eye position", "a point other than view.eye");
   const double place = std::max(norm(v.eye), norm(v.look_at));
   if (!(apart >= 1e-9 * place) || !(apart >= 1e-150))
-    bad("view.look_at", num(apart) + " from view.eye",
-        "a point at least 1e-9 of their magnitude (" + num(1e-9 * place) + ") and 1e-150 away");
+    bad_value("view.look_at", number_text_exact(apart) + " from view.eye",
+        "a point at least 1e-9 of their magnitude (" + number_text_exact(1e-9 * place) + ") and 1e-150 away");
   const Vec3 cross{dir[1] * v.up[2] - dir[2] * v.up[1], dir[2] * v.up[0] - dir[0] * v.up[2],
                    dir[0] * v.up[1] - dir[1] * v.up[0]};
   if (!(norm(cross) > 1e-12 * norm(dir) * norm(v.up)))
-    bad("view.up", "a vector parallel to the view direction", "a vector not parallel to it");
+    bad_value("view.up", "a vector parallel to the view direction", "a vector not parallel to it");
   if (v.projection == Projection::Parallel) {
     // Pixels closer than about 1e-9 of the coordinates' magnitude collapse onto the same
     // rays (a double has 16 digits; a 16384-pixel window keeps 4 digits per pixel at this
@@ -250,15 +246,15 @@ void validate(const Spec& s) {
     const bool bbox = v.units == ViewUnits::Bbox;
     const double smallest = std::max(1e-9 * std::max(bbox ? 1.0 : 0.0, place), 1e-150);
     if (!(v.parallel_extent >= smallest))
-      bad("view.parallel_extent", num(v.parallel_extent),
-          "at least " + num(smallest) + ": 1e-9 of the larger of |view.eye|, |view.look_at|" +
+      bad_value("view.parallel_extent", number_text_exact(v.parallel_extent),
+          "at least " + number_text_exact(smallest) + ": 1e-9 of the larger of |view.eye|, |view.look_at|" +
               (bbox ? " and 1, the volume's size in bbox units" : "") + ", and 1e-150");
   }
   // Rays per frame, as many as the largest image without supersampling: 16384² = 2^28.
   const double rays = double(s.image.width) * s.image.height * s.image.supersampling * s.image.supersampling;
   if (rays > double(1 << 14) * double(1 << 14))
-    bad("image.supersampling", std::to_string(s.image.supersampling) + " at " + std::to_string(s.image.width) + "x" +
-                                   std::to_string(s.image.height) + " (" + num(rays) + " rays)",
+    bad_value("image.supersampling", std::to_string(s.image.supersampling) + " at " + std::to_string(s.image.width) + "x" +
+                                   std::to_string(s.image.height) + " (" + number_text_exact(rays) + " rays)",
         "at most 268435456 rays per frame (16384x16384): a smaller image or supersampling");
   validate_classification(s.classification);
   const LightingSpec& l = s.color_lighting.lighting;

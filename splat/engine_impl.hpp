@@ -233,7 +233,7 @@ template <class T, bool Quantize>
   T r = T(p.r), g = T(p.g), b = T(p.b), a = T(p.a);
   r += T(c.r), g += T(c.g), b += T(c.b);
   a += (T(1) - a) * T(c.alpha);
-  if constexpr (Quantize) a = std::nearbyint(a * T(255)) / T(255);
+  if constexpr (Quantize) a = quantize_opacity(a);
   p.r = double(r), p.g = double(g), p.b = double(b), p.a = double(a);
 }
 // BF: c goes under what is there, C = c + (1 - a_c) C (emission: C = c + C).
@@ -243,7 +243,7 @@ template <class T, bool Quantize>
   const T wc = emission ? T(1) : w;
   T r = T(c.r) + wc * T(p.r), g = T(c.g) + wc * T(p.g), b = T(c.b) + wc * T(p.b);
   T a = T(c.alpha) + w * T(p.a);
-  if constexpr (Quantize) a = std::nearbyint(a * T(255)) / T(255);
+  if constexpr (Quantize) a = quantize_opacity(a);
   p.r = double(r), p.g = double(g), p.b = double(b), p.a = double(a);
 }
 // The opacity accumulated front to back after a record of opacity `alpha`, as over() and
@@ -251,11 +251,8 @@ template <class T, bool Quantize>
 template <class T, bool Quantize>
 [[gnu::always_inline]] inline double accumulate(double before, T alpha) noexcept {
   T a = T(before);
-  if constexpr (Quantize) {
-    a = std::nearbyint((a + (T(1) - a) * alpha) * T(255)) / T(255);
-  } else {
-    a += (T(1) - a) * alpha;
-  }
+  a += (T(1) - a) * alpha;
+  if constexpr (Quantize) a = quantize_opacity(a);
   return double(a);
 }
 

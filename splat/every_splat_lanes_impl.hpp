@@ -42,8 +42,8 @@ struct RowSpan {
 
 // The scalar typed loop (gaussian_splatting.cpp, splat_tile_typed) on W pixels of a row at
 // once; see there for each step.
-// Single: the pixels accumulate at float32 opacity (FrontToBack<float, false>, every step
-// rounded to float with to_float), else at float64 (FrontToBack<double, false>).
+// Single: the pixels accumulate at float32 opacity (FrontToBack<float, false>, in float
+// lanes), else at float64 (FrontToBack<double, false>).
 template <int W, bool Perspective, bool Power, bool Associated, bool Single>
 void every_splat(const FrameTerms& f, const SplatTerms& s, const Planes& planes, Counts& counts) {
   const D<W> zero = splat<W>(0.0), one = splat<W>(1.0);

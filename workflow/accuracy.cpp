@@ -270,10 +270,11 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
   double reference_cut = 1.0;
   const double records_alpha = *std::max_element(a.alphas.begin(), a.alphas.end());
   std::string data_note;
-  if (plan.reference.spec && distributed && writer) {
-    const Spec rs = plan.reference.spec->resolve(a.sets);  // the workers render it
+  if (plan.reference.spec) {
+    const Spec rs = plan.reference.spec->resolve(a.sets);
     if (rs.image.supersampling != 1) data_note = "the reference is supersampled, so it has no sample records: no NSD";
-  } else if (plan.reference.spec) {
+  }
+  if (plan.reference.spec && !(distributed && writer)) {  // distributed, the workers render it
     const Spec rs = plan.reference.spec->resolve(a.sets);
     RenderOptions o;
     o.threads = a.threads;
@@ -289,8 +290,7 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
     reference = std::move(f.image);
     reference_records = std::move(f.records);
     reference_cut = std::min(records_alpha, rs.reconstruction.termination);
-    if (!o.records) data_note = "the reference is supersampled, so it has no sample records: no NSD";
-  } else {
+  } else if (!plan.reference.spec) {
     if (io::inspect_image_file(plan.reference.file).kind != io::FileKind::FlatExr)
       throw Error(ErrorKind::Input, plan.reference.file + ": not a flat OpenEXR image (expected a flat EXR or a spec)");
     reference = io::read_exr(plan.reference.file).image;

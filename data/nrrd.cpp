@@ -88,7 +88,7 @@ std::string gzip(const std::string& bytes, const std::string& what) {
 
 }  // namespace
 
-Volume read_nrrd(const FileParams& params) {
+Volume read_nrrd(const FileParams& params, ReadBox* box) {
   const NrrdHeader header = read_nrrd_header(params.path);
   detail::SampleLayout layout;
   layout.type = detail::stored_type(header.type);
@@ -100,6 +100,7 @@ Volume read_nrrd(const FileParams& params) {
   layout.origin = header.origin;
   for (const auto& file : header.data_files)
     layout.sources.push_back({file, header.data_start, header.line_skip, header.byte_skip});
+  layout.box = box;
   Samples values = detail::load_samples(layout, params.allow_nonfinite);
   return detail::finish_volume(layout, std::move(values), params);
 }

@@ -15,6 +15,8 @@
 
 namespace dvrdiff::data {
 
+struct ReadBox;  // data/volume_file.hpp
+
 // How the samples of a NRRD file are encoded.
 enum class NrrdEncoding { Raw, Gzip };
 inline constexpr EnumEntry<NrrdEncoding> kNrrdEncodings[] = {
@@ -49,7 +51,8 @@ NrrdHeader read_nrrd_header(const std::filesystem::path& path);
 // header's; params.allow_nonfinite accepts NaN/Inf samples; params.type, dims, endian and
 // header_bytes are ignored (the header says them). Throws an Input error naming the file
 // (header or data file) when anything is missing, truncated or malformed.
-Volume read_nrrd(const FileParams& params);
+// With a box, only its grid points (read_volume(params, box)).
+Volume read_nrrd(const FileParams& params, ReadBox* box = nullptr);
 
 // Writes `volume` as an attached-header NRRD0004 file (little endian), atomically. `type`
 // defaults to the volume's source_type; integer types need integral, in-range values (an

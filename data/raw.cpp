@@ -5,7 +5,7 @@
 
 namespace dvrdiff::data {
 
-Volume read_raw(const FileParams& params) {
+Volume read_raw(const FileParams& params, ReadBox* box) {
   const std::string& path = params.path;
   if (params.dims[0] == 0 && params.dims[1] == 0 && params.dims[2] == 0)
     throw_spec_error(path +
@@ -21,6 +21,7 @@ Volume read_raw(const FileParams& params) {
   layout.dims = params.dims;
   layout.count = checked_sample_count(params.dims, path);
   layout.sources.push_back({path, 0, 0, params.header_bytes});
+  layout.box = box;
   Samples values = detail::load_samples(layout, params.allow_nonfinite);
   return detail::finish_volume(layout, std::move(values), params);
 }

@@ -254,10 +254,85 @@ Samples decode_stored(const std::string& bytes, StoredType type, Endian endian, 
   return v;
 }
 
+namespace {
+
+// The bytes of the grid points [lo, hi) of a volume of `dims` whose samples (`size` bytes
+// each, `total` in all) are one raw-encoded source: the file's size is checked as a whole
+// read checks it, then each row of the box is read where it lies.
+std::string read_raw_box(const DataSource& source, std::int64_t total, const Dims& dims, const Dims& lo,
+                         const Dims& hi, std::int64_t size) {
+  const std::int64_t file_size = file_size_of(source.path);
+  std::ifstream in = open_input(source.path);
+  std::int64_t offset = skip_lines(in, source, file_size);
+  if (source.byte_skip == -1) {
+    if (file_size - offset < total) throw_truncated(source.path, total, file_size - offset);
+    offset = file_size - total;
+  } else {
+    offset = source.byte_skip > file_size - offset ? file_size : offset + source.byte_skip;
+  }
+  const std::int64_t found = file_size - offset < 0 ? 0 : file_size - offset;
+  if (found < total) throw_truncated(source.path, total, found);
+  if (found > total)
+    throw_input_error(source.path.string() + ": too much data: expected " + bytes_text(total) + ", found " +
+                      std::to_string(found));
+  const std::int64_t row = (hi[0] - lo[0]) * size;
+  std::string bytes(static_cast<std::size_t>(row * (hi[1] - lo[1]) * (hi[2] - lo[2])), '\0');
+  std::size_t at = 0;
+  for (std::int64_t k = lo[2]; k < hi[2]; ++k)
+    for (std::int64_t j = lo[1]; j < hi[1]; ++j) {
+      in.seekg(offset + ((k * dims[1] + j) * dims[0] + lo[0]) * size);
+      in.read(bytes.data() + at, static_cast<std::streamsize>(row));
+      if (in.gcount() != row) throw_truncated(source.path, total, in.gcount());
+      at += std::size_t(row);
+    }
+  return bytes;
+}
+
+// The grid points [lo, hi) of all the samples' bytes.
+std::string cut_bytes(const std::string& all, const Dims& dims, const Dims& lo, const Dims& hi, std::int64_t size) {
+  const std::int64_t row = (hi[0] - lo[0]) * size;
+  std::string bytes;
+  bytes.reserve(static_cast<std::size_t>(row * (hi[1] - lo[1]) * (hi[2] - lo[2])));
+  for (std::int64_t k = lo[2]; k < hi[2]; ++k)
+    for (std::int64_t j = lo[1]; j < hi[1]; ++j)
+      bytes.append(all, static_cast<std::size_t>(((k * dims[1] + j) * dims[0] + lo[0]) * size),
+                   static_cast<std::size_t>(row));
+  return bytes;
+}
+
+}  // namespace
+
 Samples load_samples(const SampleLayout& layout, bool allow_nonfinite) {
   const std::int64_t total =
       layout.count * static_cast<std::int64_t>(stored_type_size(layout.type));
   const auto n = static_cast<std::int64_t>(layout.sources.size());
+  if (ReadBox* box = layout.box) {
+    Dims d{};
+    for (int a = 0; a < 3; ++a) {
+      if (!(0 <= box->lo[a] && box->lo[a] < box->hi[a] && box->hi[a] <= layout.dims[a]))
+        throw_input_error(layout.sources.front().path.string() + ": grid points " + std::to_string(box->lo[a]) +
+                          " to " + std::to_string(box->hi[a]) + " on axis " + std::to_string(a) +
+                          " asked for (expected a range inside its " + std::to_string(layout.dims[a]) + ")");
+      d[a] = box->hi[a] - box->lo[a];
+    }
+    const auto size = static_cast<std::int64_t>(stored_type_size(layout.type));
+    std::string bytes;
+    if (n == 1 && !layout.gzip) {
+      bytes = read_raw_box(layout.sources.front(), total, layout.dims, box->lo, box->hi, size);
+      box->bytes_read = bytes.size();
+    } else {
+      SampleLayout whole = layout;
+      whole.box = nullptr;
+      std::string all;
+      for (const DataSource& source : layout.sources)
+        all += layout.gzip ? read_gzip_source(source, total / n, layout.codec) : read_raw_source(source, total / n);
+      bytes = cut_bytes(all, layout.dims, box->lo, box->hi, size);
+      box->bytes_read = all.size();
+      box->whole_file = true;
+    }
+    return decode_stored(bytes, layout.type, layout.endian, d, allow_nonfinite, layout.sources.front().path.string(),
+                         layout.scaling);
+  }
   DVRDIFF_DCHECK(n > 0 && total % n == 0);
   const std::int64_t share = total / n;
   std::string bytes;
@@ -314,6 +389,14 @@ Volume finish_volume(const SampleLayout& layout, Samples values, const FileParam
   }
   const ScalarType source_type =
       layout.scaling.applies() ? ScalarType::F32 : volume_type(layout.type);
+  if (const ReadBox* box = layout.box) {  // the box's grid points, in the same world place
+    Dims d{};
+    for (int a = 0; a < 3; ++a) {
+      d[a] = box->hi[a] - box->lo[a];
+      origin[a] += spacing[a] * double(box->lo[a]);
+    }
+    return Volume(d, std::move(values), spacing, origin, source_type);
+  }
   return Volume(layout.dims, std::move(values), spacing, origin, source_type);
 }
 

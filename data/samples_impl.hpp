@@ -15,6 +15,7 @@
 
 #include "model/volume.hpp"
 #include "specs/volume_spec.hpp"
+#include "data/volume_file.hpp"
 
 namespace dvrdiff::data::detail {
 
@@ -59,6 +60,7 @@ struct SampleLayout {
   std::array<double, 3> spacing{1, 1, 1};
   std::array<double, 3> origin{0, 0, 0};
   std::vector<DataSource> sources;  // split evenly, in order
+  ReadBox* box = nullptr;  // only these grid points (read_volume(params, box)); null: all
 };
 
 // Reads and decodes the samples of `layout` (decode_stored). Errors start with the data

@@ -28,6 +28,22 @@ Volume read_volume(const FileParams& params) {
   return read_raw(params);
 }
 
+Volume read_volume(const FileParams& params, ReadBox& box) {
+  if (params.path.empty()) throw_spec_error("scene.volume.file: empty (expected a file name)");
+  const VolumeFormat format = resolve_volume_format(params);
+  if (format == VolumeFormat::Nrrd) return read_nrrd(params, &box);
+  if (format == VolumeFormat::Raw) return read_raw(params, &box);
+  const Volume whole = read_volume(params);
+  for (int a = 0; a < 3; ++a)
+    if (!(0 <= box.lo[a] && box.lo[a] < box.hi[a] && box.hi[a] <= whole.dims()[a]))
+      throw_input_error(params.path + ": grid points " + std::to_string(box.lo[a]) + " to " +
+                        std::to_string(box.hi[a]) + " on axis " + std::to_string(a) +
+                        " asked for (expected a range inside its " + std::to_string(whole.dims()[a]) + ")");
+  box.bytes_read = whole.sample_bytes();
+  box.whole_file = true;
+  return crop(whole, box.lo, box.hi);
+}
+
 VolumeFileInfo inspect_volume_file(const FileParams& params) {
   VolumeFileInfo info;
   info.path = params.path;

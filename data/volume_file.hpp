@@ -16,11 +16,24 @@
 namespace dvrdiff::data {
 
 
+// A block of a volume file's grid points to read, [lo, hi) per axis (a brick of a
+// brick-parallel render, ghost layers included), and what reading it took.
+struct ReadBox {
+  Dims lo{0, 0, 0}, hi{0, 0, 0};
+  std::uint64_t bytes_read = 0;  // set by the read: the sample bytes read from the file
+  bool whole_file = false;       // set by the read: the whole file was read and cut
+};
+
 // Reads the volume file params describe: NRRD, NIfTI, MetaImage, VTK image data, VolPack
 // .den or raw, by resolve_volume_format(params). Raw needs params.type and params.dims (a
 // Spec error says so when dims are all 0). Throws Input errors naming the file (see
 // read_nrrd, read_nifti, read_metaimage, read_vti, read_den, read_raw).
 Volume read_volume(const FileParams& params);
+// Reads only the grid points `box` names (an Input error naming the file when they are not
+// inside its dims), as crop() of the whole would give them. Raw files and NRRD files whose
+// samples are raw-encoded read just those bytes, row by row; compressed samples and the
+// other formats are read whole and cut (box.whole_file says so).
+Volume read_volume(const FileParams& params, ReadBox& box);
 
 // What a volume file holds, from its header alone.
 struct VolumeFileInfo {

@@ -114,4 +114,39 @@ std::vector<float> Volume::float_values() const {
   return visit([](auto samples) { return std::vector<float>(samples.begin(), samples.end()); });
 }
 
+Volume crop(const Volume& volume, const Dims& lo, const Dims& hi) {
+  const Dims& n = volume.dims();
+  Dims d{};
+  for (int a = 0; a < 3; ++a) {
+    if (!(0 <= lo[a] && lo[a] < hi[a] && hi[a] <= n[a]))
+      throw_input_error("crop: grid points " + std::to_string(lo[a]) + " to " + std::to_string(hi[a]) +
+                        " on axis " + std::to_string(a) + " (expected a non-empty range inside 0 to " +
+                        std::to_string(n[a]) + ")");
+    d[a] = hi[a] - lo[a];
+  }
+  Samples samples = volume.visit([&](auto all) -> Samples {
+    using T = typename decltype(all)::value_type;
+    std::vector<T> out(std::size_t(d[0] * d[1] * d[2]));
+    std::size_t at = 0;
+    for (std::int64_t k = lo[2]; k < hi[2]; ++k)
+      for (std::int64_t j = lo[1]; j < hi[1]; ++j) {
+        const auto row = all.begin() + std::ptrdiff_t(volume.index(lo[0], j, k));
+        std::copy(row, row + std::ptrdiff_t(d[0]), out.begin() + std::ptrdiff_t(at));
+        at += std::size_t(d[0]);
+      }
+    return out;
+  });
+  if (volume.grid() == GridKind::Rectilinear) {
+    std::array<std::vector<double>, 3> coords;
+    for (int a = 0; a < 3; ++a) {
+      const auto& c = volume.coordinates()[a];
+      coords[a].assign(c.begin() + std::ptrdiff_t(lo[a]), c.begin() + std::ptrdiff_t(hi[a]));
+    }
+    return Volume::rectilinear(d, std::move(samples), std::move(coords), volume.source_type());
+  }
+  std::array<double, 3> origin{};
+  for (int a = 0; a < 3; ++a) origin[a] = volume.coordinate(a, lo[a]);
+  return Volume(d, std::move(samples), volume.spacing(), origin, volume.source_type());
+}
+
 }  // namespace dvrdiff

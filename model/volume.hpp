@@ -64,6 +64,22 @@ struct ValueRange {
 using Samples = std::variant<std::vector<float>, std::vector<std::uint8_t>, std::vector<std::uint16_t>,
                              std::vector<std::int16_t>>;
 
+// Where a volume's samples sit, without the samples: enough to place rays and sample
+// positions over a volume that is held elsewhere (a brick-parallel render's ranks each hold
+// one brick of it). Volume::geometry() gives a volume's.
+struct GridGeometry {
+  Dims dims{0, 0, 0};
+  GridKind grid = GridKind::Regular;
+  std::array<double, 3> spacing{1, 1, 1};  // as Volume::spacing()
+  std::array<double, 3> origin{0, 0, 0};   // as Volume::origin()
+  std::array<std::vector<double>, 3> coords;  // rectilinear grids only
+  // As Volume::coordinate(): world coordinate of grid line i on `axis` (unchecked).
+  double coordinate(int axis, std::int64_t i) const noexcept {
+    if (grid == GridKind::Rectilinear) return coords[axis][static_cast<std::size_t>(i)];
+    return origin[axis] + spacing[axis] * static_cast<double>(i);
+  }
+};
+
 // An immutable scalar volume: dims, samples (x fastest) in their stored type, and the grid that
 // places them in world space. Constructed valid or not at all (constructors throw Input errors).
 class Volume {
@@ -103,6 +119,8 @@ class Volume {
   // World coordinate of grid line `i` on `axis` (axis 0..2; valid for 0 <= i < dims[axis],
   // unchecked).
   double coordinate(int axis, std::int64_t i) const noexcept;
+  // The grid without the samples.
+  GridGeometry geometry() const { return {dims_, grid_, spacing_, origin_, coords_}; }
   // Rectilinear coordinate arrays (empty for a regular grid).
   const std::array<std::vector<double>, 3>& coordinates() const noexcept { return coords_; }
   // The sample type of the file the volume came from (F32 for generated volumes).
@@ -179,5 +197,11 @@ class Volume {
   const void* data_ = nullptr;  // the first sample of *samples_
   std::int64_t count_ = 0;
 };
+
+// The grid points [lo, hi) of `volume` (0 <= lo < hi <= dims on every axis; an Input error
+// otherwise) as a volume of their own, in the same world place: a regular grid's origin
+// moves to sample lo, a rectilinear grid keeps its coordinates of those grid lines. The
+// samples keep their type.
+Volume crop(const Volume& volume, const Dims& lo, const Dims& hi);
 
 }  // namespace dvrdiff

@@ -360,6 +360,46 @@ TEST(Nrrd, ParamsOverrideSpacingAndOrigin) {
             "scene.volume.spacing: 0 on axis 1 (expected a finite value > 0)");
 }
 
+// A brick of a file (data::ReadBox): its grid points as crop() of the whole volume gives
+// them, only their bytes read from raw-encoded NRRD and raw files, the whole file read and
+// cut for gzip; a box outside the grid is an Input error naming the file.
+TEST(Nrrd, ReadsABoxOfGridPointsAsCropGivesThem) {
+  TempDir dir;
+  std::vector<float> values(7 * 6 * 5);
+  for (std::size_t i = 0; i < values.size(); ++i) values[i] = float(i) * 0.25f;
+  const Volume v(Dims{7, 6, 5}, values, {0.5, 1, 2}, {1, -2, 3});
+  const Dims lo{2, 1, 3}, hi{6, 6, 5};
+  const Volume expected = crop(v, lo, hi);
+  EXPECT_EQ(expected.origin(), (std::array<double, 3>{2, -1, 9}));
+  for (NrrdEncoding enc : {NrrdEncoding::Raw, NrrdEncoding::Gzip}) {
+    const auto path = dir / "v.nrrd";
+    write_nrrd(v, path, enc);
+    ReadBox box{lo, hi};
+    expect_same(expected, read_volume(params_for(path), box));
+    EXPECT_EQ(box.whole_file, enc == NrrdEncoding::Gzip);
+    EXPECT_EQ(box.bytes_read, enc == NrrdEncoding::Raw ? 4u * 40 : 4u * 210);  // 4 x 5 x 2 of 7 x 6 x 5
+  }
+  // A raw file with a header to skip.
+  std::string bytes(16, 'h');
+  bytes.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(float));
+  write_bytes(dir / "v.raw", bytes);
+  FileParams raw = params_for(dir / "v.raw");
+  raw.type = ScalarType::F32;
+  raw.dims = {7, 6, 5};
+  raw.header_bytes = 16;
+  raw.spacing = std::array<double, 3>{0.5, 1, 2};
+  raw.origin = std::array<double, 3>{1, -2, 3};
+  ReadBox box{lo, hi};
+  expect_same(expected, read_volume(raw, box));
+  EXPECT_FALSE(box.whole_file);
+  ReadBox outside{{0, 0, 0}, {7, 7, 5}};
+  EXPECT_EQ(error_of([&] { read_volume(raw, outside); }),
+            (dir / "v.raw").string() + ": grid points 0 to 7 on axis 1 asked for (expected a range inside its 6)");
+  write_bytes(dir / "short.raw", bytes.substr(0, 200));
+  raw.path = (dir / "short.raw").string();
+  EXPECT_NE(error_of([&] { read_volume(raw, box); }).find("short.raw: truncated data"), std::string::npos);
+}
+
 TEST(Nrrd, EncodingTableRoundTrips) { dvrdiff::test::check_table<NrrdEncoding>(kNrrdEncodings); }
 
 }  // namespace

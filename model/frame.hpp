@@ -2,6 +2,8 @@
 // whose counters show what was (and was not) computed.
 #pragma once
 
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -11,8 +13,29 @@
 #include "model/image.hpp"
 #include "base/json_reader.hpp"
 #include "model/sample_records.hpp"
+#include "model/volume.hpp"
 
 namespace dvrdiff {
+
+// One brick's share of a brick-parallel render (render/bricks.hpp): the volume handed to the
+// engine is a brick of a larger one, ghost layers included, placed in the same world space.
+// Rays and sample positions are placed over the whole grid, exactly as a render of the whole
+// volume places them, and only the positions inside the owned box are composited (with
+// intervals, also the interval that leaves the box), so that the bricks' shares partition
+// the whole render's samples.
+struct BrickWindow {
+  GridGeometry whole;                     // the whole volume's grid
+  std::array<std::int64_t, 3> offset{};   // whole-grid index of the brick's sample (0, 0, 0)
+  // The owned world box: positions p with lo[a] <= p[a] < hi[a] on every axis (-inf and
+  // +inf on the whole grid's sides, so that every position has one owner).
+  std::array<double, 3> lo{-INFINITY, -INFINITY, -INFINITY}, hi{INFINITY, INFINITY, INFINITY};
+  ValueRange range;  // the whole volume's (shading's gradient floor follows it)
+  // Chained front to back (optional): the composite of the bricks in front of this one,
+  // image-sized, associated RGBA. Each ray then starts from its pixel's value, stops where
+  // the whole render stops (early termination over all bricks), and the share's image is
+  // the composite of this brick and those in front; records count opacity from there.
+  const Image* front = nullptr;
+};
 
 // How to render (not what: that is the Spec). None of these change the image: the same
 // spec gives bit-identical output for any thread count.
@@ -41,6 +64,9 @@ struct RenderOptions {
   // Called after each finished tile with (tiles done, tiles in all), from worker threads,
   // so it must be thread-safe and quick; may be empty.
   std::function<void(std::size_t, std::size_t)> progress;
+  // Render one brick's share (BrickWindow); null: the volume is the whole. Only the ray
+  // caster renders a brick; render/bricks.hpp composites the shares.
+  const BrickWindow* brick = nullptr;
 };
 
 // Throws a Usage error naming the field when `options` cannot be honoured: threads < 0, or

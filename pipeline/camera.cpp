@@ -8,11 +8,13 @@
 
 namespace dvrdiff {
 
-Box grid_box(const Volume& v) {
+Box grid_box(const Volume& v) { return grid_box(v.geometry()); }
+
+Box grid_box(const GridGeometry& v) {
   Box b;
   for (int a = 0; a < 3; ++a) {
     b.lo[a] = v.coordinate(a, 0);
-    b.hi[a] = v.coordinate(a, v.dims()[a] - 1);
+    b.hi[a] = v.coordinate(a, v.dims[a] - 1);
   }
   return b;
 }

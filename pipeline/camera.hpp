@@ -29,6 +29,7 @@ struct Box {
   Vec3d lo, hi;
 };
 Box grid_box(const Volume& volume);
+Box grid_box(const GridGeometry& grid);
 
 class Camera {
  public:

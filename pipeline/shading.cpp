@@ -11,12 +11,15 @@ Vec3f normalized(double x, double y, double z) {
 }  // namespace
 
 double zero_gradient_floor(const Volume& volume) noexcept {
-  const ValueRange r = volume.range();
-  const std::array<double, 3>& s = volume.spacing();
+  return zero_gradient_floor(volume.range(), volume.geometry());
+}
+
+double zero_gradient_floor(ValueRange r, const GridGeometry& volume) noexcept {
+  const std::array<double, 3>& s = volume.spacing;
   double h = std::min({s[0], s[1], s[2]});
-  if (volume.grid() == GridKind::Rectilinear)
+  if (volume.grid == GridKind::Rectilinear)
     for (int a = 0; a < 3; ++a) {
-      const std::vector<double>& c = volume.coordinates()[std::size_t(a)];
+      const std::vector<double>& c = volume.coords[std::size_t(a)];
       for (std::size_t i = 1; i < c.size(); ++i) h = std::min(h, c[i] - c[i - 1]);
     }
   const double range = double(r.max) - double(r.min);

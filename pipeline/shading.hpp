@@ -37,6 +37,9 @@ struct ShadingLight {
 // code is 1/65535 of the range or more).
 inline constexpr double kZeroGradientRelative = 1e-6;
 double zero_gradient_floor(const Volume& volume) noexcept;
+// The same for a volume of value range `range` on `grid` (a brick-parallel render's bricks
+// shade with the whole volume's floor).
+double zero_gradient_floor(ValueRange range, const GridGeometry& grid) noexcept;
 
 // The shading of one frame, set up once from the spec (lights normalised, H per light).
 class Shader {

@@ -32,9 +32,10 @@ bool visible(const Material& m, bool with_color) noexcept {
 }  // namespace
 
 VolumeSampler::VolumeSampler(const Spec& spec, const Volume& volume, const Camera& camera,
-                             const Plan& plan, VoxelCache* cache)
+                             const Plan& plan, VoxelCache* cache, const BrickWindow* brick)
     : spec_(spec), volume_(volume), plan_(plan), classifier_(spec),
-      shader_(spec, camera.forward(), zero_gradient_floor(volume)),
+      shader_(spec, camera.forward(),
+              brick ? zero_gradient_floor(brick->range, brick->whole) : zero_gradient_floor(volume)),
       kernel_(reconstruction_kernel(spec.reconstruction.interpolation)),
       gradient_method_(spec.gradient.method), boundary_(spec.reconstruction.boundary),
       gradient_boundary_(spec.gradient.boundary),
@@ -45,7 +46,11 @@ VolumeSampler::VolumeSampler(const Spec& spec, const Volume& volume, const Camer
           kernel_.eval(0.0) == 1.0 && kernel_.eval(0.5) == 0.5;
   for (double x = kernel_.start; x < kernel_.start + kernel_.pieces; x += 1.0 / 64)
     if (kernel_.eval(x) < 0) negative_lobes_ = true;
-  for (int a = 0; a < 3; ++a) inverse_spacing_[a] = 1.0 / volume.spacing()[a];
+  for (int a = 0; a < 3; ++a) {
+    inverse_spacing_[a] = 1.0 / volume.spacing()[a];
+    origin_[a] = brick ? brick->whole.origin[a] : volume.origin()[a];
+    index_offset_[a] = brick ? double(brick->offset[a]) : 0.0;
+  }
   voxel_pipeline_ = spec.pipeline_order != PipelineOrder::Data;
   colors_associated_ = spec.pipeline_order == PipelineOrder::ColorOpacityWeighted ||
                        classifier_.output_associated();

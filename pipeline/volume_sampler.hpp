@@ -96,8 +96,12 @@ class VolumeSampler {
   // Classifies the grid points up front when the pipeline is COLOR or COLOR_OW; with a
   // cache, only when the cache holds no classification for this spec's VoxelKey (the cache
   // then owns the classified points and must outlive the sampler).
+  // With `brick` (a brick-parallel render's share), `volume` is that brick: positions are
+  // placed in the whole grid's index space and moved by the brick's offset (an exact integer
+  // step), and shading takes the whole volume's gradient floor, so that every sample is the
+  // same bits as in a render of the whole volume.
   VolumeSampler(const Spec& spec, const Volume& volume, const Camera& camera, const Plan& plan,
-                VoxelCache* cache = nullptr);
+                VoxelCache* cache = nullptr, const BrickWindow* brick = nullptr);
   VolumeSampler(const VolumeSampler&) = delete;
   VolumeSampler& operator=(const VolumeSampler&) = delete;
   // Whether this frame classified its grid points (false: reused from the cache, or not a
@@ -124,7 +128,7 @@ class VolumeSampler {
   Vec3 regular_index_position(const Ray& ray, double t) const noexcept {
     Vec3 p;
     for (int a = 0; a < 3; ++a)
-      p[a] = (ray.origin[a] + t * ray.direction[a] - volume_.origin()[a]) * inverse_spacing_[a];
+      p[a] = (ray.origin[a] + t * ray.direction[a] - origin_[a]) * inverse_spacing_[a] - index_offset_[a];
     return p;
   }
   Vec3 index_direction(const Ray& ray) const noexcept;
@@ -190,6 +194,8 @@ class VolumeSampler {
   Boundary boundary_, gradient_boundary_;
   bool world_gradient_units_ = false;
   Vec3 inverse_spacing_{1, 1, 1};
+  Vec3 origin_{0, 0, 0};        // of the whole grid's index space
+  Vec3 index_offset_{0, 0, 0};  // a brick's sample (0, 0, 0) in it
   Vec3 eye_{}, forward_{};
   // COLOR pipelines: the classified grid points, stored, or looked up by value in a table (ClassifiedVoxels)
   // (integer data without gradients).

@@ -59,6 +59,9 @@ struct RayStart {
   // (world units along the ray; 0 without jitter).
   double offset = 0;
   double lattice_start() const noexcept { return offset != 0 ? t_in + offset : t_in; }
+  // Where the ray's compositing starts: zero, or for a brick rendered after the bricks in
+  // front of it (BrickWindow::front), their composite of the pixel.
+  Rgba front{};
 };
 
 // Per-thread scratch buffers (reused from ray to ray).
@@ -88,15 +91,22 @@ RaycastCache* prepared(RaycastCache* cache, const Volume& volume) {
   return cache;
 }
 
+// The grid rays and positions are placed over: the whole volume's (a brick's share of a
+// brick-parallel render places them as the whole render does).
+GridGeometry whole_grid(const Volume& volume, const RenderOptions& options) {
+  return options.brick ? options.brick->whole : volume.geometry();
+}
+
 class RayCaster {
  public:
   RayCaster(const Spec& spec, const Volume& volume, const RenderOptions& options, bool specialise,
             RaycastCache* cache)
       : spec_(spec), volume_(volume), plan_(make_plan(spec, options, volume.grid())),
-        camera_(spec.view, grid_box(volume), spec.image.width, spec.image.height),
-        sampler_(spec, volume, camera_), cache_(prepared(cache, volume)),
-        points_(spec, volume, camera_, plan_, cache_ ? &cache_->voxels : nullptr),
-        source_index_(spec, volume) {
+        camera_(spec.view, grid_box(whole_grid(volume, options)), spec.image.width, spec.image.height),
+        sampler_(spec, whole_grid(volume, options), camera_), cache_(prepared(cache, volume)),
+        points_(spec, volume, camera_, plan_, cache_ ? &cache_->voxels : nullptr, options.brick),
+        source_index_(spec, whole_grid(volume, options), options.brick), window_(options.brick),
+        front_(options.brick ? options.brick->front : nullptr) {
     rule_ = IntervalRule::from(spec, points_.colors_associated(), sampler_.voxel_unit());
     mip_ = spec.optical_model == OpticalModel::Mip;
     const ColorIntegration integration = spec.color_lighting.integration;
@@ -217,7 +227,40 @@ class RayCaster {
   // jitter only without the chord's ends (positions_near() does not add the ray's entry
   // before a moved lattice).
   bool near_lattice(const RayStart& r) const noexcept {
-    return sampler_.random_access() && (r.offset == 0 || !with_ends_);
+    return !window_ && sampler_.random_access() && (r.offset == 0 || !with_ends_);
+  }
+  // The positions the loop composites, from the first (a point each, or an interval each to
+  // the next): n or n - 1 of n positions, and for a brick's share (RenderOptions::brick)
+  // those of the owned run. keep_owned() leaves in `t` the run of positions inside the owned
+  // box and the next one, which ends the run's last interval and gives its length: the
+  // brick in front owns that interval. Positions are sorted and the box is convex, so the
+  // owned ones are one run; every brick computes the same positions and the same points from
+  // them, so each position has exactly one owner.
+  std::size_t keep_owned(const dvrdiff::Ray& ray, std::vector<double>& t) const {
+    if (!window_) return point_mode_ ? t.size() : (t.empty() ? 0 : t.size() - 1);
+    const BrickWindow& w = *window_;
+    auto owned = [&](double x) {
+      for (int a = 0; a < 3; ++a) {
+        const double p = ray.origin[a] + x * ray.direction[a];
+        if (!(p >= w.lo[a] && p < w.hi[a])) return false;
+      }
+      return true;
+    };
+    std::size_t first = t.size(), last = 0;
+    for (std::size_t k = 0; k < t.size(); ++k)
+      if (owned(t[k])) {
+        if (first == t.size()) first = k;
+        last = k;
+      }
+    if (first == t.size()) {
+      t.clear();
+      return 0;
+    }
+    const bool next = last + 1 < t.size();
+    t.erase(t.begin() + std::ptrdiff_t(last + 1 + (next ? 1 : 0)), t.end());
+    t.erase(t.begin(), t.begin() + std::ptrdiff_t(first));
+    const std::size_t run = last + 1 - first;
+    return next || point_mode_ ? run : run - 1;
   }
   template <class T, bool Quantize>
   void choose_typed();
@@ -229,6 +272,10 @@ class RayCaster {
   struct Accumulated {
     double r = 0, g = 0, b = 0, a = 0;
   };
+  // What a ray with nothing (more) to composite gives: where it started.
+  static Accumulated unchanged(const RayStart& start) noexcept {
+    return {double(start.front.r), double(start.front.g), double(start.front.b), double(start.front.a)};
+  }
   template <class T, bool Quantize>
   Accumulated trace(const RayStart& start, bool record, Scratch& s, FrameStats& stats) const;
   template <class Source, class Rule, class T, bool Quantize, bool Lattice>
@@ -237,7 +284,8 @@ class RayCaster {
   // The record's source: the cell (CELL) or nearest voxel (VOXEL) at t, numbered as
   // SampleRecord::source says. The frame's constants are made once (SourceIndex).
   struct SourceIndex {
-    SourceIndex(const Spec& spec, const Volume& volume) noexcept;
+    SourceIndex(const Spec& spec, const GridGeometry& whole, const BrickWindow* brick) noexcept;
+    std::int64_t offset[3] = {0, 0, 0};  // a brick's place in the whole grid
     double shift = 0;  // VOXEL: 0.5 (the nearest voxel, floor(p + 0.5)); CELL: 0 (the cell, floor(p))
     std::int64_t top[3] = {0, 0, 0};  // the largest cell or voxel index per axis
     std::int64_t nx = 1, ny = 1;      // cells or voxels per row and per column
@@ -248,7 +296,8 @@ class RayCaster {
     for (int a = 0; a < 3; ++a) {
       // (p + 0 turns -0 into +0, whose floor converts to the same integer 0.)
       const double x = std::floor(p[a] + source_index_.shift);
-      c[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(x), 0, source_index_.top[a]);
+      c[a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(x) + source_index_.offset[a], 0,
+                                      source_index_.top[a]);
     }
     const std::int64_t id = c[0] + source_index_.nx * (c[1] + source_index_.ny * c[2]);
     return id < std::int64_t(kNoSource) ? static_cast<std::uint32_t>(id) : kNoSource;
@@ -271,6 +320,8 @@ class RayCaster {
   RecordBudget* budget_ = nullptr;
   RecordArena* arena_ = nullptr;
   SourceIndex source_index_;
+  const BrickWindow* window_ = nullptr;  // a brick's share, or null
+  const Image* front_ = nullptr;         // a chained brick's start (BrickWindow::front), or null
   std::string kernel_ = "general";
   double jitter_ = 0;  // REG's jitter and seed (reconstruction.sampling)
   int jitter_seed_ = 0;
@@ -286,15 +337,17 @@ class RayCaster {
       stage_rule_;
 };
 
-RayCaster::SourceIndex::SourceIndex(const Spec& spec, const Volume& volume) noexcept {
+RayCaster::SourceIndex::SourceIndex(const Spec& spec, const GridGeometry& whole,
+                                    const BrickWindow* brick) noexcept {
   const bool voxel = spec.reconstruction.data_location == DataLocation::Voxel;
   shift = voxel ? 0.5 : 0.0;
   for (int a = 0; a < 3; ++a) {
-    const std::int64_t n = volume.dims()[a];
+    const std::int64_t n = whole.dims[a];
     top[a] = voxel ? n - 1 : std::max<std::int64_t>(n - 2, 0);
+    if (brick) offset[a] = brick->offset[a];
   }
-  nx = voxel ? volume.dims()[0] : std::max<std::int64_t>(volume.dims()[0] - 1, 1);
-  ny = voxel ? volume.dims()[1] : std::max<std::int64_t>(volume.dims()[1] - 1, 1);
+  nx = voxel ? whole.dims[0] : std::max<std::int64_t>(whole.dims[0] - 1, 1);
+  ny = voxel ? whole.dims[1] : std::max<std::int64_t>(whole.dims[1] - 1, 1);
 }
 
 // What every loop needs first, for the first n rays of s.row: counts them, clips each to
@@ -324,7 +377,8 @@ template <class T, bool Quantize>
 RayCaster::Accumulated RayCaster::trace(const RayStart& start, bool record, Scratch& s,
                                         FrameStats& stats) const {
   s.ray_first = s.ray_records.size();
-  if (!start.hit) return {};
+  // (A chained brick's ray that the bricks in front stopped has nothing to add.)
+  if (!start.hit || (plan_.early_termination && double(start.front.a) >= plan_.termination)) return unchanged(start);
   const dvrdiff::Ray& ray = start.ray;
   const double t_in = start.t_in, t_out = start.t_out;
   const bool skipping = start.skipping;
@@ -335,8 +389,9 @@ RayCaster::Accumulated RayCaster::trace(const RayStart& start, bool record, Scra
     stats.samples_skipped += sampler_.positions_near(start.lattice_start(), t_out, with_ends_, ray_intervals, s.t);
   else
     sampler_.positions(ray, t_in, t_out, with_ends_, s.t, start.offset);
+  const std::size_t segments = keep_owned(ray, s.t);
   const std::size_t n = s.t.size();
-  if (n == 0) return {};
+  if (n == 0) return unchanged(start);
   s.points.resize(n);
   s.evaluated.assign(n, 0);
   auto point = [&](std::size_t k) -> const PointSample& {
@@ -348,8 +403,7 @@ RayCaster::Accumulated RayCaster::trace(const RayStart& start, bool record, Scra
     return s.points[k];
   };
 
-  const std::size_t segments = point_mode_ ? n : n - 1;
-  FrontToBack<T, Quantize> acc;
+  FrontToBack<T, Quantize> acc{T(start.front.r), T(start.front.g), T(start.front.b), T(start.front.a)};
   double covered = -INFINITY;  // the deepest end of a kept record
   std::size_t next_interval = 0;
   s.contributions.clear();
@@ -452,7 +506,7 @@ RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record
                                               FrameStats& stats, const Source& source,
                                               const Rule& rule) const {
   s.ray_first = s.ray_records.size();
-  if (!start.hit) return {};
+  if (!start.hit || (plan_.early_termination && double(start.front.a) >= plan_.termination)) return unchanged(start);
   const dvrdiff::Ray& ray = start.ray;
   const double t_in = start.t_in, t_out = start.t_out;
   const bool skipping = start.skipping;
@@ -463,7 +517,7 @@ RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record
   auto position = [&](double t) noexcept __attribute__((always_inline)) {
     return points_.regular_index_position(ray, t);
   };
-  FrontToBack<T, Quantize> acc;
+  FrontToBack<T, Quantize> acc{T(start.front.r), T(start.front.g), T(start.front.b), T(start.front.a)};
   std::uint64_t samples = 0, composited = 0;
   // The frame's termination and recording as thresholds, so that no flag is tested per
   // sample: +inf never terminates (opacities are at most 1, a NaN compares false), and
@@ -531,9 +585,9 @@ RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record
       stats.samples_skipped += sampler_.positions_near(start.lattice_start(), t_out, with_ends_, ray_intervals, s.t);
     else
       sampler_.positions(ray, t_in, t_out, with_ends_, s.t, start.offset);
+    const std::size_t segments = keep_owned(ray, s.t);
     const std::size_t n = s.t.size();
     const double* t = s.t.data();
-    const std::size_t segments = Rule::kSegments ? (n == 0 ? 0 : n - 1) : n;
     // The last evaluated position: with AVERAGING a segment's back is the next one's front.
     std::size_t cached = std::numeric_limits<std::size_t>::max();
     PointSample cache;
@@ -599,6 +653,7 @@ void RayCaster::render_tile(int tx, int ty, Image& image, TileOutput& out, Scrat
               jitter_ > 0 ? jitter_ * jitter_unit(jitter_seed_, x, y, sx, sy) * sampler_.nominal_step() : 0.0;
           s.row[std::size_t(i)].record_until =
               until.empty() ? -INFINITY : double(until[std::size_t(y) * std::size_t(w) + std::size_t(x)]);
+          s.row[std::size_t(i)].front = front_ ? front_->at(x, y) : Rgba{};
         }
     begin_rays(row_rays, s, out.stats);
     for (int x = x0; x < x1; ++x, ++p) {
@@ -689,7 +744,8 @@ template <class T, bool Quantize, class Source>
 void RayCaster::choose_rule(const Source& source, const char* source_name) {
   // The lattice walk: REG from the entry, whose positions are never closer than the
   // position list's merge tolerance (a billionth of a voxel).
-  const bool lattice = sampler_.random_access() && sampler_.nominal_step() > 1e-6 * sampler_.voxel_unit();
+  const bool lattice =
+      !window_ && sampler_.random_access() && sampler_.nominal_step() > 1e-6 * sampler_.voxel_unit();
   const std::string walk = lattice ? "lattice" : "list";
   if (point_mode_) {
     const double constant = rule_.integration == ColorIntegration::Constant ? rule_.constant : 1.0;
@@ -779,6 +835,25 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
     throw Error(ErrorKind::Spec, "image.supersampling: " + std::to_string(spec.image.supersampling) +
                                      " (expected 1 when sample records are kept: a record "
                                      "belongs to one ray)");
+  if (options.brick) {
+    if (spec.optical_model == OpticalModel::Mip)
+      throw Error(ErrorKind::Spec, "optical_model: MIP (expected an optical model that composites: a brick "
+                                   "of a brick-parallel render keeps no maximum to combine)");
+    if (spec.image.supersampling != 1)
+      throw Error(ErrorKind::Spec, "image.supersampling: " + std::to_string(spec.image.supersampling) +
+                                       " (expected 1 in a brick-parallel render: bricks composite rays, "
+                                       "and a pixel's mean of rays does not composite)");
+    if (!options.records_until.empty())
+      throw Error(ErrorKind::Usage, "records_until: set (expected none in a brick-parallel render)");
+    const Plan plan = make_plan(spec, options, volume.grid());
+    if (options.brick->front && (!plan.early_termination || spec.optical_model != OpticalModel::EmissionAbsorption))
+      throw Error(ErrorKind::Usage, "bricks chained front to back: expected front-to-back emission-absorption with "
+                                    "reconstruction.termination < 1 (without early termination every brick "
+                                    "renders at once and the shares composite to the same frame)");
+    if (options.brick->front && (options.brick->front->width() != spec.image.width ||
+                                 options.brick->front->height() != spec.image.height))
+      throw Error(ErrorKind::Internal, "bricks chained front to back: the front image's size is not the spec's");
+  }
   const auto start = Clock::now();
   const int threads = options.threads > 0 ? options.threads
                                           : static_cast<int>(tbb::this_task_arena::max_concurrency());

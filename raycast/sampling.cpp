@@ -11,9 +11,9 @@ namespace {
 
 
 // World coordinate of fractional index x on an axis (linear between grid lines).
-double world_at(const Volume& v, int axis, double x) {
-  const std::int64_t n = v.dims()[axis];
-  if (n == 1) return v.coordinate(axis, 0) + x * v.spacing()[axis];
+double world_at(const GridGeometry& v, int axis, double x) {
+  const std::int64_t n = v.dims[axis];
+  if (n == 1) return v.coordinate(axis, 0) + x * v.spacing[axis];
   const auto i = static_cast<std::int64_t>(std::clamp(std::floor(x), 0.0, double(n - 2)));
   const double c0 = v.coordinate(axis, i), c1 = v.coordinate(axis, i + 1);
   return c0 + (x - double(i)) * (c1 - c0);
@@ -21,21 +21,21 @@ double world_at(const Volume& v, int axis, double x) {
 
 }  // namespace
 
-Sampler::Sampler(const Spec& spec, const Volume& volume, const Camera& camera)
+Sampler::Sampler(const Spec& spec, const GridGeometry& volume, const Camera& camera)
     : sampling_(spec.reconstruction.sampling), eye_(camera.eye()), forward_(camera.forward()) {
   const bool voxel = spec.reconstruction.data_location == DataLocation::Voxel;
   unit_ = INFINITY;
   for (int a = 0; a < 3; ++a) {
-    const std::int64_t n = volume.dims()[a];
+    const std::int64_t n = volume.dims[a];
     for (std::int64_t i = 0; i + 1 < n; ++i)
       unit_ = std::min(unit_, volume.coordinate(a, i + 1) - volume.coordinate(a, i));
   }
-  if (!std::isfinite(unit_)) unit_ = volume.spacing()[0];
+  if (!std::isfinite(unit_)) unit_ = volume.spacing[0];
 
   for (int a = 0; a < 3; ++a) {
-    const std::int64_t n = volume.dims()[a];
-    const double first_gap = n > 1 ? volume.coordinate(a, 1) - volume.coordinate(a, 0) : volume.spacing()[a];
-    const double last_gap = n > 1 ? volume.coordinate(a, n - 1) - volume.coordinate(a, n - 2) : volume.spacing()[a];
+    const std::int64_t n = volume.dims[a];
+    const double first_gap = n > 1 ? volume.coordinate(a, 1) - volume.coordinate(a, 0) : volume.spacing[a];
+    const double last_gap = n > 1 ? volume.coordinate(a, n - 1) - volume.coordinate(a, n - 2) : volume.spacing[a];
     domain_.lo[a] = volume.coordinate(a, 0) - (voxel ? 0.5 * first_gap : 0.0);
     domain_.hi[a] = volume.coordinate(a, n - 1) + (voxel ? 0.5 * last_gap : 0.0);
     auto& f = faces_[a];
@@ -49,7 +49,7 @@ Sampler::Sampler(const Spec& spec, const Volume& volume, const Camera& camera)
     }
   }
 
-  principal_ = dvrdiff::principal_axis(forward_, volume.spacing());
+  principal_ = dvrdiff::principal_axis(forward_, volume.spacing);
 
   switch (sampling_.pattern) {
     case SamplingPattern::Regular: nominal_step_ = sampling_.step * unit_; break;
@@ -58,7 +58,7 @@ Sampler::Sampler(const Spec& spec, const Volume& volume, const Camera& camera)
   }
   if (sampling_.pattern == SamplingPattern::VolumeSlicing) {
     if (sampling_.orientation == SliceOrientation::Object) {
-      const std::int64_t n = volume.dims()[principal_];
+      const std::int64_t n = volume.dims[principal_];
       const double lo_index = voxel ? -0.5 : 0.0, hi_index = double(n - 1) + (voxel ? 0.5 : 0.0);
       const double k0 = std::ceil(lo_index / sampling_.spacing);
       for (double k = k0; k * sampling_.spacing <= hi_index + 1e-12; k += 1.0)

@@ -20,7 +20,9 @@ double jitter_unit(int seed, int x, int y, int sx, int sy) noexcept;
 // Per-frame sampling geometry.
 class Sampler {
  public:
-  Sampler(const Spec& spec, const Volume& volume, const Camera& camera);
+  // `grid` is the whole volume's (a brick-parallel render's ranks hold one brick of its
+  // samples, and place every ray's positions over the whole grid).
+  Sampler(const Spec& spec, const GridGeometry& grid, const Camera& camera);
 
   // The world box of the data location's domain (CELL: grid points; VOXEL: half a spacing
   // more on every side).

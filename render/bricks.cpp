@@ -1,0 +1,285 @@
+#include "render/bricks.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+
+#include "base/error.hpp"
+#include "filters/filters.hpp"
+#include "pipeline/camera.hpp"
+#include "pipeline/plan.hpp"
+#include "raycast/raycaster.hpp"
+
+namespace dvrdiff::bricks {
+
+int ghost_layers(const Spec& spec) {
+  const Kernel kernel = reconstruction_kernel(spec.reconstruction.interpolation);
+  int gradient = 2;  // central and intermediate differences reach one neighbour; one more for the cell
+  if (spec.gradient.method == GradientMethod::Filter)
+    gradient = std::max(2, int(std::ceil(derivative_kernel(spec.gradient, kernel).radius())) + 1);
+  const SamplingSpec& s = spec.reconstruction.sampling;
+  double gap = 1.0;  // CF: a cell face to the next, at most a cell's diagonal (< 2 voxels)
+  if (s.pattern == SamplingPattern::Regular) gap = s.step;
+  if (s.pattern == SamplingPattern::VolumeSlicing) gap = s.spacing;
+  return int(std::ceil(kernel.radius())) + gradient + int(std::ceil(2.0 * std::max(gap, 1.0))) + 2;
+}
+
+Split split(const Dims& dims, int count, int ghost) {
+  if (count < 1) throw Error(ErrorKind::Usage, "bricks: " + std::to_string(count) + " (expected at least 1)");
+  Split out;
+  // Boxes of grid lines [lo, hi] (cells between them).
+  std::function<int(Dims, Dims, int)> cut = [&](Dims lo, Dims hi, int n) -> int {
+    const int node = int(out.nodes.size());
+    out.nodes.emplace_back();
+    if (n == 1) {
+      Brick b;
+      b.lo = lo;
+      b.hi = hi;
+      for (int a = 0; a < 3; ++a) {
+        b.read_lo[a] = std::max<std::int64_t>(0, lo[a] - ghost);
+        b.read_hi[a] = std::min<std::int64_t>(dims[a], hi[a] + 1 + ghost);
+      }
+      out.nodes[std::size_t(node)].brick = int(out.bricks.size());
+      out.bricks.push_back(b);
+      return node;
+    }
+    int axis = 0;
+    for (int a = 1; a < 3; ++a)
+      if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
+    const std::int64_t extent = hi[axis] - lo[axis];
+    if (extent < 2)
+      throw Error(ErrorKind::Usage, "bricks: " + std::to_string(count) + " for a grid of " + std::to_string(dims[0]) +
+                                        "x" + std::to_string(dims[1]) + "x" + std::to_string(dims[2]) +
+                                        " samples (expected at most one brick per cell: run fewer ranks)");
+    const int low_count = n / 2;
+    const std::int64_t at = std::clamp<std::int64_t>(lo[axis] + extent * low_count / n, lo[axis] + 1, hi[axis] - 1);
+    Dims low_hi = hi, high_lo = lo;
+    low_hi[axis] = at;
+    high_lo[axis] = at;
+    out.nodes[std::size_t(node)].axis = axis;
+    out.nodes[std::size_t(node)].at = at;
+    const int low = cut(lo, low_hi, low_count);
+    const int high = cut(high_lo, hi, n - low_count);
+    out.nodes[std::size_t(node)].low = low;
+    out.nodes[std::size_t(node)].high = high;
+    return node;
+  };
+  cut({0, 0, 0}, {std::max<std::int64_t>(dims[0] - 1, 0), std::max<std::int64_t>(dims[1] - 1, 0),
+                  std::max<std::int64_t>(dims[2] - 1, 0)},
+      count);
+  return out;
+}
+
+std::vector<int> visibility_order(const Split& split, const Spec& spec, const GridGeometry& whole) {
+  const Camera camera(spec.view, grid_box(whole), spec.image.width, spec.image.height);
+  std::vector<int> order;
+  std::function<void(int)> walk = [&](int n) {
+    const Split::Node& node = split.nodes[std::size_t(n)];
+    if (node.axis < 0) {
+      order.push_back(node.brick);
+      return;
+    }
+    // A parallel view sees the low side first when it looks up the axis; a perspective one
+    // sees first the side its eye is on.
+    const bool low_first = camera.perspective() ? camera.eye()[node.axis] < whole.coordinate(node.axis, node.at)
+                                                : camera.forward()[node.axis] > 0;
+    walk(low_first ? node.low : node.high);
+    walk(low_first ? node.high : node.low);
+  };
+  walk(0);
+  return order;
+}
+
+BrickWindow window(const Brick& brick, const GridGeometry& whole, ValueRange range) {
+  BrickWindow w;
+  w.whole = whole;
+  w.range = range;
+  for (int a = 0; a < 3; ++a) {
+    w.offset[a] = brick.read_lo[a];
+    if (brick.lo[a] > 0) w.lo[a] = whole.coordinate(a, brick.lo[a]);
+    if (brick.hi[a] < whole.dims[a] - 1) w.hi[a] = whole.coordinate(a, brick.hi[a]);
+  }
+  return w;
+}
+
+Frame render_share(const Spec& spec, const Volume& brick_volume, const Brick& brick, const GridGeometry& whole,
+                   ValueRange range, const RenderOptions& options, const Image* front) {
+  if (spec.algorithm.engine != Engine::Raycast)
+    throw Error(ErrorKind::Spec, "algorithm.engine: " + std::string(enum_name<Engine>(kEngines, spec.algorithm.engine)) +
+                                     " (expected raycast: only the ray caster renders one brick of a "
+                                     "brick-parallel render so far)");
+  if (whole.grid != GridKind::Regular)
+    throw Error(ErrorKind::Input, "scene.volume: a rectilinear grid (expected a regular grid in a brick-parallel "
+                                  "render)");
+  BrickWindow w = window(brick, whole, range);
+  w.front = front;
+  RenderOptions o = options;
+  o.brick = &w;
+  o.progress = nullptr;
+  return raycast::render(spec, brick_volume, o);
+}
+
+namespace {
+
+template <class T>
+void put(std::string& out, const T& v) {
+  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+T take(std::string_view& in) {
+  if (in.size() < sizeof(T)) throw Error(ErrorKind::Internal, "a brick's share: truncated message");
+  T v;
+  std::memcpy(&v, in.data(), sizeof(T));
+  in.remove_prefix(sizeof(T));
+  return v;
+}
+
+// The counters a share sends, in this order.
+constexpr std::uint64_t FrameStats::*kCounters[] = {
+    &FrameStats::rays, &FrameStats::rays_hit, &FrameStats::samples, &FrameStats::samples_skipped,
+    &FrameStats::intervals_composited, &FrameStats::gradient_evaluations, &FrameStats::voxels_classified,
+    &FrameStats::early_terminations, &FrameStats::records, &FrameStats::macrocells,
+    &FrameStats::macrocells_empty, &FrameStats::empty_space_queries};
+
+}  // namespace
+
+std::string pack_share(const Frame& share) {
+  std::string out;
+  put(out, std::uint32_t(share.image.width()));
+  put(out, std::uint32_t(share.image.height()));
+  out.append(reinterpret_cast<const char*>(share.image.pixels().data()), share.image.pixel_count() * sizeof(Rgba));
+  for (auto field : kCounters) put(out, share.stats.*field);
+  put(out, share.stats.render_ms);
+  put(out, share.stats.setup_ms);
+  put(out, share.stats.embree_ms);
+  put(out, std::int32_t(share.stats.threads));
+  put(out, std::uint32_t(share.stats.kernel.size()));
+  out += share.stats.kernel;
+  put(out, std::uint8_t(share.records ? 1 : 0));
+  if (share.records) {
+    const SampleRecords& r = *share.records;
+    for (std::size_t p = 0; p < r.pixel_count(); ++p) put(out, std::uint32_t(r.count(p)));
+    put(out, std::uint64_t(r.total()));
+    out.append(reinterpret_cast<const char*>(r.records().data()), r.total() * sizeof(SampleRecord));
+  }
+  return out;
+}
+
+Frame unpack_share(std::string_view in, int width, int height) {
+  Frame f;
+  const auto w = take<std::uint32_t>(in), h = take<std::uint32_t>(in);
+  if (int(w) != width || int(h) != height)
+    throw Error(ErrorKind::Internal, "a brick's share: a " + std::to_string(w) + "x" + std::to_string(h) +
+                                         " image (expected " + std::to_string(width) + "x" + std::to_string(height) + ")");
+  f.image = Image(width, height);
+  const std::size_t image_bytes = f.image.pixel_count() * sizeof(Rgba);
+  if (in.size() < image_bytes) throw Error(ErrorKind::Internal, "a brick's share: truncated image");
+  std::memcpy(f.image.pixels().data(), in.data(), image_bytes);
+  in.remove_prefix(image_bytes);
+  for (auto field : kCounters) f.stats.*field = take<std::uint64_t>(in);
+  f.stats.render_ms = take<double>(in);
+  f.stats.setup_ms = take<double>(in);
+  f.stats.embree_ms = take<double>(in);
+  f.stats.threads = take<std::int32_t>(in);
+  const auto kernel_size = take<std::uint32_t>(in);
+  if (in.size() < kernel_size) throw Error(ErrorKind::Internal, "a brick's share: truncated kernel name");
+  f.stats.kernel = std::string(in.substr(0, kernel_size));
+  in.remove_prefix(kernel_size);
+  if (take<std::uint8_t>(in)) {
+    std::vector<std::uint32_t> counts(f.image.pixel_count());
+    for (auto& c : counts) c = take<std::uint32_t>(in);
+    const auto total = take<std::uint64_t>(in);
+    if (in.size() != total * sizeof(SampleRecord)) throw Error(ErrorKind::Internal, "a brick's share: truncated records");
+    std::vector<SampleRecord> records(total);
+    std::memcpy(records.data(), in.data(), in.size());
+    f.records = SampleRecords::from_counts(width, height, counts, std::move(records));
+  } else if (!in.empty()) {
+    throw Error(ErrorKind::Internal, "a brick's share: bytes past its end");
+  }
+  return f;
+}
+
+Frame composite(const Spec& spec, std::vector<Frame> shares, const RenderOptions& options, bool chained) {
+  if (shares.empty()) throw Error(ErrorKind::Internal, "bricks::composite: no shares");
+  const int w = spec.image.width, h = spec.image.height;
+  const Plan plan = make_plan(spec, options, GridKind::Regular);
+  const double termination = plan.early_termination ? plan.termination : INFINITY;
+  const bool emission = spec.optical_model == OpticalModel::Emission;
+  Frame out;
+  out.image = Image(w, h);
+  out.stats = shares.front().stats;
+  for (std::size_t i = 1; i < shares.size(); ++i) {
+    out.stats.add_counters(shares[i].stats);
+    out.stats.voxels_classified += shares[i].stats.voxels_classified;
+    out.stats.macrocells += shares[i].stats.macrocells;
+    out.stats.macrocells_empty += shares[i].stats.macrocells_empty;
+    out.stats.render_ms = std::max(out.stats.render_ms, shares[i].stats.render_ms);
+    out.stats.setup_ms = std::max(out.stats.setup_ms, shares[i].stats.setup_ms);
+    out.stats.embree_ms = std::max(out.stats.embree_ms, shares[i].stats.embree_ms);
+  }
+  out.stats.rays = shares.front().stats.rays;
+  out.stats.rays_hit = shares.front().stats.rays_hit;
+  const bool records = shares.front().records.has_value();
+  std::vector<std::uint32_t> counts;
+  std::vector<SampleRecord> kept;
+  if (records) counts.assign(std::size_t(w) * std::size_t(h), 0);
+  if (chained) {  // composited along the chain: the last share holds the image
+    out.image = shares.back().image;
+    for (std::size_t p = 0; records && p < counts.size(); ++p)
+      for (const Frame& s : shares) {
+        const auto list = s.records->pixel(p);
+        kept.insert(kept.end(), list.begin(), list.end());
+        counts[p] += std::uint32_t(list.size());
+      }
+    if (records) {
+      out.stats.records = kept.size();
+      out.records = SampleRecords::from_counts(w, h, counts, std::move(kept));
+    }
+    return out;
+  }
+  for (std::size_t p = 0; p < std::size_t(w) * std::size_t(h); ++p) {
+    double r = 0, g = 0, b = 0, a = 0;
+    for (const Frame& s : shares) {
+      if (a >= termination) break;  // the ray stopped in front of this share
+      const double front = a;
+      if (records) {
+        double before = 0;  // the share's own opacity before each record
+        for (SampleRecord rec : s.records->pixel(p)) {
+          const double global_before = front + (1.0 - front) * before;
+          before = double(rec.accumulated_alpha);
+          if (!(global_before < options.records_alpha)) break;
+          rec.accumulated_alpha = float(front + (1.0 - front) * before);
+          kept.push_back(rec);
+          ++counts[p];
+        }
+      }
+      const Rgba& c = s.image.pixels()[p];
+      const double k = emission ? 1.0 : 1.0 - a;
+      r += k * double(c.r);
+      g += k * double(c.g);
+      b += k * double(c.b);
+      a += (1.0 - a) * double(c.a);
+    }
+    out.image.pixels()[p] = {float(r), float(g), float(b), float(a)};
+  }
+  if (records) {
+    out.stats.records = kept.size();
+    out.records = SampleRecords::from_counts(w, h, counts, std::move(kept));
+  }
+  return out;
+}
+
+Frame render_bricks(const Spec& spec, const Volume& whole, int count, const RenderOptions& options, bool chained) {
+  const Split s = split(whole.dims(), count, ghost_layers(spec));
+  const GridGeometry grid = whole.geometry();
+  std::vector<Frame> shares;
+  for (int i : visibility_order(s, spec, grid)) {
+    const Brick& b = s.bricks[std::size_t(i)];
+    const Image* front = chained && !shares.empty() ? &shares.back().image : nullptr;
+    shares.push_back(render_share(spec, crop(whole, b.read_lo, b.read_hi), b, grid, whole.range(), options, front));
+  }
+  return composite(spec, std::move(shares), options, chained);
+}
+
+}  // namespace dvrdiff::bricks

@@ -1,0 +1,255 @@
+// Brick-parallel rendering (render/bricks.hpp): the bricks' shares, composited in visibility
+// order, give the render of the whole volume: images within 1e-6 per channel, the same
+// records (every sample the same bits; accumulated opacities within 1e-6), for every
+// ray-casting preset and sampling pattern and any number of bricks; early termination's
+// difference is bounded.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "data/generators.hpp"
+#include "render/bricks.hpp"
+#include "render/render.hpp"
+#include "specs/presets.hpp"
+
+namespace dvrdiff {
+namespace {
+
+// Marschner-Lobb on 0..255 (the presets' transfer functions are for such data), 40 x 36 x
+// 32 grid points so that bricks are uneven; the low half of its range is transparent
+// (empty macrocells to skip).
+Volume test_volume() {
+  const Volume ml = crop(data::marschner_lobb(40), {0, 2, 4}, {40, 38, 36});
+  std::vector<float> values = ml.float_values();
+  for (float& x : values) x *= 255.0f;
+  return Volume(ml.dims(), std::move(values), ml.spacing(), ml.origin());
+}
+
+Spec variant(const std::string& preset, int size = 48) {
+  Spec s = preset_spec(preset);
+  s.image.width = s.image.height = size;
+  s.view.eye = {1.9, 1.2, 2.3};
+  s.reconstruction.termination = 1.0;
+  s.classification.opacity = {{0, 0}, {115, 0}, {255, 0.5}};
+  return s;
+}
+
+struct Difference {
+  double image = 0;        // largest per-channel difference (relative above 1)
+  double accumulated = 0;  // largest difference of a record's accumulated opacity
+  bool counts_equal = true;
+  bool samples_equal = true;  // every record's other fields the same bits
+};
+
+Difference differ(const Frame& a, const Frame& b) {
+  Difference d;
+  for (std::size_t p = 0; p < a.image.pixel_count(); ++p) {
+    const Rgba &x = a.image.pixels()[p], &y = b.image.pixels()[p];
+    // Per channel, relative to values above 1 (opacity-weighted colours reach 5 here).
+    auto off = [](double u, double v) { return std::abs(u - v) / std::max(1.0, std::abs(u)); };
+    d.image = std::max({d.image, off(x.r, y.r), off(x.g, y.g), off(x.b, y.b), off(x.a, y.a)});
+  }
+  if (!a.records || !b.records) return d;
+  for (std::size_t p = 0; p < a.records->pixel_count(); ++p) {
+    const auto ra = a.records->pixel(p), rb = b.records->pixel(p);
+    if (ra.size() != rb.size()) {
+      d.counts_equal = false;
+      continue;
+    }
+    for (std::size_t i = 0; i < ra.size(); ++i) {
+      const SampleRecord &x = ra[i], &y = rb[i];
+      SampleRecord same = y;
+      same.accumulated_alpha = x.accumulated_alpha;
+      if (std::memcmp(&x, &same, sizeof x) != 0) d.samples_equal = false;
+      d.accumulated = std::max(d.accumulated, std::abs(double(x.accumulated_alpha) - y.accumulated_alpha));
+    }
+  }
+  return d;
+}
+
+TEST(Bricks, SplitPartitionsTheGridAndReadsInsideIt) {
+  const Dims dims{40, 36, 32};
+  for (int count : {1, 2, 3, 5, 8, 13}) {
+    const bricks::Split s = bricks::split(dims, count, 4);
+    ASSERT_EQ(s.bricks.size(), std::size_t(count));
+    std::int64_t cells = 0;
+    for (const bricks::Brick& b : s.bricks) {
+      std::int64_t c = 1;
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_LT(b.lo[a], b.hi[a]);
+        EXPECT_EQ(b.read_lo[a], std::max<std::int64_t>(0, b.lo[a] - 4));
+        EXPECT_EQ(b.read_hi[a], std::min<std::int64_t>(dims[a], b.hi[a] + 5));
+        c *= b.hi[a] - b.lo[a];
+      }
+      cells += c;
+    }
+    EXPECT_EQ(cells, 39 * 35 * 31) << count << " bricks";
+  }
+  EXPECT_THROW(bricks::split({3, 2, 2}, 3, 1), Error);
+}
+
+TEST(Bricks, VisibilityOrderFollowsTheView) {
+  const Volume v = test_volume();
+  const bricks::Split s = bricks::split(v.dims(), 2, 1);  // cut on x, the longest axis
+  ASSERT_EQ(s.nodes[0].axis, 0);
+  Spec front = variant("levoy");
+  front.view.eye = {2.5, 0.5, 0.5};  // looking down -x: the high brick is in front
+  EXPECT_EQ(bricks::visibility_order(s, front, v.geometry()), (std::vector<int>{1, 0}));
+  front.view.eye = {-1.5, 0.5, 0.5};
+  EXPECT_EQ(bricks::visibility_order(s, front, v.geometry()), (std::vector<int>{0, 1}));
+  front.view.projection = Projection::Perspective;
+  front.view.eye = {0.2, 0.5, 2.5};  // the eye is on the low side of the cut
+  EXPECT_EQ(bricks::visibility_order(s, front, v.geometry()), (std::vector<int>{0, 1}));
+}
+
+TEST(Bricks, SharesCompositeToTheWholeRender) {
+  const Volume v = test_volume();
+  std::vector<std::pair<std::string, Spec>> specs;
+  for (const char* preset : {"levoy", "shear-warp", "voltx", "opacity-weighting"})
+    specs.emplace_back(preset, variant(preset));
+  {
+    Spec s = variant("levoy");
+    s.reconstruction.sampling.origin = RegularOrigin::Global;
+    specs.emplace_back("REG on global planes", s);
+    s.reconstruction.sampling.step = 0.7;
+    s.reconstruction.sampling.jitter = 0.5;
+    specs.emplace_back("REG 0.7 on global planes, jitter", s);
+  }
+  {
+    Spec s = variant("levoy");
+    s.reconstruction.sampling.step = 0.5;
+    s.reconstruction.data_location = DataLocation::Voxel;
+    specs.emplace_back("REG 0.5 from the entry, VOXEL", s);
+  }
+  {
+    Spec s = variant("shear-warp");
+    s.reconstruction.sampling.faces = CellFaces::All;
+    s.color_lighting.direction = CompositingDirection::BackToFront;
+    specs.emplace_back("CF all faces, back to front", s);
+  }
+  {
+    Spec s = variant("voltx");
+    s.reconstruction.sampling.orientation = SliceOrientation::Object;
+    s.pipeline_order = PipelineOrder::Data;
+    specs.emplace_back("VS object-aligned, DATA", s);
+  }
+  {
+    Spec s = variant("voltx");
+    s.view.projection = Projection::Perspective;
+    s.optical_model = OpticalModel::Emission;
+    specs.emplace_back("VS view-aligned, perspective, emission", s);
+  }
+  {
+    Spec s = variant("opacity-weighting");
+    s.color_lighting.opacity_precision = OpacityPrecision::Float64;
+    s.view.eye = {0.5, 0.5, 2.5};  // straight on: positions on brick faces
+    specs.emplace_back("front view, float64", s);
+  }
+  RenderOptions o;
+  o.records = true;
+  o.threads = 2;
+  for (const auto& [name, spec] : specs) {
+    const Frame whole = render(spec, v, o);
+    ASSERT_GT(whole.stats.intervals_composited, 1000u) << name;
+    for (int count : {2, 3, 5, 8}) {
+      const Frame parts = bricks::render_bricks(spec, v, count, o);
+      const Difference d = differ(whole, parts);
+      EXPECT_LE(d.image, 1e-6) << name << ", " << count << " bricks";
+      EXPECT_TRUE(d.counts_equal) << name << ", " << count << " bricks";
+      EXPECT_TRUE(d.samples_equal) << name << ", " << count << " bricks";
+      EXPECT_LE(d.accumulated, 1e-6) << name << ", " << count << " bricks";
+      EXPECT_EQ(parts.stats.intervals_composited, whole.stats.intervals_composited) << name << ", " << count;
+      EXPECT_EQ(parts.stats.records, whole.stats.records) << name;
+    }
+  }
+}
+
+TEST(Bricks, RecordsStopAtTheirOpacityOverAllBricks) {
+  const Volume v = test_volume();
+  const Spec s = variant("shear-warp");
+  RenderOptions o;
+  o.records = true;
+  o.records_alpha = 0.3;
+  const Frame whole = render(s, v, o);
+  const Frame parts = bricks::render_bricks(s, v, 4, o);
+  const Difference d = differ(whole, parts);
+  EXPECT_TRUE(d.counts_equal);
+  EXPECT_TRUE(d.samples_equal);
+  EXPECT_LE(d.accumulated, 1e-6);
+  EXPECT_LT(whole.stats.records, render(s, v, {.records = true}).stats.records);
+}
+
+// Early termination in a brick sees only that brick's opacity: a pixel that the whole
+// render stops in a brick behind the first it meets takes the rest of that brick too, less
+// than 1 - termination of every channel. Pixels that stop in the first brick are the same.
+TEST(Bricks, EarlyTerminationDiffersByLessThanWhatIsLeft) {
+  const Volume v = test_volume();
+  Spec s = variant("voltx");
+  s.classification.opacity = {{0, 0}, {115, 0}, {255, 1}};
+  s.reconstruction.termination = 0.9;
+  const Frame whole = render(s, v);
+  ASSERT_GT(whole.stats.early_terminations, 100u);
+  for (int count : {2, 4}) {
+    const Frame parts = bricks::render_bricks(s, v, count, {});
+    const Difference d = differ(whole, parts);
+    EXPECT_LE(d.image, 1.0 - 0.9 + 1e-6) << count;
+    EXPECT_GT(d.image, 1e-6) << count << ": the bound is not tested";
+  }
+}
+
+// Chained front to back, each brick starts from the composite of the bricks in front and
+// stops where the whole render stops: the frame is the whole render's, bit for bit (the same
+// arithmetic in the same order), early termination included; the bricks behind skip the
+// pixels those in front saturated.
+TEST(Bricks, ChainedBricksTerminateAsTheWholeRender) {
+  const Volume v = test_volume();
+  for (const char* preset : {"voltx", "opacity-weighting"}) {
+    Spec s = variant(preset);
+    s.classification.opacity = {{0, 0}, {115, 0}, {255, 1}};
+    s.reconstruction.termination = 0.9;
+    RenderOptions o;
+    o.records = true;
+    const Frame whole = render(s, v, o);
+    ASSERT_GT(whole.stats.early_terminations, 100u);
+    for (int count : {2, 3, 5}) {
+      const Frame parts = bricks::render_bricks(s, v, count, o, true);
+      EXPECT_EQ(parts.image.pixels(), whole.image.pixels()) << preset << ", " << count << " bricks";
+      EXPECT_TRUE(bitwise_equal(*parts.records, *whole.records)) << preset << ", " << count << " bricks";
+      EXPECT_EQ(parts.stats.early_terminations, whole.stats.early_terminations) << preset << ", " << count;
+      EXPECT_EQ(parts.stats.intervals_composited, whole.stats.intervals_composited) << preset << ", " << count;
+      // Independent bricks composite more than the whole render does.
+      EXPECT_GT(bricks::render_bricks(s, v, count, {}).stats.intervals_composited, whole.stats.intervals_composited);
+    }
+  }
+  // Without early termination there is nothing to chain for.
+  EXPECT_THROW(bricks::render_bricks(variant("voltx"), v, 2, {}, true), Error);
+}
+
+TEST(Bricks, SharesTravelAsBytes) {
+  const Volume v = test_volume();
+  const Spec s = variant("levoy", 20);
+  RenderOptions o;
+  o.records = true;
+  const bricks::Split split = bricks::split(v.dims(), 2, bricks::ghost_layers(s));
+  const bricks::Brick& b = split.bricks[1];
+  const Frame share = bricks::render_share(s, crop(v, b.read_lo, b.read_hi), b, v.geometry(), v.range(), o);
+  const Frame back = bricks::unpack_share(bricks::pack_share(share), 20, 20);
+  EXPECT_EQ(back.image.pixels(), share.image.pixels());
+  EXPECT_TRUE(bitwise_equal(*back.records, *share.records));
+  EXPECT_EQ(back.stats.samples, share.stats.samples);
+  EXPECT_EQ(back.stats.kernel, share.stats.kernel);
+  EXPECT_THROW(bricks::unpack_share(bricks::pack_share(share), 21, 20), Error);
+}
+
+TEST(Bricks, OnlyTheRayCasterRendersABrick) {
+  const Volume v = test_volume();
+  EXPECT_THROW(bricks::render_bricks(variant("splatting"), v, 2, {}), Error);
+  Spec mip = variant("levoy");
+  mip.optical_model = OpticalModel::Mip;
+  EXPECT_THROW(bricks::render_bricks(mip, v, 2, {}), Error);
+}
+
+}  // namespace
+}  // namespace dvrdiff

@@ -21,6 +21,7 @@
 #include "io/png.hpp"
 #include "render/render.hpp"
 #include "render/renderer.hpp"
+#include "workflow/bricks.hpp"
 
 namespace dvrdiff::cli {
 
@@ -48,7 +49,59 @@ struct RenderArgs {
   int repeat = 1;
   bool stats = false;
   bool plan_records = false;  // dvrdiff plan --records
+  std::string brick_termination = "independent";  // under mpirun
 };
+
+// The outputs of a render, written all or none once the frame is made.
+void write_outputs(const RenderArgs& a, const Spec& spec, const Frame& frame) {
+  const std::string json = dump_spec(spec);
+  for (const std::string* path : {&a.output, &a.png, &a.records})
+    if (!path->empty()) make_parent_folders(*path);
+  AtomicFileSet outputs;  // all of -o, --png, --records, or none
+  outputs.add(a.output, [&](const fs::path& p) { io::write_exr(frame.image, p, json); });
+  if (!a.png.empty()) {
+    const auto& bg = spec.scene.background;
+    outputs.add(a.png, [&](const fs::path& p) {
+      io::write_png(frame.image, {float(bg[0]), float(bg[1]), float(bg[2])}, p, json);
+    });
+  }
+  if (frame.records)
+    outputs.add(a.records, [&](const fs::path& p) { io::write_deep_exr(*frame.records, p, json); });
+  outputs.commit();
+}
+
+// Under mpirun with N > 1 ranks: a brick-parallel render, one brick per rank; rank 0
+// composites the shares and writes the outputs (docs/scale-out.md).
+int run_render_bricks(const RenderArgs& a, const Spec& spec, std::uint64_t record_limit, workflow::Transport& ranks) {
+  if (!a.fit.empty())
+    throw Error(ErrorKind::Usage, "--fit-tf " + a.fit + " under mpirun (expected none: a brick-parallel render's "
+                                  "ranks each hold one brick; fit once with dvrdiff render, dvrdiff spec show, "
+                                  "and render the fitted spec)");
+  if (a.repeat != 1)
+    throw Error(ErrorKind::Usage, "--repeat " + std::to_string(a.repeat) + " under mpirun (expected 1)");
+  RenderOptions options;
+  options.threads = a.threads;
+  options.simd_lanes = a.simd_lanes;
+  options.records = !a.records.empty();
+  options.records_alpha = a.records_alpha;
+  options.max_record_bytes = record_limit;
+  workflow::BrickRun run;
+  std::optional<Frame> frame;
+  try {
+    frame = workflow::render_over_ranks(ranks, spec, options, &run, a.brick_termination == "across");
+  } catch (const RecordLimitError& e) {
+    throw record_limit_error(e, a.source + " with --records " + a.records, record_limit, "--records-alpha");
+  }
+  if (!frame) return 0;  // not rank 0: the share is sent
+  write_outputs(a, spec, *frame);
+  if (a.stats) {
+    Json j = frame->stats.to_json();
+    const Json distribution = run.to_json();
+    for (const auto& [key, value] : distribution.items()) j[key] = value;
+    std::cout << j.dump() << "\n";
+  }
+  return 0;
+}
 
 int run_render(const RenderArgs& a) {
   check_output_extension("-o", a.output, ".exr",
@@ -60,6 +113,8 @@ int run_render(const RenderArgs& a) {
     throw Error(ErrorKind::Usage, "--records-alpha " + std::to_string(a.records_alpha) +
                                       " (expected an opacity in (0, 1])");
   const std::uint64_t record_limit = parse_record_limit(a.max_memory);
+  workflow::Transport* ranks = distributed_transport();
+  if (ranks && ranks->size() > 1) return run_render_bricks(a, spec, record_limit, *ranks);
   const Volume volume = data::make_volume(spec.scene.volume);
   fit_and_advise(spec, volume, a.fit, "dvrdiff render");
   RenderOptions options;
@@ -82,21 +137,8 @@ int run_render(const RenderArgs& a) {
   } catch (const RecordLimitError& e) {
     throw record_limit_error(e, a.source + " with --records " + a.records, record_limit, "--records-alpha");
   }
-  const std::string json = dump_spec(spec);
   // The frame is made: the folders the outputs go to may be created now.
-  for (const std::string* path : {&a.output, &a.png, &a.records})
-    if (!path->empty()) make_parent_folders(*path);
-  AtomicFileSet outputs;  // all of -o, --png, --records, or none
-  outputs.add(a.output, [&](const fs::path& p) { io::write_exr(frame.image, p, json); });
-  if (!a.png.empty()) {
-    const auto& bg = spec.scene.background;
-    outputs.add(a.png, [&](const fs::path& p) {
-      io::write_png(frame.image, {float(bg[0]), float(bg[1]), float(bg[2])}, p, json);
-    });
-  }
-  if (frame.records)
-    outputs.add(a.records, [&](const fs::path& p) { io::write_deep_exr(*frame.records, p, json); });
-  outputs.commit();
+  write_outputs(a, spec, frame);
   if (a.stats) {
     Json j = frame.stats.to_json();
     if (a.repeat > 1) j["repeat_render_ms"] = frame_ms;
@@ -113,7 +155,8 @@ void add_render_command(CLI::App& app, Command& chosen) {
   set_examples(r, {
                "dvrdiff render levoy -o levoy.exr --png levoy.png",
                "dvrdiff render splatting --set scene.volume.file=head.nrrd --records records.exr --stats -o splat.exr",
-               "dvrdiff render levoy --set scene.volume.file=brainsmall.den --fit-tf percentiles -o head.exr"});
+               "dvrdiff render levoy --set scene.volume.file=brainsmall.den --fit-tf percentiles -o head.exr",
+               "mpirun -n 4 dvrdiff render levoy --set scene.volume.file=big.nrrd --stats -o big.exr"});
   r->add_option("spec", a->source, "a preset name or a spec file")->required();
   r->add_option("--set", a->sets, "override an item: path.to.key=value (repeatable)");
   r->add_option("-o,--output", a->output, "output image (OpenEXR, float RGBA)")->required();
@@ -133,6 +176,12 @@ void add_render_command(CLI::App& app, Command& chosen) {
       ->default_val(0)
       ->check(CLI::IsMember({0, 1, 2, 4}));
   r->add_flag("--stats", a->stats, "print the frame stats as one JSON object on stdout");
+  r->add_option("--brick-termination", a->brick_termination,
+                "under mpirun (a brick-parallel render): independent: every rank renders its brick at once, "
+                "stopping rays on its own opacity; across: ranks render in visibility order, each from the "
+                "composite of those in front, so rays stop where one process stops them (exact, sequential)")
+      ->default_val("independent")
+      ->check(CLI::IsMember({"independent", "across"}));
   r->add_option("--repeat", a->repeat,
                 "render N frames in one process, reusing what the first built; keep the last "
                 "(--stats adds each frame's render_ms as repeat_render_ms)")
@@ -140,6 +189,7 @@ void add_render_command(CLI::App& app, Command& chosen) {
       ->check(CLI::Range(1, 100000));
   r->callback([a, &chosen] {
     chosen.name = "render";
+    chosen.distributable = true;  // brick-parallel under mpirun
     chosen.run = [a] { return run_render(*a); };
   });
 

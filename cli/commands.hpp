@@ -15,7 +15,7 @@ namespace dvrdiff::cli {
 struct Command {
   std::string name;          // for the "dvrdiff NAME: " prefix of messages
   std::function<int()> run;  // returns the exit code
-  bool distributable = false;  // runs over the ranks of an MPI job (study run)
+  bool distributable = false;  // runs over the ranks of an MPI job (render, study run, study accuracy)
 };
 
 void add_data_command(CLI::App& app, Command& chosen);

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
     const std::string alone = ": each process would run the whole command and write the same outputs (expected one "
                               "process: run it without mpirun or srun, or with -n 1)";
     if (!chosen.distributable) {  // refused before MPI is started, by every process
-      std::cerr << prefix << started << chosen.name << " does not run distributed (study run and study accuracy do, "
+      std::cerr << prefix << started << chosen.name << " does not run distributed (render, study run and study accuracy do, "
                 << "in a build with MPI)" << alone << "\n";
       return static_cast<int>(ExitCode::UsageOrSpec);
     }

@@ -18,5 +18,5 @@ add_custom_command(OUTPUT ${DVRDIFF_ACCURACY_STUDIES_CPP}
   COMMENT "Embedding the accuracy studies of studies/accuracy/" VERBATIM)
 dvrdiff_module(workflow
   SOURCES compare.cpp study.cpp distribute.cpp accuracy.cpp study_file.cpp data_fit.cpp memory_limit.cpp
-          output_names.cpp progress.cpp ${DVRDIFF_STUDIES_CPP} ${DVRDIFF_ACCURACY_STUDIES_CPP}
+          output_names.cpp progress.cpp bricks.cpp ${DVRDIFF_STUDIES_CPP} ${DVRDIFF_ACCURACY_STUDIES_CPP}
   DEPS dvrdiff::explain dvrdiff::metrics dvrdiff::render dvrdiff::io dvrdiff::data dvrdiff::pipeline TBB::tbb)

@@ -202,23 +202,23 @@ TEST_F(Cli, RenderWritesImagePngAndRecords) {
   EXPECT_NE(info.out.find("\"preset\": \"levoy\""), std::string::npos) << info.out;
 }
 
-// Started by mpirun or srun as one of several processes, a build without MPI support refuses
-// to run N copies of the same command (exit 2, naming the variable); one process runs.
+// Started by mpirun or srun as one of several processes, a command that does not run
+// distributed refuses to run N copies of itself (exit 2, naming the variable); one process
+// runs. (render, study run and study accuracy do run distributed: tests/mpi.)
 TEST_F(Cli, SeveralProcessesOfAParallelLaunchAreRefused) {
-  const std::string render = " " + std::string(DVRDIFF_CLI_PATH) +
-                             " render levoy --set image.width=8 --set image.height=8 -o " + path("p.exr") + " 2>&1";
+  const std::string plan = " " + std::string(DVRDIFF_CLI_PATH) + " plan levoy 2>&1";
   for (const char* variable : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "SLURM_STEP_NUM_TASKS"}) {
-    const Result r = dvrdiff::test::run_command(std::string("env ") + variable + "=4" + render);
+    const Result r = dvrdiff::test::run_command(std::string("env ") + variable + "=4" + plan);
     EXPECT_EQ(r.code, 2) << variable << ": " << r.out;
     EXPECT_NE(r.out.find(std::string("started as one of 4 processes (") + variable +
-                         "=4), but render does not run distributed (study run and study accuracy do, in a build with MPI)"),
+                         "=4), but plan does not run distributed (render, study run and study accuracy do, in a "
+                         "build with MPI)"),
               std::string::npos)
         << r.out;
-    EXPECT_FALSE(fs::exists(path("p.exr"))) << variable;
   }
-  const Result one = dvrdiff::test::run_command("env OMPI_COMM_WORLD_SIZE=1 PMI_SIZE=1" + render);
+  const Result one = dvrdiff::test::run_command("env OMPI_COMM_WORLD_SIZE=1 PMI_SIZE=1" + plan);
   EXPECT_EQ(one.code, 0) << one.out;
-  EXPECT_TRUE(fs::exists(path("p.exr")));
+  EXPECT_NE(one.out.find("engine: raycast"), std::string::npos) << one.out;
 }
 
 TEST_F(Cli, RenderSplatting) {

@@ -1,0 +1,101 @@
+#!/usr/bin/env bash
+# A brick-parallel render over MPI ranks gives the render of the whole volume: the image
+# within 1e-6 per channel and the same number of sample records, for a NRRD file read by
+# byte ranges (each rank reads only its brick, which --stats shows) and for VolPack's MRI
+# head read whole and cut (when Debian's example is installed). Then a rank that cannot read
+# its brick ends the whole job, naming the file, and no output is left.
+# Usage: render_ranks.sh DVRDIFF MPIEXEC PYTHON RANKS...
+set -euo pipefail
+dvrdiff=$1 mpiexec=$2 python=$3
+shift 3
+work=$(mktemp -d "${TMPDIR:-/tmp}/dvrdiff-mpi-render-XXXXXX")
+trap 'rm -rf "$work"' EXIT
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+cd "$work"
+"$dvrdiff" data marschner-lobb --n 48 -o ml.nrrd > /dev/null
+
+# check NAME SINGLE.exr RANKS.exr SINGLE-records.exr RANKS-records.exr STATS.json N [BOUND]
+check() {
+  "$dvrdiff" compare "$2" "$3" --format json > cmp.json
+  "$python" - "$1" cmp.json "$6" "$7" "${8:-1e-6}" <<'EOF'
+import json, sys
+name, cmp_file, stats_file, n = sys.argv[1], sys.argv[2], sys.argv[3], int(sys.argv[4])
+bound = float(sys.argv[5])
+cmp = json.load(open(cmp_file))
+# The largest per-channel difference (0-1 scale).
+channels = cmp["pairs"][0]["image"]["channels"]
+worst = max(channels[c]["max_abs"] for c in "RGBA")
+if worst > bound:
+    sys.exit(f"{name} over {n} ranks: images differ by {worst} (expected <= {bound})")
+stats = json.load(open(stats_file))
+if stats["ranks"] != n or len(stats["bricks"]) != n:
+    sys.exit(f"{name}: --stats says {stats['ranks']} ranks, {len(stats['bricks'])} bricks (expected {n})")
+if sorted(stats["visibility_order"]) != list(range(n)):
+    sys.exit(f"{name}: visibility order {stats['visibility_order']}")
+print(f"{name} over {n} ranks: largest difference {worst}")
+EOF
+  a=$("$dvrdiff" info "$4" | grep -o "^samples: [0-9]* total" | head -1)
+  b=$("$dvrdiff" info "$5" | grep -o "^samples: [0-9]* total" | head -1)
+  if [ -z "$a" ] || [ "$a" != "$b" ]; then
+    echo "$1 over $7 ranks: records '$b' (expected '$a', as one process)" >&2
+    exit 1
+  fi
+}
+
+run_case() {  # NAME VOLUME-SETTINGS...
+  local name=$1
+  shift
+  "$dvrdiff" render levoy --set image.width=64 --set image.height=64 --set "view.eye=[1.9,1.2,2.3]" \
+    --set "reconstruction.sampling.pattern=CF" "$@" -o single.exr --records single-rec.exr > /dev/null
+  for n in "${ranks[@]}"; do
+    "$mpiexec" -n "$n" "$dvrdiff" render levoy --set image.width=64 --set image.height=64 \
+      --set "view.eye=[1.9,1.2,2.3]" --set "reconstruction.sampling.pattern=CF" "$@" \
+      -o "r$n.exr" --records "r$n-rec.exr" --stats > "stats$n.json"
+    check "$name" single.exr "r$n.exr" single-rec.exr "r$n-rec.exr" "stats$n.json" "$n"
+  done
+}
+ranks=("$@")
+
+run_case "Marschner-Lobb NRRD" --set scene.volume.file=ml.nrrd \
+  --set "classification.opacity=[[0,0],[0.45,0],[1,0.5]]" --set "classification.surface.type=none"
+# Read by byte ranges: every rank read less than the whole file's samples.
+"$python" - "stats${ranks[-1]}.json" <<'EOF'
+import json, sys
+s = json.load(open(sys.argv[1]))
+whole = 48 ** 3 * 4
+for b in s["bricks"]:
+    if b["whole_file"] or not 0 < b["bytes_read"] < whole:
+        sys.exit(f"rank {b['rank']} read {b['bytes_read']} bytes, whole_file {b['whole_file']} (expected a part of {whole})")
+EOF
+
+head=/usr/share/doc/libvolpack1-dev/examples/brainsmall.den
+if [ -f "$head" ]; then
+  run_case "brainsmall.den" --set "scene.volume.file=$head" \
+    --set "classification.opacity=[[0,0],[40,0],[100,0.05],[255,0.2]]" --set "classification.surface.type=none"
+else
+  echo "skipped the MRI head: $head is not installed (Debian's libvolpack1-dev)"
+fi
+
+# Early termination across bricks: the ranks chained front to back stop every ray where one
+# process stops it, so the image is the same bits (max difference 0) and the records too.
+term=(--set "scene.volume.file=ml.nrrd" --set "classification.opacity=[[0,0],[0.45,0],[1,1]]"
+      --set "classification.surface.type=none" --set "reconstruction.termination=0.9")
+"$dvrdiff" render levoy --set image.width=64 --set image.height=64 "${term[@]}" -o single.exr \
+  --records single-rec.exr --stats > single.json
+"$python" -c 'import json,sys; s=json.load(open("single.json")); sys.exit(0 if s["early_terminations"] > 100 else "too few rays terminate early")'
+for n in "${ranks[@]}"; do
+  "$mpiexec" -n "$n" "$dvrdiff" render levoy --set image.width=64 --set image.height=64 "${term[@]}" \
+    --brick-termination across -o "t$n.exr" --records "t$n-rec.exr" --stats > "tstats$n.json"
+  check "early termination across bricks" single.exr "t$n.exr" single-rec.exr "t$n-rec.exr" "tstats$n.json" "$n" 0
+done
+
+# A rank that cannot read its brick ends the job: a file too short for its header's dims
+# fails on the ranks whose bricks lie past its end, naming the file; nothing is written.
+head -c 300000 ml.nrrd > short.nrrd
+if "$mpiexec" -n 4 "$dvrdiff" render levoy --set scene.volume.file=short.nrrd -o bad.exr > bad.log 2>&1; then
+  echo "a render over a truncated file succeeded" >&2
+  exit 1
+fi
+grep -q "short.nrrd" bad.log || { echo "the error does not name the file:" >&2; cat bad.log >&2; exit 1; }
+[ ! -e bad.exr ] || { echo "a failed render left bad.exr" >&2; exit 1; }
+echo "ok"

@@ -1,0 +1,52 @@
+// Brick-parallel rendering over the ranks of a distributed run (docs/scale-out.md): rank r
+// reads brick r of the spec's volume (its grid points and ghost layers only, where the file
+// allows: render/bricks.hpp, data::read_volume with a ReadBox), renders its share of every
+// ray, and sends the share to rank 0, which composites the shares in visibility order. The
+// frame equals the render of the whole volume within 1e-6 per channel, with the same
+// records (tests/render/bricks_test.cpp, tests/mpi/render_ranks.sh).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "base/json_reader.hpp"
+#include "model/frame.hpp"
+#include "render/bricks.hpp"
+#include "specs/spec.hpp"
+#include "workflow/distribute.hpp"
+
+namespace dvrdiff::workflow {
+
+// Who rendered what, for `render --stats` (rank 0's account).
+struct BrickRun {
+  struct Part {
+    int rank = 0;
+    bricks::Brick brick;
+    std::uint64_t bytes_read = 0;  // sample bytes read from the file (0 for a generated volume)
+    bool whole_file = false;       // the file was read whole and cut (compressed or not raw/NRRD)
+    double read_ms = 0, render_ms = 0;
+    std::uint64_t share_bytes = 0;  // the share as sent to rank 0
+  };
+  int ranks = 1;
+  std::vector<Part> parts;   // by rank
+  std::vector<int> order;    // the ranks front to back
+  double composite_ms = 0;   // rank 0: waiting for the shares and compositing them
+  bool chained = false;      // early termination across bricks (render_over_ranks)
+  Json to_json() const;
+};
+
+// Renders spec's volume over the ranks of `transport`, one brick per rank. Every rank
+// returns once its share is sent; rank 0 returns the composited frame (others: nullopt) and
+// fills `run`. Throws what reading or rendering a brick throws (an Input error naming the
+// file, a Spec error for what a brick cannot render: another engine, MIP, supersampling), and
+// a Usage error for more ranks than the grid has cells to cut.
+// Chained (`chained`: early termination across bricks), the ranks render one after the
+// other in visibility order, each starting from the composite the rank in front sends it
+// (an image: 16 bytes per pixel), so that every ray stops where the whole render stops and
+// the frame is the whole render's bit for bit; the ranks behind skip what those in front
+// saturated, but the chain is sequential.
+std::optional<Frame> render_over_ranks(Transport& transport, const Spec& spec, const RenderOptions& options,
+                                       BrickRun* run = nullptr, bool chained = false);
+
+}  // namespace dvrdiff::workflow

@@ -169,10 +169,11 @@ std::string pack_share(const Frame& share) {
 Frame unpack_share(std::string_view in, int width, int height) {
   Frame f;
   const auto w = take<std::uint32_t>(in), h = take<std::uint32_t>(in);
-  if (int(w) != width || int(h) != height)
+  const bool with_image = !(w == 0 && h == 0);  // without: a share sent band by band
+  if (with_image && (int(w) != width || int(h) != height))
     throw Error(ErrorKind::Internal, "a brick's share: a " + std::to_string(w) + "x" + std::to_string(h) +
                                          " image (expected " + std::to_string(width) + "x" + std::to_string(height) + ")");
-  f.image = Image(width, height);
+  if (with_image) f.image = Image(width, height);
   const std::size_t image_bytes = f.image.pixel_count() * sizeof(Rgba);
   if (in.size() < image_bytes) throw Error(ErrorKind::Internal, "a brick's share: truncated image");
   std::memcpy(f.image.pixels().data(), in.data(), image_bytes);
@@ -187,7 +188,7 @@ Frame unpack_share(std::string_view in, int width, int height) {
   f.stats.kernel = std::string(in.substr(0, kernel_size));
   in.remove_prefix(kernel_size);
   if (take<std::uint8_t>(in)) {
-    std::vector<std::uint32_t> counts(f.image.pixel_count());
+    std::vector<std::uint32_t> counts(std::size_t(width) * std::size_t(height));
     for (auto& c : counts) c = take<std::uint32_t>(in);
     const auto total = take<std::uint64_t>(in);
     if (in.size() != total * sizeof(SampleRecord)) throw Error(ErrorKind::Internal, "a brick's share: truncated records");
@@ -200,73 +201,110 @@ Frame unpack_share(std::string_view in, int width, int height) {
   return f;
 }
 
+FrameStats combine_stats(const std::vector<Frame>& shares) {
+  if (shares.empty()) throw Error(ErrorKind::Internal, "bricks::combine_stats: no shares");
+  FrameStats out = shares.front().stats;
+  for (std::size_t i = 1; i < shares.size(); ++i) {
+    const FrameStats& s = shares[i].stats;
+    out.add_counters(s);
+    out.voxels_classified += s.voxels_classified;
+    out.macrocells += s.macrocells;
+    out.macrocells_empty += s.macrocells_empty;
+    out.render_ms = std::max(out.render_ms, s.render_ms);
+    out.setup_ms = std::max(out.setup_ms, s.setup_ms);
+    out.embree_ms = std::max(out.embree_ms, s.embree_ms);
+  }
+  out.rays = shares.front().stats.rays;
+  out.rays_hit = shares.front().stats.rays_hit;
+  return out;
+}
+
+namespace {
+
+// The compositing of one pixel over the shares, front to back: over (emission adds colour),
+// and nothing from behind a share where the pixel's opacity reached the termination
+// threshold. step() returns false once the pixel takes nothing more.
+struct PixelOver {
+  double termination = INFINITY;
+  bool emission = false;
+  double r = 0, g = 0, b = 0, a = 0;
+  bool step(const Rgba& c) noexcept {
+    if (a >= termination) return false;  // the ray stopped in front of this share
+    const double k = emission ? 1.0 : 1.0 - a;
+    r += k * double(c.r);
+    g += k * double(c.g);
+    b += k * double(c.b);
+    a += (1.0 - a) * double(c.a);
+    return true;
+  }
+};
+
+PixelOver pixel_over(const Spec& spec, const RenderOptions& options) {
+  const Plan plan = make_plan(spec, options, GridKind::Regular);
+  PixelOver o;
+  o.termination = plan.early_termination ? plan.termination : INFINITY;
+  o.emission = spec.optical_model == OpticalModel::Emission;
+  return o;
+}
+
+}  // namespace
+
+void composite_pixels(const Spec& spec, const RenderOptions& options, const std::vector<const Rgba*>& shares,
+                      std::size_t count, Rgba* out) {
+  const PixelOver rule = pixel_over(spec, options);
+  for (std::size_t p = 0; p < count; ++p) {
+    PixelOver px = rule;
+    for (const Rgba* s : shares)
+      if (!px.step(s[p])) break;
+    out[p] = {float(px.r), float(px.g), float(px.b), float(px.a)};
+  }
+}
+
 Frame composite(const Spec& spec, std::vector<Frame> shares, const RenderOptions& options, bool chained) {
   if (shares.empty()) throw Error(ErrorKind::Internal, "bricks::composite: no shares");
   const int w = spec.image.width, h = spec.image.height;
-  const Plan plan = make_plan(spec, options, GridKind::Regular);
-  const double termination = plan.early_termination ? plan.termination : INFINITY;
-  const bool emission = spec.optical_model == OpticalModel::Emission;
+  const std::size_t pixels = std::size_t(w) * std::size_t(h);
   Frame out;
-  out.image = Image(w, h);
-  out.stats = shares.front().stats;
-  for (std::size_t i = 1; i < shares.size(); ++i) {
-    out.stats.add_counters(shares[i].stats);
-    out.stats.voxels_classified += shares[i].stats.voxels_classified;
-    out.stats.macrocells += shares[i].stats.macrocells;
-    out.stats.macrocells_empty += shares[i].stats.macrocells_empty;
-    out.stats.render_ms = std::max(out.stats.render_ms, shares[i].stats.render_ms);
-    out.stats.setup_ms = std::max(out.stats.setup_ms, shares[i].stats.setup_ms);
-    out.stats.embree_ms = std::max(out.stats.embree_ms, shares[i].stats.embree_ms);
-  }
-  out.stats.rays = shares.front().stats.rays;
-  out.stats.rays_hit = shares.front().stats.rays_hit;
-  const bool records = shares.front().records.has_value();
-  std::vector<std::uint32_t> counts;
-  std::vector<SampleRecord> kept;
-  if (records) counts.assign(std::size_t(w) * std::size_t(h), 0);
+  out.stats = combine_stats(shares);
   if (chained) {  // composited along the chain: the last share holds the image
     out.image = shares.back().image;
-    for (std::size_t p = 0; records && p < counts.size(); ++p)
-      for (const Frame& s : shares) {
-        const auto list = s.records->pixel(p);
+  } else {
+    out.image = Image(w, h);
+    std::vector<const Rgba*> images;
+    for (const Frame& s : shares) images.push_back(s.image.pixels().data());
+    composite_pixels(spec, options, images, pixels, out.image.pixels().data());
+  }
+  if (!shares.front().records) return out;
+  // Records: concatenated in order; unchained, their accumulated opacity counted over the
+  // shares in front, those past records_alpha left out, none behind where the pixel stopped.
+  std::vector<std::uint32_t> counts(pixels, 0);
+  std::vector<SampleRecord> kept;
+  const PixelOver rule = pixel_over(spec, options);
+  for (std::size_t p = 0; p < pixels; ++p) {
+    PixelOver px = rule;
+    for (const Frame& s : shares) {
+      const auto list = s.records->pixel(p);
+      if (chained) {
         kept.insert(kept.end(), list.begin(), list.end());
         counts[p] += std::uint32_t(list.size());
+        continue;
       }
-    if (records) {
-      out.stats.records = kept.size();
-      out.records = SampleRecords::from_counts(w, h, counts, std::move(kept));
-    }
-    return out;
-  }
-  for (std::size_t p = 0; p < std::size_t(w) * std::size_t(h); ++p) {
-    double r = 0, g = 0, b = 0, a = 0;
-    for (const Frame& s : shares) {
-      if (a >= termination) break;  // the ray stopped in front of this share
-      const double front = a;
-      if (records) {
-        double before = 0;  // the share's own opacity before each record
-        for (SampleRecord rec : s.records->pixel(p)) {
-          const double global_before = front + (1.0 - front) * before;
-          before = double(rec.accumulated_alpha);
-          if (!(global_before < options.records_alpha)) break;
-          rec.accumulated_alpha = float(front + (1.0 - front) * before);
-          kept.push_back(rec);
-          ++counts[p];
-        }
+      if (px.a >= px.termination) break;
+      const double front = px.a;
+      double before = 0;  // the share's own opacity before each record
+      for (SampleRecord rec : list) {
+        const double global_before = front + (1.0 - front) * before;
+        before = double(rec.accumulated_alpha);
+        if (!(global_before < options.records_alpha)) break;
+        rec.accumulated_alpha = float(front + (1.0 - front) * before);
+        kept.push_back(rec);
+        ++counts[p];
       }
-      const Rgba& c = s.image.pixels()[p];
-      const double k = emission ? 1.0 : 1.0 - a;
-      r += k * double(c.r);
-      g += k * double(c.g);
-      b += k * double(c.b);
-      a += (1.0 - a) * double(c.a);
+      px.step(s.image.pixels()[p]);
     }
-    out.image.pixels()[p] = {float(r), float(g), float(b), float(a)};
   }
-  if (records) {
-    out.stats.records = kept.size();
-    out.records = SampleRecords::from_counts(w, h, counts, std::move(kept));
-  }
+  out.stats.records = kept.size();
+  out.records = SampleRecords::from_counts(w, h, counts, std::move(kept));
   return out;
 }
 

@@ -74,7 +74,8 @@ Frame render_share(const Spec& spec, const Volume& brick_volume, const Brick& br
                    ValueRange range, const RenderOptions& options, const Image* front = nullptr);
 
 // A share as bytes (image, records when kept, counters) and back; unpack throws an Internal
-// error for bytes that are not a share of a width x height image.
+// error for bytes that are not a share of a width x height image. A share whose image is
+// 0 x 0 (its image sent apart, band by band) comes back so.
 std::string pack_share(const Frame& share);
 Frame unpack_share(std::string_view bytes, int width, int height);
 
@@ -87,6 +88,13 @@ Frame unpack_share(std::string_view bytes, int width, int height);
 // the frame's image is the last one's, the records are concatenated as they are.
 Frame composite(const Spec& spec, std::vector<Frame> shares_front_to_back, const RenderOptions& options,
                 bool chained = false);
+// The image part of composite(): `count` pixels of each share (front to back) into `out`.
+// A band of the image composites alone, the same bits as in the whole image (a distributed
+// render composites each band on its own rank).
+void composite_pixels(const Spec& spec, const RenderOptions& options, const std::vector<const Rgba*>& shares,
+                      std::size_t count, Rgba* out);
+// The shares' counters added up (rays and rays_hit: the first share's; times: the longest).
+FrameStats combine_stats(const std::vector<Frame>& shares);
 
 // Splits `whole` into `count` bricks and renders them one after the other in this process,
 // then composites them: the render a distributed run of `count` ranks gives (chained: each

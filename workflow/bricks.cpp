@@ -20,7 +20,44 @@ double ms_since(Clock::time_point t) {
 
 // The messages of a brick-parallel render: each rank's value range to rank 0, the whole
 // range back, then each rank's share (its account and the share's bytes).
-enum Tag : int { kRange = 21, kWholeRange = 22, kShare = 23, kFront = 24 };
+enum Tag : int { kRange = 21, kWholeRange = 22, kShare = 23, kFront = 24, kBand = 25 };
+
+// The messages of one rank, taken by tag (and sender): those that arrive before they are
+// wanted wait here. Receiving whatever arrives while waiting also lets any rank blocked in a
+// send to this one go on.
+class Inbox {
+ public:
+  explicit Inbox(Transport& t) : t_(t) {}
+  // The next message with `tag` from `from` (-1: any rank; `sender` says which).
+  std::string take(int tag, int from = -1, int* sender = nullptr) {
+    for (auto it = held_.begin(); it != held_.end(); ++it)
+      if (it->tag == tag && (from < 0 || it->from == from)) {
+        if (sender) *sender = it->from;
+        std::string bytes = std::move(it->bytes);
+        held_.erase(it);
+        return bytes;
+      }
+    while (true) {
+      Held m;
+      m.bytes = t_.receive(m.from, m.tag);
+      if (m.tag < kRange || m.tag > kBand)
+        throw Error(ErrorKind::Internal, "brick-parallel render: unexpected message " + std::to_string(m.tag));
+      if (m.tag == tag && (from < 0 || m.from == from)) {
+        if (sender) *sender = m.from;
+        return std::move(m.bytes);
+      }
+      held_.push_back(std::move(m));
+    }
+  }
+
+ private:
+  struct Held {
+    int from = 0, tag = 0;
+    std::string bytes;
+  };
+  Transport& t_;
+  std::vector<Held> held_;
+};
 
 std::string range_bytes(ValueRange r) {
   std::string out(2 * sizeof(float), '\0');
@@ -76,6 +113,7 @@ Json BrickRun::to_json() const {
   j["visibility_order"] = order;
   j["composite_ms"] = composite_ms;
   j["brick_termination"] = chained ? "across" : "independent";
+  j["compositing"] = by_bands ? "bands" : "rank 0";
   return j;
 }
 
@@ -128,47 +166,31 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
   mine.read_ms = ms_since(start);
 
   // Every brick shades with the whole volume's value range.
+  Inbox inbox(t);
   ValueRange range = volume.range();
   if (rank != 0) {
     t.send(0, kRange, range_bytes(range));
-    int from = 0, tag = 0;
-    const std::string reply = t.receive(from, tag);
-    if (tag != kWholeRange) throw Error(ErrorKind::Internal, "brick-parallel render: unexpected message " + std::to_string(tag));
-    range = range_of(reply);
+    range = range_of(inbox.take(kWholeRange, 0));
   } else {
     for (int i = 1; i < size; ++i) {
-      int from = 0, tag = 0;
-      const std::string message = t.receive(from, tag);
-      if (tag != kRange) throw Error(ErrorKind::Internal, "brick-parallel render: unexpected message " + std::to_string(tag));
-      const ValueRange r = range_of(message);
+      const ValueRange r = range_of(inbox.take(kRange));
       range.min = std::min(range.min, r.min);
       range.max = std::max(range.max, r.max);
     }
     for (int i = 1; i < size; ++i) t.send(i, kWholeRange, range_bytes(range));
   }
 
-  // Chained, a rank waits for the composite of the ranks in front (rank 0 keeps the shares
-  // that arrive meanwhile) and passes its own on.
+  // Chained, a rank waits for the composite of the ranks in front and passes its own on.
   const std::vector<int> order = bricks::visibility_order(split, spec, whole);
   const auto place = std::size_t(std::find(order.begin(), order.end(), rank) - order.begin());
-  std::vector<std::pair<int, std::string>> early_shares;
+  const int w = spec.image.width, h = spec.image.height;
+  const std::size_t image_bytes = std::size_t(w) * std::size_t(h) * sizeof(Rgba);
   Image front;
   if (chained && place > 0) {
-    while (true) {
-      int from = 0, tag = 0;
-      std::string message = t.receive(from, tag);
-      if (tag == kShare && rank == 0) {
-        early_shares.emplace_back(from, std::move(message));
-        continue;
-      }
-      if (tag != kFront || from != order[place - 1])
-        throw Error(ErrorKind::Internal, "brick-parallel render: unexpected message " + std::to_string(tag));
-      front = Image(spec.image.width, spec.image.height);
-      if (message.size() != front.pixel_count() * sizeof(Rgba))
-        throw Error(ErrorKind::Internal, "brick-parallel render: a front image of the wrong size");
-      std::memcpy(front.pixels().data(), message.data(), message.size());
-      break;
-    }
+    const std::string message = inbox.take(kFront, order[place - 1]);
+    if (message.size() != image_bytes) throw Error(ErrorKind::Internal, "brick-parallel render: a bad front image");
+    front = Image(w, h);
+    std::memcpy(front.pixels().data(), message.data(), message.size());
   }
   start = Clock::now();
   Frame share = bricks::render_share(spec, volume, brick, whole, range, options,
@@ -177,47 +199,97 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
   volume = Volume();  // the brick is no longer needed
   if (chained && place + 1 < order.size())
     t.send(order[place + 1], kFront,
-           std::string_view(reinterpret_cast<const char*>(share.image.pixels().data()),
-                            share.image.pixel_count() * sizeof(Rgba)));
+           std::string_view(reinterpret_cast<const char*>(share.image.pixels().data()), image_bytes));
+
+  // Records (rank 0 writes them all) and the chain's last image go to rank 0 whole; otherwise
+  // the image is composited band by band, rank b compositing the rows of band b from every
+  // rank's share (pairwise exchanges: 16 bytes per pixel in and out of each rank), and
+  // only the composited bands go to rank 0.
+  const bool by_bands = !chained && !share.records && size > 1;
+  auto band = [&](int b) {
+    const int y0 = int(std::int64_t(h) * b / size), y1 = int(std::int64_t(h) * (b + 1) / size);
+    return std::pair<std::size_t, std::size_t>{std::size_t(y0) * std::size_t(w), std::size_t(y1 - y0) * std::size_t(w)};
+  };
+  std::string my_band;
+  if (by_bands) {
+    const auto band_bytes = [&](int b) {
+      const auto [first, count] = band(b);
+      return std::string_view(reinterpret_cast<const char*>(share.image.pixels().data() + first), count * sizeof(Rgba));
+    };
+    // The bands of my rows from every rank, by rank; the exchanges pair ranks by XOR, the
+    // lower rank of a pair sending first, so that blocking sends never wait on each other.
+    std::vector<std::string> pieces(static_cast<std::size_t>(size));
+    pieces[std::size_t(rank)] = std::string(band_bytes(rank));
+    int rounds = 1;
+    while (rounds < size) rounds *= 2;
+    for (int j = 1; j < rounds; ++j) {
+      const int partner = rank ^ j;
+      if (partner >= size) continue;
+      if (rank < partner) {
+        t.send(partner, kBand, band_bytes(partner));
+        pieces[std::size_t(partner)] = inbox.take(kBand, partner);
+      } else {
+        pieces[std::size_t(partner)] = inbox.take(kBand, partner);
+        t.send(partner, kBand, band_bytes(partner));
+      }
+    }
+    const auto [first, count] = band(rank);
+    std::vector<const Rgba*> in_order;
+    for (int i : order) {
+      if (pieces[std::size_t(i)].size() != count * sizeof(Rgba))
+        throw Error(ErrorKind::Internal, "brick-parallel render: a band of the wrong size");
+      in_order.push_back(reinterpret_cast<const Rgba*>(pieces[std::size_t(i)].data()));
+    }
+    std::vector<Rgba> composited(count);
+    bricks::composite_pixels(spec, options, in_order, count, composited.data());
+    my_band.assign(reinterpret_cast<const char*>(composited.data()), count * sizeof(Rgba));
+    share.image = Image();  // sent band by band
+  }
   if (rank != 0) {
-    t.send(0, kShare, pack_fields({account_text(mine), bricks::pack_share(share)}));
+    t.send(0, kShare, pack_fields({account_text(mine), bricks::pack_share(share), my_band}));
     return std::nullopt;
   }
 
   start = Clock::now();
   std::vector<Frame> shares(static_cast<std::size_t>(size));
   std::vector<BrickRun::Part> parts(static_cast<std::size_t>(size));
+  std::vector<std::string> bands(static_cast<std::size_t>(size));
   parts[0] = mine;
   shares[0] = std::move(share);
+  bands[0] = std::move(my_band);
   for (int i = 1; i < size; ++i) {
-    int from = 0, tag = 0;
-    std::string message;
-    if (!early_shares.empty()) {
-      from = early_shares.back().first;
-      tag = kShare;
-      message = std::move(early_shares.back().second);
-      early_shares.pop_back();
-    } else {
-      message = t.receive(from, tag);
-    }
-    if (tag != kShare || from < 1 || from >= size)
-      throw Error(ErrorKind::Internal, "brick-parallel render: unexpected message " + std::to_string(tag));
+    int from = -1;
+    const std::string message = inbox.take(kShare, -1, &from);
     const std::vector<std::string> fields = unpack_fields(message);
-    if (fields.size() != 2) throw Error(ErrorKind::Internal, "brick-parallel render: a bad share message");
+    if (fields.size() != 3 || from < 1 || from >= size)
+      throw Error(ErrorKind::Internal, "brick-parallel render: a bad share message");
     BrickRun::Part& p = parts[std::size_t(from)];
     p.rank = from;
     p.brick = split.bricks[std::size_t(from)];
     read_account(fields[0], p);
-    p.share_bytes = fields[1].size();
-    shares[std::size_t(from)] = bricks::unpack_share(fields[1], spec.image.width, spec.image.height);
+    p.share_bytes = fields[1].size() + fields[2].size();
+    shares[std::size_t(from)] = bricks::unpack_share(fields[1], w, h);
+    bands[std::size_t(from)] = fields[2];
   }
-  parts[0].share_bytes = 0;
   std::vector<Frame> in_order;
   for (int i : order) in_order.push_back(std::move(shares[std::size_t(i)]));
-  Frame frame = bricks::composite(spec, std::move(in_order), options, chained);
+  Frame frame;
+  if (by_bands) {
+    frame.stats = bricks::combine_stats(in_order);
+    frame.image = Image(w, h);
+    for (int b = 0; b < size; ++b) {
+      const auto [first, count] = band(b);
+      if (bands[std::size_t(b)].size() != count * sizeof(Rgba))
+        throw Error(ErrorKind::Internal, "brick-parallel render: a composited band of the wrong size");
+      std::memcpy(frame.image.pixels().data() + first, bands[std::size_t(b)].data(), count * sizeof(Rgba));
+    }
+  } else {
+    frame = bricks::composite(spec, std::move(in_order), options, chained);
+  }
   if (run) {
     run->ranks = size;
     run->chained = chained;
+    run->by_bands = by_bands;
     run->parts = std::move(parts);
     run->order = order;
     run->composite_ms = ms_since(start);

@@ -26,13 +26,14 @@ struct BrickRun {
     std::uint64_t bytes_read = 0;  // sample bytes read from the file (0 for a generated volume)
     bool whole_file = false;       // the file was read whole and cut (compressed or not raw/NRRD)
     double read_ms = 0, render_ms = 0;
-    std::uint64_t share_bytes = 0;  // the share as sent to rank 0
+    std::uint64_t share_bytes = 0;  // what the rank sent to rank 0 (its share, or its band)
   };
   int ranks = 1;
   std::vector<Part> parts;   // by rank
   std::vector<int> order;    // the ranks front to back
   double composite_ms = 0;   // rank 0: waiting for the shares and compositing them
   bool chained = false;      // early termination across bricks (render_over_ranks)
+  bool by_bands = false;     // the image composited band by band over the ranks
   Json to_json() const;
 };
 

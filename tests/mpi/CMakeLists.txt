@@ -17,7 +17,7 @@ if(DVRDIFF_WITH_MPI)
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1")
   add_test(NAME Mpi.RenderOverRanksGivesTheWholeRender
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/render_ranks.sh $<TARGET_FILE:dvrdiff> ${MPIEXEC_EXECUTABLE}
-                   /usr/bin/python3 2 4 8)
+                   /usr/bin/python3 2 3 4 8)
   set_tests_properties(Mpi.RenderOverRanksGivesTheWholeRender PROPERTIES LABELS e2e TIMEOUT 600
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:strict_string_checks=1")
 else()

@@ -52,6 +52,11 @@ run_case() {  # NAME VOLUME-SETTINGS...
       --set "view.eye=[1.9,1.2,2.3]" --set "reconstruction.sampling.pattern=CF" "$@" \
       -o "r$n.exr" --records "r$n-rec.exr" --stats > "stats$n.json"
     check "$name" single.exr "r$n.exr" single-rec.exr "r$n-rec.exr" "stats$n.json" "$n"
+    # Without records the image is composited band by band over the ranks: the same bits.
+    "$mpiexec" -n "$n" "$dvrdiff" render levoy --set image.width=64 --set image.height=64 \
+      --set "view.eye=[1.9,1.2,2.3]" --set "reconstruction.sampling.pattern=CF" "$@" -o "b$n.exr" --stats > "bstats$n.json"
+    grep -q '"compositing":"bands"' "bstats$n.json" || { echo "$name over $n ranks: not composited by bands" >&2; exit 1; }
+    check "$name, by bands" "r$n.exr" "b$n.exr" single-rec.exr single-rec.exr "bstats$n.json" "$n" 0
   done
 }
 ranks=("$@")

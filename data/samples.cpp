@@ -277,14 +277,25 @@ std::string read_raw_box(const DataSource& source, std::int64_t total, const Dim
                       std::to_string(found));
   const std::int64_t row = (hi[0] - lo[0]) * size;
   std::string bytes(static_cast<std::size_t>(row * (hi[1] - lo[1]) * (hi[2] - lo[2])), '\0');
+  // Rows that follow each other in the file (whole rows, or whole slices) are read at once.
+  std::int64_t run_start = -1, run_bytes = 0;
   std::size_t at = 0;
+  auto flush = [&] {
+    if (run_bytes == 0) return;
+    in.seekg(run_start);
+    in.read(bytes.data() + at, static_cast<std::streamsize>(run_bytes));
+    if (in.gcount() != run_bytes) throw_truncated(source.path, total, in.gcount());
+    at += std::size_t(run_bytes);
+    run_bytes = 0;
+  };
   for (std::int64_t k = lo[2]; k < hi[2]; ++k)
     for (std::int64_t j = lo[1]; j < hi[1]; ++j) {
-      in.seekg(offset + ((k * dims[1] + j) * dims[0] + lo[0]) * size);
-      in.read(bytes.data() + at, static_cast<std::streamsize>(row));
-      if (in.gcount() != row) throw_truncated(source.path, total, in.gcount());
-      at += std::size_t(row);
+      const std::int64_t where = offset + ((k * dims[1] + j) * dims[0] + lo[0]) * size;
+      if (run_bytes > 0 && where != run_start + run_bytes) flush();
+      if (run_bytes == 0) run_start = where;
+      run_bytes += row;
     }
+  flush();
   return bytes;
 }
 

@@ -238,17 +238,9 @@ class RayCaster {
   // them, so each position has exactly one owner.
   std::size_t keep_owned(const dvrdiff::Ray& ray, std::vector<double>& t) const {
     if (!window_) return point_mode_ ? t.size() : (t.empty() ? 0 : t.size() - 1);
-    const BrickWindow& w = *window_;
-    auto owned = [&](double x) {
-      for (int a = 0; a < 3; ++a) {
-        const double p = ray.origin[a] + x * ray.direction[a];
-        if (!(p >= w.lo[a] && p < w.hi[a])) return false;
-      }
-      return true;
-    };
     std::size_t first = t.size(), last = 0;
     for (std::size_t k = 0; k < t.size(); ++k)
-      if (owned(t[k])) {
+      if (owned(ray, t[k])) {
         if (first == t.size()) first = k;
         last = k;
       }
@@ -261,6 +253,14 @@ class RayCaster {
     t.erase(t.begin(), t.begin() + std::ptrdiff_t(first));
     const std::size_t run = last + 1 - first;
     return next || point_mode_ ? run : run - 1;
+  }
+  // Whether ray(t) lies in the brick's owned box (RenderOptions::brick; set).
+  bool owned(const dvrdiff::Ray& ray, double t) const noexcept {
+    for (int a = 0; a < 3; ++a) {
+      const double p = ray.origin[a] + t * ray.direction[a];
+      if (!(p >= window_->lo[a] && p < window_->hi[a])) return false;
+    }
+    return true;
   }
   template <class T, bool Quantize>
   void choose_typed();
@@ -549,8 +549,13 @@ RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record
 
   if constexpr (Lattice) {
     static_assert(!Rule::kSegments, "the lattice walk is the point mode's");
+    bool entered = false;  // a brick's share: the walk has reached the owned run
     stages::lattice_walk(start.lattice_start(), t_out, sampler_.nominal_step(), intervals, interval_count, skipping,
                          stats, [&](double t0, double t1) __attribute__((always_inline)) {
+                           if (window_) {  // only the owned run, which is one (keep_owned)
+                             if (!owned(ray, t0)) return !entered;
+                             entered = true;
+                           }
                            bool skippable;
                            const PointSample p = source.at(ray, t0, position(t0), stats, skippable);
                            ++samples;
@@ -744,8 +749,7 @@ template <class T, bool Quantize, class Source>
 void RayCaster::choose_rule(const Source& source, const char* source_name) {
   // The lattice walk: REG from the entry, whose positions are never closer than the
   // position list's merge tolerance (a billionth of a voxel).
-  const bool lattice =
-      !window_ && sampler_.random_access() && sampler_.nominal_step() > 1e-6 * sampler_.voxel_unit();
+  const bool lattice = sampler_.random_access() && sampler_.nominal_step() > 1e-6 * sampler_.voxel_unit();
   const std::string walk = lattice ? "lattice" : "list";
   if (point_mode_) {
     const double constant = rule_.integration == ColorIntegration::Constant ? rule_.constant : 1.0;
@@ -845,11 +849,10 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
                                        "and a pixel's mean of rays does not composite)");
     if (!options.records_until.empty())
       throw Error(ErrorKind::Usage, "records_until: set (expected none in a brick-parallel render)");
-    const Plan plan = make_plan(spec, options, volume.grid());
-    if (options.brick->front && (!plan.early_termination || spec.optical_model != OpticalModel::EmissionAbsorption))
-      throw Error(ErrorKind::Usage, "bricks chained front to back: expected front-to-back emission-absorption with "
-                                    "reconstruction.termination < 1 (without early termination every brick "
-                                    "renders at once and the shares composite to the same frame)");
+    if (options.brick->front && (spec.color_lighting.direction != CompositingDirection::FrontToBack ||
+                                 spec.optical_model != OpticalModel::EmissionAbsorption))
+      throw Error(ErrorKind::Spec, "color_lighting.direction: bricks chained front to back need front-to-back "
+                                   "emission-absorption (each ray continues from the bricks in front)");
     if (options.brick->front && (options.brick->front->width() != spec.image.width ||
                                  options.brick->front->height() != spec.image.height))
       throw Error(ErrorKind::Internal, "bricks chained front to back: the front image's size is not the spec's");

@@ -44,8 +44,10 @@ Split split(const Dims& dims, int count, int ghost) {
       out.bricks.push_back(b);
       return node;
     }
-    int axis = 0;
-    for (int a = 1; a < 3; ++a)
+    // The longest axis; on a tie the slower in memory, so that a brick's rows follow each
+    // other in the file (a cut on z gives slabs, read in one piece).
+    int axis = 2;
+    for (int a = 1; a >= 0; --a)
       if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
     const std::int64_t extent = hi[axis] - lo[axis];
     if (extent < 2)
@@ -308,7 +310,15 @@ Frame composite(const Spec& spec, std::vector<Frame> shares, const RenderOptions
   return out;
 }
 
+void check_independent(const Spec& spec) {
+  if (spec.color_lighting.opacity_precision == OpacityPrecision::Uint8)
+    throw Error(ErrorKind::Spec, "color_lighting.opacity_precision: uint8 with independent bricks (expected float32 "
+                                 "or float64: 8-bit opacity is rounded after every step of a ray, which depends on "
+                                 "every step before; chain the bricks, --brick-termination across, for it)");
+}
+
 Frame render_bricks(const Spec& spec, const Volume& whole, int count, const RenderOptions& options, bool chained) {
+  if (!chained) check_independent(spec);
   const Split s = split(whole.dims(), count, ghost_layers(spec));
   const GridGeometry grid = whole.geometry();
   std::vector<Frame> shares;

@@ -31,8 +31,9 @@ struct Brick {
   }
 };
 
-// A k-d split: every inner node cuts its box at a grid line of its longest axis (the lower
-// axis on a tie), into parts that hold as many bricks as evenly as the count allows.
+// A k-d split: every inner node cuts its box at a grid line of its longest axis (on a tie,
+// the axis slowest in memory, z before y before x, so that bricks read in long runs), into
+// parts that hold as many bricks as evenly as the count allows.
 struct Split {
   struct Node {
     int axis = -1;          // -1: a leaf
@@ -95,6 +96,11 @@ void composite_pixels(const Spec& spec, const RenderOptions& options, const std:
                       std::size_t count, Rgba* out);
 // The shares' counters added up (rays and rays_hit: the first share's; times: the longest).
 FrameStats combine_stats(const std::vector<Frame>& shares);
+
+// Throws a Spec error for what independent bricks cannot split: 8-bit opacity precision
+// (rounded after every step of a ray, so it depends on every step before). Chained bricks
+// render it exactly.
+void check_independent(const Spec& spec);
 
 // Splits `whole` into `count` bricks and renders them one after the other in this process,
 // then composites them: the render a distributed run of `count` ranks gives (chained: each

@@ -8,7 +8,6 @@
 #include "base/error.hpp"
 #include "data/generators.hpp"
 #include "data/volume_file.hpp"
-#include "pipeline/plan.hpp"
 
 namespace dvrdiff::workflow {
 namespace {
@@ -121,11 +120,12 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
                                        bool chained) {
   const int rank = t.rank(), size = t.size();
   if (chained) {
-    const Plan plan = make_plan(spec, options, GridKind::Regular);
-    if (!plan.early_termination || spec.optical_model != OpticalModel::EmissionAbsorption)
-      throw Error(ErrorKind::Usage, "--brick-termination across: expected front-to-back emission-absorption with "
-                                    "reconstruction.termination < 1 (without early termination the bricks render at "
-                                    "once and composite to the same frame: use independent)");
+    if (spec.color_lighting.direction != CompositingDirection::FrontToBack ||
+        spec.optical_model != OpticalModel::EmissionAbsorption)
+      throw Error(ErrorKind::Usage, "--brick-termination across: expected front-to-back emission-absorption "
+                                    "(each rank continues the rays of the ranks in front)");
+  } else {
+    bricks::check_independent(spec);
   }
   // The whole grid, from the file's header (or the generator's volume, made whole and cut).
   GridGeometry whole;

@@ -153,6 +153,7 @@ TEST(Bricks, SharesCompositeToTheWholeRender) {
   for (const auto& [name, spec] : specs) {
     const Frame whole = render(spec, v, o);
     ASSERT_GT(whole.stats.intervals_composited, 1000u) << name;
+    if (name == "levoy") EXPECT_EQ(whole.stats.kernel.rfind("lattice/", 0), 0u) << whole.stats.kernel;
     for (int count : {2, 3, 5, 8}) {
       const Frame parts = bricks::render_bricks(spec, v, count, o);
       const Difference d = differ(whole, parts);
@@ -162,6 +163,8 @@ TEST(Bricks, SharesCompositeToTheWholeRender) {
       EXPECT_LE(d.accumulated, 1e-6) << name << ", " << count << " bricks";
       EXPECT_EQ(parts.stats.intervals_composited, whole.stats.intervals_composited) << name << ", " << count;
       EXPECT_EQ(parts.stats.records, whole.stats.records) << name;
+      // The bricks run the whole render's loop (levoy's: the lattice walk).
+      EXPECT_EQ(parts.stats.kernel, whole.stats.kernel) << name;
     }
   }
 }
@@ -223,8 +226,28 @@ TEST(Bricks, ChainedBricksTerminateAsTheWholeRender) {
       EXPECT_GT(bricks::render_bricks(s, v, count, {}).stats.intervals_composited, whole.stats.intervals_composited);
     }
   }
-  // Without early termination there is nothing to chain for.
-  EXPECT_THROW(bricks::render_bricks(variant("voltx"), v, 2, {}, true), Error);
+  // Back to front there is no state to pass on.
+  Spec bf = variant("voltx");
+  bf.color_lighting.direction = CompositingDirection::BackToFront;
+  EXPECT_THROW(bricks::render_bricks(bf, v, 2, {}, true), Error);
+}
+
+// With 8-bit opacity a ray's accumulated opacity is rounded to 1/255 after every step, which
+// depends on all the steps before: independent bricks are refused, chained ones (each ray
+// continuing from the bricks in front) give the whole render bit for bit.
+TEST(Bricks, EightBitOpacityRendersChained) {
+  const Volume v = test_volume();
+  Spec s = variant("opacity-weighting");
+  s.color_lighting.opacity_precision = OpacityPrecision::Uint8;
+  RenderOptions o;
+  o.records = true;
+  const Frame whole = render(s, v, o);
+  EXPECT_THROW(bricks::render_bricks(s, v, 2, o), Error);
+  for (int count : {2, 5}) {
+    const Frame parts = bricks::render_bricks(s, v, count, o, true);
+    EXPECT_EQ(parts.image.pixels(), whole.image.pixels()) << count << " bricks";
+    EXPECT_TRUE(bitwise_equal(*parts.records, *whole.records)) << count << " bricks";
+  }
 }
 
 TEST(Bricks, SharesTravelAsBytes) {

@@ -278,7 +278,10 @@ class RayCaster {
   }
   template <class T, bool Quantize>
   Accumulated trace(const RayStart& start, bool record, Scratch& s, FrameStats& stats) const;
-  template <class Source, class Rule, class T, bool Quantize, bool Lattice>
+  // Brick: a brick's share (RenderOptions::brick), its positions moved by the brick's
+  // offset, its rays starting from the bricks in front and kept to the owned box; a type,
+  // so that a render of the whole volume runs the loop without any of it.
+  template <class Source, class Rule, class T, bool Quantize, bool Lattice, bool Brick>
   Accumulated trace_typed(const RayStart& start, bool record, Scratch& s, FrameStats& stats,
                           const Source& source, const Rule& rule) const;
   // The record's source: the cell (CELL) or nearest voxel (VOXEL) at t, numbered as
@@ -501,12 +504,16 @@ RayCaster::Accumulated RayCaster::trace(const RayStart& start, bool record, Scra
 // (raycast/trace_stages_impl.hpp): the same positions, skipping, contributions, records and
 // termination, in the same order and arithmetic, so the image and the records are
 // bit-identical to it (tested against the general loop for every preset and variant).
-template <class Source, class Rule, class T, bool Quantize, bool Lattice>
+template <class Source, class Rule, class T, bool Quantize, bool Lattice, bool Brick>
 RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record, Scratch& s,
                                               FrameStats& stats, const Source& source,
                                               const Rule& rule) const {
   s.ray_first = s.ray_records.size();
-  if (!start.hit || (plan_.early_termination && double(start.front.a) >= plan_.termination)) return unchanged(start);
+  if constexpr (Brick) {
+    if (!start.hit || (plan_.early_termination && double(start.front.a) >= plan_.termination)) return unchanged(start);
+  } else {
+    if (!start.hit) return {};
+  }
   const dvrdiff::Ray& ray = start.ray;
   const double t_in = start.t_in, t_out = start.t_out;
   const bool skipping = start.skipping;
@@ -515,9 +522,13 @@ RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record
   const std::size_t interval_count = skipping ? ray_intervals.size() : 0;
   // Index-space position of ray(t) (the typed loops run on regular grids only).
   auto position = [&](double t) noexcept __attribute__((always_inline)) {
-    return points_.regular_index_position(ray, t);
+    if constexpr (Brick)
+      return points_.brick_index_position(ray, t);
+    else
+      return points_.regular_index_position(ray, t);
   };
-  FrontToBack<T, Quantize> acc{T(start.front.r), T(start.front.g), T(start.front.b), T(start.front.a)};
+  FrontToBack<T, Quantize> acc;
+  if constexpr (Brick) acc = {T(start.front.r), T(start.front.g), T(start.front.b), T(start.front.a)};
   std::uint64_t samples = 0, composited = 0;
   // The frame's termination and recording as thresholds, so that no flag is tested per
   // sample: +inf never terminates (opacities are at most 1, a NaN compares false), and
@@ -549,10 +560,10 @@ RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record
 
   if constexpr (Lattice) {
     static_assert(!Rule::kSegments, "the lattice walk is the point mode's");
-    bool entered = false;  // a brick's share: the walk has reached the owned run
+    [[maybe_unused]] bool entered = false;  // a brick's share: the walk has reached the owned run
     stages::lattice_walk(start.lattice_start(), t_out, sampler_.nominal_step(), intervals, interval_count, skipping,
                          stats, [&](double t0, double t1) __attribute__((always_inline)) {
-                           if (window_) {  // only the owned run, which is one (keep_owned)
+                           if constexpr (Brick) {  // only the owned run, which is one (keep_owned)
                              if (!owned(ray, t0)) return !entered;
                              entered = true;
                            }
@@ -590,7 +601,11 @@ RayCaster::Accumulated RayCaster::trace_typed(const RayStart& start, bool record
       stats.samples_skipped += sampler_.positions_near(start.lattice_start(), t_out, with_ends_, ray_intervals, s.t);
     else
       sampler_.positions(ray, t_in, t_out, with_ends_, s.t, start.offset);
-    const std::size_t segments = keep_owned(ray, s.t);
+    std::size_t segments;
+    if constexpr (Brick)
+      segments = keep_owned(ray, s.t);
+    else
+      segments = Rule::kSegments ? (s.t.empty() ? 0 : s.t.size() - 1) : s.t.size();
     const std::size_t n = s.t.size();
     const double* t = s.t.data();
     // The last evaluated position: with AVERAGING a segment's back is the next one's front.
@@ -796,9 +811,18 @@ void RayCaster::use_typed(const Source& source, const Rule& rule) {
     const Rule& r = std::get<Rule>(rc.stage_rule_);
     rc.render_tile(tx, ty, image, out, s, [&](const RayStart& ray, bool record, Scratch& sc,
                                              FrameStats& stats) {
-      return rc.trace_typed<Source, Rule, T, Quantize, Lattice>(ray, record, sc, stats, src, r);
+      return rc.trace_typed<Source, Rule, T, Quantize, Lattice, false>(ray, record, sc, stats, src, r);
     });
   };
+  if (window_)
+    tile_fn_ = [](const RayCaster& rc, int tx, int ty, Image& image, TileOutput& out, Scratch& s) {
+      const Source& src = std::get<Source>(rc.source_);
+      const Rule& r = std::get<Rule>(rc.stage_rule_);
+      rc.render_tile(tx, ty, image, out, s, [&](const RayStart& ray, bool record, Scratch& sc,
+                                               FrameStats& stats) {
+        return rc.trace_typed<Source, Rule, T, Quantize, Lattice, true>(ray, record, sc, stats, src, r);
+      });
+    };
 }
 
 // A frame whose records may pass their limit first renders a sample of its tiles, spread

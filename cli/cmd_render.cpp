@@ -52,6 +52,17 @@ struct RenderArgs {
   std::string brick_termination = "independent";  // under mpirun
 };
 
+// The options -o, --records, --threads and the like give.
+RenderOptions render_options(const RenderArgs& a, std::uint64_t record_limit) {
+  RenderOptions options;
+  options.threads = a.threads;
+  options.simd_lanes = a.simd_lanes;
+  options.records = !a.records.empty();
+  options.records_alpha = a.records_alpha;
+  options.max_record_bytes = record_limit;
+  return options;
+}
+
 // The outputs of a render, written all or none once the frame is made.
 void write_outputs(const RenderArgs& a, const Spec& spec, const Frame& frame) {
   const std::string json = dump_spec(spec);
@@ -79,12 +90,7 @@ int run_render_bricks(const RenderArgs& a, const Spec& spec, std::uint64_t recor
                                   "and render the fitted spec)");
   if (a.repeat != 1)
     throw Error(ErrorKind::Usage, "--repeat " + std::to_string(a.repeat) + " under mpirun (expected 1)");
-  RenderOptions options;
-  options.threads = a.threads;
-  options.simd_lanes = a.simd_lanes;
-  options.records = !a.records.empty();
-  options.records_alpha = a.records_alpha;
-  options.max_record_bytes = record_limit;
+  const RenderOptions options = render_options(a, record_limit);
   workflow::BrickRun run;
   std::optional<Frame> frame;
   try {
@@ -117,12 +123,7 @@ int run_render(const RenderArgs& a) {
   if (ranks && ranks->size() > 1) return run_render_bricks(a, spec, record_limit, *ranks);
   const Volume volume = data::make_volume(spec.scene.volume);
   fit_and_advise(spec, volume, a.fit, "dvrdiff render");
-  RenderOptions options;
-  options.threads = a.threads;
-  options.simd_lanes = a.simd_lanes;
-  options.records = !a.records.empty();
-  options.records_alpha = a.records_alpha;
-  options.max_record_bytes = record_limit;
+  RenderOptions options = render_options(a, record_limit);
   options.progress = progress_bar("dvrdiff render:");
   // --repeat N: N frames in one process through one Renderer (from the second on, what
   // depends only on the volume and the unchanged spec items is reused); the last is kept.

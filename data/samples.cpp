@@ -44,9 +44,11 @@ std::int64_t skip_lines(std::ifstream& in, const DataSource& source, std::int64_
 
 namespace {
 
-std::string read_raw_source(const DataSource& source, std::int64_t expected) {
+// Opens a raw source of `expected` bytes and returns where its samples start, after checking
+// that the file holds exactly that many there.
+std::int64_t open_raw_source(const DataSource& source, std::int64_t expected, std::ifstream& in) {
   const std::int64_t size = file_size_of(source.path);
-  std::ifstream in = open_input(source.path);
+  in = open_input(source.path);
   std::int64_t offset = skip_lines(in, source, size);
   if (source.byte_skip == -1) {
     if (size - offset < expected) throw_truncated(source.path, expected, size - offset);
@@ -60,6 +62,12 @@ std::string read_raw_source(const DataSource& source, std::int64_t expected) {
   if (found > expected)
     throw_input_error(source.path.string() + ": too much data: expected " + bytes_text(expected) +
                       ", found " + std::to_string(found));
+  return offset;
+}
+
+std::string read_raw_source(const DataSource& source, std::int64_t expected) {
+  std::ifstream in;
+  const std::int64_t offset = open_raw_source(source, expected, in);
   std::string bytes(static_cast<std::size_t>(expected), '\0');
   in.seekg(offset);
   in.read(bytes.data(), static_cast<std::streamsize>(expected));
@@ -261,20 +269,8 @@ namespace {
 // read checks it, then each row of the box is read where it lies.
 std::string read_raw_box(const DataSource& source, std::int64_t total, const Dims& dims, const Dims& lo,
                          const Dims& hi, std::int64_t size) {
-  const std::int64_t file_size = file_size_of(source.path);
-  std::ifstream in = open_input(source.path);
-  std::int64_t offset = skip_lines(in, source, file_size);
-  if (source.byte_skip == -1) {
-    if (file_size - offset < total) throw_truncated(source.path, total, file_size - offset);
-    offset = file_size - total;
-  } else {
-    offset = source.byte_skip > file_size - offset ? file_size : offset + source.byte_skip;
-  }
-  const std::int64_t found = file_size - offset < 0 ? 0 : file_size - offset;
-  if (found < total) throw_truncated(source.path, total, found);
-  if (found > total)
-    throw_input_error(source.path.string() + ": too much data: expected " + bytes_text(total) + ", found " +
-                      std::to_string(found));
+  std::ifstream in;
+  const std::int64_t offset = open_raw_source(source, total, in);
   const std::int64_t row = (hi[0] - lo[0]) * size;
   std::string bytes(static_cast<std::size_t>(row * (hi[1] - lo[1]) * (hi[2] - lo[2])), '\0');
   // Rows that follow each other in the file (whole rows, or whole slices) are read at once.

@@ -806,23 +806,17 @@ template <class Source, class Rule, class T, bool Quantize, bool Lattice>
 void RayCaster::use_typed(const Source& source, const Rule& rule) {
   source_ = source;
   stage_rule_ = rule;
-  tile_fn_ = [](const RayCaster& rc, int tx, int ty, Image& image, TileOutput& out, Scratch& s) {
-    const Source& src = std::get<Source>(rc.source_);
-    const Rule& r = std::get<Rule>(rc.stage_rule_);
-    rc.render_tile(tx, ty, image, out, s, [&](const RayStart& ray, bool record, Scratch& sc,
-                                             FrameStats& stats) {
-      return rc.trace_typed<Source, Rule, T, Quantize, Lattice, false>(ray, record, sc, stats, src, r);
-    });
-  };
-  if (window_)
-    tile_fn_ = [](const RayCaster& rc, int tx, int ty, Image& image, TileOutput& out, Scratch& s) {
+  auto tiles = []<bool Brick>() -> TileFn {
+    return [](const RayCaster& rc, int tx, int ty, Image& image, TileOutput& out, Scratch& s) {
       const Source& src = std::get<Source>(rc.source_);
       const Rule& r = std::get<Rule>(rc.stage_rule_);
       rc.render_tile(tx, ty, image, out, s, [&](const RayStart& ray, bool record, Scratch& sc,
                                                FrameStats& stats) {
-        return rc.trace_typed<Source, Rule, T, Quantize, Lattice, true>(ray, record, sc, stats, src, r);
+        return rc.trace_typed<Source, Rule, T, Quantize, Lattice, Brick>(ray, record, sc, stats, src, r);
       });
     };
+  };
+  tile_fn_ = window_ ? tiles.template operator()<true>() : tiles.template operator()<false>();
 }
 
 // A frame whose records may pass their limit first renders a sample of its tiles, spread

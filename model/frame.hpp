@@ -35,6 +35,11 @@ struct BrickWindow {
   // the whole render stops (early termination over all bricks), and the share's image is
   // the composite of this brick and those in front; records count opacity from there.
   const Image* front = nullptr;
+  // The same, known later: called once the brick is set up (its grid points classified, its
+  // empty-space scene built), and returns the front composite, waiting for it if need be
+  // (a distributed render receives it from the rank in front meanwhile). Used when `front`
+  // is null.
+  std::function<const Image*()> wait_for_front;
 };
 
 // How to render (not what: that is the Spec). None of these change the image: the same

@@ -325,6 +325,10 @@ class RayCaster {
   SourceIndex source_index_;
   const BrickWindow* window_ = nullptr;  // a brick's share, or null
   const Image* front_ = nullptr;         // a chained brick's start (BrickWindow::front), or null
+
+ public:
+  // A chained brick's start, known once the frame is set up (BrickWindow::wait_for_front).
+  void set_front(const Image* front) noexcept { front_ = front; }
   std::string kernel_ = "general";
   double jitter_ = 0;  // REG's jitter and seed (reconstruction.sampling)
   int jitter_seed_ = 0;
@@ -867,8 +871,9 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
                                        "and a pixel's mean of rays does not composite)");
     if (!options.records_until.empty())
       throw Error(ErrorKind::Usage, "records_until: set (expected none in a brick-parallel render)");
-    if (options.brick->front && (spec.color_lighting.direction != CompositingDirection::FrontToBack ||
-                                 spec.optical_model != OpticalModel::EmissionAbsorption))
+    if ((options.brick->front || options.brick->wait_for_front) &&
+        (spec.color_lighting.direction != CompositingDirection::FrontToBack ||
+         spec.optical_model != OpticalModel::EmissionAbsorption))
       throw Error(ErrorKind::Spec, "color_lighting.direction: bricks chained front to back need front-to-back "
                                    "emission-absorption (each ray continues from the bricks in front)");
     if (options.brick->front && (options.brick->front->width() != spec.image.width ||
@@ -893,6 +898,12 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
   });
   frame.stats.voxels_classified = caster->classified_voxels() ? std::uint64_t(volume.sample_count()) : 0;
   frame.stats.setup_ms = ms_since(start);
+  if (options.brick && !options.brick->front && options.brick->wait_for_front) {
+    const Image* front = options.brick->wait_for_front();
+    if (!front || front->width() != spec.image.width || front->height() != spec.image.height)
+      throw Error(ErrorKind::Internal, "bricks chained front to back: no front image of the spec's size");
+    caster->set_front(front);
+  }
   frame.stats.kernel = caster->kernel();
 
   const int w = spec.image.width, h = spec.image.height;

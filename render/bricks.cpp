@@ -106,7 +106,8 @@ BrickWindow window(const Brick& brick, const GridGeometry& whole, ValueRange ran
 }
 
 Frame render_share(const Spec& spec, const Volume& brick_volume, const Brick& brick, const GridGeometry& whole,
-                   ValueRange range, const RenderOptions& options, const Image* front) {
+                   ValueRange range, const RenderOptions& options, const Image* front,
+                   std::function<const Image*()> wait_for_front) {
   if (spec.algorithm.engine != Engine::Raycast)
     throw Error(ErrorKind::Spec, "algorithm.engine: " + std::string(enum_name<Engine>(kEngines, spec.algorithm.engine)) +
                                      " (expected raycast: only the ray caster renders one brick of a "
@@ -116,6 +117,7 @@ Frame render_share(const Spec& spec, const Volume& brick_volume, const Brick& br
                                   "render)");
   BrickWindow w = window(brick, whole, range);
   w.front = front;
+  w.wait_for_front = std::move(wait_for_front);
   RenderOptions o = options;
   o.brick = &w;
   o.progress = nullptr;
@@ -324,8 +326,11 @@ Frame render_bricks(const Spec& spec, const Volume& whole, int count, const Rend
   std::vector<Frame> shares;
   for (int i : visibility_order(s, spec, grid)) {
     const Brick& b = s.bricks[std::size_t(i)];
-    const Image* front = chained && !shares.empty() ? &shares.back().image : nullptr;
-    shares.push_back(render_share(spec, crop(whole, b.read_lo, b.read_hi), b, grid, whole.range(), options, front));
+    // Chained, each brick is set up before it takes the composite in front (as over ranks).
+    std::function<const Image*()> front;
+    if (chained && !shares.empty()) front = [&shares]() -> const Image* { return &shares.back().image; };
+    shares.push_back(render_share(spec, crop(whole, b.read_lo, b.read_hi), b, grid, whole.range(), options,
+                                  nullptr, std::move(front)));
   }
   return composite(spec, std::move(shares), options, chained);
 }

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -71,8 +72,11 @@ BrickWindow window(const Brick& brick, const GridGeometry& whole, ValueRange ran
 // composite of the bricks in front, BrickWindow::front), every ray starts from its pixel
 // there and stops where the whole render stops: the image is then the composite so far and
 // the records' opacities count from the front.
+// `wait_for_front` (instead of `front`) is called once the brick is set up and gives the front
+// composite then (BrickWindow::wait_for_front).
 Frame render_share(const Spec& spec, const Volume& brick_volume, const Brick& brick, const GridGeometry& whole,
-                   ValueRange range, const RenderOptions& options, const Image* front = nullptr);
+                   ValueRange range, const RenderOptions& options, const Image* front = nullptr,
+                   std::function<const Image*()> wait_for_front = {});
 
 // A share as bytes (image, records when kept, counters) and back; unpack throws an Internal
 // error for bytes that are not a share of a width x height image. A share whose image is

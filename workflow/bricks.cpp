@@ -75,13 +75,13 @@ ValueRange range_of(const std::string& bytes) {
 std::string account_text(const BrickRun::Part& p) {
   std::ostringstream s;
   s.precision(17);
-  s << p.bytes_read << ' ' << (p.whole_file ? 1 : 0) << ' ' << p.read_ms << ' ' << p.render_ms;
+  s << p.bytes_read << ' ' << (p.whole_file ? 1 : 0) << ' ' << p.read_ms << ' ' << p.render_ms << ' ' << p.wait_ms;
   return s.str();
 }
 void read_account(const std::string& text, BrickRun::Part& p) {
   std::istringstream s(text);
   int whole = 0;
-  s >> p.bytes_read >> whole >> p.read_ms >> p.render_ms;
+  s >> p.bytes_read >> whole >> p.read_ms >> p.render_ms >> p.wait_ms;
   if (!s) throw Error(ErrorKind::Internal, "brick-parallel render: a bad account message");
   p.whole_file = whole != 0;
 }
@@ -105,6 +105,7 @@ Json BrickRun::to_json() const {
     b["whole_file"] = p.whole_file;
     b["read_ms"] = p.read_ms;
     b["render_ms"] = p.render_ms;
+    b["wait_ms"] = p.wait_ms;
     b["share_bytes"] = p.share_bytes;
     list.push_back(b);
   }
@@ -185,17 +186,22 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
   const auto place = std::size_t(std::find(order.begin(), order.end(), rank) - order.begin());
   const int w = spec.image.width, h = spec.image.height;
   const std::size_t image_bytes = std::size_t(w) * std::size_t(h) * sizeof(Rgba);
+  // (The brick is set up first, meanwhile.)
   Image front;
-  if (chained && place > 0) {
-    const std::string message = inbox.take(kFront, order[place - 1]);
-    if (message.size() != image_bytes) throw Error(ErrorKind::Internal, "brick-parallel render: a bad front image");
-    front = Image(w, h);
-    std::memcpy(front.pixels().data(), message.data(), message.size());
-  }
+  std::function<const Image*()> wait_for_front;
+  if (chained && place > 0)
+    wait_for_front = [&]() -> const Image* {
+      const auto waiting = Clock::now();
+      const std::string message = inbox.take(kFront, order[place - 1]);
+      mine.wait_ms = ms_since(waiting);
+      if (message.size() != image_bytes) throw Error(ErrorKind::Internal, "brick-parallel render: a bad front image");
+      front = Image(w, h);
+      std::memcpy(front.pixels().data(), message.data(), message.size());
+      return &front;
+    };
   start = Clock::now();
-  Frame share = bricks::render_share(spec, volume, brick, whole, range, options,
-                                     chained && place > 0 ? &front : nullptr);
-  mine.render_ms = ms_since(start);
+  Frame share = bricks::render_share(spec, volume, brick, whole, range, options, nullptr, std::move(wait_for_front));
+  mine.render_ms = ms_since(start) - mine.wait_ms;
   volume = Volume();  // the brick is no longer needed
   if (chained && place + 1 < order.size())
     t.send(order[place + 1], kFront,

@@ -26,6 +26,7 @@ struct BrickRun {
     std::uint64_t bytes_read = 0;  // sample bytes read from the file (0 for a generated volume)
     bool whole_file = false;       // the file was read whole and cut (compressed or not raw/NRRD)
     double read_ms = 0, render_ms = 0;
+    double wait_ms = 0;  // chained: waiting for the ranks in front (not in render_ms)
     std::uint64_t share_bytes = 0;  // what the rank sent to rank 0 (its share, or its band)
   };
   int ranks = 1;

@@ -152,7 +152,8 @@ std::string pack_share(const Frame& share) {
   std::string out;
   put(out, std::uint32_t(share.image.width()));
   put(out, std::uint32_t(share.image.height()));
-  out.append(reinterpret_cast<const char*>(share.image.pixels().data()), share.image.pixel_count() * sizeof(Rgba));
+  if (share.image.pixel_count() > 0)  // (none: a share sent band by band)
+    out.append(reinterpret_cast<const char*>(share.image.pixels().data()), share.image.pixel_count() * sizeof(Rgba));
   for (auto field : kCounters) put(out, share.stats.*field);
   put(out, share.stats.render_ms);
   put(out, share.stats.setup_ms);
@@ -165,7 +166,7 @@ std::string pack_share(const Frame& share) {
     const SampleRecords& r = *share.records;
     for (std::size_t p = 0; p < r.pixel_count(); ++p) put(out, std::uint32_t(r.count(p)));
     put(out, std::uint64_t(r.total()));
-    out.append(reinterpret_cast<const char*>(r.records().data()), r.total() * sizeof(SampleRecord));
+    if (r.total() > 0) out.append(reinterpret_cast<const char*>(r.records().data()), r.total() * sizeof(SampleRecord));
   }
   return out;
 }
@@ -180,7 +181,7 @@ Frame unpack_share(std::string_view in, int width, int height) {
   if (with_image) f.image = Image(width, height);
   const std::size_t image_bytes = f.image.pixel_count() * sizeof(Rgba);
   if (in.size() < image_bytes) throw Error(ErrorKind::Internal, "a brick's share: truncated image");
-  std::memcpy(f.image.pixels().data(), in.data(), image_bytes);
+  if (image_bytes > 0) std::memcpy(f.image.pixels().data(), in.data(), image_bytes);
   in.remove_prefix(image_bytes);
   for (auto field : kCounters) f.stats.*field = take<std::uint64_t>(in);
   f.stats.render_ms = take<double>(in);
@@ -197,7 +198,7 @@ Frame unpack_share(std::string_view in, int width, int height) {
     const auto total = take<std::uint64_t>(in);
     if (in.size() != total * sizeof(SampleRecord)) throw Error(ErrorKind::Internal, "a brick's share: truncated records");
     std::vector<SampleRecord> records(total);
-    std::memcpy(records.data(), in.data(), in.size());
+    if (total > 0) std::memcpy(records.data(), in.data(), in.size());
     f.records = SampleRecords::from_counts(width, height, counts, std::move(records));
   } else if (!in.empty()) {
     throw Error(ErrorKind::Internal, "a brick's share: bytes past its end");

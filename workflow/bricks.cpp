@@ -248,7 +248,7 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
     }
     std::vector<Rgba> composited(count);
     bricks::composite_pixels(spec, options, in_order, count, composited.data());
-    my_band.assign(reinterpret_cast<const char*>(composited.data()), count * sizeof(Rgba));
+    if (count > 0) my_band.assign(reinterpret_cast<const char*>(composited.data()), count * sizeof(Rgba));
     share.image = Image();  // sent band by band
   }
   if (rank != 0) {
@@ -287,7 +287,8 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
       const auto [first, count] = band(b);
       if (bands[std::size_t(b)].size() != count * sizeof(Rgba))
         throw Error(ErrorKind::Internal, "brick-parallel render: a composited band of the wrong size");
-      std::memcpy(frame.image.pixels().data() + first, bands[std::size_t(b)].data(), count * sizeof(Rgba));
+      if (count > 0)
+        std::memcpy(frame.image.pixels().data() + first, bands[std::size_t(b)].data(), count * sizeof(Rgba));
     }
   } else {
     frame = bricks::composite(spec, std::move(in_order), options, chained);

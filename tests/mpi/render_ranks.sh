@@ -94,6 +94,13 @@ for n in "${ranks[@]}"; do
   check "early termination across bricks" single.exr "t$n.exr" single-rec.exr "t$n-rec.exr" "tstats$n.json" "$n" 0
 done
 
+# More ranks than image rows: some bands are empty.
+thin=(levoy --set scene.volume.file=ml.nrrd --set image.width=16 --set image.height=3
+      --set "classification.opacity=[[0,0],[0.45,0],[1,0.5]]" --set "classification.surface.type=none")
+"$dvrdiff" render "${thin[@]}" -o thin1.exr > /dev/null
+"$mpiexec" -n "${ranks[-1]}" "$dvrdiff" render "${thin[@]}" -o thin.exr --stats > thin.json
+check "a 16 x 3 image" thin1.exr thin.exr single-rec.exr single-rec.exr thin.json "${ranks[-1]}"
+
 # A rank that cannot read its brick ends the job: a file too short for its header's dims
 # fails on the ranks whose bricks lie past its end, naming the file; nothing is written.
 head -c 300000 ml.nrrd > short.nrrd

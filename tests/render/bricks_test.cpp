@@ -264,6 +264,14 @@ TEST(Bricks, SharesTravelAsBytes) {
   EXPECT_EQ(back.stats.samples, share.stats.samples);
   EXPECT_EQ(back.stats.kernel, share.stats.kernel);
   EXPECT_THROW(bricks::unpack_share(bricks::pack_share(share), 21, 20), Error);
+  // A share sent band by band travels without its image (and here without records).
+  Frame counters = share;
+  counters.image = Image();
+  counters.records.reset();
+  const Frame bare = bricks::unpack_share(bricks::pack_share(counters), 20, 20);
+  EXPECT_EQ(bare.image.pixel_count(), 0u);
+  EXPECT_FALSE(bare.records);
+  EXPECT_EQ(bare.stats.intervals_composited, share.stats.intervals_composited);
 }
 
 TEST(Bricks, OnlyTheRayCasterRendersABrick) {

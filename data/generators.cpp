@@ -42,69 +42,83 @@ std::int64_t check_size(const Dims& dims, const std::string& key, long long valu
   return count;
 }
 
+// The grid points [lo, hi) of a dims grid (box; all of it when null) as a volume placed
+// where they lie in the whole (origin moved to lo), each sample f(i, j, k) at whole-grid
+// indices, x fastest. The whole grid's size is checked as a Spec error naming `key`.
+template <class F>
+Volume generate(const Dims& dims, const ReadBox* box, const std::string& key, long long value, F&& f,
+                std::array<double, 3> spacing = {1, 1, 1}, std::array<double, 3> origin = {0, 0, 0}) {
+  check_size(dims, key, value);
+  Dims lo{0, 0, 0}, hi = dims;
+  if (box) {
+    for (int a = 0; a < 3; ++a)
+      if (!(0 <= box->lo[a] && box->lo[a] < box->hi[a] && box->hi[a] <= dims[a]))
+        throw_input_error(key + ": grid points " + std::to_string(box->lo[a]) + " to " + std::to_string(box->hi[a]) +
+                          " on axis " + std::to_string(a) + " asked for (expected a range inside its " +
+                          std::to_string(dims[a]) + ")");
+    lo = box->lo;
+    hi = box->hi;
+  }
+  const Dims d{hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]};
+  std::vector<float> values(static_cast<std::size_t>(d[0] * d[1] * d[2]));
+  std::size_t at = 0;
+  for (std::int64_t k = lo[2]; k < hi[2]; ++k)
+    for (std::int64_t j = lo[1]; j < hi[1]; ++j)
+      for (std::int64_t i = lo[0]; i < hi[0]; ++i) values[at++] = f(i, j, k);
+  for (int a = 0; a < 3; ++a) origin[a] += spacing[a] * static_cast<double>(lo[a]);  // Volume::coordinate
+  return Volume(d, std::move(values), spacing, origin);
+}
+
 Volume checkerboard_impl(int n, int d, double low, double high, CheckerRule rule,
-                         const std::string& prefix) {
+                         const std::string& prefix, const ReadBox* box = nullptr) {
   check_int(n, 1, prefix + "n");
   check_int(d, 1, prefix + "d");
   check_finite(low, prefix + "low");
   check_finite(high, prefix + "high");
-  const Dims dims{n, n, n};
-  std::vector<float> values(static_cast<std::size_t>(check_size(dims, prefix + "n", n)));
   const auto lo = static_cast<float>(low), hi = static_cast<float>(high);
-  std::size_t at = 0;
-  for (std::int64_t k = 0; k < n; ++k)
-    for (std::int64_t j = 0; j < n; ++j)
-      for (std::int64_t i = 0; i < n; ++i) {
-        const std::int64_t parity =
-            rule == CheckerRule::BlockParity ? i / d + j / d + k / d : (i + j + k) / d;
-        values[at++] = parity % 2 == 1 ? lo : hi;
-      }
-  return Volume(dims, std::move(values));
+  return generate({n, n, n}, box, prefix + "n", n, [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    const std::int64_t parity = rule == CheckerRule::BlockParity ? i / d + j / d + k / d : (i + j + k) / d;
+    return parity % 2 == 1 ? lo : hi;
+  });
 }
 
-Volume ramp_impl(int n, RampAxis axis, double low, double high, const std::string& prefix) {
+Volume ramp_impl(int n, RampAxis axis, double low, double high, const std::string& prefix,
+                 const ReadBox* box = nullptr) {
   check_int(n, 2, prefix + "n");
   check_finite(low, prefix + "low");
   check_finite(high, prefix + "high");
-  const Dims dims{n, n, n};
-  std::vector<float> values(static_cast<std::size_t>(check_size(dims, prefix + "n", n)));
   const double last = n - 1;
-  std::size_t at = 0;
-  for (std::int64_t k = 0; k < n; ++k)
-    for (std::int64_t j = 0; j < n; ++j)
-      for (std::int64_t i = 0; i < n; ++i) {
-        double beta = 0;
-        switch (axis) {
-          case RampAxis::X: beta = double(i) / last; break;
-          case RampAxis::Y: beta = double(j) / last; break;
-          case RampAxis::Z: beta = double(k) / last; break;
-          case RampAxis::XYZ: beta = double(i + j + k) / (3 * last); break;
-        }
-        values[at++] = static_cast<float>(low * (1 - beta) + high * beta);
-      }
-  return Volume(dims, std::move(values));
+  return generate({n, n, n}, box, prefix + "n", n, [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+    double beta = 0;
+    switch (axis) {
+      case RampAxis::X: beta = double(i) / last; break;
+      case RampAxis::Y: beta = double(j) / last; break;
+      case RampAxis::Z: beta = double(k) / last; break;
+      case RampAxis::XYZ: beta = double(i + j + k) / (3 * last); break;
+    }
+    return static_cast<float>(low * (1 - beta) + high * beta);
+  });
 }
 
 Volume marschner_lobb_impl(int n, double fm, double alpha, Lattice lattice,
-                           const std::string& prefix) {
+                           const std::string& prefix, const ReadBox* box = nullptr) {
   check_int(n, 2, prefix + "n");
   check_finite(fm, prefix + "fm");
   check_finite(alpha, prefix + "alpha");
   if (alpha < 0)
     throw_spec_error(prefix + "alpha: " + format_number(alpha) + " (expected a value >= 0)");
-  const Dims dims{n, n, n};
   std::vector<double> x(static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i)
     x[i] = lattice == Lattice::Node ? -1.0 + 2.0 * i / (n - 1) : -1.0 + (2.0 * i + 1) / n;
-  std::vector<float> values(static_cast<std::size_t>(check_size(dims, prefix + "n", n)));
-  std::size_t at = 0;
-  for (int k = 0; k < n; ++k)
-    for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-        values[at++] = static_cast<float>(marschner_lobb_value(x[i], x[j], x[k], fm, alpha));
   const double spacing = lattice == Lattice::Node ? 2.0 / (n - 1) : 2.0 / n;
   const double origin = lattice == Lattice::Node ? -1.0 : -1.0 + 1.0 / n;
-  return Volume(dims, std::move(values), {spacing, spacing, spacing}, {origin, origin, origin});
+  return generate(
+      {n, n, n}, box, prefix + "n", n,
+      [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+        return static_cast<float>(
+            marschner_lobb_value(x[std::size_t(i)], x[std::size_t(j)], x[std::size_t(k)], fm, alpha));
+      },
+      {spacing, spacing, spacing}, {origin, origin, origin});
 }
 
 void check_blocks(const std::array<VfBlock, 9>& blocks, int block_size, const std::string& prefix) {
@@ -122,27 +136,21 @@ void check_blocks(const std::array<VfBlock, 9>& blocks, int block_size, const st
 }
 
 Volume vf_checkerboard_impl(double low, double high, const std::array<VfBlock, 9>& blocks,
-                            int block_size, const std::string& prefix) {
+                            int block_size, const std::string& prefix, const ReadBox* box = nullptr) {
   check_finite(low, prefix + "low");
   check_finite(high, prefix + "high");
   check_blocks(blocks, block_size, prefix);
   const std::int64_t bs = block_size;
-  const Dims dims{3 * bs, 3 * bs, bs};
-  std::vector<float> values(
-      static_cast<std::size_t>(check_size(dims, prefix + "block_size", block_size)));
-  std::size_t at = 0;
-  for (std::int64_t k = 0; k < dims[2]; ++k)
-    for (std::int64_t j = 0; j < dims[1]; ++j)
-      for (std::int64_t i = 0; i < dims[0]; ++i) {
-        const VfBlock& block = blocks[static_cast<std::size_t>(3 * (j / bs) + i / bs)];
-        const std::int64_t local[3] = {i % bs, j % bs, k % bs};
-        double sum = 0;
-        for (int a = 0; a < 3; ++a)
-          sum += vf_triangle_wave(static_cast<int>(local[a]), block.d[a], block.step[a]);
-        const double tri = 1.0 - std::fabs(1.0 - std::fmod(sum, 2.0));
-        values[at++] = static_cast<float>(high - (high - low) * tri);
-      }
-  return Volume(dims, std::move(values));
+  return generate({3 * bs, 3 * bs, bs}, box, prefix + "block_size", block_size,
+                  [&](std::int64_t i, std::int64_t j, std::int64_t k) {
+                    const VfBlock& block = blocks[static_cast<std::size_t>(3 * (j / bs) + i / bs)];
+                    const std::int64_t local[3] = {i % bs, j % bs, k % bs};
+                    double sum = 0;
+                    for (int a = 0; a < 3; ++a)
+                      sum += vf_triangle_wave(static_cast<int>(local[a]), block.d[a], block.step[a]);
+                    const double tri = 1.0 - std::fabs(1.0 - std::fmod(sum, 2.0));
+                    return static_cast<float>(high - (high - low) * tri);
+                  });
 }
 
 }  // namespace
@@ -189,19 +197,49 @@ Volume vf_checkerboard(double low, double high, const std::array<VfBlock, 9>& bl
   return vf_checkerboard_impl(low, high, blocks, block_size, "vf_checkerboard: ");
 }
 
-Volume make_volume(const VolumeSpec& spec) {
-  if (spec.source == VolumeSource::File) return read_volume(spec.file);
-  const GeneratorParams& g = spec.generator;
+namespace {
+
+Volume generated(const GeneratorParams& g, const ReadBox* box) {
   const std::string prefix = "scene.volume.";
   switch (g.generator) {
-    case Generator::Checkerboard: return checkerboard_impl(g.n, g.d, g.low, g.high, g.rule, prefix);
-    case Generator::Ramp: return ramp_impl(g.n, g.axis, g.low, g.high, prefix);
+    case Generator::Checkerboard: return checkerboard_impl(g.n, g.d, g.low, g.high, g.rule, prefix, box);
+    case Generator::Ramp: return ramp_impl(g.n, g.axis, g.low, g.high, prefix, box);
     case Generator::MarschnerLobb:
-      return marschner_lobb_impl(g.n, g.fm, g.alpha, g.lattice, prefix);
+      return marschner_lobb_impl(g.n, g.fm, g.alpha, g.lattice, prefix, box);
     case Generator::VfCheckerboard:
-      return vf_checkerboard_impl(g.low, g.high, g.blocks, g.block_size, prefix);
+      return vf_checkerboard_impl(g.low, g.high, g.blocks, g.block_size, prefix, box);
   }
   throw Error(ErrorKind::Internal, "make_volume: unknown generator");
+}
+
+}  // namespace
+
+Volume make_volume(const VolumeSpec& spec) {
+  if (spec.source == VolumeSource::File) return read_volume(spec.file);
+  return generated(spec.generator, nullptr);
+}
+
+Volume make_volume(const VolumeSpec& spec, ReadBox& box) {
+  if (spec.source == VolumeSource::File) return read_volume(spec.file, box);
+  return generated(spec.generator, &box);
+}
+
+GridGeometry volume_grid(const VolumeSpec& spec) {
+  if (spec.source == VolumeSource::File) {
+    const VolumeFileInfo info = inspect_volume_file(spec.file);
+    GridGeometry g;
+    g.dims = info.dims;
+    g.spacing = info.spacing;
+    g.origin = info.origin;
+    return g;
+  }
+  // A generator's grid: its first grid point alone says where the grid lies.
+  ReadBox first{{0, 0, 0}, {1, 1, 1}};
+  GridGeometry g = generated(spec.generator, &first).geometry();
+  const GeneratorParams& p = spec.generator;
+  const std::int64_t n = p.n, bs = p.block_size;
+  g.dims = p.generator == Generator::VfCheckerboard ? Dims{3 * bs, 3 * bs, bs} : Dims{n, n, n};
+  return g;
 }
 
 }  // namespace dvrdiff::data

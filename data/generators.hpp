@@ -8,6 +8,7 @@
 
 #include "model/volume.hpp"
 #include "specs/volume_spec.hpp"
+#include "data/volume_file.hpp"
 
 namespace dvrdiff::data {
 
@@ -56,5 +57,13 @@ Volume vf_checkerboard(double low, double high, const std::array<VfBlock, 9>& bl
 // naming the key, e.g. "scene.volume.n: 0 (expected an integer >= 2)") or a file
 // (read_volume(), whose errors are Input errors naming the file).
 Volume make_volume(const VolumeSpec& spec);
+// Only the grid points `box` names (a brick of a brick-parallel render), as crop() of the
+// whole gives them: a file as read_volume(params, box) reads it, a generator's samples
+// computed for the box alone (box.bytes_read stays 0). An Input error names the key or file
+// when the box is not inside the grid.
+Volume make_volume(const VolumeSpec& spec, ReadBox& box);
+// The grid of the volume spec describes, without its samples: a file's header, a
+// generator's parameters (dims, spacing, origin as make_volume gives them).
+GridGeometry volume_grid(const VolumeSpec& spec);
 
 }  // namespace dvrdiff::data

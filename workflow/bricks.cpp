@@ -128,19 +128,9 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
   } else {
     bricks::check_independent(spec);
   }
-  // The whole grid, from the file's header (or the generator's volume, made whole and cut).
-  GridGeometry whole;
-  Volume generated;
+  // The whole grid, from the file's header or the generator's parameters.
   const VolumeSpec& vs = spec.scene.volume;
-  if (vs.source == VolumeSource::File) {
-    const data::VolumeFileInfo info = data::inspect_volume_file(vs.file);
-    whole.dims = info.dims;
-    whole.spacing = info.spacing;
-    whole.origin = info.origin;
-  } else {
-    generated = data::make_volume(vs);
-    whole = generated.geometry();
-  }
+  const GridGeometry whole = data::volume_grid(vs);
   const bricks::Split split = bricks::split(whole.dims, size, bricks::ghost_layers(spec));
   const bricks::Brick& brick = split.bricks[std::size_t(rank)];
 
@@ -148,22 +138,18 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
   mine.rank = rank;
   mine.brick = brick;
   auto start = Clock::now();
-  Volume volume;
-  if (vs.source == VolumeSource::File) {
-    data::ReadBox box{brick.read_lo, brick.read_hi};
-    volume = data::read_volume(vs.file, box);
-    mine.bytes_read = box.bytes_read;
-    mine.whole_file = box.whole_file;
-    if (volume.grid() != GridKind::Regular || volume.spacing() != whole.spacing ||
-        volume.origin()[0] != whole.coordinate(0, brick.read_lo[0]) ||
-        volume.origin()[1] != whole.coordinate(1, brick.read_lo[1]) ||
-        volume.origin()[2] != whole.coordinate(2, brick.read_lo[2]))
-      throw Error(ErrorKind::Input, vs.file.path + ": its header and its samples place the grid differently "
-                                                   "(expected a regular grid for a brick-parallel render)");
-  } else {
-    volume = crop(generated, brick.read_lo, brick.read_hi);
-    generated = Volume();
-  }
+  // Only the brick's grid points: read (by byte ranges where the file allows) or generated.
+  data::ReadBox box{brick.read_lo, brick.read_hi};
+  Volume volume = data::make_volume(vs, box);
+  mine.bytes_read = box.bytes_read;
+  mine.whole_file = box.whole_file;
+  if (volume.grid() != GridKind::Regular || volume.spacing() != whole.spacing ||
+      volume.origin()[0] != whole.coordinate(0, brick.read_lo[0]) ||
+      volume.origin()[1] != whole.coordinate(1, brick.read_lo[1]) ||
+      volume.origin()[2] != whole.coordinate(2, brick.read_lo[2]))
+    throw Error(ErrorKind::Input, (vs.source == VolumeSource::File ? vs.file.path : std::string("scene.volume")) +
+                                      ": its header and its samples place the grid differently (expected a "
+                                      "regular grid for a brick-parallel render)");
   mine.read_ms = ms_since(start);
 
   // Every brick shades with the whole volume's value range.

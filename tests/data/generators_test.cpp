@@ -345,3 +345,46 @@ TEST(MakeVolume, ReadsFiles) {
 
 }  // namespace
 }  // namespace dvrdiff::data
+
+namespace dvrdiff::data {
+namespace {
+
+// A brick of a generated volume (make_volume with a ReadBox) is crop() of the whole one,
+// bit for bit and in the same place, and volume_grid() is the whole one's grid, for every
+// generator; a box outside the grid is an Input error naming the key.
+TEST(Generators, ABoxIsTheCropOfTheWholeVolume) {
+  std::vector<VolumeSpec> specs(4);
+  specs[0].generator.generator = Generator::Checkerboard;
+  specs[0].generator.n = 20;
+  specs[0].generator.d = 3;
+  specs[1].generator.generator = Generator::Ramp;
+  specs[1].generator.n = 17;
+  specs[1].generator.axis = RampAxis::XYZ;
+  specs[2].generator.generator = Generator::MarschnerLobb;
+  specs[2].generator.n = 21;
+  specs[2].generator.lattice = Lattice::Cell;
+  specs[3].generator.generator = Generator::VfCheckerboard;
+  specs[3].generator.block_size = 7;
+  for (const VolumeSpec& spec : specs) {
+    const Volume whole = make_volume(spec);
+    const GridGeometry grid = volume_grid(spec);
+    EXPECT_EQ(grid.dims, whole.dims());
+    EXPECT_EQ(grid.spacing, whole.spacing());
+    EXPECT_EQ(grid.origin, whole.origin());
+    const Dims lo{2, 1, 3}, hi{whole.dims()[0] - 1, whole.dims()[1], 6};
+    ReadBox box{lo, hi};
+    const Volume part = make_volume(spec, box);
+    const Volume expected = crop(whole, lo, hi);
+    ASSERT_EQ(part.dims(), expected.dims());
+    EXPECT_EQ(part.origin(), expected.origin());
+    EXPECT_EQ(part.spacing(), expected.spacing());
+    EXPECT_EQ(part.float_values(), expected.float_values());
+    EXPECT_EQ(box.bytes_read, 0u);
+  }
+  ReadBox outside{{0, 0, 0}, {21, 1, 1}};
+  EXPECT_EQ(error_of([&] { make_volume(specs[0], outside); }),
+            "scene.volume.n: grid points 0 to 21 on axis 0 asked for (expected a range inside its 20)");
+}
+
+}  // namespace
+}  // namespace dvrdiff::data

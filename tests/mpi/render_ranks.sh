@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # A brick-parallel render over MPI ranks gives the render of the whole volume: the image
 # within 1e-6 per channel and the same number of sample records, for a NRRD file read by
-# byte ranges (each rank reads only its brick, which --stats shows) and for VolPack's MRI
-# head read whole and cut (when Debian's example is installed). Then a rank that cannot read
+# byte ranges (each rank reads only its brick, which --stats shows), for a generated
+# volume, and for VolPack's MRI head read whole and cut (when Debian's example is installed). Then a rank that cannot read
 # its brick ends the whole job, naming the file, and no output is left.
 # Usage: render_ranks.sh DVRDIFF MPIEXEC PYTHON RANKS...
 set -euo pipefail
@@ -72,6 +72,9 @@ for b in s["bricks"]:
     if b["whole_file"] or not 0 < b["bytes_read"] < whole:
         sys.exit(f"rank {b['rank']} read {b['bytes_read']} bytes, whole_file {b['whole_file']} (expected a part of {whole})")
 EOF
+
+# A generated volume (the preset's own checkerboard): each rank generates only its brick.
+run_case "the default checkerboard"
 
 head=/usr/share/doc/libvolpack1-dev/examples/brainsmall.den
 if [ -f "$head" ]; then

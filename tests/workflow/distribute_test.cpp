@@ -27,6 +27,10 @@ struct Mailboxes {
   std::mutex mutex;
   std::condition_variable arrived;
   std::vector<std::deque<Message>> boxes;
+  // What rank 0 did after an error message (one naming "cannot be read") reached it: the
+  // items it handed out then (an item's message is its index; a stop's is empty).
+  bool failure_reached_rank0 = false;
+  int items_after_failure = 0;
   explicit Mailboxes(int n) : boxes(std::size_t(n)) {}
 };
 
@@ -37,6 +41,7 @@ class ThreadTransport final : public Transport {
   int size() const override { return int(m_.boxes.size()); }
   void send(int to, int tag, std::string_view bytes) override {
     std::lock_guard<std::mutex> lock(m_.mutex);
+    if (rank_ == 0 && m_.failure_reached_rank0 && !bytes.empty()) ++m_.items_after_failure;
     m_.boxes[std::size_t(to)].push_back({rank_, tag, std::string(bytes)});
     m_.arrived.notify_all();
   }
@@ -46,6 +51,7 @@ class ThreadTransport final : public Transport {
     m_.arrived.wait(lock, [&] { return !box.empty(); });
     const Mailboxes::Message message = box.front();
     box.pop_front();
+    if (rank_ == 0 && message.bytes.find("cannot be read") != std::string::npos) m_.failure_reached_rank0 = true;
     from = message.from;
     tag = message.tag;
     return message.bytes;
@@ -61,6 +67,8 @@ struct Outcome {
   std::vector<std::vector<std::size_t>> worked;  // the items each rank ran, in order
   std::string error;                              // what rank 0 threw
   ErrorKind kind = ErrorKind::Internal;
+  bool failure_reached_rank0 = false;             // Mailboxes' account
+  int items_after_failure = 0;
 };
 
 Outcome run_on(int ranks, const std::vector<std::size_t>& order, std::size_t failing = std::size_t(-1)) {
@@ -91,6 +99,8 @@ Outcome run_on(int ranks, const std::vector<std::size_t>& order, std::size_t fai
       }
     });
   for (auto& t : threads) t.join();
+  run.failure_reached_rank0 = boxes.failure_reached_rank0;
+  run.items_after_failure = boxes.items_after_failure;
   return run;
 }
 
@@ -139,9 +149,14 @@ TEST(Distribute, AFailureOnAWorkerStopsTheOthersAndIsThrownOnRankZero) {
   EXPECT_EQ(run.error, "item 5 cannot be read");
   EXPECT_EQ(run.kind, ErrorKind::Input);
   EXPECT_FALSE(run.results.count(5));
-  std::size_t ran = 0;
-  for (const auto& w : run.worked) ran += w.size();
-  EXPECT_LT(ran, order.size()) << "work went on after the failure";
+  // Once the failure reached rank 0 it handed out nothing more (how many items the other
+  // workers ran before that depends on the threads' timing: all of them, if the failing
+  // worker is held up before it sends its error).
+  EXPECT_TRUE(run.failure_reached_rank0);
+  EXPECT_EQ(run.items_after_failure, 0) << "work went on after the failure";
+  std::multiset<std::size_t> ran;
+  for (const auto& w : run.worked) ran.insert(w.begin(), w.end());
+  for (std::size_t i : order) EXPECT_LE(ran.count(i), 1u) << "item " << i << " ran twice";
 }
 
 TEST(Distribute, TreesPackAndUnpackByteForByte) {

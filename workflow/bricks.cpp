@@ -249,6 +249,19 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
   parts[0] = mine;
   shares[0] = std::move(share);
   bands[0] = std::move(my_band);
+  // The records of every brick meet here: the limit of one frame's records holds for them
+  // all, counted as the shares arrive (the composited frame copies them once more).
+  std::uint64_t record_bytes = 0;
+  auto charge = [&](const Frame& f) {
+    if (!f.records) return;
+    record_bytes += f.records->total() * sizeof(SampleRecord);
+    if (options.max_record_bytes > 0 && 2 * record_bytes > options.max_record_bytes)
+      throw RecordLimitError(ErrorKind::Input,
+                             "sample records need more than the limit of " + format_bytes(options.max_record_bytes) +
+                                 ": " + format_bytes(record_bytes) + " from the bricks gathered on rank 0 so far, "
+                                 "and as much again for the frame");
+  };
+  charge(shares[0]);
   for (int i = 1; i < size; ++i) {
     int from = -1;
     const std::string message = inbox.take(kShare, -1, &from);
@@ -261,6 +274,7 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
     read_account(fields[0], p);
     p.share_bytes = fields[1].size() + fields[2].size();
     shares[std::size_t(from)] = bricks::unpack_share(fields[1], w, h);
+    charge(shares[std::size_t(from)]);
     bands[std::size_t(from)] = fields[2];
   }
   std::vector<Frame> in_order;

@@ -41,8 +41,10 @@ struct BrickRun {
 // Renders spec's volume over the ranks of `transport`, one brick per rank. Every rank
 // returns once its share is sent; rank 0 returns the composited frame (others: nullopt) and
 // fills `run`. Throws what reading or rendering a brick throws (an Input error naming the
-// file, a Spec error for what a brick cannot render: another engine, MIP, supersampling), and
-// a Usage error for more ranks than the grid has cells to cut.
+// file, a Spec error for what a brick cannot render: another engine, MIP, supersampling), a
+// Usage error for more ranks than the grid has cells to cut, and a RecordLimitError when the
+// records gathered on rank 0, and the frame made of them, pass options.max_record_bytes
+// (each rank's own share is held to it as it renders).
 // Chained (`chained`: early termination across bricks), the ranks render one after the
 // other in visibility order, each starting from the composite the rank in front sends it
 // (an image: 16 bytes per pixel), so that every ray stops where the whole render stops and

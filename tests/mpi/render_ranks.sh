@@ -104,6 +104,17 @@ thin=(levoy --set scene.volume.file=ml.nrrd --set image.width=16 --set image.hei
 "$mpiexec" -n "${ranks[-1]}" "$dvrdiff" render "${thin[@]}" -o thin.exr --stats > thin.json
 check "a 16 x 3 image" thin1.exr thin.exr single-rec.exr single-rec.exr thin.json "${ranks[-1]}"
 
+# The records of all bricks meet on rank 0, and --max-memory holds for them there: a limit
+# each rank's share fits in but the gathered frame does not ends the job, naming the flag.
+if "$mpiexec" -n 2 "$dvrdiff" render levoy --set scene.volume.file=ml.nrrd --set image.width=64 \
+     --set image.height=64 --set "classification.opacity=[[0,0],[0.45,0],[1,0.5]]" \
+     --set "classification.surface.type=none" --records big-rec.exr --max-memory 8M -o big.exr > big.log 2>&1; then
+  echo "records past --max-memory on rank 0 were accepted" >&2
+  exit 1
+fi
+grep -q "gathered on rank 0.*raise --max-memory" big.log || { echo "the error does not say why:" >&2; cat big.log >&2; exit 1; }
+[ ! -e big.exr ] && [ ! -e big-rec.exr ] || { echo "a refused render left an output" >&2; exit 1; }
+
 # A rank that cannot read its brick ends the job: a file too short for its header's dims
 # fails on the ranks whose bricks lie past its end, naming the file; nothing is written.
 head -c 300000 ml.nrrd > short.nrrd

@@ -30,15 +30,13 @@ struct BrickWindow {
   // +inf on the whole grid's sides, so that every position has one owner).
   std::array<double, 3> lo{-INFINITY, -INFINITY, -INFINITY}, hi{INFINITY, INFINITY, INFINITY};
   ValueRange range;  // the whole volume's (shading's gradient floor follows it)
-  // Chained front to back (optional): the composite of the bricks in front of this one,
-  // image-sized, associated RGBA. Each ray then starts from its pixel's value, stops where
-  // the whole render stops (early termination over all bricks), and the share's image is
-  // the composite of this brick and those in front; records count opacity from there.
-  const Image* front = nullptr;
-  // The same, known later: called once the brick is set up (its grid points classified, its
-  // empty-space scene built), and returns the front composite, waiting for it if need be
-  // (a distributed render receives it from the rank in front meanwhile). Used when `front`
-  // is null.
+  // Chained front to back (optional): called once the brick is set up (its grid points
+  // classified, its empty-space scene built), it returns the composite of the bricks in
+  // front of this one, image-sized, associated RGBA, waiting for it if need be (a
+  // distributed render receives it from the rank in front meanwhile). Each ray then starts
+  // from its pixel's value and stops where the whole render stops (early termination over
+  // all bricks); the share's image is the composite of this brick and those in front, and
+  // its records count opacity from there.
   std::function<const Image*()> wait_for_front;
 };
 

@@ -51,7 +51,6 @@ VolumeSampler::VolumeSampler(const Spec& spec, const Volume& volume, const Camer
     origin_[a] = brick ? brick->whole.origin[a] : volume.origin()[a];
     index_offset_[a] = brick ? double(brick->offset[a]) : 0.0;
   }
-  brick_ = brick != nullptr;
   voxel_pipeline_ = spec.pipeline_order != PipelineOrder::Data;
   colors_associated_ = spec.pipeline_order == PipelineOrder::ColorOpacityWeighted ||
                        classifier_.output_associated();

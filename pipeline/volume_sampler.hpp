@@ -122,7 +122,7 @@ class VolumeSampler {
   // Index-space position of ray(t) and direction per unit t (regular grids: affine).
   Vec3 index_position(const Ray& ray, double t) const noexcept {
     if (volume_.grid() == GridKind::Rectilinear) return rectilinear_position(ray, t);
-    return brick_ ? brick_index_position(ray, t) : regular_index_position(ray, t);
+    return brick_index_position(ray, t);  // (a whole volume's offset is 0: the same bits)
   }
   // The same on a regular grid of the whole volume, without the grid test (the typed ray
   // loops).
@@ -134,9 +134,8 @@ class VolumeSampler {
   // The same in a brick (constructed with one): the whole grid's position moved by the
   // brick's offset, an exact integer step.
   Vec3 brick_index_position(const Ray& ray, double t) const noexcept {
-    Vec3 p;
-    for (int a = 0; a < 3; ++a)
-      p[a] = (ray.origin[a] + t * ray.direction[a] - origin_[a]) * inverse_spacing_[a] - index_offset_[a];
+    Vec3 p = regular_index_position(ray, t);
+    for (int a = 0; a < 3; ++a) p[a] -= index_offset_[a];
     return p;
   }
   Vec3 index_direction(const Ray& ray) const noexcept;
@@ -202,7 +201,6 @@ class VolumeSampler {
   Boundary boundary_, gradient_boundary_;
   bool world_gradient_units_ = false;
   Vec3 inverse_spacing_{1, 1, 1};
-  bool brick_ = false;          // constructed for a brick's share
   Vec3 origin_{0, 0, 0};        // of the whole grid's index space
   Vec3 index_offset_{0, 0, 0};  // a brick's sample (0, 0, 0) in it
   Vec3 eye_{}, forward_{};

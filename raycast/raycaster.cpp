@@ -60,7 +60,7 @@ struct RayStart {
   double offset = 0;
   double lattice_start() const noexcept { return offset != 0 ? t_in + offset : t_in; }
   // Where the ray's compositing starts: zero, or for a brick rendered after the bricks in
-  // front of it (BrickWindow::front), their composite of the pixel.
+  // front of it (BrickWindow::wait_for_front), their composite of the pixel.
   Rgba front{};
 };
 
@@ -105,8 +105,7 @@ class RayCaster {
         camera_(spec.view, grid_box(whole_grid(volume, options)), spec.image.width, spec.image.height),
         sampler_(spec, whole_grid(volume, options), camera_), cache_(prepared(cache, volume)),
         points_(spec, volume, camera_, plan_, cache_ ? &cache_->voxels : nullptr, options.brick),
-        source_index_(spec, whole_grid(volume, options), options.brick), window_(options.brick),
-        front_(options.brick ? options.brick->front : nullptr) {
+        source_index_(spec, whole_grid(volume, options), options.brick), window_(options.brick) {
     rule_ = IntervalRule::from(spec, points_.colors_associated(), sampler_.voxel_unit());
     mip_ = spec.optical_model == OpticalModel::Mip;
     const ColorIntegration integration = spec.color_lighting.integration;
@@ -134,6 +133,8 @@ class RayCaster {
   void set_budget(RecordBudget* budget) noexcept { budget_ = budget; }
   // Where the tiles keep their records until the frame gathers them.
   void set_arena(RecordArena* arena) noexcept { arena_ = arena; }
+  // A chained brick's start, known once the frame is set up (BrickWindow::wait_for_front).
+  void set_front(const Image* front) noexcept { front_ = front; }
 
   void build_empty_space(FrameStats& stats) {
     if (!plan_.empty_space) return;
@@ -324,11 +325,7 @@ class RayCaster {
   RecordArena* arena_ = nullptr;
   SourceIndex source_index_;
   const BrickWindow* window_ = nullptr;  // a brick's share, or null
-  const Image* front_ = nullptr;         // a chained brick's start (BrickWindow::front), or null
-
- public:
-  // A chained brick's start, known once the frame is set up (BrickWindow::wait_for_front).
-  void set_front(const Image* front) noexcept { front_ = front; }
+  const Image* front_ = nullptr;  // a chained brick's start (BrickWindow::wait_for_front), or null
   std::string kernel_ = "general";
   double jitter_ = 0;  // REG's jitter and seed (reconstruction.sampling)
   int jitter_seed_ = 0;
@@ -871,14 +868,10 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
                                        "and a pixel's mean of rays does not composite)");
     if (!options.records_until.empty())
       throw Error(ErrorKind::Usage, "records_until: set (expected none in a brick-parallel render)");
-    if ((options.brick->front || options.brick->wait_for_front) &&
-        (spec.color_lighting.direction != CompositingDirection::FrontToBack ||
-         spec.optical_model != OpticalModel::EmissionAbsorption))
+    if (options.brick->wait_for_front && (spec.color_lighting.direction != CompositingDirection::FrontToBack ||
+                                          spec.optical_model != OpticalModel::EmissionAbsorption))
       throw Error(ErrorKind::Spec, "color_lighting.direction: bricks chained front to back need front-to-back "
                                    "emission-absorption (each ray continues from the bricks in front)");
-    if (options.brick->front && (options.brick->front->width() != spec.image.width ||
-                                 options.brick->front->height() != spec.image.height))
-      throw Error(ErrorKind::Internal, "bricks chained front to back: the front image's size is not the spec's");
   }
   const auto start = Clock::now();
   const int threads = options.threads > 0 ? options.threads
@@ -898,7 +891,7 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
   });
   frame.stats.voxels_classified = caster->classified_voxels() ? std::uint64_t(volume.sample_count()) : 0;
   frame.stats.setup_ms = ms_since(start);
-  if (options.brick && !options.brick->front && options.brick->wait_for_front) {
+  if (options.brick && options.brick->wait_for_front) {
     const Image* front = options.brick->wait_for_front();
     if (!front || front->width() != spec.image.width || front->height() != spec.image.height)
       throw Error(ErrorKind::Internal, "bricks chained front to back: no front image of the spec's size");

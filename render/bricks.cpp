@@ -106,7 +106,7 @@ BrickWindow window(const Brick& brick, const GridGeometry& whole, ValueRange ran
 }
 
 Frame render_share(const Spec& spec, const Volume& brick_volume, const Brick& brick, const GridGeometry& whole,
-                   ValueRange range, const RenderOptions& options, const Image* front,
+                   ValueRange range, const RenderOptions& options,
                    std::function<const Image*()> wait_for_front) {
   if (spec.algorithm.engine != Engine::Raycast)
     throw Error(ErrorKind::Spec, "algorithm.engine: " + std::string(enum_name<Engine>(kEngines, spec.algorithm.engine)) +
@@ -116,7 +116,6 @@ Frame render_share(const Spec& spec, const Volume& brick_volume, const Brick& br
     throw Error(ErrorKind::Input, "scene.volume: a rectilinear grid (expected a regular grid in a brick-parallel "
                                   "render)");
   BrickWindow w = window(brick, whole, range);
-  w.front = front;
   w.wait_for_front = std::move(wait_for_front);
   RenderOptions o = options;
   o.brick = &w;
@@ -280,20 +279,24 @@ Frame composite(const Spec& spec, std::vector<Frame> shares, const RenderOptions
     composite_pixels(spec, options, images, pixels, out.image.pixels().data());
   }
   if (!shares.front().records) return out;
-  // Records: concatenated in order; unchained, their accumulated opacity counted over the
-  // shares in front, those past records_alpha left out, none behind where the pixel stopped.
+  // Records: concatenated in order. Chained, they are the whole render's already; otherwise
+  // their accumulated opacity is counted over the shares in front, those past records_alpha
+  // are left out, and none behind where the pixel stopped.
   std::vector<std::uint32_t> counts(pixels, 0);
   std::vector<SampleRecord> kept;
   const PixelOver rule = pixel_over(spec, options);
   for (std::size_t p = 0; p < pixels; ++p) {
+    if (chained) {
+      for (const Frame& s : shares) {
+        const auto list = s.records->pixel(p);
+        kept.insert(kept.end(), list.begin(), list.end());
+        counts[p] += std::uint32_t(list.size());
+      }
+      continue;
+    }
     PixelOver px = rule;
     for (const Frame& s : shares) {
       const auto list = s.records->pixel(p);
-      if (chained) {
-        kept.insert(kept.end(), list.begin(), list.end());
-        counts[p] += std::uint32_t(list.size());
-        continue;
-      }
       if (px.a >= px.termination) break;
       const double front = px.a;
       double before = 0;  // the share's own opacity before each record
@@ -330,8 +333,8 @@ Frame render_bricks(const Spec& spec, const Volume& whole, int count, const Rend
     // Chained, each brick is set up before it takes the composite in front (as over ranks).
     std::function<const Image*()> front;
     if (chained && !shares.empty()) front = [&shares]() -> const Image* { return &shares.back().image; };
-    shares.push_back(render_share(spec, crop(whole, b.read_lo, b.read_hi), b, grid, whole.range(), options,
-                                  nullptr, std::move(front)));
+    shares.push_back(
+        render_share(spec, crop(whole, b.read_lo, b.read_hi), b, grid, whole.range(), options, std::move(front)));
   }
   return composite(spec, std::move(shares), options, chained);
 }

@@ -68,14 +68,13 @@ BrickWindow window(const Brick& brick, const GridGeometry& whole, ValueRange ran
 // Renders one brick's share: `brick_volume` holds the grid points [read_lo, read_hi) of the
 // whole grid, and `range` is the whole volume's value range. The share's image is its part
 // of every pixel, associated RGBA composited from zero; its records (when asked for) are its
-// records in order, their accumulated opacity counted from zero. Chained (`front`: the
-// composite of the bricks in front, BrickWindow::front), every ray starts from its pixel
-// there and stops where the whole render stops: the image is then the composite so far and
-// the records' opacities count from the front.
-// `wait_for_front` (instead of `front`) is called once the brick is set up and gives the front
-// composite then (BrickWindow::wait_for_front).
+// records in order, their accumulated opacity counted from zero. Chained
+// (`wait_for_front`, called once the brick is set up, gives the composite of the bricks in
+// front: BrickWindow::wait_for_front), every ray starts from its pixel there and stops where
+// the whole render stops: the image is then the composite so far and the records'
+// opacities count from the front.
 Frame render_share(const Spec& spec, const Volume& brick_volume, const Brick& brick, const GridGeometry& whole,
-                   ValueRange range, const RenderOptions& options, const Image* front = nullptr,
+                   ValueRange range, const RenderOptions& options,
                    std::function<const Image*()> wait_for_front = {});
 
 // A share as bytes (image, records when kept, counters) and back; unpack throws an Internal

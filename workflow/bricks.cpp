@@ -186,7 +186,7 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
       return &front;
     };
   start = Clock::now();
-  Frame share = bricks::render_share(spec, volume, brick, whole, range, options, nullptr, std::move(wait_for_front));
+  Frame share = bricks::render_share(spec, volume, brick, whole, range, options, std::move(wait_for_front));
   mine.render_ms = ms_since(start) - mine.wait_ms;
   volume = Volume();  // the brick is no longer needed
   if (chained && place + 1 < order.size())
@@ -208,10 +208,17 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
       const auto [first, count] = band(b);
       return std::string_view(reinterpret_cast<const char*>(share.image.pixels().data() + first), count * sizeof(Rgba));
     };
-    // The bands of my rows from every rank, by rank; the exchanges pair ranks by XOR, the
+    // The rows of my band from every rank, by rank; the exchanges pair ranks by XOR, the
     // lower rank of a pair sending first, so that blocking sends never wait on each other.
-    std::vector<std::string> pieces(static_cast<std::size_t>(size));
-    pieces[std::size_t(rank)] = std::string(band_bytes(rank));
+    const auto [first, count] = band(rank);
+    std::vector<std::vector<Rgba>> pieces(static_cast<std::size_t>(size));
+    auto keep = [&, count = count](int from, const std::string& bytes) {
+      if (bytes.size() != count * sizeof(Rgba))
+        throw Error(ErrorKind::Internal, "brick-parallel render: a band of the wrong size");
+      pieces[std::size_t(from)].resize(count);
+      if (count > 0) std::memcpy(pieces[std::size_t(from)].data(), bytes.data(), bytes.size());
+    };
+    keep(rank, std::string(band_bytes(rank)));
     int rounds = 1;
     while (rounds < size) rounds *= 2;
     for (int j = 1; j < rounds; ++j) {
@@ -219,19 +226,14 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
       if (partner >= size) continue;
       if (rank < partner) {
         t.send(partner, kBand, band_bytes(partner));
-        pieces[std::size_t(partner)] = inbox.take(kBand, partner);
+        keep(partner, inbox.take(kBand, partner));
       } else {
-        pieces[std::size_t(partner)] = inbox.take(kBand, partner);
+        keep(partner, inbox.take(kBand, partner));
         t.send(partner, kBand, band_bytes(partner));
       }
     }
-    const auto [first, count] = band(rank);
     std::vector<const Rgba*> in_order;
-    for (int i : order) {
-      if (pieces[std::size_t(i)].size() != count * sizeof(Rgba))
-        throw Error(ErrorKind::Internal, "brick-parallel render: a band of the wrong size");
-      in_order.push_back(reinterpret_cast<const Rgba*>(pieces[std::size_t(i)].data()));
-    }
+    for (int i : order) in_order.push_back(pieces[std::size_t(i)].data());
     std::vector<Rgba> composited(count);
     bricks::composite_pixels(spec, options, in_order, count, composited.data());
     if (count > 0) my_band.assign(reinterpret_cast<const char*>(composited.data()), count * sizeof(Rgba));

@@ -153,7 +153,9 @@ TEST(Bricks, SharesCompositeToTheWholeRender) {
   for (const auto& [name, spec] : specs) {
     const Frame whole = render(spec, v, o);
     ASSERT_GT(whole.stats.intervals_composited, 1000u) << name;
-    if (name == "levoy") EXPECT_EQ(whole.stats.kernel.rfind("lattice/", 0), 0u) << whole.stats.kernel;
+    if (name == "levoy") {
+      EXPECT_EQ(whole.stats.kernel.rfind("lattice/", 0), 0u) << whole.stats.kernel;
+    }
     for (int count : {2, 3, 5, 8}) {
       const Frame parts = bricks::render_bricks(spec, v, count, o);
       const Difference d = differ(whole, parts);
@@ -181,7 +183,9 @@ TEST(Bricks, RecordsStopAtTheirOpacityOverAllBricks) {
   EXPECT_TRUE(d.counts_equal);
   EXPECT_TRUE(d.samples_equal);
   EXPECT_LE(d.accumulated, 1e-6);
-  EXPECT_LT(whole.stats.records, render(s, v, {.records = true}).stats.records);
+  RenderOptions all = o;
+  all.records_alpha = 1.0;
+  EXPECT_LT(whole.stats.records, render(s, v, all).stats.records);
 }
 
 // Early termination in a brick sees only that brick's opacity: a pixel that the whole

@@ -221,6 +221,16 @@ TEST_F(Cli, SeveralProcessesOfAParallelLaunchAreRefused) {
   EXPECT_NE(one.out.find("engine: raycast"), std::string::npos) << one.out;
 }
 
+// --brick-termination takes one of its two modes; anything else is a usage error that
+// names the flag and writes nothing (what the modes do: tests/mpi/render_ranks.sh).
+TEST_F(Cli, BrickTerminationTakesItsModes) {
+  const Result bad = run("render levoy --set image.width=8 --set image.height=8 --brick-termination sideways -o " +
+                         path("b.exr"));
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--brick-termination: sideways not in {independent,across}"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(path("b.exr")));
+}
+
 TEST_F(Cli, RenderSplatting) {
   // The stats on stdout; stderr has the preset's warning (its AS colour above its opacity).
   const std::string args = "render splatting --set image.width=16 --set image.height=16 -o " + path("sp.exr");

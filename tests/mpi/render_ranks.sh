@@ -115,6 +115,28 @@ fi
 grep -q "gathered on rank 0.*raise --max-memory" big.log || { echo "the error does not say why:" >&2; cat big.log >&2; exit 1; }
 [ ! -e big.exr ] && [ ! -e big-rec.exr ] || { echo "a refused render left an output" >&2; exit 1; }
 
+# What bricks cannot render yet, or what cannot run on bricks, is refused under mpirun with
+# exit 2, naming the key or flag, and writes nothing.
+refused() {  # EXPECTED-TEXT ARGS...
+  local want=$1
+  shift
+  if "$mpiexec" -n 2 "$dvrdiff" render "$@" -o refused.exr > refused.log 2>&1; then
+    echo "render $* under mpirun was accepted" >&2
+    exit 1
+  fi
+  grep -q -- "$want" refused.log || { echo "render $* under mpirun: not '$want':" >&2; cat refused.log >&2; exit 1; }
+  [ ! -e refused.exr ] || { echo "a refused render left refused.exr" >&2; exit 1; }
+}
+refused "algorithm.engine: splat (expected raycast" splatting
+refused "optical_model: MIP" levoy --set optical_model=MIP
+refused "image.supersampling: 2" levoy --set image.supersampling=2
+refused "color_lighting.opacity_precision: uint8 with independent bricks" levoy \
+  --set color_lighting.opacity_precision=uint8
+refused "--repeat 2 under mpirun" levoy --repeat 2
+refused "--fit-tf range under mpirun" levoy --fit-tf range
+refused "--brick-termination across: expected front-to-back" levoy \
+  --set color_lighting.direction=BF --brick-termination across
+
 # A rank that cannot read its brick ends the job: a file too short for its header's dims
 # fails on the ranks whose bricks lie past its end, naming the file; nothing is written.
 head -c 300000 ml.nrrd > short.nrrd

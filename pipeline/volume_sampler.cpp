@@ -250,14 +250,14 @@ std::array<float, 4> VolumeSampler::interpolate_voxels_generic(const Vec3& p) co
   return {float(acc[0]), float(acc[1]), float(acc[2]), float(acc[3])};
 }
 
-PointSample VolumeSampler::evaluate(const Ray& ray, double t, FrameStats& stats) const noexcept {
+PointSample VolumeSampler::evaluate_at(const Ray& ray, double t, const Vec3& p, FrameStats& stats) const noexcept {
   PointSample s;
   if (voxel_pipeline_) {
-    s.m = voxel_material(ray, t);
+    const auto v = interpolate_voxels(p);  // voxel_material() at p
+    s.m = {v[0], v[1], v[2], std::clamp(v[3], 0.0f, 1.0f)};
     s.scalar = std::numeric_limits<float>::quiet_NaN();
     return s;
   }
-  const Vec3 p = index_position(ray, t);
   s.scalar = reconstruct_value(volume_, kernel_, p, boundary_);
   Vec3 g{0, 0, 0};
   if (plan_.gradients_at_samples) {

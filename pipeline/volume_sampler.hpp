@@ -109,7 +109,12 @@ class VolumeSampler {
   bool classified_voxels() const noexcept { return classified_; }
 
   // The sample at ray parameter t (world distance along the unit-length ray).
-  PointSample evaluate(const Ray& ray, double t, FrameStats& stats) const noexcept;
+  PointSample evaluate(const Ray& ray, double t, FrameStats& stats) const noexcept {
+    return evaluate_at(ray, t, index_position(ray, t), stats);
+  }
+  // The same where the caller has the index position p of ray(t) already (index_position(),
+  // or the typed loops' own, which is the same bits on a regular grid).
+  PointSample evaluate_at(const Ray& ray, double t, const Vec3& p, FrameStats& stats) const noexcept;
 
   // COLOR and COLOR_OW pipelines: the interpolated classified colour and opacity at ray(t),
   // exactly the `m` of evaluate() (which calls it), inlined for the ray loop.

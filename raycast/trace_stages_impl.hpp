@@ -118,9 +118,9 @@ struct VoxelSource {
 struct GeneralSource {
   static constexpr bool kVoxels = false;
   const VolumeSampler* sampler;
-  PointSample at(const dvrdiff::Ray& ray, double t, const Vec3&, FrameStats& stats, bool& skippable) const noexcept {
+  PointSample at(const dvrdiff::Ray& ray, double t, const Vec3& p, FrameStats& stats, bool& skippable) const noexcept {
     skippable = false;
-    return sampler->evaluate(ray, t, stats);
+    return sampler->evaluate_at(ray, t, p, stats);  // p: the loop's position of ray(t)
   }
   static constexpr const char* name() noexcept { return "evaluate"; }
 };

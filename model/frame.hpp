@@ -29,6 +29,11 @@ struct BrickWindow {
   // The owned world box: positions p with lo[a] <= p[a] < hi[a] on every axis (-inf and
   // +inf on the whole grid's sides, so that every position has one owner).
   std::array<double, 3> lo{-INFINITY, -INFINITY, -INFINITY}, hi{INFINITY, INFINITY, INFINITY};
+  // The same box in whole-grid lines, for the object-order engines: the brick owns the
+  // cells between lines owned_lo and owned_hi (coherent projection) and the grid points
+  // x with owned_lo <= x < owned_hi, and on the grid's high side x <= owned_hi too
+  // (Gaussian splatting's voxels).
+  std::array<std::int64_t, 3> owned_lo{0, 0, 0}, owned_hi{0, 0, 0};
   ValueRange range;  // the whole volume's (shading's gradient floor follows it)
   // Chained front to back (optional): called once the brick is set up (its grid points
   // classified, its empty-space scene built), it returns the composite of the bricks in
@@ -67,8 +72,8 @@ struct RenderOptions {
   // Called after each finished tile with (tiles done, tiles in all), from worker threads,
   // so it must be thread-safe and quick; may be empty.
   std::function<void(std::size_t, std::size_t)> progress;
-  // Render one brick's share (BrickWindow); null: the volume is the whole. Only the ray
-  // caster renders a brick; render/bricks.hpp composites the shares.
+  // Render one brick's share (BrickWindow); null: the volume is the whole. The ray caster
+  // and coherent projection render a brick; render/bricks.hpp composites the shares.
   const BrickWindow* brick = nullptr;
 };
 

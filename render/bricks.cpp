@@ -10,6 +10,7 @@
 #include "pipeline/camera.hpp"
 #include "pipeline/plan.hpp"
 #include "raycast/raycaster.hpp"
+#include "splat/splat.hpp"
 
 namespace dvrdiff::bricks {
 
@@ -99,6 +100,8 @@ BrickWindow window(const Brick& brick, const GridGeometry& whole, ValueRange ran
   w.range = range;
   for (int a = 0; a < 3; ++a) {
     w.offset[a] = brick.read_lo[a];
+    w.owned_lo[a] = brick.lo[a];
+    w.owned_hi[a] = brick.hi[a];
     if (brick.lo[a] > 0) w.lo[a] = whole.coordinate(a, brick.lo[a]);
     if (brick.hi[a] < whole.dims[a] - 1) w.hi[a] = whole.coordinate(a, brick.hi[a]);
   }
@@ -108,10 +111,10 @@ BrickWindow window(const Brick& brick, const GridGeometry& whole, ValueRange ran
 Frame render_share(const Spec& spec, const Volume& brick_volume, const Brick& brick, const GridGeometry& whole,
                    ValueRange range, const RenderOptions& options,
                    std::function<const Image*()> wait_for_front) {
-  if (spec.algorithm.engine != Engine::Raycast)
+  if (spec.algorithm.engine != Engine::Raycast && spec.algorithm.engine != Engine::Splat)
     throw Error(ErrorKind::Spec, "algorithm.engine: " + std::string(enum_name<Engine>(kEngines, spec.algorithm.engine)) +
-                                     " (expected raycast: only the ray caster renders one brick of a "
-                                     "brick-parallel render so far)");
+                                     " (expected raycast or splat: those render one brick of a brick-parallel "
+                                     "render)");
   if (whole.grid != GridKind::Regular)
     throw Error(ErrorKind::Input, "scene.volume: a rectilinear grid (expected a regular grid in a brick-parallel "
                                   "render)");
@@ -120,6 +123,9 @@ Frame render_share(const Spec& spec, const Volume& brick_volume, const Brick& br
   RenderOptions o = options;
   o.brick = &w;
   o.progress = nullptr;
+  // The object-order engine renders the cells between the brick's owned grid lines
+  // (coherent projection; Gaussian splatting refuses a brick).
+  if (spec.algorithm.engine == Engine::Splat) return splat::render(spec, brick_volume, o);
   return raycast::render(spec, brick_volume, o);
 }
 

@@ -90,11 +90,14 @@ struct TileState : TileBase {
 class Projector : FrameParts {
  public:
   Projector(const Spec& spec, const Volume& volume, const RenderOptions& options, bool skip)
-      : FrameParts(spec, volume, options) {
+      : FrameParts(spec, volume, options), brick_(options.brick),
+        whole_(options.brick ? options.brick->whole : volume.geometry()) {
+    if (brick_)
+      for (int a = 0; a < 3; ++a) off_[std::size_t(a)] = brick_->offset[std::size_t(a)];
     color_ = plan_.voxel_classification;
     gradients_ = !color_ && plan_.gradients;
     values_ = color_ || gradients_ ? 4 : 1;
-    if (color_) sampler_.emplace(spec, volume, camera_, plan_);
+    if (color_) sampler_.emplace(spec, volume, camera_, plan_, nullptr, brick_);
     const bool associated = color_ ? sampler_->colors_associated() : model_.classifier().output_associated();
     rule_ = IntervalRule::from(spec, associated, voxel_unit(volume));
     perspective_ = camera_.perspective();
@@ -111,7 +114,7 @@ class Projector : FrameParts {
 
   Frame render(ProjectionCounts* counts) {
     const auto start = std::chrono::steady_clock::now();
-    const Traversal order(cell_order(volume_, camera_), {2, 1, 0}, compositor_.back_to_front());
+    const Traversal order(owned_cells(cell_order(volume_, camera_)), {2, 1, 0}, compositor_.back_to_front());
     const int threads = thread_count(options_);
     const auto allow = allow_threads(threads);
     tbb::task_arena arena(threads);
@@ -130,6 +133,19 @@ class Projector : FrameParts {
                  });
       totals.macrocells = mask.empty.size();
       totals.macrocells_empty = mask.empty_count;
+    }
+    // A chained brick (BrickWindow::wait_for_front), set up now, starts its pixels from the
+    // composite of the bricks in front: every tile's pixels made from it, and those already
+    // past the termination threshold counted (a tile of only such pixels takes no cells).
+    if (brick_ && brick_->wait_for_front) {
+      compositor_.set_front(brick_->wait_for_front());
+      for (std::size_t t = 0; t < tiles.size(); ++t) {
+        const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
+        compositor_.make_pixels(tiles[t], x0, y0, std::min(x0 + kTile, grid_.width), std::min(y0 + kTile, grid_.height));
+        if (!skip_) continue;
+        for (const Pixel& px : tiles[t].pixels) tiles[t].culled += compositor_.culled(px);
+        tiles[t].done = tiles[t].culled == tiles[t].pixels.size();
+      }
     }
     PositionStream stream(order, masked ? &mask : nullptr);
     totals.items_skipped = std::uint64_t(order.size() - stream.total());
@@ -155,6 +171,7 @@ class Projector : FrameParts {
     for (const TileState& tile : tiles) totals.tiles_terminated += tile.done;
     Frame frame = gather_frame(grid_, compositor_, tiles, totals, threads, options_.records);
     compositor_.set_budget(nullptr);  // the budget lives in this function
+    compositor_.set_front(nullptr);
     if (color_) {
       totals.voxels_classified = std::uint64_t(volume_.sample_count());
       // COLOR pipelines take one gradient per grid point (VolumeSampler) when they need any.
@@ -172,6 +189,29 @@ class Projector : FrameParts {
   }
 
  private:
+  // The world coordinate of (this volume's) grid line i on `axis`: the whole grid's line
+  // i + offset for a brick's share, so that every cell is placed exactly as in the render of
+  // the whole volume.
+  double coord(int axis, std::int64_t i) const noexcept { return whole_.coordinate(axis, i + off_[std::size_t(axis)]); }
+  // This volume's index-space coordinate of cell index c plus u in [0, 1]: computed in the
+  // whole grid's index space and moved by the brick's offset, an exact step, so that the
+  // filters read the same weights as in the render of the whole volume.
+  double index_at(int axis, std::int64_t c, double u) const noexcept {
+    const std::int64_t o = off_[std::size_t(axis)];
+    return (double(c + o) + u) - double(o);
+  }
+  // The cells of a brick's share: per axis, those between its owned grid lines (the whole
+  // traversal for a whole volume), in the order given.
+  AxisOrder owned_cells(AxisOrder order) const {
+    if (!brick_) return order;
+    for (int a = 0; a < 3; ++a) {
+      const std::int64_t lo = brick_->owned_lo[std::size_t(a)] - off_[std::size_t(a)];
+      const std::int64_t hi = brick_->owned_hi[std::size_t(a)] - off_[std::size_t(a)];
+      std::erase_if(order[std::size_t(a)], [&](std::int64_t c) { return c < lo || c >= hi; });
+    }
+    return order;
+  }
+
   // Grid point projections for parallel views: each a sum of per-axis terms, so that a
   // grid point projects to exactly the same pixel position from every cell it belongs to.
   void build_tables() {
@@ -186,7 +226,7 @@ class Projector : FrameParts {
       ty_[a].resize(std::size_t(n));
       td_[a].resize(std::size_t(n));
       for (std::int64_t i = 0; i < n; ++i) {
-        const double c = volume_.coordinate(a, i);
+        const double c = coord(a, i);
         tx_[a][std::size_t(i)] = (c - r00.origin[a]) * ex[a] / ex2;
         ty_[a][std::size_t(i)] = (c - r00.origin[a]) * ey[a] / ey2;
         td_[a][std::size_t(i)] = (c - camera_.eye()[a]) * camera_.forward()[a];
@@ -203,10 +243,11 @@ class Projector : FrameParts {
     return td_[0][std::size_t(i)] + td_[1][std::size_t(j)] + td_[2][std::size_t(k)];
   }
 
-  // Decomposes cell (0, 0, 0) once; every vertex becomes a corner (exact) or an offset
-  // from corner 0, with the depths and trilinear coordinates of its entry and exit points.
+  // Decomposes cell (0, 0, 0) once (of the whole grid: a brick's share builds the same
+  // template); every vertex becomes a corner (exact) or an offset from corner 0, with the
+  // depths and trilinear coordinates of its entry and exit points.
   void build_template() {
-    const Box box = cell_box(0, 0, 0);
+    const Box box = cell_box(-off_[0], -off_[1], -off_[2]);
     const auto polys = footprints::project_cell(camera_, box, {});
     if (polys.empty()) return;
     std::array<std::vector<footprints::ProjectedPolygon>, 3> coords;
@@ -292,8 +333,7 @@ class Projector : FrameParts {
   }
 
   Box cell_box(std::int64_t i, std::int64_t j, std::int64_t k) const {
-    return {{volume_.coordinate(0, i), volume_.coordinate(1, j), volume_.coordinate(2, k)},
-            {volume_.coordinate(0, i + 1), volume_.coordinate(1, j + 1), volume_.coordinate(2, k + 1)}};
+    return {{coord(0, i), coord(1, j), coord(2, k)}, {coord(0, i + 1), coord(1, j + 1), coord(2, k + 1)}};
   }
 
   // Index-space position of a world point inside cell (i, j, k), clamped to the cell.
@@ -302,7 +342,7 @@ class Projector : FrameParts {
     Vec3 p;
     for (int a = 0; a < 3; ++a) {
       const double u = (w[a] - it.box.lo[a]) / (it.box.hi[a] - it.box.lo[a]);
-      p[a] = double(c[a]) + std::clamp(u, 0.0, 1.0);
+      p[a] = index_at(a, c[a], std::clamp(u, 0.0, 1.0));
     }
     return p;
   }
@@ -311,7 +351,7 @@ class Projector : FrameParts {
     for (int a = 0; a < 3; ++a) {
       const double f = std::floor(p[a]);
       const std::int64_t i = std::clamp<std::int64_t>(std::int64_t(f), 0, volume_.dims()[a] - 2);
-      const double c0 = volume_.coordinate(a, i), c1 = volume_.coordinate(a, i + 1);
+      const double c0 = coord(a, i), c1 = coord(a, i + 1);
       w[a] = c0 + (p[a] - double(i)) * (c1 - c0);
     }
     return w;
@@ -343,8 +383,9 @@ class Projector : FrameParts {
       it.skipped = true;
       return;
     }
-    const Dims& n = volume_.dims();
-    const std::int64_t id = i + (n[0] - 1) * (j + (n[1] - 1) * k);
+    // The cell's number in the whole grid (a brick's share numbers its cells so too).
+    const Dims& n = whole_.dims;
+    const std::int64_t id = (i + off_[0]) + (n[0] - 1) * ((j + off_[1]) + (n[1] - 1) * (k + off_[2]));
     it.source = id < std::int64_t(kNoSource) ? std::uint32_t(id) : kNoSource;
     if (template_ready_) {
       it.x0 = it.y0 = INFINITY, it.x1 = it.y1 = -INFINITY;
@@ -619,9 +660,8 @@ class Projector : FrameParts {
       v.b[0] = weigh(tv.wb, it.corner);
       if (values_ > 1) {
         std::uint32_t g = 0;
-        const Vec3 base{double(i), double(j), double(k)};
-        point_values({base[0] + tv.uf[0], base[1] + tv.uf[1], base[2] + tv.uf[2]}, v.f, g);
-        point_values({base[0] + tv.ub[0], base[1] + tv.ub[1], base[2] + tv.ub[2]}, v.b, g);
+        point_values({index_at(0, i, tv.uf[0]), index_at(1, j, tv.uf[1]), index_at(2, k, tv.uf[2])}, v.f, g);
+        point_values({index_at(0, i, tv.ub[0]), index_at(1, j, tv.ub[1]), index_at(2, k, tv.ub[2])}, v.b, g);
         stats.gradient_evaluations += g;
       }
     }
@@ -785,6 +825,9 @@ class Projector : FrameParts {
     tile.done = ++tile.culled == tile.pixels.size();
   }
 
+  const BrickWindow* brick_ = nullptr;  // a brick's share (RenderOptions::brick), or null
+  GridGeometry whole_;                   // the whole volume's grid (this one's without a brick)
+  std::array<std::int64_t, 3> off_{0, 0, 0};  // the brick's place in it
   std::optional<VolumeSampler> sampler_;
   std::vector<std::uint8_t> near_;  // COLOR pipelines with the tent: see build_visibility()
   IntervalRule rule_;
@@ -811,6 +854,16 @@ Frame detail::render_coherent_projection(const Spec& spec, const Volume& volume,
                                         "x" + std::to_string(volume.dims()[2]) + ")");
   check_engine_rules(spec, Engine::Splat);  // specs/spec.hpp: as validate() applies them
   check_volume_rules(spec, volume);
+  if (options.brick) {
+    if (volume.grid() != GridKind::Regular || options.brick->whole.grid != GridKind::Regular)
+      throw Error(ErrorKind::Input, "scene.volume: a rectilinear grid (expected a regular grid in a brick-parallel "
+                                    "render)");
+    if (!options.records_until.empty())
+      throw Error(ErrorKind::Usage, "records_until: set (expected none in a brick-parallel render)");
+    if (options.brick->wait_for_front && spec.color_lighting.direction != CompositingDirection::FrontToBack)
+      throw Error(ErrorKind::Spec, "color_lighting.direction: BF (expected FB for bricks chained front to back: "
+                                   "each pixel continues from the bricks in front)");
+  }
   Projector projector(spec, volume, options, skip);
   return projector.render(counts);
 }

@@ -122,6 +122,14 @@ void Compositor::make_pixels(TileBase& tile, int x0, int y0, int x1, int y1) con
   std::vector<Pixel>& pixels = tile.pixels;
   if (!pixels.empty()) return;
   pixels.resize(std::size_t(x1 - x0) * std::size_t(y1 - y0));
+  if (front_) {  // a chained brick: from the composite of the bricks in front
+    std::size_t q = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x, ++q) {
+        const Rgba& c = front_->at(x, y);
+        pixels[q].r = double(c.r), pixels[q].g = double(c.g), pixels[q].b = double(c.b), pixels[q].a = double(c.a);
+      }
+  }
   if (!records_) return;
   for (Pixel& p : pixels) p.chunks = &tile.chunks;
   if (until_->empty()) return;
@@ -179,9 +187,11 @@ void Compositor::finish_at(Pixel& p, std::vector<SampleRecord>& list) const {
   list.resize(keep);
 }
 
-MaterialModel::MaterialModel(const Spec& spec, const Volume& volume, const Camera& camera, const Plan& plan)
+MaterialModel::MaterialModel(const Spec& spec, const Volume& volume, const Camera& camera, const Plan& plan,
+                             const BrickWindow* brick)
     : volume_(volume), spec_(spec), plan_(plan), classifier_(spec),
-      shader_(spec, camera.forward(), zero_gradient_floor(volume)),
+      shader_(spec, camera.forward(),
+              brick ? zero_gradient_floor(brick->range, brick->whole) : zero_gradient_floor(volume)),
       kernel_(reconstruction_kernel(spec.reconstruction.interpolation)), eye_(camera.eye()),
       forward_(camera.forward()) {
   if (spec.gradient.method == GradientMethod::Filter) derivative_ = derivative_kernel(spec.gradient, kernel_);
@@ -212,9 +222,10 @@ MaterialModel::MaterialModel(const Spec& spec, const Volume& volume, const Camer
   if (plan.shading) {
     const LightingSpec& l = cl.lighting;
     double lowest = 0.0;
+    const GridGeometry whole = brick ? brick->whole : volume.geometry();  // a brick's: the whole volume's
     for (int m = 0; m < 8; ++m) {
       Vec3d w;
-      for (int a = 0; a < 3; ++a) w[a] = volume.coordinate(a, (m >> a) & 1 ? volume.dims()[a] - 1 : 0);
+      for (int a = 0; a < 3; ++a) w[a] = whole.coordinate(a, (m >> a) & 1 ? whole.dims[a] - 1 : 0);
       lowest = std::min(lowest, depth(w));
     }
     const double denominator = l.depth_cue[0] + l.depth_cue[1] * lowest;

@@ -272,7 +272,8 @@ class Compositor {
   bool wants_record(const Pixel& p) const noexcept {
     return records_ && (back_to_front_ || p.a < records_alpha_ || p.until > -INFINITY);
   }
-  // Makes a tile's pixels, for the image pixels [x0, x1) x [y0, y1), when it has none yet.
+  // Makes a tile's pixels, for the image pixels [x0, x1) x [y0, y1), when it has none yet
+  // (from zero, or from set_front()'s image).
   void make_pixels(TileBase& tile, int x0, int y0, int x1, int y1) const;
   // Whether the pixel takes no more contributions (FB early termination).
   bool culled(const Pixel& p) const noexcept { return early_termination_ && p.a >= termination_; }
@@ -317,6 +318,10 @@ class Compositor {
   void finish(Pixel& p, std::vector<SampleRecord>& list) const;
   // Where the growth of the pixels' record lists is charged (the frame's; null: nowhere).
   void set_budget(RecordBudget* budget) noexcept { budget_ = budget; }
+  // A chained brick's start (BrickWindow::wait_for_front; image-sized, front to back only):
+  // make_pixels() starts every pixel at its value there instead of zero, so that the
+  // compositing continues from the bricks in front. Null: from zero.
+  void set_front(const Image* front) noexcept { front_ = front; }
   RecordBudget* budget() const noexcept { return budget_; }
 
  private:
@@ -330,6 +335,7 @@ class Compositor {
   void finish_at(Pixel& p, std::vector<SampleRecord>& list) const;
   void push_record(Pixel& p, const Contribution& c, SampleRecord record) const;
   RecordBudget* budget_ = nullptr;
+  const Image* front_ = nullptr;
 
   OpacityPrecision precision_ = OpacityPrecision::Float32;
   bool back_to_front_ = false, emission_ = false, absorption_ = false;
@@ -384,7 +390,10 @@ class SplatRule {
 // gradient at the point's depth (distance from the image plane). COLOR_OW premultiplies.
 class MaterialModel {
  public:
-  MaterialModel(const Spec& spec, const Volume& volume, const Camera& camera, const Plan& plan);
+  // With `brick` (a brick's share, RenderOptions::brick), `volume` is that brick and shading
+  // takes the whole volume's gradient floor and depths.
+  MaterialModel(const Spec& spec, const Volume& volume, const Camera& camera, const Plan& plan,
+                const BrickWindow* brick = nullptr);
 
   const Classifier& classifier() const noexcept { return classifier_; }
   const Plan& plan() const noexcept { return plan_; }
@@ -475,12 +484,14 @@ class MaterialModel {
 
 // What both renderers hold for a frame before their own parts: the spec, the volume and the
 // options they were given, the plan, the camera, the material model, the compositor and the
-// tile grid, made in that order.
+// tile grid, made in that order. A brick's share (options.brick) places the camera over the
+// whole volume's grid, as the render of the whole volume does.
 struct FrameParts {
   FrameParts(const Spec& spec, const Volume& volume, const RenderOptions& options)
       : spec_(spec), volume_(volume), options_(options), plan_(make_plan(spec, options, volume.grid())),
-        camera_(spec.view, grid_box(volume), spec.image.width, spec.image.height),
-        model_(spec, volume, camera_, plan_), compositor_(spec, plan_),
+        camera_(spec.view, options.brick ? grid_box(options.brick->whole) : grid_box(volume), spec.image.width,
+                spec.image.height),
+        model_(spec, volume, camera_, plan_, options.brick), compositor_(spec, plan_),
         grid_(spec.image.width, spec.image.height) {}
   const Spec& spec_;
   const Volume& volume_;

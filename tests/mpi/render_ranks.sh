@@ -42,19 +42,20 @@ EOF
   fi
 }
 
+# The preset and settings run_case renders with (the ray caster's CF unless set otherwise).
+preset=(levoy --set "reconstruction.sampling.pattern=CF")
 run_case() {  # NAME VOLUME-SETTINGS...
   local name=$1
   shift
-  "$dvrdiff" render levoy --set image.width=64 --set image.height=64 --set "view.eye=[1.9,1.2,2.3]" \
-    --set "reconstruction.sampling.pattern=CF" "$@" -o single.exr --records single-rec.exr > /dev/null
+  "$dvrdiff" render "${preset[@]}" --set image.width=64 --set image.height=64 --set "view.eye=[1.9,1.2,2.3]" \
+    "$@" -o single.exr --records single-rec.exr > /dev/null
   for n in "${ranks[@]}"; do
-    "$mpiexec" -n "$n" "$dvrdiff" render levoy --set image.width=64 --set image.height=64 \
-      --set "view.eye=[1.9,1.2,2.3]" --set "reconstruction.sampling.pattern=CF" "$@" \
-      -o "r$n.exr" --records "r$n-rec.exr" --stats > "stats$n.json"
+    "$mpiexec" -n "$n" "$dvrdiff" render "${preset[@]}" --set image.width=64 --set image.height=64 \
+      --set "view.eye=[1.9,1.2,2.3]" "$@" -o "r$n.exr" --records "r$n-rec.exr" --stats > "stats$n.json"
     check "$name" single.exr "r$n.exr" single-rec.exr "r$n-rec.exr" "stats$n.json" "$n"
     # Without records the image is composited band by band over the ranks: the same bits.
-    "$mpiexec" -n "$n" "$dvrdiff" render levoy --set image.width=64 --set image.height=64 \
-      --set "view.eye=[1.9,1.2,2.3]" --set "reconstruction.sampling.pattern=CF" "$@" -o "b$n.exr" --stats > "bstats$n.json"
+    "$mpiexec" -n "$n" "$dvrdiff" render "${preset[@]}" --set image.width=64 --set image.height=64 \
+      --set "view.eye=[1.9,1.2,2.3]" "$@" -o "b$n.exr" --stats > "bstats$n.json"
     grep -q '"compositing":"bands"' "bstats$n.json" || { echo "$name over $n ranks: not composited by bands" >&2; exit 1; }
     check "$name, by bands" "r$n.exr" "b$n.exr" single-rec.exr single-rec.exr "bstats$n.json" "$n" 0
   done
@@ -84,6 +85,12 @@ else
   echo "skipped the MRI head: $head is not installed (Debian's libvolpack1-dev)"
 fi
 
+# Coherent projection: each rank projects the cells of its brick.
+preset=(coherent-projection)
+run_case "coherent projection of the Marschner-Lobb NRRD" --set scene.volume.file=ml.nrrd \
+  --set "classification.opacity=[[0,0],[0.45,0],[1,0.5]]"
+preset=(levoy --set "reconstruction.sampling.pattern=CF")
+
 # Early termination across bricks: the ranks chained front to back stop every ray where one
 # process stops it, so the image is the same bits (max difference 0) and the records too.
 term=(--set "scene.volume.file=ml.nrrd" --set "classification.opacity=[[0,0],[0.45,0],[1,1]]"
@@ -96,6 +103,15 @@ for n in "${ranks[@]}"; do
     --brick-termination across -o "t$n.exr" --records "t$n-rec.exr" --stats > "tstats$n.json"
   check "early termination across bricks" single.exr "t$n.exr" single-rec.exr "t$n-rec.exr" "tstats$n.json" "$n" 0
 done
+# The same for coherent projection front to back: its pixels continue from the ranks in front.
+cp=(coherent-projection --set image.width=64 --set image.height=64 "${term[@]:0:4}"
+    --set "reconstruction.termination=0.9" --set "color_lighting.direction=FB")
+"$dvrdiff" render "${cp[@]}" -o single.exr --records single-rec.exr > /dev/null
+n=${ranks[-1]}
+"$mpiexec" -n "$n" "$dvrdiff" render "${cp[@]}" --brick-termination across -o "t$n.exr" --records "t$n-rec.exr" \
+  --stats > "tstats$n.json"
+check "coherent projection, early termination across bricks" single.exr "t$n.exr" single-rec.exr "t$n-rec.exr" \
+  "tstats$n.json" "$n" 0
 
 # More ranks than image rows: some bands are empty.
 thin=(levoy --set scene.volume.file=ml.nrrd --set image.width=16 --set image.height=3
@@ -127,7 +143,7 @@ refused() {  # EXPECTED-TEXT ARGS...
   grep -q -- "$want" refused.log || { echo "render $* under mpirun: not '$want':" >&2; cat refused.log >&2; exit 1; }
   [ ! -e refused.exr ] || { echo "a refused render left refused.exr" >&2; exit 1; }
 }
-refused "algorithm.engine: splat (expected raycast" splatting
+refused "reconstruction.footprint.profile: GAUSSIAN (expected CELL_PROJECTION" splatting
 refused "optical_model: MIP" levoy --set optical_model=MIP
 refused "image.supersampling: 2" levoy --set image.supersampling=2
 refused "color_lighting.opacity_precision: uint8 with independent bricks" levoy \

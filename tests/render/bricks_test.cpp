@@ -278,7 +278,95 @@ TEST(Bricks, SharesTravelAsBytes) {
   EXPECT_EQ(bare.stats.intervals_composited, share.stats.intervals_composited);
 }
 
-TEST(Bricks, OnlyTheRayCasterRendersABrick) {
+// Coherent projection splits exactly too: each brick projects the cells between its owned
+// grid lines, placed, numbered and sampled as in the whole render (the whole grid's camera,
+// coordinates and template cell), and every pixel meets the cells its ray crosses in the
+// same order in any visibility order. Images within 1e-6, records the same bits but their
+// accumulated opacity, for the preset (BF, averaging) and for the COLOR pipeline, lit DATA,
+// perspective (cells projected one by one) and front to back with records past an alpha.
+TEST(Bricks, CoherentProjectionSharesCompositeToTheWholeRender) {
+  const Volume v = test_volume();
+  std::vector<std::pair<std::string, Spec>> specs;
+  specs.emplace_back("coherent-projection", variant("coherent-projection", 40));
+  {
+    Spec s = variant("coherent-projection", 40);
+    s.pipeline_order = PipelineOrder::Color;
+    s.color_lighting.direction = CompositingDirection::FrontToBack;
+    specs.emplace_back("COLOR, FB", s);
+  }
+  {
+    Spec s = variant("coherent-projection", 40);
+    s.color_lighting.lighting.model = LightingModel::Phong;
+    s.view.projection = Projection::Perspective;
+    specs.emplace_back("DATA lit, perspective", s);
+  }
+  {
+    Spec s = variant("coherent-projection", 40);
+    s.view.eye = {0.5, 0.5, 2.5};  // straight on: cell faces edge-on along the cuts
+    s.color_lighting.opacity_precision = OpacityPrecision::Float64;
+    specs.emplace_back("front view, float64", s);
+  }
+  RenderOptions o;
+  o.records = true;
+  o.threads = 2;
+  for (const auto& [name, spec] : specs) {
+    const Frame whole = render(spec, v, o);
+    ASSERT_GT(whole.stats.intervals_composited, 1000u) << name;
+    for (int count : {2, 3, 5, 8}) {
+      const Frame parts = bricks::render_bricks(spec, v, count, o);
+      const Difference d = differ(whole, parts);
+      EXPECT_LE(d.image, 1e-6) << name << ", " << count << " bricks";
+      EXPECT_TRUE(d.counts_equal) << name << ", " << count << " bricks";
+      EXPECT_TRUE(d.samples_equal) << name << ", " << count << " bricks";
+      EXPECT_LE(d.accumulated, 1e-6) << name << ", " << count << " bricks";
+      EXPECT_EQ(parts.stats.intervals_composited, whole.stats.intervals_composited) << name << ", " << count;
+      EXPECT_EQ(parts.stats.records, whole.stats.records) << name;
+      EXPECT_EQ(parts.stats.kernel, whole.stats.kernel) << name;
+    }
+  }
+  // Records past an alpha: those of the bricks behind count the opacity in front.
+  Spec fb = variant("coherent-projection", 40);
+  fb.color_lighting.direction = CompositingDirection::FrontToBack;
+  RenderOptions part = o;
+  part.records_alpha = 0.3;
+  const Frame whole = render(fb, v, part);
+  const Difference d = differ(whole, bricks::render_bricks(fb, v, 4, part));
+  EXPECT_TRUE(d.counts_equal);
+  EXPECT_TRUE(d.samples_equal);
+  EXPECT_LE(d.accumulated, 1e-6);
+  EXPECT_LT(whole.stats.records, render(fb, v, o).stats.records);
+}
+
+// Chained front to back, coherent projection's pixels continue from the bricks in front and
+// stop where the whole render stops: bit for bit, early termination included.
+TEST(Bricks, ChainedCoherentProjectionTerminatesAsTheWholeRender) {
+  const Volume v = test_volume();
+  Spec s = variant("coherent-projection", 40);
+  s.color_lighting.direction = CompositingDirection::FrontToBack;
+  s.classification.opacity = {{0, 0}, {115, 0}, {255, 1}};
+  s.reconstruction.termination = 0.9;
+  RenderOptions o;
+  o.records = true;
+  const Frame whole = render(s, v, o);
+  ASSERT_GT(whole.stats.tiles_terminated + whole.stats.records, 100u);
+  for (int count : {2, 3, 5}) {
+    const Frame parts = bricks::render_bricks(s, v, count, o, true);
+    EXPECT_EQ(parts.image.pixels(), whole.image.pixels()) << count << " bricks";
+    EXPECT_TRUE(bitwise_equal(*parts.records, *whole.records)) << count << " bricks";
+    EXPECT_EQ(parts.stats.intervals_composited, whole.stats.intervals_composited) << count;
+    // Independent bricks composite more, and differ by less than what is left.
+    const Frame independent = bricks::render_bricks(s, v, count, o);
+    EXPECT_GT(independent.stats.intervals_composited, whole.stats.intervals_composited) << count;
+    const Difference d = differ(whole, independent);
+    EXPECT_LE(d.image, 1.0 - 0.9 + 1e-6) << count;
+    EXPECT_GT(d.image, 1e-6) << count << ": the bound is not tested";
+  }
+  Spec bf = s;
+  bf.color_lighting.direction = CompositingDirection::BackToFront;
+  EXPECT_THROW(bricks::render_bricks(bf, v, 2, {}, true), Error);
+}
+
+TEST(Bricks, GaussianSplattingAndMipAreRefusedInABrick) {
   const Volume v = test_volume();
   EXPECT_THROW(bricks::render_bricks(variant("splatting"), v, 2, {}), Error);
   Spec mip = variant("levoy");

@@ -26,7 +26,7 @@ int ghost_layers(const Spec& spec) {
   return int(std::ceil(kernel.radius())) + gradient + int(std::ceil(2.0 * std::max(gap, 1.0))) + 2;
 }
 
-Split split(const Dims& dims, int count, int ghost) {
+Split split(const Dims& dims, int count, int ghost, int fixed_axis) {
   if (count < 1) throw Error(ErrorKind::Usage, "bricks: " + std::to_string(count) + " (expected at least 1)");
   Split out;
   // Boxes of grid lines [lo, hi] (cells between them).
@@ -50,6 +50,7 @@ Split split(const Dims& dims, int count, int ghost) {
     int axis = 2;
     for (int a = 1; a >= 0; --a)
       if (hi[a] - lo[a] > hi[axis] - lo[axis]) axis = a;
+    if (fixed_axis >= 0 && fixed_axis < 3) axis = fixed_axis;
     const std::int64_t extent = hi[axis] - lo[axis];
     if (extent < 2)
       throw Error(ErrorKind::Usage, "bricks: " + std::to_string(count) + " for a grid of " + std::to_string(dims[0]) +
@@ -72,6 +73,13 @@ Split split(const Dims& dims, int count, int ghost) {
                   std::max<std::int64_t>(dims[2] - 1, 0)},
       count);
   return out;
+}
+
+int split_axis(const Spec& spec, const GridGeometry& whole) {
+  if (spec.algorithm.engine != Engine::Splat || spec.reconstruction.footprint.profile != FootprintProfile::Gaussian)
+    return -1;
+  const Camera camera(spec.view, grid_box(whole), spec.image.width, spec.image.height);
+  return principal_axis(camera.forward(), whole.spacing);
 }
 
 std::vector<int> visibility_order(const Split& split, const Spec& spec, const GridGeometry& whole) {
@@ -124,7 +132,7 @@ Frame render_share(const Spec& spec, const Volume& brick_volume, const Brick& br
   o.brick = &w;
   o.progress = nullptr;
   // The object-order engine renders the cells between the brick's owned grid lines
-  // (coherent projection; Gaussian splatting refuses a brick).
+  // (coherent projection) or the voxels it owns (Gaussian splatting).
   if (spec.algorithm.engine == Engine::Splat) return splat::render(spec, brick_volume, o);
   return raycast::render(spec, brick_volume, o);
 }
@@ -331,8 +339,8 @@ void check_independent(const Spec& spec) {
 
 Frame render_bricks(const Spec& spec, const Volume& whole, int count, const RenderOptions& options, bool chained) {
   if (!chained) check_independent(spec);
-  const Split s = split(whole.dims(), count, ghost_layers(spec));
   const GridGeometry grid = whole.geometry();
+  const Split s = split(whole.dims(), count, ghost_layers(spec), split_axis(spec, grid));
   std::vector<Frame> shares;
   for (int i : visibility_order(s, spec, grid)) {
     const Brick& b = s.bricks[std::size_t(i)];

@@ -52,9 +52,16 @@ struct Split {
 // brick ends in the next one) and 2 more.
 int ghost_layers(const Spec& spec);
 
-// Cuts a grid of `dims` into `count` >= 1 bricks with `ghost` ghost layers. Throws a Usage
-// error when the grid has too few cells to give every brick one on the cut axes.
-Split split(const Dims& dims, int count, int ghost);
+// Cuts a grid of `dims` into `count` >= 1 bricks with `ghost` ghost layers, every cut on
+// `axis` when it is 0, 1 or 2 (slabs). Throws a Usage error when the grid has too few cells
+// to give every brick one on the cut axes.
+Split split(const Dims& dims, int count, int ghost, int axis = -1);
+
+// The axis a brick-parallel render of `spec` cuts on (split()'s `axis`): for Gaussian
+// splatting the principal axis of the view, whose sheets its splats are visited by, so that
+// every brick holds whole sheets and each pixel meets the splats in the whole render's
+// order; -1 (the longest axis of each node) otherwise.
+int split_axis(const Spec& spec, const GridGeometry& whole);
 
 // The bricks front to back for the spec's view (for a parallel view, by the view
 // direction; for a perspective one, by the eye's side of each cut): a visibility order for

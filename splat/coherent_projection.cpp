@@ -114,7 +114,7 @@ class Projector : FrameParts {
 
   Frame render(ProjectionCounts* counts) {
     const auto start = std::chrono::steady_clock::now();
-    const Traversal order(owned_cells(cell_order(volume_, camera_)), {2, 1, 0}, compositor_.back_to_front());
+    const Traversal order(owned_items(cell_order(volume_, camera_), brick_, true), {2, 1, 0}, compositor_.back_to_front());
     const int threads = thread_count(options_);
     const auto allow = allow_threads(threads);
     tbb::task_arena arena(threads);
@@ -200,18 +200,6 @@ class Projector : FrameParts {
     const std::int64_t o = off_[std::size_t(axis)];
     return (double(c + o) + u) - double(o);
   }
-  // The cells of a brick's share: per axis, those between its owned grid lines (the whole
-  // traversal for a whole volume), in the order given.
-  AxisOrder owned_cells(AxisOrder order) const {
-    if (!brick_) return order;
-    for (int a = 0; a < 3; ++a) {
-      const std::int64_t lo = brick_->owned_lo[std::size_t(a)] - off_[std::size_t(a)];
-      const std::int64_t hi = brick_->owned_hi[std::size_t(a)] - off_[std::size_t(a)];
-      std::erase_if(order[std::size_t(a)], [&](std::int64_t c) { return c < lo || c >= hi; });
-    }
-    return order;
-  }
-
   // Grid point projections for parallel views: each a sum of per-axis terms, so that a
   // grid point projects to exactly the same pixel position from every cell it belongs to.
   void build_tables() {
@@ -854,16 +842,7 @@ Frame detail::render_coherent_projection(const Spec& spec, const Volume& volume,
                                         "x" + std::to_string(volume.dims()[2]) + ")");
   check_engine_rules(spec, Engine::Splat);  // specs/spec.hpp: as validate() applies them
   check_volume_rules(spec, volume);
-  if (options.brick) {
-    if (volume.grid() != GridKind::Regular || options.brick->whole.grid != GridKind::Regular)
-      throw Error(ErrorKind::Input, "scene.volume: a rectilinear grid (expected a regular grid in a brick-parallel "
-                                    "render)");
-    if (!options.records_until.empty())
-      throw Error(ErrorKind::Usage, "records_until: set (expected none in a brick-parallel render)");
-    if (options.brick->wait_for_front && spec.color_lighting.direction != CompositingDirection::FrontToBack)
-      throw Error(ErrorKind::Spec, "color_lighting.direction: BF (expected FB for bricks chained front to back: "
-                                   "each pixel continues from the bricks in front)");
-  }
+  check_brick(spec, volume, options);
   Projector projector(spec, volume, options, skip);
   return projector.render(counts);
 }

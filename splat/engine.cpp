@@ -19,6 +19,29 @@ Traversal::Traversal(const AxisOrder& order, std::array<int, 3> nesting, bool re
   }
 }
 
+AxisOrder owned_items(AxisOrder order, const BrickWindow* brick, bool cells) {
+  if (!brick) return order;
+  for (std::size_t a = 0; a < 3; ++a) {
+    const std::int64_t lo = brick->owned_lo[a] - brick->offset[a];
+    std::int64_t hi = brick->owned_hi[a] - brick->offset[a];  // exclusive
+    if (!cells && brick->owned_hi[a] == brick->whole.dims[a] - 1) ++hi;  // the grid's last line
+    std::erase_if(order[a], [&](std::int64_t c) { return c < lo || c >= hi; });
+  }
+  return order;
+}
+
+void check_brick(const Spec& spec, const Volume& volume, const RenderOptions& options) {
+  if (!options.brick) return;
+  if (volume.grid() != GridKind::Regular || options.brick->whole.grid != GridKind::Regular)
+    throw Error(ErrorKind::Input, "scene.volume: a rectilinear grid (expected a regular grid in a brick-parallel "
+                                  "render)");
+  if (!options.records_until.empty())
+    throw Error(ErrorKind::Usage, "records_until: set (expected none in a brick-parallel render)");
+  if (options.brick->wait_for_front && spec.color_lighting.direction != CompositingDirection::FrontToBack)
+    throw Error(ErrorKind::Spec, "color_lighting.direction: BF (expected FB for bricks chained front to back: "
+                                 "each pixel continues from the bricks in front)");
+}
+
 PositionStream::PositionStream(const Traversal& order, const MacrocellMask* mask) : order_(order), mask_(mask) {
   const auto& nest = order.nesting();
   const auto& inner = order.order()[std::size_t(nest[2])];
@@ -193,7 +216,9 @@ MaterialModel::MaterialModel(const Spec& spec, const Volume& volume, const Camer
       shader_(spec, camera.forward(),
               brick ? zero_gradient_floor(brick->range, brick->whole) : zero_gradient_floor(volume)),
       kernel_(reconstruction_kernel(spec.reconstruction.interpolation)), eye_(camera.eye()),
-      forward_(camera.forward()) {
+      forward_(camera.forward()), whole_(brick ? brick->whole : volume.geometry()) {
+  if (brick)
+    for (int a = 0; a < 3; ++a) offset_[std::size_t(a)] = brick->offset[std::size_t(a)];
   if (spec.gradient.method == GradientMethod::Filter) derivative_ = derivative_kernel(spec.gradient, kernel_);
   for (int a = 0; a < 3; ++a) inverse_spacing_[a] = 1.0 / volume.spacing()[a];
   world_units_ = spec.gradient.units == GradientUnits::World;
@@ -222,10 +247,9 @@ MaterialModel::MaterialModel(const Spec& spec, const Volume& volume, const Camer
   if (plan.shading) {
     const LightingSpec& l = cl.lighting;
     double lowest = 0.0;
-    const GridGeometry whole = brick ? brick->whole : volume.geometry();  // a brick's: the whole volume's
-    for (int m = 0; m < 8; ++m) {
+    for (int m = 0; m < 8; ++m) {  // (a brick's: the whole volume's corners)
       Vec3d w;
-      for (int a = 0; a < 3; ++a) w[a] = whole.coordinate(a, (m >> a) & 1 ? whole.dims[a] - 1 : 0);
+      for (int a = 0; a < 3; ++a) w[a] = whole_.coordinate(a, (m >> a) & 1 ? whole_.dims[a] - 1 : 0);
       lowest = std::min(lowest, depth(w));
     }
     const double denominator = l.depth_cue[0] + l.depth_cue[1] * lowest;
@@ -281,7 +305,7 @@ Material MaterialModel::material(double f, const Vec3& g, double depth) const no
 bool MaterialModel::grid_material(std::int64_t i, std::int64_t j, std::int64_t k, Material& out,
                                   std::uint64_t& gradients, bool skip) const noexcept {
   const double f = volume_.at(i, j, k);
-  const Vec3d w{volume_.coordinate(0, i), volume_.coordinate(1, j), volume_.coordinate(2, k)};
+  const Vec3d w = world(i, j, k);
   if (!skip) {  // everything, as if every voxel could be seen
     Vec3 g{0, 0, 0};
     if (plan_.gradients) {

@@ -110,6 +110,16 @@ class Traversal {
   bool reversed_ = false;
 };
 
+// The items a brick's share (RenderOptions::brick) renders, per axis in the order given
+// (indices of the brick's volume): the cells between its owned grid lines, or the grid points
+// it owns (BrickWindow::owned_lo, owned_hi; on the whole grid's high side the last line
+// too), so that every cell or voxel of the whole volume is rendered by one brick. Without a
+// brick, `order` as it is.
+AxisOrder owned_items(AxisOrder order, const BrickWindow* brick, bool cells);
+// Throws what a brick's share cannot render (nothing without options.brick): a rectilinear
+// grid (an Input error), records_until (Usage), chained bricks back to front (Spec).
+void check_brick(const Spec& spec, const Volume& volume, const RenderOptions& options);
+
 // Macrocells over the items of a traversal (voxels or cells): blocks of kSize items per
 // axis, the last one per axis thinner, each empty for this frame or not. Built in parallel,
 // one block per task, so the mask does not depend on the threads.
@@ -453,6 +463,12 @@ class MaterialModel {
   // visible (counted in `gradients`). Without `skip`, every point's material (true).
   bool grid_material(std::int64_t i, std::int64_t j, std::int64_t k, Material& out,
                      std::uint64_t& gradients, bool skip = true) const noexcept;
+  // The world position of grid point (i, j, k) of the volume: for a brick's share, the whole
+  // grid's point (i, j, k) + offset, exactly as the render of the whole volume places it.
+  Vec3d world(std::int64_t i, std::int64_t j, std::int64_t k) const noexcept {
+    return {whole_.coordinate(0, i + offset_[0]), whole_.coordinate(1, j + offset_[1]),
+            whole_.coordinate(2, k + offset_[2])};
+  }
   // Distance of a world point from the image plane.
   double depth(const Vec3d& world) const noexcept {
     return (world[0] - eye_[0]) * forward_[0] + (world[1] - eye_[1]) * forward_[1] +
@@ -478,6 +494,8 @@ class MaterialModel {
   Kernel kernel_, derivative_;
   Vec3 inverse_spacing_{1, 1, 1};
   Vec3d eye_{}, forward_{};
+  GridGeometry whole_;                            // the whole volume's grid (a brick's share)
+  std::array<std::int64_t, 3> offset_{0, 0, 0};  // the brick's place in it
   bool world_units_ = false, weighted_ = false, colors_associated_ = false;
   bool colour_counts_ = true, colours_bounded_ = false, shading_bounded_ = false;
 };

@@ -96,7 +96,10 @@ class Splatter : FrameParts {
     int n = 1;
     for (int a = 2; a >= 0; --a)
       if (a != axis) nesting[std::size_t(n++)] = a;
-    const Traversal order(voxel_order(volume_, camera_), nesting, compositor_.back_to_front());
+    // (A brick's share: the voxels it owns. Bricks of Gaussian splatting are slabs across this
+    // axis, render/bricks.hpp, so that each holds whole sheets.)
+    const Traversal order(owned_items(voxel_order(volume_, camera_), options_.brick, false), nesting,
+                          compositor_.back_to_front());
 
     const int threads = thread_count(options_);
     const auto allow = allow_threads(threads);
@@ -122,6 +125,18 @@ class Splatter : FrameParts {
                  });
       totals.macrocells = mask.empty.size();
       totals.macrocells_empty = mask.empty_count;
+    }
+    // A chained brick (BrickWindow::wait_for_front), set up now, starts its pixels from the
+    // composite of the bricks in front (as coherent projection does).
+    if (options_.brick && options_.brick->wait_for_front) {
+      compositor_.set_front(options_.brick->wait_for_front());
+      for (std::size_t t = 0; t < tiles.size(); ++t) {
+        const TileBox b = tile_box(t);
+        compositor_.make_pixels(tiles[t], b.x0, b.y0, b.x1, b.y1);
+        if (!skip_) continue;
+        for (const Pixel& px : tiles[t].pixels) tiles[t].culled += compositor_.culled(px);
+        tiles[t].done = tiles[t].culled == tiles[t].pixels.size();
+      }
     }
     PositionStream stream(order, skip_ ? &mask : nullptr);
     totals.items_skipped = std::uint64_t(order.size() - stream.total());
@@ -154,6 +169,7 @@ class Splatter : FrameParts {
     for (const TileState& tile : tiles) totals.tiles_terminated += tile.done;
     Frame frame = gather_frame(grid_, compositor_, tiles, totals, threads, options_.records);
     compositor_.set_budget(nullptr);  // the budget lives in this function
+    compositor_.set_front(nullptr);
     totals.voxels_classified = plan_.voxel_classification ? std::uint64_t(volume_.sample_count()) : 0;
     frame.stats = totals;
     frame.stats.kernel = loop_name_;
@@ -174,12 +190,17 @@ class Splatter : FrameParts {
       return;
     }
     it.empty = !skip_ && model_.empty(it.m);
-    it.world = {volume_.coordinate(0, ijk[0]), volume_.coordinate(1, ijk[1]), volume_.coordinate(2, ijk[2])};
+    it.world = model_.world(ijk[0], ijk[1], ijk[2]);
     it.shape = geometry_.shape(it.world);
     if (!it.shape.visible) return;
     it.visible = true;
     it.scalar = scalar_ ? volume_.at(ijk[0], ijk[1], ijk[2]) : std::numeric_limits<float>::quiet_NaN();
-    const std::size_t id = volume_.index(ijk[0], ijk[1], ijk[2]);
+    // The voxel's number in the whole grid (a brick's share numbers its voxels so too).
+    std::size_t id = volume_.index(ijk[0], ijk[1], ijk[2]);
+    if (const BrickWindow* b = options_.brick) {
+      const Dims& n = b->whole.dims;
+      id = std::size_t((ijk[0] + b->offset[0]) + n[0] * ((ijk[1] + b->offset[1]) + n[1] * (ijk[2] + b->offset[2])));
+    }
     it.source = id < std::size_t(kNoSource) ? std::uint32_t(id) : kNoSource;
   }
 
@@ -196,10 +217,8 @@ class Splatter : FrameParts {
   // Tile t's box, its pixels made on first use (and its sheet buffer with `sheet`).
   TileBox begin_tile(std::size_t t, TileState& tile, bool sheet) const {
     const TileBox box = tile_box(t);
-    if (tile.pixels.empty()) {
-      compositor_.make_pixels(tile, box.x0, box.y0, box.x1, box.y1);
-      if (sheet) tile.sheet.resize(tile.pixels.size());
-    }
+    compositor_.make_pixels(tile, box.x0, box.y0, box.x1, box.y1);  // (when it has none)
+    if (sheet && tile.sheet.empty()) tile.sheet.resize(tile.pixels.size());
     return box;
   }
 
@@ -440,9 +459,17 @@ class Splatter : FrameParts {
                         const std::vector<std::uint32_t>& bin) const {
     const TileBox box = tile_box(t);
     const int x0 = box.x0, y0 = box.y0;
-    if (tile.planes.empty()) {
+    if (tile.planes.empty()) {  // from the pixels (zero, or a chained brick's start)
       compositor_.make_pixels(tile, x0, y0, box.x1, box.y1);
       tile.planes.assign(4 * std::size_t(kTile) * std::size_t(kTile), 0.0);
+      const std::size_t plane = std::size_t(kTile) * std::size_t(kTile);
+      for (int y = 0; y < box.y1 - y0; ++y)
+        for (int x = 0; x < box.tw; ++x) {
+          const Pixel& px = tile.pixels[std::size_t(y) * std::size_t(box.tw) + std::size_t(x)];
+          const std::size_t q = std::size_t(y) * std::size_t(kTile) + std::size_t(x);
+          tile.planes[q] = px.r, tile.planes[plane + q] = px.g, tile.planes[2 * plane + q] = px.b;
+          tile.planes[3 * plane + q] = px.a;
+        }
     }
     double* const p = tile.planes.data();
     const std::size_t plane = std::size_t(kTile) * std::size_t(kTile);
@@ -671,6 +698,7 @@ Frame detail::render_gaussian_splatting(const Spec& spec, const Volume& volume, 
   if (volume.grid() != GridKind::Regular)
     throw Error(ErrorKind::Spec, "scene.volume: a rectilinear grid (Gaussian splatting needs a regular grid: "
                                  "the Gaussians are no partition of unity on uneven spacings)");
+  check_brick(spec, volume, options);
   Splatter splatter(spec, volume, options, skip);
   return splatter.render();
 }

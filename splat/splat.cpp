@@ -15,12 +15,7 @@ Frame render_engine(const Spec& spec, const Volume& volume, const RenderOptions&
   switch (spec.reconstruction.footprint.profile) {
     case FootprintProfile::CellProjection:
       return detail::render_coherent_projection(spec, volume, options, nullptr, skip);
-    case FootprintProfile::Gaussian:
-      if (options.brick)
-        throw Error(ErrorKind::Spec, "reconstruction.footprint.profile: GAUSSIAN (expected CELL_PROJECTION or the "
-                                     "ray caster in a brick-parallel render: Gaussian splats overlap the bricks "
-                                     "beside theirs, which would need their splat order; not built)");
-      return detail::render_gaussian_splatting(spec, volume, options, skip);
+    case FootprintProfile::Gaussian: return detail::render_gaussian_splatting(spec, volume, options, skip);
     case FootprintProfile::None: break;
   }
   throw Error(ErrorKind::Spec, "reconstruction.footprint.profile: NONE (expected GAUSSIAN or CELL_PROJECTION)");

@@ -131,7 +131,7 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
   // The whole grid, from the file's header or the generator's parameters.
   const VolumeSpec& vs = spec.scene.volume;
   const GridGeometry whole = data::volume_grid(vs);
-  const bricks::Split split = bricks::split(whole.dims, size, bricks::ghost_layers(spec));
+  const bricks::Split split = bricks::split(whole.dims, size, bricks::ghost_layers(spec), bricks::split_axis(spec, whole));
   const bricks::Brick& brick = split.bricks[std::size_t(rank)];
 
   BrickRun::Part mine;

@@ -42,8 +42,10 @@ EOF
   fi
 }
 
-# The preset and settings run_case renders with (the ray caster's CF unless set otherwise).
+# The preset and settings run_case renders with (the ray caster's CF unless set otherwise),
+# and the largest difference it accepts.
 preset=(levoy --set "reconstruction.sampling.pattern=CF")
+bound=1e-6
 run_case() {  # NAME VOLUME-SETTINGS...
   local name=$1
   shift
@@ -52,7 +54,7 @@ run_case() {  # NAME VOLUME-SETTINGS...
   for n in "${ranks[@]}"; do
     "$mpiexec" -n "$n" "$dvrdiff" render "${preset[@]}" --set image.width=64 --set image.height=64 \
       --set "view.eye=[1.9,1.2,2.3]" "$@" -o "r$n.exr" --records "r$n-rec.exr" --stats > "stats$n.json"
-    check "$name" single.exr "r$n.exr" single-rec.exr "r$n-rec.exr" "stats$n.json" "$n"
+    check "$name" single.exr "r$n.exr" single-rec.exr "r$n-rec.exr" "stats$n.json" "$n" "$bound"
     # Without records the image is composited band by band over the ranks: the same bits.
     "$mpiexec" -n "$n" "$dvrdiff" render "${preset[@]}" --set image.width=64 --set image.height=64 \
       --set "view.eye=[1.9,1.2,2.3]" "$@" -o "b$n.exr" --stats > "bstats$n.json"
@@ -85,10 +87,19 @@ else
   echo "skipped the MRI head: $head is not installed (Debian's libvolpack1-dev)"
 fi
 
-# Coherent projection: each rank projects the cells of its brick.
+# Coherent projection: each rank projects the cells of its brick. Gaussian splatting: each
+# splats the voxels of its slab (bricks cut across the view's principal axis).
 preset=(coherent-projection)
 run_case "coherent projection of the Marschner-Lobb NRRD" --set scene.volume.file=ml.nrrd \
   --set "classification.opacity=[[0,0],[0.45,0],[1,0.5]]"
+# A pixel composites a hundred splats and more, each rounded to float32 (the opacity
+# precision), and the shares round in another order: up to 2e-6 here, 1.3e-6 on the head
+# with 271 splats a pixel; float64 opacity gives 6e-8, the output's rounding.
+preset=(splatting --set classification.color_domain=NAS)
+bound=1e-5
+run_case "Gaussian splatting of the Marschner-Lobb NRRD" --set scene.volume.file=ml.nrrd \
+  --set "classification.opacity=[[0,0],[0.45,0],[1,0.5]]"
+bound=1e-6
 preset=(levoy --set "reconstruction.sampling.pattern=CF")
 
 # Early termination across bricks: the ranks chained front to back stop every ray where one
@@ -143,7 +154,6 @@ refused() {  # EXPECTED-TEXT ARGS...
   grep -q -- "$want" refused.log || { echo "render $* under mpirun: not '$want':" >&2; cat refused.log >&2; exit 1; }
   [ ! -e refused.exr ] || { echo "a refused render left refused.exr" >&2; exit 1; }
 }
-refused "reconstruction.footprint.profile: GAUSSIAN (expected CELL_PROJECTION" splatting
 refused "optical_model: MIP" levoy --set optical_model=MIP
 refused "image.supersampling: 2" levoy --set image.supersampling=2
 refused "color_lighting.opacity_precision: uint8 with independent bricks" levoy \

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 
 #include "data/generators.hpp"
@@ -366,9 +367,126 @@ TEST(Bricks, ChainedCoherentProjectionTerminatesAsTheWholeRender) {
   EXPECT_THROW(bricks::render_bricks(bf, v, 2, {}, true), Error);
 }
 
-TEST(Bricks, GaussianSplattingAndMipAreRefusedInABrick) {
+// Gaussian splatting visits its voxels sheet by sheet along the view's principal axis, and a
+// splat reaches the pixels of its neighbours' splats: its bricks are slabs across that axis
+// (bricks::split_axis), so each holds whole sheets and every pixel meets the splats in the
+// whole render's order. Every splat and sheet buffers, parallel and perspective (the eye
+// outside the slabs), with and without records (the SIMD lanes).
+TEST(Bricks, GaussianSplattingSlabsCompositeToTheWholeRender) {
   const Volume v = test_volume();
-  EXPECT_THROW(bricks::render_bricks(variant("splatting"), v, 2, {}), Error);
+  std::vector<std::pair<std::string, Spec>> specs;
+  auto splatting = [] {
+    Spec s = variant("splatting", 40);
+    s.classification.color_domain = ColorDomain::NonAssociative;
+    return s;
+  };
+  specs.emplace_back("splatting", splatting());
+  {
+    Spec s = splatting();
+    s.reconstruction.footprint.sheet_buffer = true;
+    specs.emplace_back("sheet buffers", s);
+  }
+  {
+    Spec s = splatting();
+    s.view.projection = Projection::Perspective;
+    s.color_lighting.lighting.model = LightingModel::Phong;
+    specs.emplace_back("perspective, lit", s);
+  }
+  {
+    Spec s = splatting();
+    s.view.eye = {0.5, 0.5, 2.5};  // straight on
+    s.color_lighting.opacity_precision = OpacityPrecision::Float64;
+    s.color_lighting.direction = CompositingDirection::BackToFront;
+    specs.emplace_back("front view, float64, BF", s);
+  }
+  for (bool records : {true, false}) {
+    RenderOptions o;
+    o.records = records;
+    o.threads = 2;
+    for (const auto& [name, spec] : specs) {
+      const Frame whole = render(spec, v, o);
+      ASSERT_GT(whole.stats.intervals_composited, 1000u) << name;
+      const int axis = bricks::split_axis(spec, v.geometry());
+      ASSERT_GE(axis, 0);
+      for (int count : {2, 3, 5, 8}) {
+        EXPECT_EQ(bricks::split(v.dims(), count, 1, axis).nodes[0].axis, axis);
+        const Frame parts = bricks::render_bricks(spec, v, count, o);
+        const Difference d = differ(whole, parts);
+        const std::string what = name + ", " + std::to_string(count) + " bricks" + (records ? ", records" : "");
+        EXPECT_LE(d.image, 1e-6) << what;
+        EXPECT_TRUE(d.counts_equal) << what;
+        EXPECT_TRUE(d.samples_equal) << what;
+        EXPECT_LE(d.accumulated, 1e-6) << what;
+        EXPECT_EQ(parts.stats.intervals_composited, whole.stats.intervals_composited) << what;
+        EXPECT_EQ(parts.stats.samples, whole.stats.samples) << what;
+        EXPECT_EQ(parts.stats.kernel, whole.stats.kernel) << what;
+      }
+    }
+  }
+}
+
+// Cut across the sheets instead (the longest axis), a pixel near a cut meets the splats of
+// the two bricks in another order than the whole render does; what that changes is bounded
+// by the opacity the splats it reorders carry.
+TEST(Bricks, GaussianSplattingCutAcrossSheetsDiffers) {
+  const Volume v = test_volume();
+  Spec s = variant("splatting", 40);
+  s.classification.color_domain = ColorDomain::NonAssociative;
+  const Frame whole = render(s, v);
+  const int axis = bricks::split_axis(s, v.geometry());
+  const int other = axis == 0 ? 1 : 0;
+  const bricks::Split split = bricks::split(v.dims(), 2, bricks::ghost_layers(s), other);
+  std::vector<Frame> shares;
+  for (int i : bricks::visibility_order(split, s, v.geometry())) {
+    const bricks::Brick& b = split.bricks[std::size_t(i)];
+    shares.push_back(bricks::render_share(s, crop(v, b.read_lo, b.read_hi), b, v.geometry(), v.range(), {}));
+  }
+  const Frame parts = bricks::composite(s, std::move(shares), {});
+  EXPECT_EQ(parts.stats.intervals_composited, whole.stats.intervals_composited);
+  // Opacity composites the same in any order (a product of transparencies); a colour lies in
+  // [0, opacity] in both (NAS colours in [0, 1]), so they differ by at most the opacity.
+  double colour = 0, opacity = 0;
+  std::size_t differing = 0;
+  for (std::size_t p = 0; p < whole.image.pixel_count(); ++p) {
+    const Rgba &x = whole.image.pixels()[p], &y = parts.image.pixels()[p];
+    opacity = std::max(opacity, double(std::abs(x.a - y.a)));
+    const double c = std::max({std::abs(x.r - y.r), std::abs(x.g - y.g), std::abs(x.b - y.b)});
+    EXPECT_LE(c, double(x.a) + 1e-6) << "pixel " << p;
+    colour = std::max(colour, c);
+    differing += c > 1e-6;
+  }
+  EXPECT_LE(opacity, 1e-6);
+  EXPECT_GT(colour, 1e-6) << "the reordering is not tested";
+  std::printf("cut across the sheets: colours differ by up to %.3g in %zu of %zu pixels\n", colour, differing,
+              whole.image.pixel_count());
+}
+
+// Chained front to back, Gaussian splatting's pixels continue from the slabs in front: bit
+// for bit the whole render, early termination included, through the typed loop with records
+// and the SIMD lanes without.
+TEST(Bricks, ChainedGaussianSplattingTerminatesAsTheWholeRender) {
+  const Volume v = test_volume();
+  Spec s = variant("splatting", 40);
+  s.classification.color_domain = ColorDomain::NonAssociative;
+  s.classification.opacity = {{0, 0}, {115, 0}, {255, 1}};
+  s.reconstruction.termination = 0.9;
+  for (bool records : {true, false}) {
+    RenderOptions o;
+    o.records = records;
+    const Frame whole = render(s, v, o);
+    ASSERT_GT(whole.stats.tiles_terminated, 0u);
+    for (int count : {2, 5}) {
+      const Frame parts = bricks::render_bricks(s, v, count, o, true);
+      EXPECT_EQ(parts.image.pixels(), whole.image.pixels()) << count << " bricks";
+      if (records) EXPECT_TRUE(bitwise_equal(*parts.records, *whole.records)) << count << " bricks";
+      EXPECT_EQ(parts.stats.intervals_composited, whole.stats.intervals_composited) << count;
+      EXPECT_EQ(parts.stats.kernel, whole.stats.kernel) << count;
+    }
+  }
+}
+
+TEST(Bricks, MipIsRefusedInABrick) {
+  const Volume v = test_volume();
   Spec mip = variant("levoy");
   mip.optical_model = OpticalModel::Mip;
   EXPECT_THROW(bricks::render_bricks(mip, v, 2, {}), Error);

@@ -50,6 +50,7 @@ struct RenderArgs {
   bool stats = false;
   bool plan_records = false;  // dvrdiff plan --records
   std::string brick_termination = "independent";  // under mpirun
+  int radix = 8;                                   // under mpirun: radix-k compositing
 };
 
 // The options -o, --records, --threads and the like give.
@@ -94,7 +95,7 @@ int run_render_bricks(const RenderArgs& a, const Spec& spec, std::uint64_t recor
   workflow::BrickRun run;
   std::optional<Frame> frame;
   try {
-    frame = workflow::render_over_ranks(ranks, spec, options, &run, a.brick_termination == "across");
+    frame = workflow::render_over_ranks(ranks, spec, options, a.radix, &run, a.brick_termination == "across");
   } catch (const RecordLimitError& e) {
     throw record_limit_error(e, a.source + " with --records " + a.records, record_limit, "--records-alpha");
   }
@@ -183,6 +184,11 @@ void add_render_command(CLI::App& app, Command& chosen) {
                 "composite of those in front, so rays stop where one process stops them (exact, sequential)")
       ->default_val("independent")
       ->check(CLI::IsMember({"independent", "across"}));
+  r->add_option("--radix", a->radix,
+                "under mpirun, without --records: composite the image over the ranks by radix-k in rounds of "
+                "at most K ranks (8: one round, direct send, up to 8 ranks; 2: binary swap)")
+      ->default_val(8)
+      ->check(CLI::Range(2, 1 << 20));
   r->add_option("--repeat", a->repeat,
                 "render N frames in one process, reusing what the first built; keep the last "
                 "(--stats adds each frame's render_ms as repeat_render_ms)")

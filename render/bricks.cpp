@@ -165,7 +165,7 @@ std::string pack_share(const Frame& share) {
   std::string out;
   put(out, std::uint32_t(share.image.width()));
   put(out, std::uint32_t(share.image.height()));
-  if (share.image.pixel_count() > 0)  // (none: a share sent band by band)
+  if (share.image.pixel_count() > 0)  // (none: a share whose image goes by radix-k)
     out.append(reinterpret_cast<const char*>(share.image.pixels().data()), share.image.pixel_count() * sizeof(Rgba));
   for (auto field : kCounters) put(out, share.stats.*field);
   put(out, share.stats.render_ms);
@@ -187,7 +187,7 @@ std::string pack_share(const Frame& share) {
 Frame unpack_share(std::string_view in, int width, int height) {
   Frame f;
   const auto w = take<std::uint32_t>(in), h = take<std::uint32_t>(in);
-  const bool with_image = !(w == 0 && h == 0);  // without: a share sent band by band
+  const bool with_image = !(w == 0 && h == 0);  // without: its image went by radix-k
   if (with_image && (int(w) != width || int(h) != height))
     throw Error(ErrorKind::Internal, "a brick's share: a " + std::to_string(w) + "x" + std::to_string(h) +
                                          " image (expected " + std::to_string(width) + "x" + std::to_string(height) + ")");
@@ -217,6 +217,77 @@ Frame unpack_share(std::string_view in, int width, int height) {
     throw Error(ErrorKind::Internal, "a brick's share: bytes past its end");
   }
   return f;
+}
+
+std::vector<int> radix_rounds(int ranks, int radix) {
+  if (radix < 2) throw Error(ErrorKind::Usage, "--radix: " + std::to_string(radix) + " (expected at least 2)");
+  std::vector<int> rounds;
+  int left = ranks;
+  while (left > 1) {
+    int k = 0;
+    for (int f = std::min(radix, left); f >= 2 && k == 0; --f)
+      if (left % f == 0) k = f;
+    if (k == 0)  // no factor up to the radix: the smallest prime factor, above it
+      for (int f = radix + 1; k == 0; ++f)
+        if (left % f == 0) k = f;
+    rounds.push_back(k);
+    left /= k;
+  }
+  return rounds;
+}
+
+int radix_digit(const std::vector<int>& rounds, int position, std::size_t round) {
+  for (std::size_t i = 0; i < round; ++i) position /= rounds[i];
+  return position % rounds[round];
+}
+
+int radix_member(const std::vector<int>& rounds, int position, std::size_t round, int digit) {
+  int stride = 1;
+  for (std::size_t i = 0; i < round; ++i) stride *= rounds[i];
+  return position + (digit - radix_digit(rounds, position, round)) * stride;
+}
+
+std::pair<std::size_t, std::size_t> radix_part(const std::vector<int>& rounds, int position, std::size_t done,
+                                               std::size_t pixels) {
+  std::size_t first = 0, count = pixels;
+  for (std::size_t i = 0; i < done; ++i) {
+    const std::size_t k = std::size_t(rounds[i]), d = std::size_t(radix_digit(rounds, position, i));
+    const std::size_t lo = count * d / k, hi = count * (d + 1) / k;
+    first += lo;
+    count = hi - lo;
+  }
+  return {first, count};
+}
+
+Image composite_radix(const Spec& spec, const RenderOptions& options, const std::vector<const Image*>& images,
+                      const std::vector<int>& rounds) {
+  if (images.empty()) throw Error(ErrorKind::Internal, "bricks::composite_radix: no images");
+  const int w = images.front()->width(), h = images.front()->height();
+  const std::size_t pixels = images.front()->pixel_count();
+  // What each position holds: its part of the image, as the part's pixels.
+  std::vector<std::vector<Rgba>> held(images.size());
+  for (std::size_t p = 0; p < images.size(); ++p) held[p] = images[p]->pixels();
+  for (std::size_t i = 0; i < rounds.size(); ++i) {
+    const int k = rounds[i];
+    std::vector<std::vector<Rgba>> next(images.size());
+    for (int p = 0; p < int(images.size()); ++p) {
+      // Position p keeps its piece of its part; each member of its group sends it theirs.
+      const std::size_t part = radix_part(rounds, p, i, pixels).first;
+      const auto [mine, mine_count] = radix_part(rounds, p, i + 1, pixels);
+      std::vector<const Rgba*> pieces;
+      for (int d = 0; d < k; ++d)
+        pieces.push_back(held[std::size_t(radix_member(rounds, p, i, d))].data() + (mine - part));
+      next[std::size_t(p)].resize(mine_count);
+      composite_pixels(spec, options, pieces, mine_count, next[std::size_t(p)].data());
+    }
+    held = std::move(next);
+  }
+  Image out(w, h);
+  for (std::size_t p = 0; p < images.size(); ++p) {
+    const std::size_t first = radix_part(rounds, int(p), rounds.size(), pixels).first;
+    std::copy(held[p].begin(), held[p].end(), out.pixels().begin() + std::ptrdiff_t(first));
+  }
+  return out;
 }
 
 FrameStats combine_stats(const std::vector<Frame>& shares) {

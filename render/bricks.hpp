@@ -86,7 +86,7 @@ Frame render_share(const Spec& spec, const Volume& brick_volume, const Brick& br
 
 // A share as bytes (image, records when kept, counters) and back; unpack throws an Internal
 // error for bytes that are not a share of a width x height image. A share whose image is
-// 0 x 0 (its image sent apart, band by band) comes back so.
+// 0 x 0 (its image composited over the ranks apart, by radix-k) comes back so.
 std::string pack_share(const Frame& share);
 Frame unpack_share(std::string_view bytes, int width, int height);
 
@@ -104,6 +104,34 @@ Frame composite(const Spec& spec, std::vector<Frame> shares_front_to_back, const
 // render composites each band on its own rank).
 void composite_pixels(const Spec& spec, const RenderOptions& options, const std::vector<const Rgba*>& shares,
                       std::size_t count, Rgba* out);
+// Radix-k compositing (Peterka et al. 2009) of the images of N ranks, each rank holding one
+// share: rounds of radix k_1, k_2, ... with k_1 k_2 ... = N. A rank's digits are those of
+// its visibility position p in mixed radix (p = d_1 + k_1 (d_2 + k_2 (d_3 + ...)), d_1
+// fastest). In round i the ranks whose positions differ in digit i alone form a group of
+// k_i: each cuts the part of the image it holds into k_i pieces of consecutive pixels, keeps
+// piece d_i and sends piece j to the member with digit j, then composites the k_i pieces it
+// has, in digit order (front to back: a group's members hold composites of consecutive runs
+// of the visibility order, in order). After the last round each rank holds about 1/N of the
+// image composited from every share. One round (k_1 = N) is direct send; rounds of 2 are
+// binary swap. Per rank, the rounds send and receive (N - 1) / N of the image in all, in
+// sum(k_i - 1) messages.
+//
+// The rounds for `ranks` with radix at most `radix` (>= 2) where the count allows: the
+// largest factor <= radix first, a prime factor above it as a round of its own; none for 1.
+std::vector<int> radix_rounds(int ranks, int radix);
+// Position p's digit in round i, and the position of the member of its group with digit d.
+int radix_digit(const std::vector<int>& rounds, int position, std::size_t round);
+int radix_member(const std::vector<int>& rounds, int position, std::size_t round, int digit);
+// The pixels [first, first + count) (of `pixels`, row-major) that position p holds after the
+// first `done` rounds; piece j of a part [f, f + c) cut in k is [f + c j / k, f + c (j + 1) / k).
+std::pair<std::size_t, std::size_t> radix_part(const std::vector<int>& rounds, int position, std::size_t done,
+                                               std::size_t pixels);
+// Radix-k in this process: the images given front to back (one per rank, in visibility
+// order) composited round by round as ranks do it (workflow/bricks.hpp), then put together
+// from every position's final part. With one round, composite_pixels() over all of them.
+Image composite_radix(const Spec& spec, const RenderOptions& options, const std::vector<const Image*>& front_to_back,
+                      const std::vector<int>& rounds);
+
 // The shares' counters added up (rays and rays_hit: the first share's; times: the longest).
 FrameStats combine_stats(const std::vector<Frame>& shares);
 

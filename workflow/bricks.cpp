@@ -113,11 +113,12 @@ Json BrickRun::to_json() const {
   j["visibility_order"] = order;
   j["composite_ms"] = composite_ms;
   j["brick_termination"] = chained ? "across" : "independent";
-  j["compositing"] = by_bands ? "bands" : "rank 0";
+  j["compositing"] = radix_rounds.empty() ? "rank 0" : "radix-k";
+  j["radix_rounds"] = radix_rounds;
   return j;
 }
 
-std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const RenderOptions& options, BrickRun* run,
+std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const RenderOptions& options, int radix, BrickRun* run,
                                        bool chained) {
   const int rank = t.rank(), size = t.size();
   if (chained) {
@@ -193,64 +194,68 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
     t.send(order[place + 1], kFront,
            std::string_view(reinterpret_cast<const char*>(share.image.pixels().data()), image_bytes));
 
-  // Records (rank 0 writes them all) and the chain's last image go to rank 0 whole; otherwise
-  // the image is composited band by band, rank b compositing the rows of band b from every
-  // rank's share (pairwise exchanges: 16 bytes per pixel in and out of each rank), and
-  // only the composited bands go to rank 0.
-  const bool by_bands = !chained && !share.records && size > 1;
-  auto band = [&](int b) {
-    const int y0 = int(std::int64_t(h) * b / size), y1 = int(std::int64_t(h) * (b + 1) / size);
-    return std::pair<std::size_t, std::size_t>{std::size_t(y0) * std::size_t(w), std::size_t(y1 - y0) * std::size_t(w)};
-  };
-  std::string my_band;
-  if (by_bands) {
-    const auto band_bytes = [&](int b) {
-      const auto [first, count] = band(b);
-      return std::string_view(reinterpret_cast<const char*>(share.image.pixels().data() + first), count * sizeof(Rgba));
-    };
-    // The rows of my band from every rank, by rank; the exchanges pair ranks by XOR, the
-    // lower rank of a pair sending first, so that blocking sends never wait on each other.
-    const auto [first, count] = band(rank);
-    std::vector<std::vector<Rgba>> pieces(static_cast<std::size_t>(size));
-    auto keep = [&, count = count](int from, const std::string& bytes) {
-      if (bytes.size() != count * sizeof(Rgba))
-        throw Error(ErrorKind::Internal, "brick-parallel render: a band of the wrong size");
-      pieces[std::size_t(from)].resize(count);
-      if (count > 0) std::memcpy(pieces[std::size_t(from)].data(), bytes.data(), bytes.size());
-    };
-    keep(rank, std::string(band_bytes(rank)));
-    int rounds = 1;
-    while (rounds < size) rounds *= 2;
-    for (int j = 1; j < rounds; ++j) {
-      const int partner = rank ^ j;
-      if (partner >= size) continue;
-      if (rank < partner) {
-        t.send(partner, kBand, band_bytes(partner));
-        keep(partner, inbox.take(kBand, partner));
-      } else {
-        keep(partner, inbox.take(kBand, partner));
-        t.send(partner, kBand, band_bytes(partner));
+  // Records (rank 0 writes them all) and the chain's last image go to rank 0 whole;
+  // otherwise the image is composited over the ranks by radix-k (bricks::radix_rounds), and
+  // only each rank's final part goes to rank 0.
+  const bool by_parts = !chained && !share.records && size > 1;
+  const std::size_t pixels = std::size_t(w) * std::size_t(h);
+  const std::vector<int> rounds = by_parts ? bricks::radix_rounds(size, radix) : std::vector<int>{};
+  std::string my_part;
+  if (by_parts) {
+    std::vector<Rgba> held = std::move(share.image.pixels());  // the part this rank holds
+    share.image = Image();  // sent part by part
+    for (std::size_t i = 0; i < rounds.size(); ++i) {
+      const int k = rounds[i], digit = bricks::radix_digit(rounds, int(place), i);
+      const std::size_t part = bricks::radix_part(rounds, int(place), i, pixels).first;
+      auto piece = [&](int d) {  // piece d of the part held, as bytes
+        const auto [first, count] = bricks::radix_part(rounds, bricks::radix_member(rounds, int(place), i, d), i + 1, pixels);
+        return std::string_view(reinterpret_cast<const char*>(held.data() + (first - part)), count * sizeof(Rgba));
+      };
+      const std::size_t count = piece(digit).size() / sizeof(Rgba);
+      std::vector<std::vector<Rgba>> pieces(static_cast<std::size_t>(k));
+      auto keep = [&](int d, std::string_view bytes) {
+        if (bytes.size() != count * sizeof(Rgba))
+          throw Error(ErrorKind::Internal, "brick-parallel render: a piece of the wrong size");
+        pieces[std::size_t(d)].resize(count);
+        if (count > 0) std::memcpy(pieces[std::size_t(d)].data(), bytes.data(), bytes.size());
+      };
+      keep(digit, piece(digit));
+      // Pairwise exchanges in the group, paired by XOR of the digits, the lower digit of a
+      // pair sending first, so that blocking sends never wait on each other.
+      int steps = 1;
+      while (steps < k) steps *= 2;
+      for (int j = 1; j < steps; ++j) {
+        const int other = digit ^ j;
+        if (other >= k) continue;
+        const int partner = order[std::size_t(bricks::radix_member(rounds, int(place), i, other))];
+        if (digit < other) {
+          t.send(partner, kBand, piece(other));
+          keep(other, inbox.take(kBand, partner));
+        } else {
+          keep(other, inbox.take(kBand, partner));
+          t.send(partner, kBand, piece(other));
+        }
       }
+      std::vector<const Rgba*> in_order;  // digit order: front to back
+      for (const auto& p : pieces) in_order.push_back(p.data());
+      std::vector<Rgba> composited(count);
+      bricks::composite_pixels(spec, options, in_order, count, composited.data());
+      held = std::move(composited);
     }
-    std::vector<const Rgba*> in_order;
-    for (int i : order) in_order.push_back(pieces[std::size_t(i)].data());
-    std::vector<Rgba> composited(count);
-    bricks::composite_pixels(spec, options, in_order, count, composited.data());
-    if (count > 0) my_band.assign(reinterpret_cast<const char*>(composited.data()), count * sizeof(Rgba));
-    share.image = Image();  // sent band by band
+    if (!held.empty()) my_part.assign(reinterpret_cast<const char*>(held.data()), held.size() * sizeof(Rgba));
   }
   if (rank != 0) {
-    t.send(0, kShare, pack_fields({account_text(mine), bricks::pack_share(share), my_band}));
+    t.send(0, kShare, pack_fields({account_text(mine), bricks::pack_share(share), my_part}));
     return std::nullopt;
   }
 
   start = Clock::now();
   std::vector<Frame> shares(static_cast<std::size_t>(size));
   std::vector<BrickRun::Part> parts(static_cast<std::size_t>(size));
-  std::vector<std::string> bands(static_cast<std::size_t>(size));
+  std::vector<std::string> final_parts(static_cast<std::size_t>(size));
   parts[0] = mine;
   shares[0] = std::move(share);
-  bands[0] = std::move(my_band);
+  final_parts[0] = std::move(my_part);
   // The records of every brick meet here: the limit of one frame's records holds for them
   // all, counted as the shares arrive (the composited frame copies them once more).
   std::uint64_t record_bytes = 0;
@@ -277,20 +282,20 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
     p.share_bytes = fields[1].size() + fields[2].size();
     shares[std::size_t(from)] = bricks::unpack_share(fields[1], w, h);
     charge(shares[std::size_t(from)]);
-    bands[std::size_t(from)] = fields[2];
+    final_parts[std::size_t(from)] = fields[2];
   }
   std::vector<Frame> in_order;
   for (int i : order) in_order.push_back(std::move(shares[std::size_t(i)]));
   Frame frame;
-  if (by_bands) {
+  if (by_parts) {
     frame.stats = bricks::combine_stats(in_order);
     frame.image = Image(w, h);
-    for (int b = 0; b < size; ++b) {
-      const auto [first, count] = band(b);
-      if (bands[std::size_t(b)].size() != count * sizeof(Rgba))
-        throw Error(ErrorKind::Internal, "brick-parallel render: a composited band of the wrong size");
-      if (count > 0)
-        std::memcpy(frame.image.pixels().data() + first, bands[std::size_t(b)].data(), count * sizeof(Rgba));
+    for (std::size_t p = 0; p < order.size(); ++p) {
+      const std::string& bytes = final_parts[std::size_t(order[p])];
+      const auto [first, count] = bricks::radix_part(rounds, int(p), rounds.size(), pixels);
+      if (bytes.size() != count * sizeof(Rgba))
+        throw Error(ErrorKind::Internal, "brick-parallel render: a composited part of the wrong size");
+      if (count > 0) std::memcpy(frame.image.pixels().data() + first, bytes.data(), bytes.size());
     }
   } else {
     frame = bricks::composite(spec, std::move(in_order), options, chained);
@@ -298,7 +303,7 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
   if (run) {
     run->ranks = size;
     run->chained = chained;
-    run->by_bands = by_bands;
+    run->radix_rounds = rounds;
     run->parts = std::move(parts);
     run->order = order;
     run->composite_ms = ms_since(start);

@@ -1,7 +1,7 @@
 // Brick-parallel rendering over the ranks of a distributed run (docs/scale-out.md): rank r
 // reads brick r of the spec's volume (its grid points and ghost layers only, where the file
 // allows: render/bricks.hpp, data::read_volume with a ReadBox), renders its share of every
-// ray, and sends the share to rank 0, which composites the shares in visibility order. The
+// ray or of its cells or voxels, and the shares are composited in visibility order. The
 // frame equals the render of the whole volume within 1e-6 per channel, with the same
 // records (tests/render/bricks_test.cpp, tests/mpi/render_ranks.sh).
 #pragma once
@@ -34,7 +34,9 @@ struct BrickRun {
   std::vector<int> order;    // the ranks front to back
   double composite_ms = 0;   // rank 0: waiting for the shares and compositing them
   bool chained = false;      // early termination across bricks (render_over_ranks)
-  bool by_bands = false;     // the image composited band by band over the ranks
+  // The radices of the rounds the image was composited in over the ranks (radix-k); empty:
+  // every share went to rank 0 (records, or chained).
+  std::vector<int> radix_rounds;
   Json to_json() const;
 };
 
@@ -45,12 +47,16 @@ struct BrickRun {
 // Usage error for more ranks than the grid has cells to cut, and a RecordLimitError when the
 // records gathered on rank 0, and the frame made of them, pass options.max_record_bytes
 // (each rank's own share is held to it as it renders).
+// Without records the image is composited over the ranks by radix-k with rounds of at most
+// `radix` (>= 2; bricks::radix_rounds: 8 composites up to 8 ranks in one round, direct send,
+// and 64 in two; 2 is binary swap where the count is a power of two), and rank 0 receives
+// each rank's final part; with records every share goes to rank 0.
 // Chained (`chained`: early termination across bricks), the ranks render one after the
 // other in visibility order, each starting from the composite the rank in front sends it
 // (an image: 16 bytes per pixel), so that every ray stops where the whole render stops and
 // the frame is the whole render's bit for bit; the ranks behind skip what those in front
 // saturated, but the chain is sequential.
 std::optional<Frame> render_over_ranks(Transport& transport, const Spec& spec, const RenderOptions& options,
-                                       BrickRun* run = nullptr, bool chained = false);
+                                       int radix = 8, BrickRun* run = nullptr, bool chained = false);
 
 }  // namespace dvrdiff::workflow

@@ -55,11 +55,12 @@ run_case() {  # NAME VOLUME-SETTINGS...
     "$mpiexec" -n "$n" "$dvrdiff" render "${preset[@]}" --set image.width=64 --set image.height=64 \
       --set "view.eye=[1.9,1.2,2.3]" "$@" -o "r$n.exr" --records "r$n-rec.exr" --stats > "stats$n.json"
     check "$name" single.exr "r$n.exr" single-rec.exr "r$n-rec.exr" "stats$n.json" "$n" "$bound"
-    # Without records the image is composited band by band over the ranks: the same bits.
+    # Without records the image is composited over the ranks (radix-k; up to 8 ranks one
+    # round, direct send): the same bits as on rank 0.
     "$mpiexec" -n "$n" "$dvrdiff" render "${preset[@]}" --set image.width=64 --set image.height=64 \
       --set "view.eye=[1.9,1.2,2.3]" "$@" -o "b$n.exr" --stats > "bstats$n.json"
-    grep -q '"compositing":"bands"' "bstats$n.json" || { echo "$name over $n ranks: not composited by bands" >&2; exit 1; }
-    check "$name, by bands" "r$n.exr" "b$n.exr" single-rec.exr single-rec.exr "bstats$n.json" "$n" 0
+    grep -q '"compositing":"radix-k"' "bstats$n.json" || { echo "$name over $n ranks: not composited by radix-k" >&2; exit 1; }
+    check "$name, by radix-k" "r$n.exr" "b$n.exr" single-rec.exr single-rec.exr "bstats$n.json" "$n" 0
   done
 }
 ranks=("$@")
@@ -75,6 +76,22 @@ for b in s["bricks"]:
     if b["whole_file"] or not 0 < b["bytes_read"] < whole:
         sys.exit(f"rank {b['rank']} read {b['bytes_read']} bytes, whole_file {b['whole_file']} (expected a part of {whole})")
 EOF
+
+# Binary swap (--radix 2): log2 N rounds of pairwise exchanges, another grouping of the same
+# compositing, within 1e-6 of one process too.
+for n in "${ranks[@]}"; do
+  [ "$n" -ge 4 ] || continue
+  "$mpiexec" -n "$n" "$dvrdiff" render "${preset[@]}" --set image.width=64 --set image.height=64 \
+    --set "view.eye=[1.9,1.2,2.3]" --set scene.volume.file=ml.nrrd --set "classification.opacity=[[0,0],[0.45,0],[1,0.5]]" \
+    --set "classification.surface.type=none" --radix 2 -o "s$n.exr" --stats > "sstats$n.json"
+  "$python" - "sstats$n.json" "$n" <<'EOF'
+import json, math, sys
+s, n = json.load(open(sys.argv[1])), int(sys.argv[2])
+if s["radix_rounds"] != [2] * int(round(math.log2(n))):
+    sys.exit(f"--radix 2 over {n} ranks: rounds {s['radix_rounds']} (expected binary swap)")
+EOF
+  check "Marschner-Lobb NRRD, binary swap" single.exr "s$n.exr" single-rec.exr single-rec.exr "sstats$n.json" "$n"
+done
 
 # A generated volume (the preset's own checkerboard): each rank generates only its brick.
 run_case "the default checkerboard"
@@ -124,7 +141,7 @@ n=${ranks[-1]}
 check "coherent projection, early termination across bricks" single.exr "t$n.exr" single-rec.exr "t$n-rec.exr" \
   "tstats$n.json" "$n" 0
 
-# More ranks than image rows: some bands are empty.
+# More ranks than image rows: some ranks hold few pixels or none after the rounds.
 thin=(levoy --set scene.volume.file=ml.nrrd --set image.width=16 --set image.height=3
       --set "classification.opacity=[[0,0],[0.45,0],[1,0.5]]" --set "classification.surface.type=none")
 "$dvrdiff" render "${thin[@]}" -o thin1.exr > /dev/null

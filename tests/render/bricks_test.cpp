@@ -255,6 +255,54 @@ TEST(Bricks, EightBitOpacityRendersChained) {
   }
 }
 
+// Radix-k's rounds multiply to the rank count, each at most the radix unless a prime factor
+// above it; after the last round the positions' parts tile the image; one round composites
+// every share per pixel as composite() does, bit for bit, and more rounds (another grouping
+// of the same over operations) agree within 1e-6.
+TEST(Bricks, RadixKRoundsPartitionTheImage) {
+  EXPECT_EQ(bricks::radix_rounds(8, 8), (std::vector<int>{8}));
+  EXPECT_EQ(bricks::radix_rounds(8, 2), (std::vector<int>{2, 2, 2}));
+  EXPECT_EQ(bricks::radix_rounds(12, 3), (std::vector<int>{3, 2, 2}));
+  EXPECT_EQ(bricks::radix_rounds(64, 8), (std::vector<int>{8, 8}));
+  EXPECT_EQ(bricks::radix_rounds(22, 8), (std::vector<int>{2, 11}));
+  EXPECT_TRUE(bricks::radix_rounds(1, 8).empty());
+  EXPECT_THROW(bricks::radix_rounds(4, 1), Error);
+  for (int ranks : {2, 5, 12, 16, 22}) {
+    const std::vector<int> rounds = bricks::radix_rounds(ranks, 4);
+    std::vector<int> covered(97, 0);
+    for (int p = 0; p < ranks; ++p) {
+      const auto [first, count] = bricks::radix_part(rounds, p, rounds.size(), covered.size());
+      for (std::size_t q = first; q < first + count; ++q) ++covered[q];
+      for (std::size_t i = 0; i < rounds.size(); ++i)
+        for (int d = 0; d < rounds[i]; ++d)
+          EXPECT_EQ(bricks::radix_digit(rounds, bricks::radix_member(rounds, p, i, d), i), d);
+    }
+    EXPECT_EQ(covered, std::vector<int>(97, 1)) << ranks << " ranks";
+  }
+  const Volume v = test_volume();
+  const Spec s = variant("shear-warp", 23);
+  const bricks::Split split = bricks::split(v.dims(), 8, bricks::ghost_layers(s));
+  std::vector<Frame> shares;
+  for (int i : bricks::visibility_order(split, s, v.geometry())) {
+    const bricks::Brick& b = split.bricks[std::size_t(i)];
+    shares.push_back(bricks::render_share(s, crop(v, b.read_lo, b.read_hi), b, v.geometry(), v.range(), {}));
+  }
+  std::vector<const Image*> images;
+  for (const Frame& f : shares) images.push_back(&f.image);
+  const Image direct = bricks::composite_radix(s, {}, images, {8});
+  const Image swapped = bricks::composite_radix(s, {}, images, {2, 2, 2});
+  const Frame composited = bricks::composite(s, std::move(shares), {});
+  EXPECT_EQ(direct.pixels(), composited.image.pixels());
+  double d = 0, seen = 0;
+  for (std::size_t p = 0; p < direct.pixel_count(); ++p) {
+    d = std::max(d, double(std::abs(direct.pixels()[p].a - swapped.pixels()[p].a)));
+    d = std::max(d, double(std::abs(direct.pixels()[p].r - swapped.pixels()[p].r)));
+    seen = std::max(seen, double(direct.pixels()[p].a));
+  }
+  EXPECT_LE(d, 1e-6);
+  EXPECT_GT(seen, 0.1);
+}
+
 TEST(Bricks, SharesTravelAsBytes) {
   const Volume v = test_volume();
   const Spec s = variant("levoy", 20);
@@ -269,7 +317,7 @@ TEST(Bricks, SharesTravelAsBytes) {
   EXPECT_EQ(back.stats.samples, share.stats.samples);
   EXPECT_EQ(back.stats.kernel, share.stats.kernel);
   EXPECT_THROW(bricks::unpack_share(bricks::pack_share(share), 21, 20), Error);
-  // A share sent band by band travels without its image (and here without records).
+  // A share whose image goes by radix-k travels without it (and here without records).
   Frame counters = share;
   counters.image = Image();
   counters.records.reset();

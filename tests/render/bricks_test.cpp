@@ -70,6 +70,32 @@ Difference differ(const Frame& a, const Frame& b) {
   return d;
 }
 
+// Renders `spec` whole and as 2, 3, 5 and 8 bricks: images within 1e-6, the same records
+// (every field the same bits but the accumulated opacity, within 1e-6), the same counters
+// and the same loop. Returns the whole render.
+Frame expect_bricks_give_the_whole(const Spec& spec, const Volume& v, const RenderOptions& o, const std::string& name) {
+  const Frame whole = render(spec, v, o);
+  EXPECT_GT(whole.stats.intervals_composited, 1000u) << name;
+  for (int count : {2, 3, 5, 8}) {
+    const std::string what = name + ", " + std::to_string(count) + " bricks" + (o.records ? "" : ", no records");
+    const Frame parts = bricks::render_bricks(spec, v, count, o);
+    const Difference d = differ(whole, parts);
+    EXPECT_LE(d.image, 1e-6) << what;
+    EXPECT_TRUE(d.counts_equal) << what;
+    EXPECT_TRUE(d.samples_equal) << what;
+    EXPECT_LE(d.accumulated, 1e-6) << what;
+    EXPECT_EQ(parts.stats.intervals_composited, whole.stats.intervals_composited) << what;
+    // The object-order engines take each cell or voxel once; a ray whose interval rule reads
+    // both ends evaluates the first position in each brick behind another twice (it also
+    // ends the interval that leaves the brick in front).
+    if (spec.algorithm.engine == Engine::Splat) EXPECT_EQ(parts.stats.samples, whole.stats.samples) << what;
+    else EXPECT_GE(parts.stats.samples, whole.stats.samples) << what;
+    EXPECT_EQ(parts.stats.records, whole.stats.records) << what;
+    EXPECT_EQ(parts.stats.kernel, whole.stats.kernel) << what;  // the whole render's loop
+  }
+  return whole;
+}
+
 TEST(Bricks, SplitPartitionsTheGridAndReadsInsideIt) {
   const Dims dims{40, 36, 32};
   for (int count : {1, 2, 3, 5, 8, 13}) {
@@ -152,23 +178,9 @@ TEST(Bricks, SharesCompositeToTheWholeRender) {
   o.records = true;
   o.threads = 2;
   for (const auto& [name, spec] : specs) {
-    const Frame whole = render(spec, v, o);
-    ASSERT_GT(whole.stats.intervals_composited, 1000u) << name;
-    if (name == "levoy") {
-      EXPECT_EQ(whole.stats.kernel.rfind("lattice/", 0), 0u) << whole.stats.kernel;
-    }
-    for (int count : {2, 3, 5, 8}) {
-      const Frame parts = bricks::render_bricks(spec, v, count, o);
-      const Difference d = differ(whole, parts);
-      EXPECT_LE(d.image, 1e-6) << name << ", " << count << " bricks";
-      EXPECT_TRUE(d.counts_equal) << name << ", " << count << " bricks";
-      EXPECT_TRUE(d.samples_equal) << name << ", " << count << " bricks";
-      EXPECT_LE(d.accumulated, 1e-6) << name << ", " << count << " bricks";
-      EXPECT_EQ(parts.stats.intervals_composited, whole.stats.intervals_composited) << name << ", " << count;
-      EXPECT_EQ(parts.stats.records, whole.stats.records) << name;
-      // The bricks run the whole render's loop (levoy's: the lattice walk).
-      EXPECT_EQ(parts.stats.kernel, whole.stats.kernel) << name;
-    }
+    const Frame whole = expect_bricks_give_the_whole(spec, v, o, name);
+    // (levoy's loop, the bricks' too: the lattice walk)
+    if (name == "levoy") EXPECT_EQ(whole.stats.kernel.rfind("lattice/", 0), 0u) << whole.stats.kernel;
   }
 }
 
@@ -358,21 +370,7 @@ TEST(Bricks, CoherentProjectionSharesCompositeToTheWholeRender) {
   RenderOptions o;
   o.records = true;
   o.threads = 2;
-  for (const auto& [name, spec] : specs) {
-    const Frame whole = render(spec, v, o);
-    ASSERT_GT(whole.stats.intervals_composited, 1000u) << name;
-    for (int count : {2, 3, 5, 8}) {
-      const Frame parts = bricks::render_bricks(spec, v, count, o);
-      const Difference d = differ(whole, parts);
-      EXPECT_LE(d.image, 1e-6) << name << ", " << count << " bricks";
-      EXPECT_TRUE(d.counts_equal) << name << ", " << count << " bricks";
-      EXPECT_TRUE(d.samples_equal) << name << ", " << count << " bricks";
-      EXPECT_LE(d.accumulated, 1e-6) << name << ", " << count << " bricks";
-      EXPECT_EQ(parts.stats.intervals_composited, whole.stats.intervals_composited) << name << ", " << count;
-      EXPECT_EQ(parts.stats.records, whole.stats.records) << name;
-      EXPECT_EQ(parts.stats.kernel, whole.stats.kernel) << name;
-    }
-  }
+  for (const auto& [name, spec] : specs) expect_bricks_give_the_whole(spec, v, o, name);
   // Records past an alpha: those of the bricks behind count the opacity in front.
   Spec fb = variant("coherent-projection", 40);
   fb.color_lighting.direction = CompositingDirection::FrontToBack;
@@ -452,23 +450,13 @@ TEST(Bricks, GaussianSplattingSlabsCompositeToTheWholeRender) {
     o.records = records;
     o.threads = 2;
     for (const auto& [name, spec] : specs) {
-      const Frame whole = render(spec, v, o);
-      ASSERT_GT(whole.stats.intervals_composited, 1000u) << name;
       const int axis = bricks::split_axis(spec, v.geometry());
       ASSERT_GE(axis, 0);
-      for (int count : {2, 3, 5, 8}) {
-        EXPECT_EQ(bricks::split(v.dims(), count, 1, axis).nodes[0].axis, axis);
-        const Frame parts = bricks::render_bricks(spec, v, count, o);
-        const Difference d = differ(whole, parts);
-        const std::string what = name + ", " + std::to_string(count) + " bricks" + (records ? ", records" : "");
-        EXPECT_LE(d.image, 1e-6) << what;
-        EXPECT_TRUE(d.counts_equal) << what;
-        EXPECT_TRUE(d.samples_equal) << what;
-        EXPECT_LE(d.accumulated, 1e-6) << what;
-        EXPECT_EQ(parts.stats.intervals_composited, whole.stats.intervals_composited) << what;
-        EXPECT_EQ(parts.stats.samples, whole.stats.samples) << what;
-        EXPECT_EQ(parts.stats.kernel, whole.stats.kernel) << what;
+      for (int count : {2, 3, 5, 8}) {  // (every cut across the principal axis)
+        const bricks::Split split = bricks::split(v.dims(), count, 1, axis);
+        for (const auto& node : split.nodes) EXPECT_TRUE(node.axis == -1 || node.axis == axis) << name;
       }
+      expect_bricks_give_the_whole(spec, v, o, name);
     }
   }
 }

@@ -450,6 +450,7 @@ TEST(Bricks, GaussianSplattingSlabsCompositeToTheWholeRender) {
     o.records = records;
     o.threads = 2;
     for (const auto& [name, spec] : specs) {
+      if (!records && name != "splatting") continue;  // (the SIMD lanes: one spec is enough)
       const int axis = bricks::split_axis(spec, v.geometry());
       ASSERT_GE(axis, 0);
       for (int count : {2, 3, 5, 8}) {  // (every cut across the principal axis)

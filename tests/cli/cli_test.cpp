@@ -231,6 +231,13 @@ TEST_F(Cli, BrickTerminationTakesItsModes) {
   EXPECT_FALSE(fs::exists(path("b.exr")));
 }
 
+TEST_F(Cli, RadixIsAtLeastTwo) {
+  const Result bad = run("render levoy --set image.width=8 --set image.height=8 --radix 1 -o " + path("r.exr"));
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("--radix"), std::string::npos) << bad.out;
+  EXPECT_FALSE(fs::exists(path("r.exr")));
+}
+
 TEST_F(Cli, RenderSplatting) {
   // The stats on stdout; stderr has the preset's warning (its AS colour above its opacity).
   const std::string args = "render splatting --set image.width=16 --set image.height=16 -o " + path("sp.exr");

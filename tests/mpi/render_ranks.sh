@@ -51,7 +51,7 @@ run_case() {  # NAME VOLUME-SETTINGS...
   shift
   "$dvrdiff" render "${preset[@]}" --set image.width=64 --set image.height=64 --set "view.eye=[1.9,1.2,2.3]" \
     "$@" -o single.exr --records single-rec.exr > /dev/null
-  for n in "${ranks[@]}"; do
+  for n in "${case_ranks[@]}"; do
     "$mpiexec" -n "$n" "$dvrdiff" render "${preset[@]}" --set image.width=64 --set image.height=64 \
       --set "view.eye=[1.9,1.2,2.3]" "$@" -o "r$n.exr" --records "r$n-rec.exr" --stats > "stats$n.json"
     check "$name" single.exr "r$n.exr" single-rec.exr "r$n-rec.exr" "stats$n.json" "$n" "$bound"
@@ -64,6 +64,7 @@ run_case() {  # NAME VOLUME-SETTINGS...
   done
 }
 ranks=("$@")
+case_ranks=("${ranks[@]}")  # the rank counts run_case runs
 
 run_case "Marschner-Lobb NRRD" --set scene.volume.file=ml.nrrd \
   --set "classification.opacity=[[0,0],[0.45,0],[1,0.5]]" --set "classification.surface.type=none"
@@ -105,7 +106,9 @@ else
 fi
 
 # Coherent projection: each rank projects the cells of its brick. Gaussian splatting: each
-# splats the voxels of its slab (bricks cut across the view's principal axis).
+# splats the voxels of its slab (bricks cut across the view's principal axis). On the fewest
+# and the most ranks (the split and the compositing are the ray caster's, tested above).
+case_ranks=("${ranks[0]}" "${ranks[-1]}")
 preset=(coherent-projection)
 run_case "coherent projection of the Marschner-Lobb NRRD" --set scene.volume.file=ml.nrrd \
   --set "classification.opacity=[[0,0],[0.45,0],[1,0.5]]"
@@ -117,6 +120,7 @@ bound=1e-5
 run_case "Gaussian splatting of the Marschner-Lobb NRRD" --set scene.volume.file=ml.nrrd \
   --set "classification.opacity=[[0,0],[0.45,0],[1,0.5]]"
 bound=1e-6
+case_ranks=("${ranks[@]}")
 preset=(levoy --set "reconstruction.sampling.pattern=CF")
 
 # Early termination across bricks: the ranks chained front to back stop every ray where one

@@ -114,7 +114,8 @@ class Projector : FrameParts {
 
   Frame render(ProjectionCounts* counts) {
     const auto start = std::chrono::steady_clock::now();
-    const Traversal order(owned_items(cell_order(volume_, camera_), brick_, true), {2, 1, 0}, compositor_.back_to_front());
+    const Traversal order(owned_items(cell_order(volume_, camera_), brick_, true), {2, 1, 0},
+                          compositor_.back_to_front());
     const int threads = thread_count(options_);
     const auto allow = allow_threads(threads);
     tbb::task_arena arena(threads);
@@ -134,19 +135,7 @@ class Projector : FrameParts {
       totals.macrocells = mask.empty.size();
       totals.macrocells_empty = mask.empty_count;
     }
-    // A chained brick (BrickWindow::wait_for_front), set up now, starts its pixels from the
-    // composite of the bricks in front: every tile's pixels made from it, and those already
-    // past the termination threshold counted (a tile of only such pixels takes no cells).
-    if (brick_ && brick_->wait_for_front) {
-      compositor_.set_front(brick_->wait_for_front());
-      for (std::size_t t = 0; t < tiles.size(); ++t) {
-        const int x0 = int(t % std::size_t(grid_.tiles_x)) * kTile, y0 = int(t / std::size_t(grid_.tiles_x)) * kTile;
-        compositor_.make_pixels(tiles[t], x0, y0, std::min(x0 + kTile, grid_.width), std::min(y0 + kTile, grid_.height));
-        if (!skip_) continue;
-        for (const Pixel& px : tiles[t].pixels) tiles[t].culled += compositor_.culled(px);
-        tiles[t].done = tiles[t].culled == tiles[t].pixels.size();
-      }
-    }
+    start_from_front(options_, compositor_, grid_, tiles, skip_);  // a chained brick, set up now
     PositionStream stream(order, masked ? &mask : nullptr);
     totals.items_skipped = std::uint64_t(order.size() - stream.total());
     const std::int64_t chunk = std::int64_t(1) << 13;

@@ -610,6 +610,25 @@ void each_record(const Pixel& p, F&& f) {
   }
 }
 
+// A chained brick (BrickWindow::wait_for_front), once set up: waits for the composite of the
+// bricks in front, and makes every tile's pixels from it (compositing continues there),
+// counting those already past the termination threshold; with `skip`, a tile of only such
+// pixels is done and takes no items. Nothing for other renders. The caller clears the
+// compositor's front (set_front(nullptr)) when the frame is done.
+template <class Tile>
+void start_from_front(const RenderOptions& options, Compositor& compositor, const TileGrid& grid,
+                      std::vector<Tile>& tiles, bool skip) {
+  if (!options.brick || !options.brick->wait_for_front) return;
+  compositor.set_front(options.brick->wait_for_front());
+  for (std::size_t t = 0; t < tiles.size(); ++t) {
+    const int x0 = int(t % std::size_t(grid.tiles_x)) * kTile, y0 = int(t / std::size_t(grid.tiles_x)) * kTile;
+    compositor.make_pixels(tiles[t], x0, y0, std::min(x0 + kTile, grid.width), std::min(y0 + kTile, grid.height));
+    if (!skip) continue;
+    for (const Pixel& px : tiles[t].pixels) tiles[t].culled += compositor.culled(px);
+    tiles[t].done = tiles[t].culled == tiles[t].pixels.size();
+  }
+}
+
 // Writes each tile's pixels to the image and gathers records and counters, tile by tile.
 void write_tiles(const TileGrid& grid, const Compositor& compositor,
                  std::vector<std::vector<Pixel>>& tiles, Frame& frame, bool records);

@@ -126,18 +126,7 @@ class Splatter : FrameParts {
       totals.macrocells = mask.empty.size();
       totals.macrocells_empty = mask.empty_count;
     }
-    // A chained brick (BrickWindow::wait_for_front), set up now, starts its pixels from the
-    // composite of the bricks in front (as coherent projection does).
-    if (options_.brick && options_.brick->wait_for_front) {
-      compositor_.set_front(options_.brick->wait_for_front());
-      for (std::size_t t = 0; t < tiles.size(); ++t) {
-        const TileBox b = tile_box(t);
-        compositor_.make_pixels(tiles[t], b.x0, b.y0, b.x1, b.y1);
-        if (!skip_) continue;
-        for (const Pixel& px : tiles[t].pixels) tiles[t].culled += compositor_.culled(px);
-        tiles[t].done = tiles[t].culled == tiles[t].pixels.size();
-      }
-    }
+    start_from_front(options_, compositor_, grid_, tiles, skip_);  // a chained brick, set up now
     PositionStream stream(order, skip_ ? &mask : nullptr);
     totals.items_skipped = std::uint64_t(order.size() - stream.total());
     const std::size_t chunks = std::size_t((stream.total() + kChunk - 1) / kChunk);

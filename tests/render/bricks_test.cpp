@@ -88,8 +88,11 @@ Frame expect_bricks_give_the_whole(const Spec& spec, const Volume& v, const Rend
     // The object-order engines take each cell or voxel once; a ray whose interval rule reads
     // both ends evaluates the first position in each brick behind another twice (it also
     // ends the interval that leaves the brick in front).
-    if (spec.algorithm.engine == Engine::Splat) EXPECT_EQ(parts.stats.samples, whole.stats.samples) << what;
-    else EXPECT_GE(parts.stats.samples, whole.stats.samples) << what;
+    if (spec.algorithm.engine == Engine::Splat) {
+      EXPECT_EQ(parts.stats.samples, whole.stats.samples) << what;
+    } else {
+      EXPECT_GE(parts.stats.samples, whole.stats.samples) << what;
+    }
     EXPECT_EQ(parts.stats.records, whole.stats.records) << what;
     EXPECT_EQ(parts.stats.kernel, whole.stats.kernel) << what;  // the whole render's loop
   }
@@ -180,7 +183,9 @@ TEST(Bricks, SharesCompositeToTheWholeRender) {
   for (const auto& [name, spec] : specs) {
     const Frame whole = expect_bricks_give_the_whole(spec, v, o, name);
     // (levoy's loop, the bricks' too: the lattice walk)
-    if (name == "levoy") EXPECT_EQ(whole.stats.kernel.rfind("lattice/", 0), 0u) << whole.stats.kernel;
+    if (name == "levoy") {
+      EXPECT_EQ(whole.stats.kernel.rfind("lattice/", 0), 0u) << whole.stats.kernel;
+    }
   }
 }
 
@@ -515,7 +520,9 @@ TEST(Bricks, ChainedGaussianSplattingTerminatesAsTheWholeRender) {
     for (int count : {2, 5}) {
       const Frame parts = bricks::render_bricks(s, v, count, o, true);
       EXPECT_EQ(parts.image.pixels(), whole.image.pixels()) << count << " bricks";
-      if (records) EXPECT_TRUE(bitwise_equal(*parts.records, *whole.records)) << count << " bricks";
+      if (records) {
+        EXPECT_TRUE(bitwise_equal(*parts.records, *whole.records)) << count << " bricks";
+      }
       EXPECT_EQ(parts.stats.intervals_composited, whole.stats.intervals_composited) << count;
       EXPECT_EQ(parts.stats.kernel, whole.stats.kernel) << count;
     }

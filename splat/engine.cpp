@@ -1,6 +1,7 @@
 #include "splat/engine_impl.hpp"
 
 #include <malloc.h>
+#include <sys/mman.h>
 
 #include <cstdlib>
 #include <new>
@@ -119,26 +120,40 @@ Compositor::Compositor(const Spec& spec, const Plan& plan)
       termination_(plan.termination), records_alpha_(plan.records_alpha), width_(spec.image.width),
       until_(&plan.records_until) {}
 
+// Blocks are mapped anonymous memory whose pages are faulted in 64 KiB at a time ahead of the
+// records written there (populate_pages) instead of one 4 KiB page at a time by the writes: a
+// page fault costs microseconds under virtualisation, and a frame of 20 M records (800 MB)
+// took 200 000 of them. At most 64 KiB a tile is faulted in and not used yet. Not on huge
+// pages: a tile's last block would be resident whole (on the MRI head at 256², 160 MB more
+// at the peak for 11 % less time).
 RecordChunk* ChunkArena::take(RecordBudget* budget) {
-  constexpr std::size_t kHuge = std::size_t(2) << 20;
-  if (blocks_.empty() || blocks_.back().second - used_ < sizeof(RecordChunk)) {
-    const std::size_t bytes = std::min(kHuge, (std::size_t(16) << 10) << std::min<std::size_t>(blocks_.size(), 7));
-    void* block = bytes == kHuge ? std::aligned_alloc(kHuge, kHuge) : std::malloc(bytes);
-    if (!block) throw std::bad_alloc();
-    if (bytes == kHuge) advise_huge_pages(block, bytes);
-    blocks_.emplace_back(block, bytes);
-    used_ = 0;
+  constexpr std::size_t kLargest = std::size_t(2) << 20, kWindow = std::size_t(64) << 10;
+  if (blocks_.empty() || blocks_.back().bytes - used_ < sizeof(RecordChunk)) {
+    const std::size_t bytes = std::min(kLargest, (std::size_t(16) << 10) << std::min<std::size_t>(blocks_.size(), 7));
+    Block b;
+    b.bytes = bytes;
+    void* mapping = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (mapping == MAP_FAILED) throw std::bad_alloc();
+    b.data = static_cast<unsigned char*>(mapping);
+    blocks_.push_back(b);
+    used_ = populated_ = 0;
     if (budget) budget->charge(bytes);
   }
-  void* at = static_cast<unsigned char*>(blocks_.back().first) + used_;
+  Block& b = blocks_.back();
+  if (used_ + sizeof(RecordChunk) > populated_) {
+    const std::size_t n = std::min(kWindow, b.bytes - populated_);
+    populate_pages(b.data + populated_, n);  // (page-aligned: the block is)
+    populated_ += n;
+  }
+  void* at = b.data + used_;
   used_ += sizeof(RecordChunk);
   return new (at) RecordChunk;
 }
 
 void ChunkArena::clear() noexcept {
-  for (const auto& [block, bytes] : blocks_) std::free(block);
+  for (const Block& b : blocks_) ::munmap(b.data, b.bytes);
   blocks_.clear();
-  used_ = 0;
+  used_ = populated_ = 0;
 }
 
 void Compositor::make_pixels(TileBase& tile, int x0, int y0, int x1, int y1) const {

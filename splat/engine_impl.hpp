@@ -181,8 +181,9 @@ struct RecordChunk {
 
 // Where a tile's pixels take their record chunks from: blocks that never move, so a growing
 // list copies nothing (a vector's doubling copied every record about once more and faulted in
-// fresh pages for the copy), from 16 KiB growing to 2 MiB, the 2 MiB ones on transparent huge
-// pages. One tile's, used by one thread at a time; freed together (clear(), or destruction).
+// fresh pages for the copy), from 16 KiB growing to 2 MiB, faulted in 64 KiB at a time ahead
+// of the writes (take()). One tile's, used by one thread at a time; freed together (clear(),
+// or destruction).
 class ChunkArena {
  public:
   ChunkArena() = default;
@@ -194,8 +195,13 @@ class ChunkArena {
   void clear() noexcept;
 
  private:
-  std::vector<std::pair<void*, std::size_t>> blocks_;  // memory, bytes
-  std::size_t used_ = 0;  // bytes of the last block in use
+  struct Block {
+    unsigned char* data = nullptr;  // mapped (mmap), page-aligned
+    std::size_t bytes = 0;
+  };
+  std::vector<Block> blocks_;
+  std::size_t used_ = 0;       // bytes of the last block in use
+  std::size_t populated_ = 0;  // bytes of the last block faulted in (see take())
 };
 
 // One pixel of a tile: the colour and opacity so far (double), and its records (`count`

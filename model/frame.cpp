@@ -4,6 +4,14 @@
 
 namespace dvrdiff {
 
+const Image& BrickWindow::front_image(int width, int height) const {
+  const Image* front = wait_for_front ? wait_for_front() : nullptr;
+  if (!front || front->width() != width || front->height() != height)
+    throw Error(ErrorKind::Internal, "bricks chained front to back: no front image of the spec's size " +
+                                         std::to_string(width) + "x" + std::to_string(height));
+  return *front;
+}
+
 void check_render_options(const RenderOptions& options) {
   if (options.threads < 0)
     throw Error(ErrorKind::Usage, "RenderOptions::threads: " + std::to_string(options.threads) + " (expected >= 0)");

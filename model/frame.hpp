@@ -43,6 +43,9 @@ struct BrickWindow {
   // all bricks); the share's image is the composite of this brick and those in front, and
   // its records count opacity from there.
   std::function<const Image*()> wait_for_front;
+  // wait_for_front(), checked: throws an Internal error unless it gives a width x height
+  // image (the spec's). Every engine that chains bricks takes its front through this.
+  const Image& front_image(int width, int height) const;
 };
 
 // How to render (not what: that is the Spec). None of these change the image: the same
@@ -72,8 +75,9 @@ struct RenderOptions {
   // Called after each finished tile with (tiles done, tiles in all), from worker threads,
   // so it must be thread-safe and quick; may be empty.
   std::function<void(std::size_t, std::size_t)> progress;
-  // Render one brick's share (BrickWindow); null: the volume is the whole. The ray caster
-  // and coherent projection render a brick; render/bricks.hpp composites the shares.
+  // Render one brick's share (BrickWindow); null: the volume is the whole. The ray caster,
+  // coherent projection and Gaussian splatting render a brick; render/bricks.hpp composites
+  // the shares.
   const BrickWindow* brick = nullptr;
 };
 

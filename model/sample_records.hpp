@@ -135,9 +135,9 @@ class RecordBudget {
 };
 
 // Asks the kernel to back the untouched memory at [data, data + bytes) with transparent huge
-// pages (the 2 MiB-aligned part of it; nothing for less than 4 MiB): a frame's records are tens of
-// megabytes written once in order, and faulting them in 4 KiB pages costs more than writing
-// them. A hint, ignored where it is not supported.
+// pages (the 2 MiB-aligned part of it; nothing for less than 4 MiB): a frame's records are
+// tens of megabytes written once in order, and faulting them in 4 KiB pages costs more than
+// writing them. A hint, ignored where it is not supported.
 void advise_huge_pages(void* data, std::size_t bytes) noexcept;
 // Faults in the pages of [data, data + bytes) (its whole pages) in one call, writable
 // (MADV_POPULATE_WRITE), for memory about to be written whole: one page fault per 4 KiB

@@ -891,12 +891,8 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
   });
   frame.stats.voxels_classified = caster->classified_voxels() ? std::uint64_t(volume.sample_count()) : 0;
   frame.stats.setup_ms = ms_since(start);
-  if (options.brick && options.brick->wait_for_front) {
-    const Image* front = options.brick->wait_for_front();
-    if (!front || front->width() != spec.image.width || front->height() != spec.image.height)
-      throw Error(ErrorKind::Internal, "bricks chained front to back: no front image of the spec's size");
-    caster->set_front(front);
-  }
+  if (options.brick && options.brick->wait_for_front)
+    caster->set_front(&options.brick->front_image(spec.image.width, spec.image.height));
   frame.stats.kernel = caster->kernel();
 
   const int w = spec.image.width, h = spec.image.height;

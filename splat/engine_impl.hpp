@@ -625,7 +625,7 @@ template <class Tile>
 void start_from_front(const RenderOptions& options, Compositor& compositor, const TileGrid& grid,
                       std::vector<Tile>& tiles, bool skip) {
   if (!options.brick || !options.brick->wait_for_front) return;
-  compositor.set_front(options.brick->wait_for_front());
+  compositor.set_front(&options.brick->front_image(grid.width, grid.height));
   for (std::size_t t = 0; t < tiles.size(); ++t) {
     const int x0 = int(t % std::size_t(grid.tiles_x)) * kTile, y0 = int(t / std::size_t(grid.tiles_x)) * kTile;
     compositor.make_pixels(tiles[t], x0, y0, std::min(x0 + kTile, grid.width), std::min(y0 + kTile, grid.height));

@@ -208,7 +208,8 @@ std::optional<Frame> render_over_ranks(Transport& t, const Spec& spec, const Ren
       const int k = rounds[i], digit = bricks::radix_digit(rounds, int(place), i);
       const std::size_t part = bricks::radix_part(rounds, int(place), i, pixels).first;
       auto piece = [&](int d) {  // piece d of the part held, as bytes
-        const auto [first, count] = bricks::radix_part(rounds, bricks::radix_member(rounds, int(place), i, d), i + 1, pixels);
+        const int member = bricks::radix_member(rounds, int(place), i, d);
+        const auto [first, count] = bricks::radix_part(rounds, member, i + 1, pixels);
         return std::string_view(reinterpret_cast<const char*>(held.data() + (first - part)), count * sizeof(Rgba));
       };
       const std::size_t count = piece(digit).size() / sizeof(Rgba);

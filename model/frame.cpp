@@ -18,10 +18,26 @@ void check_render_options(const RenderOptions& options) {
   if (!(options.records_alpha > 0 && options.records_alpha <= 1))
     throw Error(ErrorKind::Usage, "RenderOptions::records_alpha: " + json_brief(Json(options.records_alpha)) +
                                       " (expected a number in (0, 1])");
+  if (options.brick && (options.rows[0] != 0 || options.rows[1] != 0))
+    throw Error(ErrorKind::Usage, "RenderOptions::rows: [" + std::to_string(options.rows[0]) + ", " +
+                                      std::to_string(options.rows[1]) +
+                                      ") (expected every row, [0, 0), in a brick-parallel render)");
   const int lanes = options.simd_lanes;
   if (lanes != 0 && lanes != 1 && lanes != 2 && lanes != 4)
     throw Error(ErrorKind::Usage, "RenderOptions::simd_lanes: " + std::to_string(lanes) +
                                       " (expected 0 for the widest, or 1, 2 or 4)");
+}
+
+std::array<int, 2> row_window(const RenderOptions& options, int height) {
+  const auto [first, end] = options.rows;
+  if (first == 0 && end == 0) return {0, height};
+  auto aligned = [&](int y) { return y % kRowAlign == 0 || y == height; };
+  if (!(first >= 0 && first < end && end <= height && aligned(first) && aligned(end)))
+    throw Error(ErrorKind::Usage, "RenderOptions::rows: [" + std::to_string(first) + ", " + std::to_string(end) +
+                                      ") (expected rows 0 <= first < end <= " + std::to_string(height) +
+                                      ", each a multiple of " + std::to_string(kRowAlign) +
+                                      " or the image height, or [0, 0) for every row)");
+  return {first, end};
 }
 
 Json FrameStats::to_json() const {

@@ -79,7 +79,22 @@ struct RenderOptions {
   // coherent projection and Gaussian splatting render a brick; render/bricks.hpp composites
   // the shares.
   const BrickWindow* brick = nullptr;
+  // Render only the image rows [rows[0], rows[1]); {0, 0}: every row. Each end is a
+  // multiple of kRowAlign or the image height. The other rows are left transparent black
+  // without records; the rows rendered (pixels, records, records_complete_to and
+  // records_prefix) are the same bits as in the whole frame, so a frame rendered band by
+  // band is the whole frame. The counters count what was rendered. dvrdiff compare renders
+  // an object-order input band by band so that its records are never held whole at once.
+  std::array<int, 2> rows{0, 0};
 };
+
+// The row windows' alignment (RenderOptions::rows): a multiple of every engine's tile.
+inline constexpr int kRowAlign = 16;
+
+// The rows [first, end) that `options` asks of an image `height` rows high: every row for
+// {0, 0}. Throws a Usage error naming RenderOptions::rows unless 0 <= first < end <= height
+// with each end a multiple of kRowAlign or height.
+std::array<int, 2> row_window(const RenderOptions& options, int height);
 
 // Throws a Usage error naming the field when `options` cannot be honoured: threads < 0, or
 // records_alpha outside (0, 1]. Every engine checks its options so before rendering.

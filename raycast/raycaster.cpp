@@ -898,22 +898,28 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
   const int w = spec.image.width, h = spec.image.height;
   const int tiles_x = (w + kTile - 1) / kTile, tiles_y = (h + kTile - 1) / kTile;
   const std::size_t tiles = std::size_t(tiles_x) * std::size_t(tiles_y);
+  // The tiles of the rows asked for (RenderOptions::rows): [first, end) in row-major order.
+  static_assert(kRowAlign % kTile == 0);
+  const auto [row0, row1] = row_window(options, h);
+  const std::size_t first = std::size_t(row0 / kTile) * std::size_t(tiles_x),
+                    end = std::size_t((row1 + kTile - 1) / kTile) * std::size_t(tiles_x), window = end - first;
   frame.image = Image(w, h);
   RecordArena kept_records;  // the tiles' records, until they are gathered
   std::vector<TileOutput> outputs(tiles);
-  RecordBudget budget(options.max_record_bytes, tiles);
+  RecordBudget budget(options.max_record_bytes, window);
   caster->set_budget(&budget);
   caster->set_arena(&kept_records);
   std::atomic<std::size_t> done{0};
   // The tiles to render: `pilot` (ascending) first, then the others.
-  std::vector<std::size_t> pilot = pilot_tiles(options, tiles);
+  std::vector<std::size_t> pilot = pilot_tiles(options, window);
+  for (std::size_t& t : pilot) t += first;
   tbb::enumerable_thread_specific<Scratch> scratches;  // warm from tile to tile
   const auto run = [&](std::size_t t, Scratch& scratch) {
     const int tx = int(t % std::size_t(tiles_x)), ty = int(t / std::size_t(tiles_x));
     caster->run_tile(tx, ty, frame.image, outputs[t], scratch);
     budget.unit_done();
     const std::size_t finished = ++done;
-    if (options.progress) options.progress(finished, tiles);
+    if (options.progress) options.progress(finished, window);
   };
   if (!pilot.empty()) {
     arena.execute([&] {
@@ -922,10 +928,10 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
         for (std::size_t i = range.begin(); i != range.end(); ++i) run(pilot[i], scratch);
       });
     });
-    check_pilot_estimate(budget, pilot, outputs, tiles);
+    check_pilot_estimate(budget, pilot, outputs, window);
   }
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles, 1), [&](const auto& range) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(first, end, 1), [&](const auto& range) {
       Scratch& scratch = scratches.local();
       for (std::size_t t = range.begin(); t != range.end(); ++t)
         if (!std::binary_search(pilot.begin(), pilot.end(), t)) run(t, scratch);
@@ -943,6 +949,10 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
     for (std::size_t t = 0; t < tiles; ++t) {
       records[t] = outputs[t].records;
       counts[t] = std::move(outputs[t].counts);
+      if (t < first || t >= end) {  // outside the rows: no records
+        const int tx = int(t % std::size_t(tiles_x)), ty = int(t / std::size_t(tiles_x));
+        counts[t].assign(std::size_t(std::min(kTile, w - tx * kTile)) * std::size_t(std::min(kTile, h - ty * kTile)), 0);
+      }
     }
     frame.records = SampleRecords::from_tiles(w, h, kTile, records, counts);
   }

@@ -29,6 +29,11 @@ Frame render(const Spec& spec, const Volume& volume, const RenderOptions& option
     throw Error(ErrorKind::Spec,
                 "algorithm.engine: volpack (expected raycast or splat when sample records are "
                 "asked for: VolPack keeps none)");
+  if (options.rows[0] != 0 || options.rows[1] != 0)
+    throw Error(ErrorKind::Usage, "RenderOptions::rows: [" + std::to_string(options.rows[0]) + ", " +
+                                      std::to_string(options.rows[1]) +
+                                      ") (expected every row, [0, 0), for algorithm.engine volpack: VolPack "
+                                      "renders the whole image)");
 #ifdef DVRDIFF_HAVE_VOLPACK
   return volpack::render(spec, volume,
                          spec.algorithm.volpack_mode == VolpackMode::Classified ? volpack::Mode::Classified

@@ -136,6 +136,7 @@ class Projector : FrameParts {
       totals.macrocells_empty = mask.empty_count;
     }
     start_from_front(options_, compositor_, grid_, tiles, skip_);  // a chained brick, set up now
+    const std::size_t outside_rows = keep_to_rows(options_, grid_, tiles);
     PositionStream stream(order, masked ? &mask : nullptr);
     totals.items_skipped = std::uint64_t(order.size() - stream.total());
     const std::int64_t chunk = std::int64_t(1) << 13;
@@ -158,6 +159,7 @@ class Projector : FrameParts {
         [&](std::size_t t, const std::vector<std::uint32_t>& bin) { render_tile(t, tiles[t], items, bin); });
 
     for (const TileState& tile : tiles) totals.tiles_terminated += tile.done;
+    totals.tiles_terminated -= outside_rows;
     Frame frame = gather_frame(grid_, compositor_, tiles, totals, threads, options_.records);
     compositor_.set_budget(nullptr);  // the budget lives in this function
     compositor_.set_front(nullptr);

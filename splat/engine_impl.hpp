@@ -635,6 +635,20 @@ void start_from_front(const RenderOptions& options, Compositor& compositor, cons
   }
 }
 
+// RenderOptions::rows: the tiles outside the rows asked for are done from the start, so they
+// take no items and their pixels stay transparent black without records. Returns how many
+// (FrameStats::tiles_terminated does not count them).
+template <class Tile>
+std::size_t keep_to_rows(const RenderOptions& options, const TileGrid& grid, std::vector<Tile>& tiles) {
+  static_assert(kRowAlign % kTile == 0);
+  const auto [row0, row1] = row_window(options, grid.height);
+  const std::size_t first = std::size_t(row0 / kTile) * std::size_t(grid.tiles_x),
+                    end = std::size_t((row1 + kTile - 1) / kTile) * std::size_t(grid.tiles_x);
+  for (std::size_t t = 0; t < tiles.size(); ++t)
+    if (t < first || t >= end) tiles[t].done = true;
+  return tiles.size() - (end - first);
+}
+
 // Writes each tile's pixels to the image and gathers records and counters, tile by tile.
 void write_tiles(const TileGrid& grid, const Compositor& compositor,
                  std::vector<std::vector<Pixel>>& tiles, Frame& frame, bool records);

@@ -127,6 +127,7 @@ class Splatter : FrameParts {
       totals.macrocells_empty = mask.empty_count;
     }
     start_from_front(options_, compositor_, grid_, tiles, skip_);  // a chained brick, set up now
+    const std::size_t outside_rows = keep_to_rows(options_, grid_, tiles);
     PositionStream stream(order, skip_ ? &mask : nullptr);
     totals.items_skipped = std::uint64_t(order.size() - stream.total());
     const std::size_t chunks = std::size_t((stream.total() + kChunk - 1) / kChunk);
@@ -156,6 +157,7 @@ class Splatter : FrameParts {
       parallel(arena, tiles.size(), [&](std::size_t t) { planes_to_pixels(t, tiles[t]); });
 
     for (const TileState& tile : tiles) totals.tiles_terminated += tile.done;
+    totals.tiles_terminated -= outside_rows;
     Frame frame = gather_frame(grid_, compositor_, tiles, totals, threads, options_.records);
     compositor_.set_budget(nullptr);  // the budget lives in this function
     compositor_.set_front(nullptr);

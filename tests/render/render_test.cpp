@@ -228,3 +228,86 @@ TEST(Render, AnEngineGivenAnotherEnginesSpecNamesIt) {
 
 }  // namespace
 }  // namespace dvrdiff
+
+namespace dvrdiff {
+namespace {
+
+// RenderOptions::rows: every preset's frame rendered band by band is the whole frame, bit
+// for bit in the rows each band renders (pixels, records and what they left out), and the
+// rows outside a band are transparent black without records. The bands end off the tiles'
+// grid (height 40: a last band of 8 rows).
+TEST(Render, RowWindowsRenderTheWholeFrameBandByBand) {
+  RenderOptions whole_options;
+  whole_options.records = true;
+  whole_options.records_alpha = 0.9;
+  std::vector<std::vector<std::string>> cases;
+  for (const PresetInfo& p : preset_infos()) cases.push_back({std::string(p.name)});
+  cases.push_back({"splatting", "reconstruction.footprint.sheet_buffer=true"});
+  cases.push_back({"splatting", "view.projection=perspective"});
+  cases.push_back({"coherent-projection", "color_lighting.direction=FB"});
+  int checked = 0;
+  for (const auto& c : cases) {
+    std::vector<std::string> sets{"image.width=24", "image.height=40"};
+    sets.insert(sets.end(), c.begin() + 1, c.end());
+    SCOPED_TRACE(c.back());
+    const Spec spec = load_spec(c.front(), sets);
+    if (spec.algorithm.engine == Engine::Volpack) continue;
+    const Volume volume = data::make_volume(spec.scene.volume);
+    RenderOptions o = whole_options;
+    o.records = spec.image.supersampling == 1;
+    const Frame whole = render(spec, volume, o);
+    std::size_t band_records = 0;
+    for (const std::array<int, 2> rows : {std::array<int, 2>{0, 16}, {16, 32}, {32, 40}}) {
+      o.rows = rows;
+      const Frame band = render(spec, volume, o);
+      ASSERT_EQ(band.image.width(), 24);
+      ASSERT_EQ(band.image.height(), 40);
+      for (int y = 0; y < 40; ++y)
+        for (int x = 0; x < 24; ++x) {
+          const bool inside = y >= rows[0] && y < rows[1];
+          const Rgba want = inside ? whole.image.at(x, y) : Rgba{0, 0, 0, 0};
+          ASSERT_EQ(0, std::memcmp(&want, &band.image.at(x, y), sizeof(Rgba))) << x << ", " << y;
+          if (!whole.records) continue;
+          const std::size_t q = band.image.index(x, y);
+          const auto got = band.records->pixel(q);
+          if (!inside) {
+            ASSERT_TRUE(got.empty()) << x << ", " << y;
+            continue;
+          }
+          const auto expected = whole.records->pixel(q);
+          ASSERT_EQ(got.size(), expected.size()) << x << ", " << y;
+          ASSERT_EQ(0, std::memcmp(got.data(), expected.data(), got.size_bytes())) << x << ", " << y;
+          if (!whole.records_complete_to.empty()) {
+            EXPECT_EQ(band.records_complete_to[q], whole.records_complete_to[q]);
+            EXPECT_EQ(band.records_prefix[q], whole.records_prefix[q]);
+          }
+          band_records += got.size();
+        }
+    }
+    if (whole.records) {
+      EXPECT_EQ(band_records, whole.records->total());
+      EXPECT_GT(band_records, 100u);  // something to compare
+    }
+    ++checked;
+  }
+  EXPECT_EQ(checked, 9);
+}
+
+TEST(Render, RowWindowsAreCheckedAgainstTheImage) {
+  const Spec spec = load_spec("levoy", {"image.width=24", "image.height=40"});
+  const Volume volume = data::make_volume(spec.scene.volume);
+  for (const std::array<int, 2> rows : {std::array<int, 2>{0, 8}, {16, 16}, {32, 48}, {-16, 16}, {20, 40}}) {
+    RenderOptions o;
+    o.rows = rows;
+    try {
+      render(spec, volume, o);
+      ADD_FAILURE() << rows[0] << ", " << rows[1] << " was taken";
+    } catch (const Error& e) {
+      EXPECT_EQ(e.kind(), ErrorKind::Usage);
+      EXPECT_NE(std::string(e.what()).find("RenderOptions::rows"), std::string::npos) << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace dvrdiff

@@ -663,27 +663,76 @@ Summary summarize_nsd(const std::vector<std::int32_t>& nsd) noexcept {
 
 }  // namespace
 
-DataComparison compare_records(const SampleRecords& a, const SampleRecords& b,
-                               const DataMetricsOptions& o) {
-  if (a.width() != b.width() || a.height() != b.height())
-    throw Error(ErrorKind::Size, "the sample records differ in size: " +
-                                      std::to_string(a.width()) + "x" + std::to_string(a.height()) +
-                                      " and " + std::to_string(b.width()) + "x" +
-                                      std::to_string(b.height()));
+// The state of a comparison made band by band: the maps of the whole image, filled as the
+// bands come.
+struct RecordsComparison::State {
+  DataMetricsOptions o;
+  DataComparison d;
+  std::size_t n = 0, na = 0;
+  std::vector<std::vector<std::uint8_t>> matched, status;
+  tbb::enumerable_thread_specific<Scratch> scratch;
+  bool mismatch = false;  // auto pairing: a pixel where the depths differ was seen
+  // Auto pairing, before any mismatch, over bands of part of the image: Corr registered
+  // onto common depths too, kept aside for the bands done (index pairing, kept in the maps,
+  // may turn out not to be the comparison's pairing once a later band's depths differ).
+  std::vector<std::vector<std::uint8_t>> registered_status;
+  std::vector<std::array<std::vector<float>, kChannelCount>> registered_corr;
+  std::vector<std::array<std::size_t, 2>> registered_bands;
+  bool finished = false;
+
+  // Corr of pixel p at alpha ai under `pairing`, written to status_out and corr_out.
+  void corr_pixel(const SampleRecords& a, const SampleRecords& b, std::size_t ai, std::size_t p, Pairing pairing,
+                  Scratch& s, std::vector<std::uint8_t>& status_out,
+                  std::array<std::vector<float>, kChannelCount>* corr_out) {
+    auto& ac = d.alphas[ai];
+    const PixelCorr pc = pixel_corr_impl(a.pixel(p), b.pixel(p), ac.a.ns[p], ac.b.ns[p], pairing,
+                                         side_cut(o.cut_alpha_a, o.complete_to_a, o.prefix_a, p),
+                                         side_cut(o.cut_alpha_b, o.complete_to_b, o.prefix_b, p),
+                                         o.depth_tolerance, s, o.corr);
+    status_out[p] = std::uint8_t(pc.status);
+    for (std::size_t c = 0; c < kChannelCount; ++c) {
+      const float v = pc.corr[c] ? float(*pc.corr[c]) : kNaN;
+      if (corr_out) (*corr_out)[c][p] = v;
+      else ac.corr[c].map[p] = v;
+    }
+  }
+  // Corr registered onto common depths at every pixel of [p0, p1) where both reach an alpha.
+  void register_band(const SampleRecords& a, const SampleRecords& b, std::size_t p0, std::size_t p1, bool aside) {
+    parallel_pixels(p1 - p0, o.threads, [&](std::size_t q) {
+      const std::size_t p = p0 + q;
+      auto& s = scratch.local();
+      for (std::size_t ai = 0; ai < na; ++ai)
+        if (d.alphas[ai].a.ns[p] >= 0 && d.alphas[ai].b.ns[p] >= 0)
+          corr_pixel(a, b, ai, p, Pairing::Registered, s, aside ? registered_status[ai] : status[ai],
+                     aside ? &registered_corr[ai] : nullptr);
+    });
+  }
+};
+
+RecordsComparison::RecordsComparison(int width, int height, const DataMetricsOptions& o)
+    : s_(std::make_unique<State>()) {
+  if (width < 0 || height < 0)
+    throw Error(ErrorKind::Internal, "RecordsComparison: a negative size " + std::to_string(width) + "x" +
+                                         std::to_string(height));
   if (o.alphas.empty()) throw Error(ErrorKind::Usage, "no alpha threshold given");
   for (const double al : o.alphas) check_alpha(al);
-  DataComparison d;
-  d.width = a.width();
-  d.height = a.height();
+  State& st = *s_;
+  st.o = o;
+  DataComparison& d = st.d;
+  d.width = width;
+  d.height = height;
   d.requested = o.pairing;
   d.corr = o.corr;
-  const std::size_t n = a.pixel_count(), na = o.alphas.size();
-  d.records_a.resize(n);
-  d.records_b.resize(n);
-  d.cells_a.resize(n);
-  d.cells_b.resize(n);
+  const std::size_t n = std::size_t(width) * std::size_t(height), na = o.alphas.size();
+  st.n = n;
+  st.na = na;
+  d.records_a.assign(n, 0);
+  d.records_b.assign(n, 0);
+  d.cells_a.assign(n, 0);
+  d.cells_b.assign(n, 0);
   d.alphas.resize(na);
-  std::vector<std::vector<std::uint8_t>> matched(na), status(na);
+  st.matched.resize(na);
+  st.status.resize(na);
   for (std::size_t ai = 0; ai < na; ++ai) {
     auto& ac = d.alphas[ai];
     ac.alpha = o.alphas[ai];
@@ -691,27 +740,40 @@ DataComparison compare_records(const SampleRecords& a, const SampleRecords& b,
     init_maps(ac.b, ac.alpha, n);
     ac.nsd.assign(n, kNsdUndefined);
     for (auto& ch : ac.corr) ch.map.assign(n, kNaN);
-    matched[ai].assign(n, 0);
-    status[ai].assign(n, std::uint8_t(CorrStatus::NotReached));
+    st.matched[ai].assign(n, 0);
+    st.status[ai].assign(n, std::uint8_t(CorrStatus::NotReached));
   }
-  tbb::enumerable_thread_specific<Scratch> scratch;
-  auto corr_pixel = [&](std::size_t ai, std::size_t p, Pairing pairing, Scratch& s) {
-    auto& ac = d.alphas[ai];
-    const PixelCorr pc = pixel_corr_impl(a.pixel(p), b.pixel(p), ac.a.ns[p], ac.b.ns[p], pairing,
-                                         side_cut(o.cut_alpha_a, o.complete_to_a, o.prefix_a, p),
-                                         side_cut(o.cut_alpha_b, o.complete_to_b, o.prefix_b, p),
-                                         o.depth_tolerance, s, o.corr);
-    status[ai][p] = std::uint8_t(pc.status);
-    for (std::size_t c = 0; c < kChannelCount; ++c)
-      ac.corr[c].map[p] = pc.corr[c] ? float(*pc.corr[c]) : kNaN;
-  };
+}
+
+RecordsComparison::~RecordsComparison() = default;
+RecordsComparison::RecordsComparison(RecordsComparison&&) noexcept = default;
+RecordsComparison& RecordsComparison::operator=(RecordsComparison&&) noexcept = default;
+
+void RecordsComparison::add(const SampleRecords& a, const SampleRecords& b, std::size_t p0, std::size_t p1) {
+  State& st = *s_;
+  DataComparison& d = st.d;
+  if (st.finished) throw Error(ErrorKind::Internal, "RecordsComparison::add after finish()");
+  if (a.width() != b.width() || a.height() != b.height())
+    throw Error(ErrorKind::Size, "the sample records differ in size: " +
+                                      std::to_string(a.width()) + "x" + std::to_string(a.height()) +
+                                      " and " + std::to_string(b.width()) + "x" +
+                                      std::to_string(b.height()));
+  if (a.width() != d.width || a.height() != d.height || p0 > p1 || p1 > st.n)
+    throw Error(ErrorKind::Internal, "RecordsComparison::add: pixels [" + std::to_string(p0) + ", " +
+                                         std::to_string(p1) + ") of " + std::to_string(a.width()) + "x" +
+                                         std::to_string(a.height()) + " records, for a comparison of " +
+                                         std::to_string(d.width) + "x" + std::to_string(d.height));
+  const DataMetricsOptions& o = st.o;
+  const std::size_t na = st.na;
+  const bool mismatch_before = st.mismatch;
 
   // One pass over the records of every pixel (they stay in cache): counts, cells, threshold
   // maps, NSD, whether the depths match, and Corr under the requested pairing (for auto,
   // index pairing until a pixel's depths differ; a second pass then registers them all).
-  std::atomic<bool> mismatch{false};
-  parallel_pixels(n, o.threads, [&](std::size_t p) {
-    auto& s = scratch.local();
+  std::atomic<bool> mismatch{st.mismatch};
+  parallel_pixels(p1 - p0, o.threads, [&](std::size_t q) {
+    const std::size_t p = p0 + q;
+    auto& s = st.scratch.local();
     const auto ra = a.pixel(p), rb = b.pixel(p);
     d.records_a[p] = std::int32_t(ra.size());
     d.records_b[p] = std::int32_t(rb.size());
@@ -725,15 +787,53 @@ DataComparison compare_records(const SampleRecords& a, const SampleRecords& b,
       if (ka < 0 || kb < 0) continue;
       ac.nsd[p] = ka - kb;
       const bool same = same_depths(ra, rb, std::size_t(std::max(ka, kb)), o.depth_tolerance);
-      matched[ai][p] = same;
+      st.matched[ai][p] = same;
       if (!same && o.pairing == Pairing::Auto) mismatch.store(true, std::memory_order_relaxed);
       if (o.pairing != Pairing::Auto)
-        corr_pixel(ai, p, o.pairing, s);
+        st.corr_pixel(a, b, ai, p, o.pairing, s, st.status[ai], nullptr);
       else if (!mismatch.load(std::memory_order_relaxed))
-        corr_pixel(ai, p, Pairing::Index, s);
+        st.corr_pixel(a, b, ai, p, Pairing::Index, s, st.status[ai], nullptr);
     }
   });
+  st.mismatch = mismatch.load();
+  if (o.pairing != Pairing::Auto) return;
+  if (st.mismatch) {
+    // Registered from now on: this band, and the bands before it from what was kept aside.
+    st.register_band(a, b, p0, p1, false);
+    if (!mismatch_before) {
+      for (const auto [q0, q1] : st.registered_bands)
+        for (std::size_t ai = 0; ai < na; ++ai) {
+          std::copy(st.registered_status[ai].begin() + std::ptrdiff_t(q0),
+                    st.registered_status[ai].begin() + std::ptrdiff_t(q1), st.status[ai].begin() + std::ptrdiff_t(q0));
+          for (std::size_t c = 0; c < kChannelCount; ++c)
+            std::copy(st.registered_corr[ai][c].begin() + std::ptrdiff_t(q0),
+                      st.registered_corr[ai][c].begin() + std::ptrdiff_t(q1),
+                      d.alphas[ai].corr[c].map.begin() + std::ptrdiff_t(q0));
+        }
+      st.registered_bands.clear();
+      st.registered_status.clear();
+      st.registered_corr.clear();
+    }
+  } else if (p1 - p0 < st.n) {
+    // Part of the image, all on the same depths so far: the registered Corr too, aside.
+    if (st.registered_status.empty()) {
+      st.registered_status.assign(na, std::vector<std::uint8_t>(st.n, std::uint8_t(CorrStatus::NotReached)));
+      st.registered_corr.resize(na);
+      for (auto& m : st.registered_corr)
+        for (auto& ch : m) ch.assign(st.n, kNaN);
+    }
+    st.register_band(a, b, p0, p1, true);
+    st.registered_bands.push_back({p0, p1});
+  }
+}
 
+DataComparison RecordsComparison::finish() {
+  State& st = *s_;
+  if (st.finished) throw Error(ErrorKind::Internal, "RecordsComparison::finish called twice");
+  st.finished = true;
+  DataComparison& d = st.d;
+  const DataMetricsOptions& o = st.o;
+  const std::size_t n = st.n, na = st.na;
   std::size_t first_mismatch = n, compared = 0, matched_all = 0;
   double first_mismatch_alpha = 0;
   for (std::size_t ai = 0; ai < na; ++ai) {
@@ -743,8 +843,8 @@ DataComparison compare_records(const SampleRecords& a, const SampleRecords& b,
       ac.reached_a += ra;
       ac.reached_b += rb;
       ac.reached_both += ra && rb;
-      ac.depth_matched += matched[ai][p];
-      if (ra && rb && !matched[ai][p] && p < first_mismatch) {
+      ac.depth_matched += st.matched[ai][p];
+      if (ra && rb && !st.matched[ai][p] && p < first_mismatch) {
         first_mismatch = p;
         first_mismatch_alpha = ac.alpha;
       }
@@ -760,7 +860,8 @@ DataComparison compare_records(const SampleRecords& a, const SampleRecords& b,
     matched_all += ac.depth_matched;
   }
 
-  // The pairing, one for the whole comparison.
+  // The pairing, one for the whole comparison (add() registered every band once a pixel's
+  // depths differed).
   auto where = [&](std::size_t p) {
     return "pixel (" + std::to_string(p % std::size_t(d.width)) + ", " +
            std::to_string(p / std::size_t(d.width)) + ")";
@@ -777,11 +878,6 @@ DataComparison compare_records(const SampleRecords& a, const SampleRecords& b,
                          "depth intervals (" + std::to_string(compared - matched_all) + " of " +
                          std::to_string(compared) + " pixel comparisons differ, the first at " +
                          where(first_mismatch) + " for alpha " + alpha_string(first_mismatch_alpha) + ")";
-      parallel_pixels(n, o.threads, [&](std::size_t p) {
-        auto& s = scratch.local();
-        for (std::size_t ai = 0; ai < na; ++ai)
-          if (d.alphas[ai].a.ns[p] >= 0 && d.alphas[ai].b.ns[p] >= 0) corr_pixel(ai, p, Pairing::Registered, s);
-      });
     }
   } else {
     d.pairing = o.pairing;
@@ -795,15 +891,27 @@ DataComparison compare_records(const SampleRecords& a, const SampleRecords& b,
   for (std::size_t ai = 0; ai < na; ++ai) {
     auto& ac = d.alphas[ai];
     for (std::size_t p = 0; p < n; ++p) {
-      const auto st = status[ai][p];
-      if (st == std::uint8_t(CorrStatus::RecordsCut)) ++ac.records_cut;
-      if (st == std::uint8_t(CorrStatus::NotReached) || st == std::uint8_t(CorrStatus::RecordsCut)) continue;
+      const auto s = st.status[ai][p];
+      if (s == std::uint8_t(CorrStatus::RecordsCut)) ++ac.records_cut;
+      if (s == std::uint8_t(CorrStatus::NotReached) || s == std::uint8_t(CorrStatus::RecordsCut)) continue;
       for (auto& ch : ac.corr)
         if (std::isnan(ch.map[p])) ++ch.zero_variance;
     }
     for (auto& ch : ac.corr) ch.summary = summarize(ch.map);
   }
-  return d;
+  return std::move(d);
+}
+
+DataComparison compare_records(const SampleRecords& a, const SampleRecords& b,
+                               const DataMetricsOptions& o) {
+  if (a.width() != b.width() || a.height() != b.height())
+    throw Error(ErrorKind::Size, "the sample records differ in size: " +
+                                      std::to_string(a.width()) + "x" + std::to_string(a.height()) +
+                                      " and " + std::to_string(b.width()) + "x" +
+                                      std::to_string(b.height()));
+  RecordsComparison c(a.width(), a.height(), o);
+  c.add(a, b, 0, a.pixel_count());
+  return c.finish();
 }
 
 }  // namespace dvrdiff::metrics

@@ -21,6 +21,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <string>
@@ -332,6 +333,31 @@ struct DataComparison {
 // alpha outside (0, 1].
 DataComparison compare_records(const SampleRecords& a, const SampleRecords& b,
                                const DataMetricsOptions& options = {});
+
+// compare_records over the image band by band, for renderings whose records are made one band
+// of rows at a time (RenderOptions::rows) and never held whole: add() each pixel once, in
+// bands in image order, then finish() gives exactly (bit for bit) what compare_records gives
+// for the whole records. The options' spans (complete_to_*, prefix_*) are read by add() at
+// the band's pixels and must stay valid until the last add(). Under auto pairing a band
+// added before any pixel's depths differ also keeps Corr registered onto common depths aside
+// (twice the Corr work there), since a later band may decide the pairing.
+class RecordsComparison {
+ public:
+  // Throws as compare_records for the options.
+  RecordsComparison(int width, int height, const DataMetricsOptions& options);
+  ~RecordsComparison();
+  RecordsComparison(RecordsComparison&&) noexcept;
+  RecordsComparison& operator=(RecordsComparison&&) noexcept;
+  // Compares pixels [p0, p1) of a and b (records of the whole image's size, of which only
+  // these pixels are read). Throws an Input error of kind Size when a and b differ in size.
+  void add(const SampleRecords& a, const SampleRecords& b, std::size_t p0, std::size_t p1);
+  // The comparison of every pixel added (once).
+  DataComparison finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
 
 // Corr (R, G, B, A, grey) of one pixel under a fixed pairing, as compare_records computes it;
 // `status` tells why a channel is empty. alpha in (0, 1]; pairing must be Index or

@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <iostream>
 #include <limits>
 
@@ -274,6 +275,129 @@ TEST(RealRenders, RecordsUntilOfTheWrongSizeIsAUsageError) {
   EXPECT_TRUE(bitwise_equal(*one.records, *three.records));
   EXPECT_EQ(one.records_complete_to, three.records_complete_to);
   EXPECT_EQ(one.records_prefix, three.records_prefix);
+}
+
+}  // namespace
+}  // namespace dvrdiff::metrics
+
+namespace dvrdiff::metrics {
+namespace {
+
+template <class T>
+void expect_bits(const std::vector<T>& a, const std::vector<T>& b, const char* what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  EXPECT_EQ(0, std::memcmp(a.data(), b.data(), a.size() * sizeof(T))) << what;
+}
+void expect_same(const Summary& a, const Summary& b, const char* what) {
+  EXPECT_EQ(a.count, b.count) << what;
+  EXPECT_EQ(0, std::memcmp(&a.min, &b.min, sizeof(double))) << what;
+  EXPECT_EQ(0, std::memcmp(&a.max, &b.max, sizeof(double))) << what;
+  EXPECT_EQ(0, std::memcmp(&a.mean, &b.mean, sizeof(double))) << what;
+}
+// Every field of two comparisons, bit for bit.
+void expect_same(const DataComparison& x, const DataComparison& y) {
+  EXPECT_EQ(x.width, y.width);
+  EXPECT_EQ(x.height, y.height);
+  EXPECT_EQ(x.pairing, y.pairing);
+  EXPECT_EQ(x.pairing_reason, y.pairing_reason);
+  expect_bits(x.records_a, y.records_a, "records_a");
+  expect_bits(x.records_b, y.records_b, "records_b");
+  expect_bits(x.cells_a, y.cells_a, "cells_a");
+  expect_bits(x.cells_b, y.cells_b, "cells_b");
+  ASSERT_EQ(x.alphas.size(), y.alphas.size());
+  for (std::size_t i = 0; i < x.alphas.size(); ++i) {
+    const AlphaComparison &p = x.alphas[i], &q = y.alphas[i];
+    SCOPED_TRACE(p.alpha);
+    for (const auto& [m, n] : {std::pair{&p.a, &q.a}, std::pair{&p.b, &q.b}}) {
+      expect_bits(m->ns, n->ns, "ns");
+      expect_bits(m->depth, n->depth, "depth");
+      expect_bits(m->penetration, n->penetration, "penetration");
+      expect_bits(m->cells, n->cells, "cells");
+      EXPECT_EQ(m->reached, n->reached);
+      EXPECT_EQ(m->with_records, n->with_records);
+    }
+    expect_bits(p.nsd, q.nsd, "nsd");
+    expect_same(p.nsd_summary, q.nsd_summary, "nsd");
+    EXPECT_EQ(p.reached_both, q.reached_both);
+    EXPECT_EQ(p.records_cut, q.records_cut);
+    EXPECT_EQ(p.depth_matched, q.depth_matched);
+    for (const Channel c : kChannels) {
+      expect_bits(p[c].map, q[c].map, channel_name(c));
+      expect_same(p[c].summary, q[c].summary, channel_name(c));
+      EXPECT_EQ(p[c].zero_variance, q[c].zero_variance) << channel_name(c);
+    }
+  }
+}
+
+// The comparison of records rendered band by band (RenderOptions::rows) and added band by
+// band is the comparison of the whole records, bit for bit: under index pairing throughout,
+// under registration found in the first band, and under registration found only in the last
+// band (the earlier bands' Corr then comes from what was kept aside).
+TEST(RealRenders, BandByBandIsTheWholeComparison) {
+  const std::vector<std::string> base{"scene.volume.n=9", "scene.volume.d=2", "image.width=24", "image.height=40"};
+  auto spec_of = [&](const std::string& preset, std::vector<std::string> sets) {
+    sets.insert(sets.begin(), base.begin(), base.end());
+    return load_spec(preset, sets);
+  };
+  const std::vector<std::array<int, 2>> bands{{0, 16}, {16, 32}, {32, 40}};
+  auto banded = [&](const Spec& spec, const std::array<int, 2>& rows) {
+    RenderOptions o;
+    o.records = true;
+    o.rows = rows;
+    return render(spec, o);
+  };
+  const Spec levoy = spec_of("levoy", {}), back = spec_of("levoy", {"color_lighting.direction=BF"});
+  const Spec splat = spec_of("splatting", {"classification.color_domain=NAS"});
+  DataMetricsOptions o = low_alphas();
+  o.threads = 2;
+  RenderOptions whole;
+  whole.records = true;
+  const Frame a = render(levoy, whole);
+  for (const Spec* other : {&back, &splat}) {
+    SCOPED_TRACE(other == &back ? "levoy BF" : "splatting");
+    const Frame b = render(*other, whole);
+    const DataComparison expected = compare_records(*a.records, *b.records, o);
+    EXPECT_EQ(expected.pairing, other == &back ? Pairing::Index : Pairing::Registered);
+    RecordsComparison c(24, 40, o);
+    for (const auto& rows : bands) {
+      const Frame part = banded(*other, rows);
+      c.add(*a.records, *part.records, std::size_t(rows[0]) * 24, std::size_t(rows[1]) * 24);
+    }
+    expect_same(c.finish(), expected);
+  }
+  // The same depths in the first two bands (splatting against splatting with its colours
+  // taken as associated: overlapping records, where index pairing and registration differ),
+  // other depths in the last (ray casting against splatting).
+  const Frame s = render(splat, whole), s2 = render(spec_of("splatting", {}), whole);
+  auto mix = [&](const SampleRecords& top, const SampleRecords& bottom) {
+    std::vector<std::vector<SampleRecord>> lists(24 * 40);
+    for (std::size_t p = 0; p < lists.size(); ++p) {
+      const auto r = p < 32 * 24 ? top.pixel(p) : bottom.pixel(p);
+      lists[p].assign(r.begin(), r.end());
+    }
+    return SampleRecords::from_lists(24, 40, lists);
+  };
+  const SampleRecords mixed_a = mix(*s.records, *a.records), mixed_b = mix(*s2.records, *s.records);
+  const DataComparison expected = compare_records(mixed_a, mixed_b, o);
+  ASSERT_EQ(expected.pairing, Pairing::Registered);
+  EXPECT_NE(expected.pairing_reason.find("the first at pixel (0, 32)"), std::string::npos) << expected.pairing_reason;
+  RecordsComparison c(24, 40, o);
+  c.add(*s.records, *s2.records, 0, 16 * 24);
+  c.add(*s.records, *s2.records, 16 * 24, 32 * 24);
+  c.add(*a.records, *s.records, 32 * 24, 40 * 24);
+  const DataComparison got = c.finish();
+  expect_same(got, expected);
+  // Index pairing of the first bands would differ: the aside Corr was used.
+  const DataComparison index_first = [&] {
+    DataMetricsOptions io = o;
+    io.pairing = Pairing::Index;
+    return compare_records(mixed_a, mixed_b, io);
+  }();
+  bool differs = false;
+  for (std::size_t p = 0; p < 32 * 24; ++p)
+    differs = differs || std::memcmp(&index_first.alphas[0][Channel::Grey].map[p],
+                                     &got.alphas[0][Channel::Grey].map[p], sizeof(float)) != 0;
+  EXPECT_TRUE(differs) << "index and registered Corr agree on the first bands: the test shows nothing";
 }
 
 }  // namespace

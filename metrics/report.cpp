@@ -22,6 +22,24 @@
 
 namespace dvrdiff::metrics {
 
+std::uint64_t ReportInput::record_total() const noexcept {
+  if (records) return records->total();
+  std::uint64_t total = 0;
+  if (entries)
+    for (const std::uint32_t c : entry_counts) total += c;
+  return total;
+}
+
+float ReportInput::largest_accumulated_alpha() const noexcept {
+  // Entries keep each group's last accumulated opacity, and it only grows along a pixel's
+  // records, so the largest over the entries is the largest over the records.
+  const SampleRecords* from = records ? records : entries;
+  float largest = 0;
+  if (from)
+    for (const SampleRecord& r : from->records()) largest = std::max(largest, r.accumulated_alpha);
+  return largest;
+}
+
 std::string html_escape(std::string_view s) {
   std::string out;
   out.reserve(s.size());
@@ -221,12 +239,10 @@ std::string opacity_below_text(float value, double alpha) {
 
 // " (its largest accumulated opacity is 0.31)" for a side that reaches alpha nowhere; empty
 // without records.
-std::string largest_opacity_note(const SampleRecords* records, double alpha) {
-  if (!records) return "";
-  if (records->total() == 0) return " (it has no sample records)";
-  float largest = 0;
-  for (const SampleRecord& r : records->records()) largest = std::max(largest, r.accumulated_alpha);
-  return " (its largest accumulated opacity is " + opacity_below_text(largest, alpha) + ")";
+std::string largest_opacity_note(const ReportInput* in, double alpha) {
+  if (!in || !in->has_records()) return "";
+  if (in->record_total() == 0) return " (it has no sample records)";
+  return " (its largest accumulated opacity is " + opacity_below_text(in->largest_accumulated_alpha(), alpha) + ")";
 }
 
 }  // namespace
@@ -291,9 +307,9 @@ std::string none_reached_reason(const PairResult& pair, const AlphaComparison& a
   const std::string a = pair.test ? pair.test->label : "?", b = pair.reference ? pair.reference->label : "?";
   std::string s = "no pixel is reached by both: " + a + " reaches opacity " + alpha_text(ac.alpha) + " at " +
                   std::to_string(ac.reached_a) + " of " + std::to_string(pair.image.pixels) + " pixels";
-  if (ac.reached_a == 0 && pair.test) s += largest_opacity_note(pair.test->records, ac.alpha);
+  if (ac.reached_a == 0 && pair.test) s += largest_opacity_note(pair.test, ac.alpha);
   s += ", " + b + " at " + std::to_string(ac.reached_b);
-  if (ac.reached_b == 0 && pair.reference) s += largest_opacity_note(pair.reference->records, ac.alpha);
+  if (ac.reached_b == 0 && pair.reference) s += largest_opacity_note(pair.reference, ac.alpha);
   if (ac.reached_a > 0 && ac.reached_b > 0) s += ", never at the same pixel";
   return s;
 }
@@ -763,8 +779,8 @@ void write_report(const std::filesystem::path& path, const std::vector<ReportInp
   for (const auto& in : inputs) {
     h << "<tr><td><b>" << html_escape(in.label) << "</b></td><td><code>" << html_escape(in.source) << "</code></td><td>"
       << in.image->width() << "&times;" << in.image->height() << "</td><td>";
-    if (in.records)
-      h << in.records->total() << " records";
+    if (in.has_records())
+      h << in.record_total() << " records";
     else
       h << "none";
     h << "</td></tr>";

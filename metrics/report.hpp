@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -25,6 +26,20 @@ struct ReportInput {
   const Image* image = nullptr;            // required
   const SampleRecords* records = nullptr;  // null when there are none
   std::array<float, 3> background{0, 0, 0};  // to show the image over (the spec's background)
+  // In place of `records`, for records never held whole (dvrdiff compare renders an
+  // object-order input band by band): each pixel's ray viewer entries as records, the
+  // entries ray_entries(its records, ReportOptions::ray_groups) gives (t0, t1, r, g, b, alpha
+  // and accumulated_alpha of each; report_rays.hpp), and each pixel's number of records.
+  const SampleRecords* entries = nullptr;
+  std::span<const std::uint32_t> entry_counts;  // width * height, with `entries`
+
+  bool has_records() const noexcept { return records || entries; }
+  // Pixel p's number of records (0 without records).
+  std::size_t record_count(std::size_t p) const noexcept {
+    return records ? records->count(p) : entries ? std::size_t(entry_counts[p]) : 0;
+  }
+  std::uint64_t record_total() const noexcept;  // of every pixel
+  float largest_accumulated_alpha() const noexcept;  // over every record; 0 without
 };
 
 // A picture written beside the report, shown in it.

@@ -45,6 +45,18 @@ std::vector<RayEntry> ray_entries(std::span<const SampleRecord> records, std::si
   return out;
 }
 
+std::size_t append_entry_records(std::span<const SampleRecord> records, std::size_t max_groups,
+                                 std::vector<SampleRecord>& out) {
+  const auto entries = ray_entries(records, max_groups);
+  for (const RayEntry& e : entries) {
+    SampleRecord r;
+    r.t0 = e.t0, r.t1 = e.t1, r.r = e.r, r.g = e.g, r.b = e.b, r.alpha = e.alpha;
+    r.accumulated_alpha = e.accumulated_alpha;
+    out.push_back(r);
+  }
+  return entries.size();
+}
+
 std::string base64_decode(std::string_view text) {
   auto value = [](char c) -> int {
     if (c >= 'A' && c <= 'Z') return c - 'A';
@@ -79,7 +91,25 @@ namespace {
 std::pair<int, int> record_size(const std::vector<ReportInput>& inputs) {
   for (const auto& in : inputs)
     if (in.records) return {in.records->width(), in.records->height()};
+    else if (in.entries) return {in.entries->width(), in.entries->height()};
   return {0, 0};
+}
+
+// The viewer's entries of pixel p: from its records, or as kept (ReportInput::entries).
+std::vector<RayEntry> viewer_entries(const ReportInput& in, std::size_t p, const ReportOptions& options) {
+  if (in.records) return ray_entries(in.records->pixel(p), options.ray_groups);
+  std::vector<RayEntry> out;
+  if (!in.entries) return out;
+  const auto kept = in.entries->pixel(p);
+  const std::size_t n = in.entry_counts[p];
+  out.reserve(kept.size());
+  for (std::size_t g = 0; g < kept.size(); ++g) {
+    const SampleRecord& r = kept[g];
+    const std::size_t m = kept.size();
+    out.push_back({r.t0, r.t1, r.r, r.g, r.b, r.alpha, r.accumulated_alpha,
+                   std::uint32_t((g + 1) * n / m - g * n / m)});
+  }
+  return out;
 }
 
 // Text output with the number formats of the viewer's data.
@@ -160,7 +190,7 @@ void pixel_metrics(const PairResult& pr, std::size_t p, Out&& out) {
 // A pixel for the page's self-test to click: the first candidate where both reach the first
 // alpha, else where both have records, else where either has; -1 when none has any.
 long long probe_pixel(const PairResult& pr, const std::vector<std::size_t>& candidates) {
-  auto count = [&](const ReportInput* in, std::size_t p) { return in->records ? in->records->count(p) : 0; };
+  auto count = [&](const ReportInput* in, std::size_t p) { return in->record_count(p); };
   if (pr.has_data && !pr.data.alphas.empty())
     for (const std::size_t p : candidates)
       if (pr.data.alphas[0].a.ns[p] >= 0 && pr.data.alphas[0].b.ns[p] >= 0) return (long long)p;
@@ -206,13 +236,11 @@ RayViewerData single_data(const std::vector<ReportInput>& inputs, const std::vec
   auto cost = [&](int s) {
     std::size_t total = 0;
     for (const std::size_t p : centres(s))
-      for (const auto& in : inputs)
-        if (in.records) total += in.records->count(p);
+      for (const auto& in : inputs) total += in.record_count(p);
     return total;
   };
   std::size_t all = 0;
-  for (const auto& in : inputs)
-    if (in.records) all += in.records->total();
+  for (const auto& in : inputs) all += in.record_total();
   const double budget = double(std::max<std::size_t>(options.ray_record_budget, 1));
   int s = std::max(1, int(std::floor(std::sqrt(double(all) / budget))));
   while (s < std::max(w, h) && cost(s) > options.ray_record_budget) ++s;
@@ -220,7 +248,7 @@ RayViewerData single_data(const std::vector<ReportInput>& inputs, const std::vec
   for (const std::size_t p : centres(s)) {
     bool any = false;
     for (const auto& in : inputs)
-      if (in.records && in.records->count(p) > 0) any = true;
+      if (in.record_count(p) > 0) any = true;
     if (any) chosen.push_back(p);
   }
   Writer wr;
@@ -230,7 +258,7 @@ RayViewerData single_data(const std::vector<ReportInput>& inputs, const std::vec
   wr.out += ",\"inputs\":{";
   bool first_in = true;
   for (const auto& in : inputs) {
-    if (!in.records) continue;
+    if (!in.has_records()) continue;
     if (!first_in) wr.out += ",";
     first_in = false;
     wr.str(in.label);
@@ -238,24 +266,24 @@ RayViewerData single_data(const std::vector<ReportInput>& inputs, const std::vec
     std::string grouped;
     bool first_p = true;
     for (const std::size_t p : chosen) {
-      const auto recs = in.records->pixel(p);
-      if (recs.empty()) continue;
+      const std::size_t n = in.record_count(p);
+      if (n == 0) continue;
       if (!first_p) wr.out += ",";
       first_p = false;
       wr.key(p);
       bool first_v = true;
-      for (const RayEntry& e : ray_entries(recs, options.ray_groups))
+      for (const RayEntry& e : viewer_entries(in, p, options))
         for (const float v : {e.t0, e.t1, e.r, e.g, e.b, e.alpha, e.accumulated_alpha}) {
           if (!first_v) wr.out += ",";
           first_v = false;
           wr.num(v);
         }
       wr.out += "]";
-      if (options.ray_groups && recs.size() > options.ray_groups) {
+      if (options.ray_groups && n > options.ray_groups) {
         grouped += grouped.empty() ? "\"" : ",\"";
         grouped += std::to_string(p);
         grouped += "\":";
-        grouped += std::to_string(recs.size());
+        grouped += std::to_string(n);
       }
     }
     wr.out += "}";
@@ -304,7 +332,7 @@ std::string band_file(int band, int y0, int rows, int w, const std::vector<Repor
             std::to_string(rows) + ",\"inputs\":{";
   bool first_in = true;
   for (const auto& in : inputs) {
-    if (!in.records) continue;
+    if (!in.has_records()) continue;
     if (!first_in) wr.out += ",";
     first_in = false;
     wr.str(in.label);
@@ -312,8 +340,8 @@ std::string band_file(int band, int y0, int rows, int w, const std::vector<Repor
     Pack range, t, colour, acc;
     for (std::size_t p = p0; p < p1; ++p) {
       if (p > p0) wr.out += ",";
-      wr.out += std::to_string(in.records->count(p));
-      const auto entries = ray_entries(in.records->pixel(p), options.ray_groups);
+      wr.out += std::to_string(in.record_count(p));
+      const auto entries = viewer_entries(in, p, options);
       if (entries.empty()) continue;
       float t_min = entries[0].t0, t_max = entries[0].t1;
       for (const RayEntry& e : entries) {
@@ -343,7 +371,7 @@ std::string band_file(int band, int y0, int rows, int w, const std::vector<Repor
     }
     Pack metrics;
     for (std::size_t p = p0; p < p1; ++p)
-      if (pr.test->records->count(p) || pr.reference->records->count(p))
+      if (pr.test->record_count(p) || pr.reference->record_count(p))
         pixel_metrics(pr, p, [&](double v) { metrics.f32(v); });
     wr.out += "{\"f\":\"" + metrics.text() + "\"}";
   }
@@ -367,7 +395,7 @@ std::string folder_data(const std::filesystem::path& report_path, const std::vec
   wr.out += ",\"band_rows\":" + std::to_string(rows) + ",\"bands\":" + std::to_string(bands) + ",\"labels\":[";
   bool first_in = true;
   for (const auto& in : inputs) {
-    if (!in.records) continue;
+    if (!in.has_records()) continue;
     if (!first_in) wr.out += ",";
     first_in = false;
     wr.str(in.label);

@@ -31,6 +31,12 @@ struct RayEntry {
 // the same way, so the side files do not store them.
 std::vector<RayEntry> ray_entries(std::span<const SampleRecord> records, std::size_t max_groups);
 
+// Appends the entries ray_entries(records, max_groups) gives to `out` as records (t0, t1, r,
+// g, b, alpha and accumulated_alpha of each; the other fields default), and returns how many:
+// what ReportInput::entries holds for records that are not kept.
+std::size_t append_entry_records(std::span<const SampleRecord> records, std::size_t max_groups,
+                                 std::vector<SampleRecord>& out);
+
 // The bytes of a base64 text (RFC 4648, padding optional); throws an Input error on a
 // character outside the alphabet.
 std::string base64_decode(std::string_view text);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <memory>
@@ -28,7 +29,9 @@
 #include "metrics/colormap.hpp"
 #include "metrics/metrics.hpp"
 #include "metrics/report.hpp"
+#include "metrics/report_rays.hpp"
 #include "render/render.hpp"
+#include "render/renderer.hpp"
 
 namespace dvrdiff::workflow {
 namespace {
@@ -44,6 +47,12 @@ struct Loaded {
   std::shared_ptr<const Volume> volume;  // its volume, loaded once (a second render reuses it)
   Image image;
   std::optional<SampleRecords> records;
+  // Rendered band by band (render_banded): the records were compared as each band came and
+  // are not held; kept instead are each pixel's ray viewer entries and record count.
+  bool banded = false;
+  int bands = 1;  // the bands it was rendered in
+  SampleRecords entries;
+  std::vector<std::uint32_t> entry_counts;
   double cut_alpha = 1.0;       // see DataMetricsOptions::cut_alpha_a
   double records_alpha = 1.0;   // what it was rendered with (1 for files)
   // Per pixel, how deep its records must reach past records_alpha (RenderOptions::
@@ -179,13 +188,88 @@ struct RenderSettings {
   std::string progress;  // what a render's progress line starts with (progress_bar)
 };
 
-void render_loaded(Loaded& l, double records_alpha, const RenderSettings& settings) {
+RenderOptions render_options(const Loaded& l, double records_alpha, const RenderSettings& settings) {
   RenderOptions o;
   o.threads = settings.threads;
   o.records = l.spec->image.supersampling == 1;
   o.records_alpha = records_alpha;
   o.max_record_bytes = settings.record_limit;
   if (records_alpha < 1) o.records_until = l.until;  // the windows Corr needs (empty for files)
+  return o;
+}
+
+// The rows of each band of a banded render: a multiple of kRowAlign and of the ray viewer's
+// side files' bands (ReportOptions::ray_band_rows), so that a band's records are about an
+// eighth of a 256-row frame's.
+constexpr int kBandRows = 16;
+static_assert(kBandRows % kRowAlign == 0);
+
+// Renders `l` band by band (RenderOptions::rows, kBandRows rows each), so that its records
+// are never held whole: each band's records go to `take(records, first pixel, end pixel)`,
+// called after the first band has set l.complete_to and l.prefix (full size, or empty when
+// the engine gives none) and before the band's records are freed, and are then kept only as
+// the ray viewer's entries (grouped by `groups`, ReportOptions::ray_groups). The image, and
+// everything the records' comparisons read, are the whole render's bits.
+void render_banded(Loaded& l, double records_alpha, const RenderSettings& settings, std::size_t groups,
+                   const std::function<void(const SampleRecords&, std::size_t, std::size_t)>& take) {
+  RenderOptions o = render_options(l, records_alpha, settings);
+  const int w = l.spec->image.width, h = l.spec->image.height;
+  const int bands = (h + kBandRows - 1) / kBandRows;
+  const std::size_t n = std::size_t(w) * std::size_t(h);
+  Renderer renderer;  // what the volume gives (gradients, macrocells, scenes) once for all bands
+  l.image = Image(w, h);
+  l.complete_to.clear();
+  l.prefix.clear();
+  std::vector<SampleRecord> kept;
+  std::vector<std::uint32_t> kept_counts(n, 0);
+  l.entry_counts.assign(n, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int b = 0; b < bands; ++b) {
+    const int y0 = b * kBandRows, y1 = std::min(h, y0 + kBandRows);
+    o.rows = {y0, y1};
+    o.progress = progress_bar(settings.progress + " rendering " + l.label + " (" + l.source + ")" + l.progress_note +
+                              (bands > 1 ? ", band " + std::to_string(b + 1) + " of " + std::to_string(bands) : "") + ":");
+    Frame f;
+    try {
+      f = renderer.render(*l.spec, *l.volume, o);
+    } catch (const RecordLimitError& e) {
+      throw record_limit_error(e, l.label + " (" + l.source + ")", settings.record_limit,
+                               records_alpha < 1 ? "the largest --alpha" : "");
+    }
+    const std::size_t p0 = std::size_t(y0) * std::size_t(w), p1 = std::size_t(y1) * std::size_t(w);
+    std::copy(f.image.pixels().begin() + std::ptrdiff_t(p0), f.image.pixels().begin() + std::ptrdiff_t(p1),
+              l.image.pixels().begin() + std::ptrdiff_t(p0));
+    if (b == 0 && !f.records_complete_to.empty()) {
+      l.complete_to.assign(n, INFINITY);
+      l.prefix.assign(n, 0);
+    }
+    if (!l.complete_to.empty()) {
+      std::copy(f.records_complete_to.begin() + std::ptrdiff_t(p0), f.records_complete_to.begin() + std::ptrdiff_t(p1),
+                l.complete_to.begin() + std::ptrdiff_t(p0));
+      std::copy(f.records_prefix.begin() + std::ptrdiff_t(p0), f.records_prefix.begin() + std::ptrdiff_t(p1),
+                l.prefix.begin() + std::ptrdiff_t(p0));
+    }
+    if (b == 0) {
+      l.records_alpha = records_alpha;
+      l.cut_alpha = std::min(records_alpha, l.spec->reconstruction.termination);
+    }
+    take(*f.records, p0, p1);
+    for (std::size_t p = p0; p < p1; ++p) {
+      const auto recs = f.records->pixel(p);
+      l.entry_counts[p] = std::uint32_t(recs.size());
+      kept_counts[p] = std::uint32_t(append_entry_records(recs, groups, kept));
+    }
+  }
+  l.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  l.entries = SampleRecords::from_counts(w, h, kept_counts, std::move(kept));
+  l.records.reset();
+  l.banded = true;
+  l.bands = bands;
+  l.done = true;
+}
+
+void render_loaded(Loaded& l, double records_alpha, const RenderSettings& settings) {
+  RenderOptions o = render_options(l, records_alpha, settings);
   if (!o.records && !l.done)
     std::cerr << "dvrdiff compare: " << l.label << " (" << l.source
               << "): image.supersampling > 1, so no sample records: image-level metrics only\n";
@@ -485,6 +569,48 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
       if (!partner->done && cut_at_alpha(*partner) && !ray_cast(*partner)) return true;
     return false;
   };
+  auto data_options = [&](const Loaded& t, const Loaded& r) {
+    DataMetricsOptions o;
+    o.alphas = alphas;
+    o.pairing = pairing;
+    o.corr = corr;
+    o.cut_alpha_a = t.cut_alpha;
+    o.cut_alpha_b = r.cut_alpha;
+    o.complete_to_a = t.complete_to;
+    o.complete_to_b = r.complete_to;
+    o.prefix_a = t.prefix;
+    o.prefix_b = r.prefix;
+    o.threads = args.threads;
+    return o;
+  };
+  // An object-order input whose partners all have their records when it renders is rendered
+  // band by band, each band compared as it comes (RecordsComparison): its records, often
+  // hundreds of overlapping splats per pixel, are never held whole. The numbers are the same
+  // bits as from the whole records.
+  std::vector<std::optional<DataComparison>> banded_data(pair_ptrs.size());
+  const std::size_t groups = ReportOptions{}.ray_groups;
+  auto can_band = [&](const Loaded& l) {
+    if (!l.rendered || ray_cast(l) || l.spec->image.supersampling != 1 ||
+        l.spec->algorithm.engine == Engine::Volpack)
+      return false;
+    for (const Loaded* partner : partners_of(&l))
+      if (!partner->done || !partner->records) return false;
+    return true;
+  };
+  auto render_by_bands = [&](Loaded& l, double records_alpha) {
+    std::vector<std::size_t> mine;
+    for (std::size_t k = 0; k < pair_ptrs.size(); ++k)
+      if (pair_ptrs[k].first == &l || pair_ptrs[k].second == &l) mine.push_back(k);
+    std::vector<std::optional<RecordsComparison>> comparisons(pair_ptrs.size());
+    render_banded(l, records_alpha, settings, groups, [&](const SampleRecords& band, std::size_t p0, std::size_t p1) {
+      for (const std::size_t k : mine) {
+        const auto [t, r] = pair_ptrs[k];
+        if (!comparisons[k]) comparisons[k].emplace(size_of(l)[0], size_of(l)[1], data_options(*t, *r));
+        comparisons[k]->add(t == &l ? band : *t->records, r == &l ? band : *r->records, p0, p1);
+      }
+    });
+    for (const std::size_t k : mine) banded_data[k] = comparisons[k]->finish();
+  };
   for (std::size_t k = 0; k < order.size(); ++k) {
     Loaded& l = *order[k];
     l.progress_note = ", " + std::to_string(k + 1) + " of " + std::to_string(order.size());
@@ -493,7 +619,10 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
       continue;
     }
     if (cut_at_alpha(l)) deepen_from_partners(l);
-    render_loaded(l, alpha_max, settings);
+    if (can_band(l))
+      render_by_bands(l, alpha_max);
+    else
+      render_loaded(l, alpha_max, settings);
   }
   auto rendered_before = [&](const Loaded* a, const Loaded* b) {
     const auto ia = std::find(order.begin(), order.end(), a), ib = std::find(order.begin(), order.end(), b);
@@ -513,21 +642,11 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
     auto [t, r] = pair_ptrs[k];
     PairResult& pr = pairs[k];
     pr.image = compare_images(t->image, r->image);
-    pr.has_data = t->records.has_value() && r->records.has_value();
-    if (pr.has_data) {
-      DataMetricsOptions o;
-      o.alphas = alphas;
-      o.pairing = pairing;
-      o.corr = corr;
-      o.cut_alpha_a = t->cut_alpha;
-      o.cut_alpha_b = r->cut_alpha;
-      o.complete_to_a = t->complete_to;
-      o.complete_to_b = r->complete_to;
-      o.prefix_a = t->prefix;
-      o.prefix_b = r->prefix;
-      o.threads = args.threads;
-      pr.data = compare_records(*t->records, *r->records, o);
-    }
+    pr.has_data = (t->records || t->banded) && (r->records || r->banded);
+    if (banded_data[k])
+      pr.data = *banded_data[k];
+    else if (pr.has_data)
+      pr.data = compare_records(*t->records, *r->records, data_options(*t, *r));
     metrics_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   };
   for (std::size_t k = 0; k < pairs.size(); ++k) {
@@ -547,6 +666,12 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
         deepen_from_partners(*side);
         side->progress_note = ", again";
         render_loaded(*side, alpha_max, settings);
+        // A partner rendered band by band compared its bands with the side's old records.
+        for (Loaded* partner : {pair_ptrs[k].first, pair_ptrs[k].second})
+          if (partner->banded) {
+            partner->progress_note = ", again";
+            render_by_bands(*partner, partner->records_alpha);
+          }
         again = true;
       }
     if (again)
@@ -560,6 +685,10 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
     ri.spec_json = l->spec_json;
     ri.image = &l->image;
     ri.records = l->records ? &*l->records : nullptr;
+    if (l->banded) {
+      ri.entries = &l->entries;
+      ri.entry_counts = l->entry_counts;
+    }
     ri.background = l->background;
     report_inputs.push_back(ri);
   }
@@ -601,6 +730,7 @@ int run_compare(const CompareArgs& args, std::ostream& out) {
   j["bounds"] = bounds_json;
   Json timing;
   for (const auto& l : loaded) timing["render_ms_" + l->label] = l->rendered ? Json(l->render_ms) : Json(nullptr);
+  for (const auto& l : loaded) timing["render_bands_" + l->label] = l->rendered ? Json(l->bands) : Json(nullptr);
   timing["metrics_ms"] = metrics_ms;
   j["timing"] = timing;
 

@@ -427,3 +427,39 @@ TEST(Compare, TheCorrReadingIsChosenAndStated) {
 
 }  // namespace
 }  // namespace dvrdiff
+
+namespace dvrdiff {
+namespace {
+
+// An object-order input compared with a ray cast is rendered band by band (16 rows each, so 3
+// bands of a 48-row image) and its records compared as each band comes: the data metrics are
+// those of its whole records read from files (where nothing is banded), and metrics.json says
+// how many bands each input took.
+TEST(Compare, AnObjectOrderInputRendersBandByBandWithTheWholeMetrics) {
+  const TempDir tmp("banded");
+  const std::string size = " --set image.width=24 --set image.height=48 --set scene.volume.n=9 --set scene.volume.d=2";
+  const std::string nas = " --set-b classification.color_domain=NAS";
+  const auto banded = run_command(kCli + " compare levoy splatting" + size + nas + kLow + " --format json -o " +
+                                  (tmp.path / "banded").string() + " 2>/dev/null");
+  ASSERT_EQ(banded.code, 0) << banded.out;
+  const auto jb = json_of(banded.out);
+  EXPECT_EQ(jb["timing"]["render_bands_A"], 1);
+  EXPECT_EQ(jb["timing"]["render_bands_B"], 3);
+  const std::string image = (tmp.path / "b.exr").string(), records = (tmp.path / "b_records.exr").string();
+  const auto r = run_command(kCli + " render splatting" + size + " --set classification.color_domain=NAS -o " +
+                             image + " --records " + records + " 2>&1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto whole = run_command(kCli + " compare levoy " + image + "+" + records + size + kLow +
+                                 " --format json 2>/dev/null");
+  ASSERT_EQ(whole.code, 0) << whole.out;
+  const auto jw = json_of(whole.out);
+  EXPECT_TRUE(jw["timing"]["render_bands_B"].is_null());
+  const auto& data = jb["pairs"][0]["data"];
+  EXPECT_EQ(data, jw["pairs"][0]["data"]);
+  EXPECT_EQ(data["pairing"], "registered");
+  EXPECT_GT(data["alphas"][0]["reached_both"].get<int>(), 50);
+  EXPECT_EQ(jb["pairs"][0]["image"], jw["pairs"][0]["image"]);
+}
+
+}  // namespace
+}  // namespace dvrdiff

@@ -271,3 +271,53 @@ TEST(Html, SingleFormHoldsGroupsInlineAndSaysWhatCanBeInspected) {
 
 }  // namespace
 }  // namespace dvrdiff::metrics
+
+namespace dvrdiff::metrics {
+namespace {
+
+// An input given as its viewer entries (ReportInput::entries, what dvrdiff compare keeps of
+// records it renders band by band) writes the same report, byte for byte, as the same input
+// given with its records: the folder form's side files and the single form.
+TEST(Html, EntriesInPlaceOfRecordsWriteTheSameReport) {
+  for (const ReportForm form : {ReportForm::Folder, ReportForm::Single}) {
+    SCOPED_TRACE(form == ReportForm::Folder ? "folder" : "single");
+    BandFixture f;
+    ReportOptions o;
+    o.alphas = {0.5};
+    o.ray_band_rows = 16;
+    o.form = form;
+    const fs::path with_records = f.dir / "records", with_entries = f.dir / "entries";
+    fs::create_directories(with_records);
+    fs::create_directories(with_entries);
+    for (const fs::path& d : {with_records, with_entries})
+      write_rgb_png(RgbImage(3, 40, {10, 20, 30}), d / "A.png");
+    f.pair.figures.clear();
+    write_report(with_records / "report.html", {f.ia, f.ib}, {f.pair}, o);
+    std::vector<SampleRecord> kept;
+    std::vector<std::uint32_t> kept_counts(f.rb.pixel_count()), counts(f.rb.pixel_count());
+    for (std::size_t p = 0; p < f.rb.pixel_count(); ++p) {
+      counts[p] = std::uint32_t(f.rb.count(p));
+      kept_counts[p] = std::uint32_t(append_entry_records(f.rb.pixel(p), o.ray_groups, kept));
+    }
+    const SampleRecords entries = SampleRecords::from_counts(3, 40, kept_counts, std::move(kept));
+    ASSERT_LT(entries.total(), f.rb.total()) << "pixel 1's 100 records are grouped";
+    ReportInput ib = f.ib;
+    ib.records = nullptr;
+    ib.entries = &entries;
+    ib.entry_counts = counts;
+    EXPECT_EQ(ib.record_total(), f.ib.record_total());
+    EXPECT_EQ(ib.largest_accumulated_alpha(), f.ib.largest_accumulated_alpha());
+    PairResult pair = f.pair;
+    pair.reference = &ib;
+    write_report(with_entries / "report.html", {f.ia, ib}, {pair}, o);
+    EXPECT_EQ(read(with_entries / "report.html"), read(with_records / "report.html"));
+    if (form == ReportForm::Folder)
+      for (int band = 0; band < 3; ++band) {
+        const std::string name = detail::ray_band_name(band);
+        EXPECT_EQ(read(with_entries / "rays" / name), read(with_records / "rays" / name)) << name;
+      }
+  }
+}
+
+}  // namespace
+}  // namespace dvrdiff::metrics

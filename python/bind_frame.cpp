@@ -33,7 +33,7 @@ namespace {
 std::shared_ptr<PyFrame> render_frame(const Spec& spec, const std::shared_ptr<Volume>& volume,
                                       bool records, double records_alpha, int threads,
                                       std::uint64_t max_record_bytes, const std::string& source,
-                                      int simd_lanes) {
+                                      int simd_lanes, std::array<int, 2> rows) {
   auto out = std::make_shared<PyFrame>();
   RenderOptions options;
   options.records = records;
@@ -41,6 +41,7 @@ std::shared_ptr<PyFrame> render_frame(const Spec& spec, const std::shared_ptr<Vo
   options.threads = threads;
   options.simd_lanes = simd_lanes;
   options.max_record_bytes = max_record_bytes;
+  options.rows = rows;
   {
     py::gil_scoped_release release;
     out->frame = volume ? render(spec, *volume, options) : render(spec, options);
@@ -136,11 +137,12 @@ void bind_frame(py::module_& m) {
   m.def(
       "_render",
       [](const Spec& spec, std::shared_ptr<Volume> volume, bool records, double records_alpha, int threads,
-         std::uint64_t max_record_bytes, const std::string& source, int simd_lanes) {
-        return render_frame(spec, volume, records, records_alpha, threads, max_record_bytes, source, simd_lanes);
+         std::uint64_t max_record_bytes, const std::string& source, int simd_lanes, std::array<int, 2> rows) {
+        return render_frame(spec, volume, records, records_alpha, threads, max_record_bytes, source, simd_lanes, rows);
       },
       py::arg("spec"), py::arg("volume"), py::arg("records"), py::arg("records_alpha"), py::arg("threads"),
-      py::arg("max_record_bytes"), py::arg("source"), py::arg("simd_lanes") = 0);
+      py::arg("max_record_bytes"), py::arg("source"), py::arg("simd_lanes") = 0,
+      py::arg("rows") = std::array<int, 2>{0, 0});
   m.def("_frame_from_image", [](const py::array& image, const std::optional<Spec>& spec, const std::string& source) {
     auto out = std::make_shared<PyFrame>();
     out->frame.image = image_from_array(image, "image");

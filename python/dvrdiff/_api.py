@@ -72,17 +72,20 @@ def _as_spec(s):
 
 
 def render(spec_or_source, volume=None, *, records=False, records_alpha=1.0, threads=0,
-           max_record_bytes=0, simd_lanes=0):
+           max_record_bytes=0, simd_lanes=0, rows=None):
     """Renders a spec (or a preset name, spec file or dict) over ``volume`` (a Volume; None:
     the spec's own scene.volume). ``records=True`` keeps the sample records, up to the pixel's
     accumulated opacity ``records_alpha`` (1: every record). ``simd_lanes`` (0: the widest this
     CPU runs; 1, 2 or 4) chooses the SIMD lanes of the kernels that have them. The result is
-    bit-identical for any ``threads`` and any ``simd_lanes``. The GIL is released while
-    rendering."""
+    bit-identical for any ``threads`` and any ``simd_lanes``. ``rows=(y0, y1)`` renders only
+    the image rows y0 <= y < y1 (each a multiple of 16 or the image height), the whole frame's
+    bits there, the other rows transparent without records: a frame's records a band at a
+    time. The GIL is released while rendering."""
     s = _as_spec(spec_or_source)
     source = spec_or_source if isinstance(spec_or_source, str) else (s.preset or "spec")
+    window = (0, 0) if rows is None else (int(rows[0]), int(rows[1]))
     return _core._render(s, volume, records, float(records_alpha), int(threads),
-                         int(max_record_bytes), source, int(simd_lanes))
+                         int(max_record_bytes), source, int(simd_lanes), window)
 
 
 def compare(a, b, alphas=(0.75, 0.95), *, pairing="auto", corr="", volume=None, threads=0,

@@ -71,6 +71,25 @@ def test_simd_lanes_never_change_a_bit():
         dvrdiff.render(s, simd_lanes=3)
 
 
+def test_rows_render_the_whole_frame_band_by_band():
+    s = small("splatting", 40, **{"classification.color_domain": "NAS"})
+    whole = dvrdiff.render(s, records=True)
+    n = 0
+    for y0, y1 in ((0, 16), (16, 32), (32, 40)):
+        band = dvrdiff.render(s, records=True, rows=(y0, y1))
+        assert band.image[y0:y1].tobytes() == whole.image[y0:y1].tobytes()
+        assert not band.image[:y0].any() and not band.image[y1:].any()
+        counts = band.records.counts()
+        assert counts[:y0].sum() == 0 and counts[y1:].sum() == 0
+        for y in range(y0, y1):
+            for x in range(40):
+                assert band.records.pixel(x, y).tobytes() == whole.records.pixel(x, y).tobytes()
+        n += band.records.total
+    assert n == whole.records.total > 0
+    with pytest.raises(dvrdiff.UsageError, match="rows"):
+        dvrdiff.render(s, rows=(8, 16))
+
+
 def test_records_alpha_cuts_each_pixel_after_the_crossing():
     s = small("levoy", 32, **{"reconstruction.termination": 1.0})
     full = dvrdiff.render(s, records=True)

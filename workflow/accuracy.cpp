@@ -351,18 +351,26 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
       ro.records = true;
       ro.records_alpha = records_alpha;
       ro.max_record_bytes = record_limit;
-      Frame f;
-      try {
-        f = records_renderer.render(spec, ro);
-      } catch (const RecordLimitError& e) {
-        throw record_limit_error(e, "combination " + row.label, record_limit, "the largest --alpha");
-      }
       metrics::DataMetricsOptions dm;
       dm.alphas = a.alphas;
       dm.threads = a.threads;
       dm.cut_alpha_a = std::min(records_alpha, spec.reconstruction.termination);
       dm.cut_alpha_b = reference_cut;
-      const metrics::DataComparison dc = metrics::compare_records(*f.records, *reference_records, dm);
+      // Band by band (docs/compare.md): a combination's records are never held whole.
+      const int w = spec.image.width, h = spec.image.height;
+      metrics::RecordsComparison comparison(w, h, dm);
+      for (int y0 = 0; y0 < h; y0 += kRecordBandRows) {
+        ro.rows = {y0, std::min(h, y0 + kRecordBandRows)};
+        Frame f;
+        try {
+          f = records_renderer.render(spec, ro);
+        } catch (const RecordLimitError& e) {
+          throw record_limit_error(e, "combination " + row.label, record_limit, "the largest --alpha");
+        }
+        comparison.add(*f.records, *reference_records, std::size_t(y0) * std::size_t(w),
+                       std::size_t(ro.rows[1]) * std::size_t(w));
+      }
+      const metrics::DataComparison dc = comparison.finish();
       for (const auto& ac : dc.alphas) {
         double sum = 0;
         std::size_t n = 0;

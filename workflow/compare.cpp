@@ -198,13 +198,7 @@ RenderOptions render_options(const Loaded& l, double records_alpha, const Render
   return o;
 }
 
-// The rows of each band of a banded render: a multiple of kRowAlign and of the ray viewer's
-// side files' bands (ReportOptions::ray_band_rows), so that a band's records are about an
-// eighth of a 256-row frame's.
-constexpr int kBandRows = 16;
-static_assert(kBandRows % kRowAlign == 0);
-
-// Renders `l` band by band (RenderOptions::rows, kBandRows rows each), so that its records
+// Renders `l` band by band (RenderOptions::rows, kRecordBandRows rows each), so that its records
 // are never held whole: each band's records go to `take(records, first pixel, end pixel)`,
 // called after the first band has set l.complete_to and l.prefix (full size, or empty when
 // the engine gives none) and before the band's records are freed, and are then kept only as
@@ -214,7 +208,7 @@ void render_banded(Loaded& l, double records_alpha, const RenderSettings& settin
                    const std::function<void(const SampleRecords&, std::size_t, std::size_t)>& take) {
   RenderOptions o = render_options(l, records_alpha, settings);
   const int w = l.spec->image.width, h = l.spec->image.height;
-  const int bands = (h + kBandRows - 1) / kBandRows;
+  const int bands = (h + kRecordBandRows - 1) / kRecordBandRows;
   const std::size_t n = std::size_t(w) * std::size_t(h);
   Renderer renderer;  // what the volume gives (gradients, macrocells, scenes) once for all bands
   l.image = Image(w, h);
@@ -225,7 +219,7 @@ void render_banded(Loaded& l, double records_alpha, const RenderSettings& settin
   l.entry_counts.assign(n, 0);
   const auto t0 = std::chrono::steady_clock::now();
   for (int b = 0; b < bands; ++b) {
-    const int y0 = b * kBandRows, y1 = std::min(h, y0 + kBandRows);
+    const int y0 = b * kRecordBandRows, y1 = std::min(h, y0 + kRecordBandRows);
     o.rows = {y0, y1};
     o.progress = progress_bar(settings.progress + " rendering " + l.label + " (" + l.source + ")" + l.progress_note +
                               (bands > 1 ? ", band " + std::to_string(b + 1) + " of " + std::to_string(bands) : "") + ":");

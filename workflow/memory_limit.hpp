@@ -7,6 +7,7 @@
 #include <string>
 
 
+#include "model/frame.hpp"
 #include "model/sample_records.hpp"
 
 namespace dvrdiff::workflow {
@@ -20,6 +21,12 @@ std::uint64_t default_record_limit();
 // Anything else is a Usage error naming the value and what is expected.
 std::uint64_t parse_record_limit(const std::string& text);
 
+
+// The rows of each band when a comparison renders an input's records band by band
+// (RenderOptions::rows) instead of holding them whole: a multiple of kRowAlign and of the ray
+// viewer's side-file bands, about a sixteenth of a 256-row frame's records at a time.
+inline constexpr int kRecordBandRows = 16;
+static_assert(kRecordBandRows % kRowAlign == 0);
 
 // The error to report for `e`, thrown while rendering `what` (a spec or preset as the user
 // named it) under `limit`: `what`, the engine's account and the flags that change it

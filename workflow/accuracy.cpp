@@ -359,8 +359,9 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
       // Band by band (docs/compare.md): a combination's records are never held whole.
       const int w = spec.image.width, h = spec.image.height;
       metrics::RecordsComparison comparison(w, h, dm);
-      for (int y0 = 0; y0 < h; y0 += kRecordBandRows) {
-        ro.rows = {y0, std::min(h, y0 + kRecordBandRows)};
+      RecordBands bands(h);
+      while (bands.next(ro.rows)) {
+        const int y0 = ro.rows[0];
         Frame f;
         try {
           f = records_renderer.render(spec, ro);
@@ -369,6 +370,7 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
         }
         comparison.add(*f.records, *reference_records, std::size_t(y0) * std::size_t(w),
                        std::size_t(ro.rows[1]) * std::size_t(w));
+        bands.done(f.records->total());
       }
       const metrics::DataComparison dc = comparison.finish();
       for (const auto& ac : dc.alphas) {

@@ -198,7 +198,7 @@ RenderOptions render_options(const Loaded& l, double records_alpha, const Render
   return o;
 }
 
-// Renders `l` band by band (RenderOptions::rows, kRecordBandRows rows each), so that its records
+// Renders `l` band by band (RenderOptions::rows, RecordBands), so that its records
 // are never held whole: each band's records go to `take(records, first pixel, end pixel)`,
 // called after the first band has set l.complete_to and l.prefix (full size, or empty when
 // the engine gives none) and before the band's records are freed, and are then kept only as
@@ -208,7 +208,6 @@ void render_banded(Loaded& l, double records_alpha, const RenderSettings& settin
                    const std::function<void(const SampleRecords&, std::size_t, std::size_t)>& take) {
   RenderOptions o = render_options(l, records_alpha, settings);
   const int w = l.spec->image.width, h = l.spec->image.height;
-  const int bands = (h + kRecordBandRows - 1) / kRecordBandRows;
   const std::size_t n = std::size_t(w) * std::size_t(h);
   Renderer renderer;  // what the volume gives (gradients, macrocells, scenes) once for all bands
   l.image = Image(w, h);
@@ -218,11 +217,12 @@ void render_banded(Loaded& l, double records_alpha, const RenderSettings& settin
   std::vector<std::uint32_t> kept_counts(n, 0);
   l.entry_counts.assign(n, 0);
   const auto t0 = std::chrono::steady_clock::now();
-  for (int b = 0; b < bands; ++b) {
-    const int y0 = b * kRecordBandRows, y1 = std::min(h, y0 + kRecordBandRows);
-    o.rows = {y0, y1};
+  RecordBands bands(h);
+  for (int b = 0; bands.next(o.rows); ++b) {
+    const int y0 = o.rows[0], y1 = o.rows[1];
     o.progress = progress_bar(settings.progress + " rendering " + l.label + " (" + l.source + ")" + l.progress_note +
-                              (bands > 1 ? ", band " + std::to_string(b + 1) + " of " + std::to_string(bands) : "") + ":");
+                              ", rows " + std::to_string(y0) + " to " + std::to_string(y1 - 1) + " of " +
+                              std::to_string(h) + ":");
     Frame f;
     try {
       f = renderer.render(*l.spec, *l.volume, o);
@@ -248,6 +248,7 @@ void render_banded(Loaded& l, double records_alpha, const RenderSettings& settin
       l.cut_alpha = std::min(records_alpha, l.spec->reconstruction.termination);
     }
     take(*f.records, p0, p1);
+    bands.done(f.records->total());
     for (std::size_t p = p0; p < p1; ++p) {
       const auto recs = f.records->pixel(p);
       l.entry_counts[p] = std::uint32_t(recs.size());
@@ -258,7 +259,7 @@ void render_banded(Loaded& l, double records_alpha, const RenderSettings& settin
   l.entries = SampleRecords::from_counts(w, h, kept_counts, std::move(kept));
   l.records.reset();
   l.banded = true;
-  l.bands = bands;
+  l.bands = bands.count();
   l.done = true;
 }
 

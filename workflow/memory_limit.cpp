@@ -3,10 +3,33 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
 namespace dvrdiff::workflow {
+
+bool RecordBands::next(std::array<int, 2>& rows) const noexcept {
+  if (at_ >= height_) return false;
+  int n = kRecordBandRows;
+  if (last_rows_ > 0) {
+    const double fit = densest_ > 0 ? double(target_) / densest_ : double(height_);
+    n = int(std::min({fit, double(last_rows_) * growth_, double(height_)}));
+    n = std::max(kRecordBandRows, n / kRecordBandRows * kRecordBandRows);
+  }
+  rows = {at_, std::min(height_, at_ + n)};
+  return true;
+}
+
+void RecordBands::done(std::size_t records) noexcept {
+  std::array<int, 2> rows{};
+  if (!next(rows)) return;
+  const int n = rows[1] - rows[0];
+  densest_ = std::max(densest_, double(records) * double(sizeof(SampleRecord)) / double(n));
+  last_rows_ = n;
+  at_ = rows[1];
+  ++count_;
+}
 
 std::uint64_t default_record_limit() {
   const long pages = ::sysconf(_SC_PHYS_PAGES);

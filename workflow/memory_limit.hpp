@@ -3,6 +3,8 @@
 // study run, study accuracy).
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -22,11 +24,34 @@ std::uint64_t default_record_limit();
 std::uint64_t parse_record_limit(const std::string& text);
 
 
-// The rows of each band when a comparison renders an input's records band by band
-// (RenderOptions::rows) instead of holding them whole: a multiple of kRowAlign and of the ray
-// viewer's side-file bands, about a sixteenth of a 256-row frame's records at a time.
+// The bands of image rows in which a comparison renders an input's records (RenderOptions::
+// rows) instead of holding them whole. Each band is a multiple of kRecordBandRows rows (of
+// kRowAlign, and of the ray viewer's side-file bands) sized to hold about `target` bytes of
+// records, estimated from the densest band so far (records per row), and at most `growth`
+// times the rows of the band before: a frame of few records takes few bands (each band sets
+// up again what does not come from the volume alone), a frame of many takes many. The bands
+// depend only on the record counts, which are deterministic.
 inline constexpr int kRecordBandRows = 16;
 static_assert(kRecordBandRows % kRowAlign == 0);
+inline constexpr std::uint64_t kRecordBandBytes = std::uint64_t(64) << 20;
+
+class RecordBands {
+ public:
+  explicit RecordBands(int height, std::uint64_t target = kRecordBandBytes, int growth = 4) noexcept
+      : height_(height), target_(target), growth_(growth) {}
+  // The next band's rows, [rows[0], rows[1]); false when every row is done.
+  bool next(std::array<int, 2>& rows) const noexcept;
+  // The band just given holds `records` records.
+  void done(std::size_t records) noexcept;
+  int count() const noexcept { return count_; }  // bands done
+
+ private:
+  int height_;
+  std::uint64_t target_;
+  int growth_;
+  int at_ = 0, last_rows_ = 0, count_ = 0;
+  double densest_ = 0;  // bytes per row
+};
 
 // The error to report for `e`, thrown while rendering `what` (a spec or preset as the user
 // named it) under `limit`: `what`, the engine's account and the flags that change it

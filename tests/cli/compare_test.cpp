@@ -431,8 +431,9 @@ TEST(Compare, TheCorrReadingIsChosenAndStated) {
 namespace dvrdiff {
 namespace {
 
-// An object-order input compared with a ray cast is rendered band by band (16 rows each, so 3
-// bands of a 48-row image) and its records compared as each band comes: the data metrics are
+// An object-order input compared with a ray cast is rendered band by band (16 rows first,
+// then, its records being few, the other 32 rows of a 48-row image: RecordBands) and its
+// records compared as each band comes: the data metrics are
 // those of its whole records read from files (where nothing is banded), and metrics.json says
 // how many bands each input took.
 TEST(Compare, AnObjectOrderInputRendersBandByBandWithTheWholeMetrics) {
@@ -444,7 +445,7 @@ TEST(Compare, AnObjectOrderInputRendersBandByBandWithTheWholeMetrics) {
   ASSERT_EQ(banded.code, 0) << banded.out;
   const auto jb = json_of(banded.out);
   EXPECT_EQ(jb["timing"]["render_bands_A"], 1);
-  EXPECT_EQ(jb["timing"]["render_bands_B"], 3);
+  EXPECT_EQ(jb["timing"]["render_bands_B"], 2);
   const std::string image = (tmp.path / "b.exr").string(), records = (tmp.path / "b_records.exr").string();
   const auto r = run_command(kCli + " render splatting" + size + " --set classification.color_domain=NAS -o " +
                              image + " --records " + records + " 2>&1");

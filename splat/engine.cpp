@@ -176,10 +176,10 @@ void Compositor::make_pixels(TileBase& tile, int x0, int y0, int x1, int y1) con
     for (int x = x0; x < x1; ++x, ++q) pixels[q].until = (*until_)[std::size_t(y) * std::size_t(width_) + std::size_t(x)];
 }
 
-void Compositor::push_record(Pixel& p, const Contribution& c, SampleRecord record) const {
+void Compositor::push_record(Pixel& p, const Contribution& c, SampleRecord record, double accumulated) const {
   record.r = float(c.r), record.g = float(c.g), record.b = float(c.b);
   record.alpha = float(c.alpha), record.alpha_raw = float(c.alpha_raw);
-  record.accumulated_alpha = float(p.a);
+  record.accumulated_alpha = float(accumulated);
   const std::size_t k = p.count % RecordChunk::kRecords;
   if (k == 0) {  // a new chunk (the arena charges the budget for its blocks)
     RecordChunk* chunk = p.chunks->take(budget_);

@@ -285,9 +285,7 @@ class Compositor {
   bool back_to_front() const noexcept { return back_to_front_; }
   bool recording() const noexcept { return records_; }
   // Whether add() would keep a record for the pixel now (build the record only then).
-  bool wants_record(const Pixel& p) const noexcept {
-    return records_ && (back_to_front_ || p.a < records_alpha_ || p.until > -INFINITY);
-  }
+  bool wants_record(const Pixel& p) const noexcept { return wants_record_at(p, p.a); }
   // Makes a tile's pixels, for the image pixels [x0, x1) x [y0, y1), when it has none yet
   // (from zero, or from set_front()'s image).
   void make_pixels(TileBase& tile, int x0, int y0, int x1, int y1) const;
@@ -313,19 +311,30 @@ class Compositor {
       case OpacityPrecision::Uint8: step<float, true>(p, c); break;
     }
     if (!records_) return true;
-    if (back_to_front_) {
-      push_record(p, c, record);
-    } else if (before < records_alpha_) {
-      push_record(p, c, record);
+    if (back_to_front_)
+      push_record(p, c, record, p.a);
+    else
+      keep_record(p, c, before, p.a, record);
+    return true;
+  }
+  // Front to back: what add() keeps of contribution c to pixel p, composited elsewhere (the
+  // lane kernels keep the pixels' values in planes), the pixel's opacity `before` and
+  // `after` it; `record` as for add(), built where wants_record_at(p, before).
+  void keep_record(Pixel& p, const Contribution& c, double before, double after, const SampleRecord& record) const {
+    if (before < records_alpha_) {
+      push_record(p, c, record, after);
       if (p.until > -INFINITY) p.until = std::max(p.until, record.t1);  // its own alphas' window
     } else if (p.until > -INFINITY && record.t0 < p.until) {
-      push_record(p, c, record);
+      push_record(p, c, record, after);
     } else {
       // Left out: its depth is known only where a window asked for the record.
       if (p.prefix == std::numeric_limits<std::uint32_t>::max()) p.prefix = p.count;
       p.complete_to = std::min(p.complete_to, p.until > -INFINITY ? record.t0 : -INFINITY);
     }
-    return true;
+  }
+  // wants_record() for a pixel whose opacity is `a` (held elsewhere).
+  bool wants_record_at(const Pixel& p, double a) const noexcept {
+    return records_ && (back_to_front_ || a < records_alpha_ || p.until > -INFINITY);
   }
   // Whether finish() changes a pixel's records (BF with records).
   bool finishes() const noexcept { return back_to_front_ && records_; }
@@ -349,7 +358,7 @@ class Compositor {
   }
   template <class T, bool Quantize>
   void finish_at(Pixel& p, std::vector<SampleRecord>& list) const;
-  void push_record(Pixel& p, const Contribution& c, SampleRecord record) const;
+  void push_record(Pixel& p, const Contribution& c, SampleRecord record, double accumulated) const;
   RecordBudget* budget_ = nullptr;
   const Image* front_ = nullptr;
 

@@ -54,9 +54,22 @@ struct SplatTerms {
   int y_lo, y_hi;
 };
 
+// A contribution the kernel composited, for the caller to record (sample records): the
+// pixel's place in the planes, the footprint's r^2 there, the contribution (corrected
+// opacity, colour) and the pixel's opacity before and after it.
+struct Taken {
+  int offset;
+  double r2, alpha, r, g, b, before, after;
+};
+
 struct Counts {
   std::uint64_t composited = 0;  // contributions composited
   std::uint64_t culled = 0;      // pixels that passed the cull opacity
+  // Non-null: the kernel also appends each contribution it composites here (room for
+  // kPlane * kPlane: one per pixel of the tile, since a splat adds at most one to each), in
+  // the order of the planes, and counts them in `taken_count`.
+  Taken* taken = nullptr;
+  int taken_count = 0;
 };
 
 using Kernel = void (*)(const FrameTerms&, const SplatTerms&, const Planes&, Counts&);

@@ -69,6 +69,8 @@ void every_splat(const FrameTerms& f, const SplatTerms& s, const Planes& planes,
   M<W> live[kGroups];
   D<W> value[kGroups];  // the length, then the corrected opacity
   D<W> factor[kGroups];  // the colour factor
+  D<W> r2s[kGroups];     // r^2, for the records (only with counts.taken)
+  const bool take = counts.taken != nullptr;
   int n = 0;
   const double* const irn_base = Perspective ? f.inverse_ray_norm : nullptr;
   for (int y = s.y_lo; y <= s.y_hi; ++y) {
@@ -111,6 +113,7 @@ void every_splat(const FrameTerms& f, const SplatTerms& s, const Planes& planes,
       offset[n] = row + g;
       live[n] = on & (length > zero);
       value[n] = length;
+      if (take) r2s[n] = r2;
     }
   }
   for (int i = 0; i < n; ++i) {
@@ -147,6 +150,7 @@ void every_splat(const FrameTerms& f, const SplatTerms& s, const Planes& planes,
     __builtin_memcpy(&px_g, pg, sizeof(px_g));
     __builtin_memcpy(&px_b, pb, sizeof(px_b));
     __builtin_memcpy(&px_a, pa, sizeof(px_a));
+    const D<W> before = px_a;
     if constexpr (Single) {
       // FrontToBack<float, false>::add in float lanes: w = 1 - a; r += w * float(c.r); ...
       using dvrdiff::lanes::F;
@@ -171,6 +175,9 @@ void every_splat(const FrameTerms& f, const SplatTerms& s, const Planes& planes,
     __builtin_memcpy(pa, &px_a, sizeof(px_a));
     composited -= on;
     culled -= on & (px_a >= cull);
+    if (take)
+      for (int j = 0; j < W; ++j)
+        if (on[j]) counts.taken[counts.taken_count++] = {offset[i] + j, r2s[i][j], ac[j], cr[j], cg[j], cb[j], before[j], px_a[j]};
   }
   for (int i = 0; i < W; ++i) {
     counts.composited += std::uint64_t(composited[i]);

@@ -8,6 +8,7 @@
 // sheet's buffer, which is composited when the sheet is done (Westover's sheet buffers).
 #include "splat/gaussian_splatting.hpp"
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -443,9 +444,9 @@ class Splatter : FrameParts {
     }
   }
 
-  // splat_tile_typed without records, the pixels of each footprint row in SIMD lanes
+  // splat_tile_typed, the pixels of each footprint row in SIMD lanes
   // (splat/every_splat_lanes.hpp): the same bits, with the tile's colour and opacity kept
-  // in planes until the frame is done (planes_to_pixels).
+  // in planes until the frame is done (planes_to_pixels), and the same records.
   void splat_tile_lanes(std::size_t t, TileState& tile, const std::vector<VoxelItem>& items,
                         const std::vector<std::uint32_t>& bin) const {
     const TileBox box = tile_box(t);
@@ -467,6 +468,11 @@ class Splatter : FrameParts {
     const lanes::Planes planes{p, p + plane, p + 2 * plane, p + 3 * plane};
     const std::size_t pixel_count = tile.pixels.size();
     lanes::Counts counts;
+    // With records, the kernel lists what it composited; the records are kept from that as
+    // Compositor::add() keeps them, pixel by pixel (each pixel's in the splats' order).
+    std::array<lanes::Taken, std::size_t(kTile) * std::size_t(kTile)> taken;
+    const bool records = compositor_.recording();
+    if (records) counts.taken = taken.data();
     each_splat(tile, box, items, bin, [&](const VoxelItem& it, const Span& xs, const Span& ys) {
       const auto& s = it.shape;
       lanes::SplatTerms terms;
@@ -480,6 +486,18 @@ class Splatter : FrameParts {
       terms.m01 = m01, terms.ellipse_r2 = radius2_;
       terms.x0 = x0, terms.y0 = y0, terms.x_lo = xs.lo, terms.x_hi = xs.hi, terms.y_lo = ys.lo, terms.y_hi = ys.hi;
       lanes_.kernel(lane_frame_, terms, planes, counts);
+      if (records) {
+        for (int k = 0; k < counts.taken_count; ++k) {
+          const lanes::Taken& e = taken[std::size_t(k)];
+          const int x = e.offset % kTile, y = e.offset / kTile;
+          Pixel& px = tile.pixels[std::size_t(y) * std::size_t(box.tw) + std::size_t(x)];
+          const Contribution c{e.r, e.g, e.b, e.alpha, terms.a};
+          compositor_.keep_record(px, c, e.before, e.after,
+                                  compositor_.wants_record_at(px, e.before) ? record(it, x0 + x, y0 + y, e.r2)
+                                                                            : SampleRecord{});
+        }
+        counts.taken_count = 0;
+      }
       tile.culled += std::size_t(counts.culled);
       counts.culled = 0;
       tile.done = tile.culled == pixel_count;
@@ -531,8 +549,9 @@ class Splatter : FrameParts {
     loop_name_ = std::string("every_splat/") + (perspective ? "perspective" : "parallel") + "/" +
               (power_ ? "integ_power" : "integ_exponential") + "/" + (associated ? "as" : "nas") + "/over_" +
               std::string(enum_name<OpacityPrecision>(kOpacityPrecisions, precision)) + (records ? "/records" : "");
-    // Without records, the same loop in SIMD lanes (float32 or float64 opacity).
-    if (records || precision == OpacityPrecision::Uint8) return;
+    // The same loop in SIMD lanes (float32 or float64 opacity), the records kept from what
+    // the lanes composited.
+    if (precision == OpacityPrecision::Uint8) return;
     lanes_ = lanes::choose(options_.simd_lanes, perspective, power_, associated,
                            precision == OpacityPrecision::Float32);
     tile_loop_ = &Splatter::splat_tile_lanes;

@@ -5,6 +5,8 @@
 // sample records bit for bit, and the counters show that the skipping ran.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include <cmath>
 #include <cstring>
 #include <string>
@@ -221,6 +223,54 @@ TEST(SplatSkipping, GaussianSplattingChangesNoPixelAndNoRecord) {
   int typed = 0;
   EXPECT_EQ(compare_with_and_without_skipping("splatting", &typed), 2 * 43);  // volumes x variants
   EXPECT_EQ(typed, 2 * 19);  // the variants it applies to
+}
+
+// With records too, composite-every-splat runs in SIMD lanes, and the records are kept from
+// what the lanes composited: 1 and 4 lanes give the general loop's image and records, bit
+// for bit, with records cut at an opacity and windowed past it (records_until) as compare
+// asks for them. (Complete records at the widest lanes: GaussianSplattingChangesNoPixelAndNoRecord.)
+TEST(SplatSkipping, LaneKernelsWithRecordsKeepTheGeneralLoopsRecords) {
+  const bool avx2 = lanes::avx2_available();
+  int checked = 0;
+  for (const Data& d : volumes())
+    for (Variant& v : variants("splatting")) {
+      transfer_function(v.spec, d);
+      RenderOptions options;
+      options.threads = 2;
+      options.records = true;
+      {
+        options.records_alpha = 0.3;
+        {
+          const int w = v.spec.image.width, h = v.spec.image.height;
+          options.records_until.assign(std::size_t(w) * std::size_t(h), -INFINITY);
+          for (std::size_t p = 0; p < options.records_until.size(); p += 3) options.records_until[p] = 1e30f;
+          for (std::size_t p = 1; p < options.records_until.size(); p += 3)
+            options.records_until[p] = std::numeric_limits<float>::lowest();
+        }
+        options.simd_lanes = 0;
+        const Frame without = detail::render_without_skipping(v.spec, d.volume, options);
+        ASSERT_EQ(without.stats.kernel, "general");
+        for (int count : {1, 4}) {
+          options.simd_lanes = count;
+          const Frame with = render(v.spec, d.volume, options);
+          const std::string what = d.name + " " + v.name + " lanes " + std::to_string(count) + " " + with.stats.kernel;
+          if (with.stats.kernel.find("/lanes") == std::string::npos) break;  // not a lane variant
+          const std::string isa = count == 4 && avx2 ? "avx2" : "baseline";
+          EXPECT_NE(with.stats.kernel.find("/records/lanes" + std::to_string(count) + "_" + isa), std::string::npos)
+              << what;
+          EXPECT_TRUE(same_bits(with.image, without.image)) << what;
+          ASSERT_TRUE(with.records && without.records);
+          EXPECT_TRUE(bitwise_equal(*with.records, *without.records)) << what;
+          EXPECT_EQ(with.records_complete_to.size(), without.records_complete_to.size());
+          EXPECT_EQ(0, std::memcmp(with.records_complete_to.data(), without.records_complete_to.data(),
+                                   with.records_complete_to.size() * sizeof(float))) << what;
+          EXPECT_EQ(with.records_prefix, without.records_prefix) << what;
+          EXPECT_EQ(with.stats.intervals_composited, without.stats.intervals_composited) << what;
+          if (count == 4) ++checked;
+        }
+      }
+    }
+  EXPECT_EQ(checked, 2 * 18);  // the variants the lanes apply to, on both volumes
 }
 
 // Without records, composite-every-splat runs its per-pixel loop in SIMD lanes, and the

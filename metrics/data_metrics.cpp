@@ -663,6 +663,15 @@ Summary summarize_nsd(const std::vector<std::int32_t>& nsd) noexcept {
 
 }  // namespace
 
+// Throws an Error of kind Size (exit 5) unless a and b are of one size.
+void check_same_size(const SampleRecords& a, const SampleRecords& b) {
+  if (a.width() != b.width() || a.height() != b.height())
+    throw Error(ErrorKind::Size, "the sample records differ in size: " +
+                                      std::to_string(a.width()) + "x" + std::to_string(a.height()) +
+                                      " and " + std::to_string(b.width()) + "x" +
+                                      std::to_string(b.height()));
+}
+
 // The state of a comparison made band by band: the maps of the whole image, filled as the
 // bands come.
 struct RecordsComparison::State {
@@ -753,11 +762,7 @@ void RecordsComparison::add(const SampleRecords& a, const SampleRecords& b, std:
   State& st = *s_;
   DataComparison& d = st.d;
   if (st.finished) throw Error(ErrorKind::Internal, "RecordsComparison::add after finish()");
-  if (a.width() != b.width() || a.height() != b.height())
-    throw Error(ErrorKind::Size, "the sample records differ in size: " +
-                                      std::to_string(a.width()) + "x" + std::to_string(a.height()) +
-                                      " and " + std::to_string(b.width()) + "x" +
-                                      std::to_string(b.height()));
+  check_same_size(a, b);
   if (a.width() != d.width || a.height() != d.height || p0 > p1 || p1 > st.n)
     throw Error(ErrorKind::Internal, "RecordsComparison::add: pixels [" + std::to_string(p0) + ", " +
                                          std::to_string(p1) + ") of " + std::to_string(a.width()) + "x" +
@@ -904,11 +909,7 @@ DataComparison RecordsComparison::finish() {
 
 DataComparison compare_records(const SampleRecords& a, const SampleRecords& b,
                                const DataMetricsOptions& o) {
-  if (a.width() != b.width() || a.height() != b.height())
-    throw Error(ErrorKind::Size, "the sample records differ in size: " +
-                                      std::to_string(a.width()) + "x" + std::to_string(a.height()) +
-                                      " and " + std::to_string(b.width()) + "x" +
-                                      std::to_string(b.height()));
+  check_same_size(a, b);
   RecordsComparison c(a.width(), a.height(), o);
   c.add(a, b, 0, a.pixel_count());
   return c.finish();

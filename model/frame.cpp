@@ -40,6 +40,11 @@ std::array<int, 2> row_window(const RenderOptions& options, int height) {
   return {first, end};
 }
 
+std::array<std::size_t, 2> row_window_tiles(const RenderOptions& options, int height, int tile, int tiles_x) {
+  const auto [row0, row1] = row_window(options, height);
+  return {std::size_t(row0 / tile) * std::size_t(tiles_x), std::size_t((row1 + tile - 1) / tile) * std::size_t(tiles_x)};
+}
+
 Json FrameStats::to_json() const {
   Json j = {{"render_ms", render_ms},
           {"setup_ms", setup_ms},

@@ -95,6 +95,9 @@ inline constexpr int kRowAlign = 16;
 // {0, 0}. Throws a Usage error naming RenderOptions::rows unless 0 <= first < end <= height
 // with each end a multiple of kRowAlign or height.
 std::array<int, 2> row_window(const RenderOptions& options, int height);
+// The tiles of row_window(options, height) in an engine's grid of `tile`-pixel square tiles
+// numbered row-major, `tiles_x` to a row: [first, end). `tile` divides kRowAlign.
+std::array<std::size_t, 2> row_window_tiles(const RenderOptions& options, int height, int tile, int tiles_x);
 
 // Throws a Usage error naming the field when `options` cannot be honoured: threads < 0, or
 // records_alpha outside (0, 1]. Every engine checks its options so before rendering.

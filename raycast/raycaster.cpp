@@ -900,9 +900,8 @@ Frame render_with(const Spec& spec, const Volume& volume, const RenderOptions& o
   const std::size_t tiles = std::size_t(tiles_x) * std::size_t(tiles_y);
   // The tiles of the rows asked for (RenderOptions::rows): [first, end) in row-major order.
   static_assert(kRowAlign % kTile == 0);
-  const auto [row0, row1] = row_window(options, h);
-  const std::size_t first = std::size_t(row0 / kTile) * std::size_t(tiles_x),
-                    end = std::size_t((row1 + kTile - 1) / kTile) * std::size_t(tiles_x), window = end - first;
+  const auto [first, end] = row_window_tiles(options, h, kTile, tiles_x);
+  const std::size_t window = end - first;
   frame.image = Image(w, h);
   RecordArena kept_records;  // the tiles' records, until they are gathered
   std::vector<TileOutput> outputs(tiles);

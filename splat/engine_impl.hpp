@@ -650,9 +650,7 @@ void start_from_front(const RenderOptions& options, Compositor& compositor, cons
 template <class Tile>
 std::size_t keep_to_rows(const RenderOptions& options, const TileGrid& grid, std::vector<Tile>& tiles) {
   static_assert(kRowAlign % kTile == 0);
-  const auto [row0, row1] = row_window(options, grid.height);
-  const std::size_t first = std::size_t(row0 / kTile) * std::size_t(grid.tiles_x),
-                    end = std::size_t((row1 + kTile - 1) / kTile) * std::size_t(grid.tiles_x);
+  const auto [first, end] = row_window_tiles(options, grid.height, kTile, grid.tiles_x);
   for (std::size_t t = 0; t < tiles.size(); ++t)
     if (t < first || t >= end) tiles[t].done = true;
   return tiles.size() - (end - first);

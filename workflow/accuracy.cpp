@@ -359,18 +359,15 @@ int run_accuracy(const AccuracyArgs& a, std::ostream& out) {
       // Band by band (docs/compare.md): a combination's records are never held whole.
       const int w = spec.image.width, h = spec.image.height;
       metrics::RecordsComparison comparison(w, h, dm);
-      RecordBands bands(h);
-      while (bands.next(ro.rows)) {
-        const int y0 = ro.rows[0];
-        Frame f;
-        try {
-          f = records_renderer.render(spec, ro);
-        } catch (const RecordLimitError& e) {
-          throw record_limit_error(e, "combination " + row.label, record_limit, "the largest --alpha");
-        }
-        comparison.add(*f.records, *reference_records, std::size_t(y0) * std::size_t(w),
-                       std::size_t(ro.rows[1]) * std::size_t(w));
-        bands.done(f.records->total());
+      try {
+        for_each_record_band(
+            h, ro, [&](const RenderOptions& band) { return records_renderer.render(spec, band); },
+            [&](const Frame& f, const std::array<int, 2>& rows) {
+              comparison.add(*f.records, *reference_records, std::size_t(rows[0]) * std::size_t(w),
+                             std::size_t(rows[1]) * std::size_t(w));
+            });
+      } catch (const RecordLimitError& e) {
+        throw record_limit_error(e, "combination " + row.label, record_limit, "the largest --alpha");
       }
       const metrics::DataComparison dc = comparison.finish();
       for (const auto& ac : dc.alphas) {

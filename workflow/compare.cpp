@@ -217,25 +217,25 @@ void render_banded(Loaded& l, double records_alpha, const RenderSettings& settin
   std::vector<std::uint32_t> kept_counts(n, 0);
   l.entry_counts.assign(n, 0);
   const auto t0 = std::chrono::steady_clock::now();
-  RecordBands bands(h);
-  for (int b = 0; bands.next(o.rows); ++b) {
-    const int y0 = o.rows[0], y1 = o.rows[1];
-    o.progress = progress_bar(settings.progress + " rendering " + l.label + " (" + l.source + ")" + l.progress_note +
-                              ", rows " + std::to_string(y0) + " to " + std::to_string(y1 - 1) + " of " +
-                              std::to_string(h) + ":");
-    Frame f;
-    try {
-      f = renderer.render(*l.spec, *l.volume, o);
-    } catch (const RecordLimitError& e) {
-      throw record_limit_error(e, l.label + " (" + l.source + ")", settings.record_limit,
-                               records_alpha < 1 ? "the largest --alpha" : "");
-    }
-    const std::size_t p0 = std::size_t(y0) * std::size_t(w), p1 = std::size_t(y1) * std::size_t(w);
+  bool first = true;
+  auto render_band = [&](RenderOptions band) {
+    band.progress = progress_bar(settings.progress + " rendering " + l.label + " (" + l.source + ")" +
+                                 l.progress_note + ", rows " + std::to_string(band.rows[0]) + " to " +
+                                 std::to_string(band.rows[1] - 1) + " of " + std::to_string(h) + ":");
+    return renderer.render(*l.spec, *l.volume, band);
+  };
+  auto take_band = [&](const Frame& f, const std::array<int, 2>& rows) {
+    const std::size_t p0 = std::size_t(rows[0]) * std::size_t(w), p1 = std::size_t(rows[1]) * std::size_t(w);
     std::copy(f.image.pixels().begin() + std::ptrdiff_t(p0), f.image.pixels().begin() + std::ptrdiff_t(p1),
               l.image.pixels().begin() + std::ptrdiff_t(p0));
-    if (b == 0 && !f.records_complete_to.empty()) {
-      l.complete_to.assign(n, INFINITY);
-      l.prefix.assign(n, 0);
+    if (first) {
+      if (!f.records_complete_to.empty()) {
+        l.complete_to.assign(n, INFINITY);
+        l.prefix.assign(n, 0);
+      }
+      l.records_alpha = records_alpha;
+      l.cut_alpha = std::min(records_alpha, l.spec->reconstruction.termination);
+      first = false;
     }
     if (!l.complete_to.empty()) {
       std::copy(f.records_complete_to.begin() + std::ptrdiff_t(p0), f.records_complete_to.begin() + std::ptrdiff_t(p1),
@@ -243,23 +243,25 @@ void render_banded(Loaded& l, double records_alpha, const RenderSettings& settin
       std::copy(f.records_prefix.begin() + std::ptrdiff_t(p0), f.records_prefix.begin() + std::ptrdiff_t(p1),
                 l.prefix.begin() + std::ptrdiff_t(p0));
     }
-    if (b == 0) {
-      l.records_alpha = records_alpha;
-      l.cut_alpha = std::min(records_alpha, l.spec->reconstruction.termination);
-    }
     take(*f.records, p0, p1);
-    bands.done(f.records->total());
     for (std::size_t p = p0; p < p1; ++p) {
       const auto recs = f.records->pixel(p);
       l.entry_counts[p] = std::uint32_t(recs.size());
       kept_counts[p] = std::uint32_t(append_entry_records(recs, groups, kept));
     }
+  };
+  int bands = 0;
+  try {
+    bands = for_each_record_band(h, o, render_band, take_band);
+  } catch (const RecordLimitError& e) {
+    throw record_limit_error(e, l.label + " (" + l.source + ")", settings.record_limit,
+                             records_alpha < 1 ? "the largest --alpha" : "");
   }
   l.render_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   l.entries = SampleRecords::from_counts(w, h, kept_counts, std::move(kept));
   l.records.reset();
   l.banded = true;
-  l.bands = bands.count();
+  l.bands = bands;
   l.done = true;
 }
 

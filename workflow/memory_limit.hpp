@@ -53,6 +53,19 @@ class RecordBands {
   double densest_ = 0;  // bytes per row
 };
 
+// Renders `options` band by band (RecordBands over `height` rows): render(o) with o.rows set
+// to each band, then take(frame, rows) while the band's frame is held; returns the bands.
+template <class Render, class Take>
+int for_each_record_band(int height, RenderOptions options, Render&& render, Take&& take) {
+  RecordBands bands(height);
+  while (bands.next(options.rows)) {
+    Frame f = render(options);
+    take(f, options.rows);
+    bands.done(f.records ? f.records->total() : 0);
+  }
+  return bands.count();
+}
+
 // The error to report for `e`, thrown while rendering `what` (a spec or preset as the user
 // named it) under `limit`: `what`, the engine's account and the flags that change it
 // (`alpha_flag`: the flag that sets the opacity at which recording stops; empty: none).

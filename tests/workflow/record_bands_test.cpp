@@ -34,7 +34,9 @@ void expect_cover(const std::vector<std::array<int, 2>>& bands, int height) {
     EXPECT_EQ(b[0], at);
     EXPECT_GT(b[1], b[0]);
     EXPECT_TRUE((b[1] - b[0]) % kRecordBandRows == 0 || b[1] == height) << b[0] << ", " << b[1];
-    if (last) EXPECT_LE(b[1] - b[0], 4 * last) << "grows at most fourfold";
+    if (last) {
+      EXPECT_LE(b[1] - b[0], 4 * last) << "grows at most fourfold";
+    }
     last = b[1] - b[0];
     at = b[1];
   }
